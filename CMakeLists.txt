@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.25)
+project(gridshadow VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GRIDSHADOW_BUILD_PREPROCESS "Build the CGAL/OpenMesh preprocessor and the tools that use it" ON)
+option(GRIDSHADOW_BUILD_TESTS "Build the test suite (top-level builds only)" ${PROJECT_IS_TOP_LEVEL})
+
+# Warnings for our own code only; dependencies are included as SYSTEM.
+add_library(gridshadow_warnings INTERFACE)
+target_compile_options(gridshadow_warnings INTERFACE -Wall -Wextra -Wpedantic)
+# The CPU must evaluate cell-box expressions exactly as written (no fused multiply-add),
+# because the shader marks the same expressions `precise` (DESIGN §2 C1).
+target_compile_options(gridshadow_warnings INTERFACE -ffp-contract=off)
+
+find_package(glm CONFIG REQUIRED)
+find_package(fmt CONFIG REQUIRED)
+
+add_subdirectory(runtime)
+if(GRIDSHADOW_BUILD_PREPROCESS)
+  add_subdirectory(preprocess)
+  add_subdirectory(tools)
+endif()
+
+if(GRIDSHADOW_BUILD_TESTS AND GRIDSHADOW_BUILD_PREPROCESS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

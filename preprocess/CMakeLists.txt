@@ -1,0 +1,19 @@
+# gridshadow_preprocess: mesh loading, scenes and the exact grid builder (CGAL, OpenMesh, TBB).
+find_package(CGAL CONFIG REQUIRED)
+find_package(OpenMesh CONFIG REQUIRED)  # CONFIG: CGAL's FindOpenMesh.cmake is broken (DESIGN §8)
+find_package(TBB CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+
+add_library(gridshadow_preprocess STATIC
+  build_stats.cpp
+  degenerate.cpp
+  grid_builder.cpp
+  mesh_loader.cpp
+  mesh_scan.cpp
+  scene.cpp
+  voxelize.cpp
+)
+target_include_directories(gridshadow_preprocess PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gridshadow_preprocess
+  PUBLIC gridshadow_format nlohmann_json::nlohmann_json
+  PRIVATE gridshadow_warnings CGAL::CGAL OpenMeshCore TBB::tbb)

@@ -1,0 +1,303 @@
+#include "grid_builder.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+#include <tuple>
+
+#include <fmt/format.h>
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+#include <tbb/parallel_for.h>
+
+namespace gridshadow {
+namespace {
+
+struct FineResult {
+    GridLevel level;
+    CellLists lists;
+    AssignCounters counters;
+    SubgridStop stop = SubgridStop::budget_met;
+    std::size_t steps = 0;
+};
+
+// True if one vertex position is shared by every triangle in `ids`: no subdivision can ever
+// separate them, so refining further only spends memory.
+bool share_one_point(std::span<const Triangle> tris, std::span<const uint32_t> ids) {
+    for (const glm::vec3& p : tris[ids.front()]) {
+        bool all = true;
+        for (uint32_t id : ids) {
+            const Triangle& t = tris[id];
+            all = all && (t[0] == p || t[1] == p || t[2] == p);
+        }
+        if (all) return true;
+    }
+    return false;
+}
+
+FineResult build_fine(const GridLevel& coarse, glm::ivec3 ci, std::span<const Triangle> tris,
+                      std::span<const uint32_t> ids, float delta, const BuildOptions& opt) {
+    const glm::vec3 lo = cell_min_corner(coarse, ci);
+    const glm::vec3 hi = cell_min_corner(coarse, ci + glm::ivec3(1));
+    const glm::vec3 extent = hi - lo;
+    AssignOptions serial = opt.assign;
+    serial.parallel = false;  // sub-grids themselves are built in parallel
+    FineResult r;
+    double scale = 1.0;
+    glm::ivec3 prev_res(0);
+    for (;;) {
+        const double density = opt.fine_density * scale * scale * scale;
+        const glm::ivec3 res = density_resolution(extent, static_cast<double>(ids.size()), density,
+                                                  opt.max_fine_resolution);
+        scale *= opt.refine_factor;
+        if (res == prev_res) continue;  // rounding left it unchanged: grow further
+        const double cells = static_cast<double>(res.x) * res.y * res.z;
+        if (r.steps > 0 && cells > opt.max_fine_cells_per_triangle * static_cast<double>(ids.size())) {
+            r.stop = SubgridStop::memory_cap;  // keep the last resolution that fitted
+            return r;
+        }
+        prev_res = res;
+        r.level.origin = lo;
+        r.level.resolution = res;
+        for (int a = 0; a < 3; ++a) r.level.cell_size[a] = extent[a] / static_cast<float>(res[a]);
+        r.counters = AssignCounters{};
+        r.lists = assign_triangles(r.level, delta, tris, ids, serial, r.counters);
+        ++r.steps;
+        bool over = false, all_singular = true;
+        for (std::size_t c = 0; c + 1 < r.lists.begin.size(); ++c) {
+            if (r.lists.count(c) <= opt.budget) continue;
+            over = true;
+            all_singular = all_singular &&
+                           share_one_point(tris, {r.lists.ids.data() + r.lists.begin[c], r.lists.count(c)});
+        }
+        if (!over) return r;
+        if (all_singular) {
+            r.stop = SubgridStop::point_singular;
+            return r;
+        }
+        if (res == glm::ivec3(opt.max_fine_resolution)) {
+            r.stop = SubgridStop::resolution_cap;
+            return r;
+        }
+    }
+}
+
+OverBudgetCell describe(std::span<const Triangle> tris, std::span<const uint32_t> cell_ids,
+                        const Box3d& box) {
+    OverBudgetCell o;
+    o.triangles = static_cast<uint32_t>(cell_ids.size());
+    o.box_min = glm::vec3(box.lo[0], box.lo[1], box.lo[2]);
+    o.box_max = glm::vec3(box.hi[0], box.hi[1], box.hi[2]);
+    std::map<std::tuple<float, float, float>, uint32_t> seen;
+    for (uint32_t id : cell_ids)
+        for (const glm::vec3& v : tris[id]) {
+            // Count each triangle once per position, even if two of its corners coincide.
+            const auto key = std::make_tuple(v.x, v.y, v.z);
+            bool first = true;
+            for (const glm::vec3& w : tris[id]) {
+                if (&w == &v) break;
+                if (w == v) first = false;
+            }
+            if (!first) continue;
+            const uint32_t n = ++seen[key];
+            if (n > o.shared_vertex_triangles) {
+                o.shared_vertex_triangles = n;
+                o.shared_vertex = v;
+            }
+        }
+    return o;
+}
+
+std::string fmt_reason(const OverBudgetCell& o, int cap, double cells_per_triangle, bool at_cap) {
+    if (o.shared_vertex_triangles == o.triangles)
+        return fmt::format("all {} triangles meet at one point: subdivision cannot separate them",
+                           o.triangles);
+    return fmt::format("resolution or memory cap reached{} (max {}^3, {} cells per triangle); {} of "
+                       "its {} triangles meet at one point",
+                       at_cap ? "" : " (sub-grid stopped early)", cap, cells_per_triangle,
+                       o.shared_vertex_triangles, o.triangles);
+}
+
+}  // namespace
+
+float coarse_margin(float delta) { return 2.0f * delta; }
+
+float grid_margin(glm::vec3 lo, glm::vec3 hi) {
+    float magnitude = 0.0f;
+    for (int a = 0; a < 3; ++a) magnitude = std::max({magnitude, std::abs(lo[a]), std::abs(hi[a])});
+    const float diag = glm::length(hi - lo);
+    // 2^-18 relative: 32 float ulps of the largest coordinate plus the extent, several times the
+    // few ulps by which the shader's DDA positions can miss a cell plane (DESIGN §2 C2).
+    return std::ldexp(magnitude + diag, -18);
+}
+
+glm::ivec3 density_resolution(glm::vec3 extent, double n, double density, int max_res) {
+    glm::ivec3 res(1);
+    bool fixed[3] = {false, false, false};
+    for (int pass = 0; pass < 3; ++pass) {
+        double volume = 1.0;
+        int free_axes = 0;
+        double cells = std::max(1.0, density * n);
+        for (int a = 0; a < 3; ++a) {
+            if (fixed[a]) continue;
+            volume *= extent[a];
+            ++free_axes;
+        }
+        if (free_axes == 0 || !(volume > 0.0)) break;
+        const double k = std::pow(cells / volume, 1.0 / free_axes);
+        bool changed = false;
+        for (int a = 0; a < 3; ++a) {
+            if (fixed[a]) continue;
+            const double r = extent[a] * k;
+            if (r < 1.0) {
+                fixed[a] = true;
+                res[a] = 1;
+                changed = true;
+            } else {
+                res[a] = static_cast<int>(std::min(std::round(r), static_cast<double>(max_res)));
+            }
+        }
+        if (!changed) break;
+    }
+    return glm::clamp(res, glm::ivec3(1), glm::ivec3(max_res));
+}
+
+TwoLevelGrid build_grid(const SceneGeometry& scene, const BuildOptions& opt, BuildReport& report) {
+    if (opt.budget < 1) throw std::invalid_argument("budget must be at least 1");
+    if (opt.max_fine_resolution < 1 || opt.max_fine_resolution > kMaxSubgridRes)
+        throw std::invalid_argument("max fine resolution must be in 1..1023");
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::span<const Triangle> tris = scene.triangles;
+    std::vector<uint32_t> casters;
+    glm::vec3 lo(INFINITY), hi(-INFINITY);
+    for (std::size_t i = 0; i < tris.size(); ++i) {
+        if (!scene.caster[i]) continue;
+        casters.push_back(static_cast<uint32_t>(i));
+        for (const glm::vec3& v : tris[i]) {
+            lo = glm::min(lo, v);
+            hi = glm::max(hi, v);
+        }
+    }
+    TwoLevelGrid grid;
+    grid.budget = opt.budget;
+    if (casters.empty()) {  // nothing casts: one empty cell, never traversed
+        grid.cells.push_back({0, 0});
+        report.seconds = 0.0;
+        return grid;
+    }
+    const float delta = grid_margin(lo, hi);
+    grid.delta = delta;
+    const float diag = glm::length(hi - lo);
+    glm::vec3 extent;
+    for (int a = 0; a < 3; ++a) {
+        // Flat scenes still get a box with volume; the pad keeps geometry off the outer planes.
+        float pad = 2.0f * delta;
+        if (hi[a] - lo[a] < 1e-3f * diag) pad += 0.5e-3f * diag;
+        grid.coarse.origin[a] = lo[a] - pad;
+        extent[a] = (hi[a] + pad) - grid.coarse.origin[a];
+    }
+    const auto n = static_cast<double>(casters.size());
+    glm::ivec3 res;
+    if (opt.uniform_resolution > 0) {
+        res = glm::ivec3(opt.uniform_resolution);
+    } else if (casters.size() <= opt.budget) {
+        res = glm::ivec3(1);  // the whole scene fits the budget: no grid to walk
+    } else {
+        res = density_resolution(extent, n, opt.coarse_density, opt.max_coarse_resolution);
+    }
+    for (int a = 0; a < 3; ++a)
+        if (opt.coarse_resolution[a] > 0) res[a] = opt.coarse_resolution[a];
+    grid.coarse.resolution = res;
+    for (int a = 0; a < 3; ++a) grid.coarse.cell_size[a] = extent[a] / static_cast<float>(res[a]);
+
+    const CellLists coarse = assign_triangles(grid.coarse, coarse_margin(delta), tris, casters,
+                                              opt.assign, report.coarse_counters);
+    const std::size_t n_coarse = grid.coarse_cell_count();
+    if (opt.progress) opt.progress(0.1);
+
+    std::vector<std::size_t> split;  // coarse cells that get a sub-grid
+    if (opt.uniform_resolution <= 0)
+        for (std::size_t c = 0; c < n_coarse; ++c)
+            if (coarse.count(c) > opt.budget) split.push_back(c);
+    auto coarse_ijk = [&](std::size_t c) {
+        return glm::ivec3(static_cast<int>(c % res.x), static_cast<int>((c / res.x) % res.y),
+                          static_cast<int>(c / (static_cast<std::size_t>(res.x) * res.y)));
+    };
+    std::vector<FineResult> fine(split.size());
+    std::atomic<std::size_t> done{0};
+    tbb::parallel_for(std::size_t{0}, split.size(), [&](std::size_t s) {
+        const std::size_t c = split[s];
+        const std::span<const uint32_t> ids(coarse.ids.data() + coarse.begin[c], coarse.count(c));
+        fine[s] = build_fine(grid.coarse, coarse_ijk(c), tris, ids, delta, opt);
+        if (opt.progress) opt.progress(0.1 + 0.9 * static_cast<double>(++done) / split.size());
+    });
+
+    // Assemble in coarse-cell order; each leaf's references are contiguous.
+    grid.cells.resize(n_coarse);
+    std::size_t next_split = 0;
+    std::vector<OverBudgetCell> over;
+    for (std::size_t c = 0; c < n_coarse; ++c) {
+        if (next_split < split.size() && split[next_split] == c) {
+            grid.cells[c] = {static_cast<uint32_t>(next_split), kSubgridFlag};
+            ++next_split;
+            continue;
+        }
+        const uint32_t count = coarse.count(c);
+        grid.cells[c] = {static_cast<uint32_t>(grid.references.size()), count};
+        const auto first = coarse.ids.begin() + coarse.begin[c];
+        grid.references.insert(grid.references.end(), first, first + count);
+        if (count > opt.budget) {
+            ++report.over_budget_voxels;
+            OverBudgetCell o = describe(tris, {&*first, count},
+                                        enlarged_cell_box(grid.coarse, coarse_ijk(c), coarse_margin(delta)));
+            o.coarse_cell = coarse_ijk(c);
+            o.reason = "uniform grid: no sub-grids";
+            over.push_back(o);
+        }
+    }
+    for (std::size_t s = 0; s < split.size(); ++s) {
+        const FineResult& f = fine[s];
+        report.fine_counters += f.counters;
+        report.refinement_steps += f.steps;
+        report.subgrid_stops.push_back(f.stop);
+        report.subgrids_at_cap +=
+            f.stop == SubgridStop::resolution_cap || f.stop == SubgridStop::memory_cap;
+        report.subgrids_point_singular += f.stop == SubgridStop::point_singular;
+        SubgridRecord rec{};
+        rec.origin = f.level.origin;
+        rec.cell_size = f.level.cell_size;
+        rec.cells_begin = static_cast<uint32_t>(grid.cells.size());
+        rec.resolution_packed = pack_subgrid_resolution(f.level.resolution);
+        grid.subgrids.push_back(rec);
+        const std::size_t n_fine = f.lists.begin.size() - 1;
+        for (std::size_t fc = 0; fc < n_fine; ++fc) {
+            const uint32_t count = f.lists.count(fc);
+            grid.cells.push_back({static_cast<uint32_t>(grid.references.size()), count});
+            const auto first = f.lists.ids.begin() + f.lists.begin[fc];
+            grid.references.insert(grid.references.end(), first, first + count);
+            if (count <= opt.budget) continue;
+            ++report.over_budget_voxels;
+            const glm::ivec3 fr = f.level.resolution;
+            const glm::ivec3 fijk(static_cast<int>(fc % fr.x), static_cast<int>((fc / fr.x) % fr.y),
+                                  static_cast<int>(fc / (static_cast<std::size_t>(fr.x) * fr.y)));
+            OverBudgetCell o = describe(tris, {&*first, count}, enlarged_cell_box(f.level, fijk, delta));
+            o.coarse_cell = coarse_ijk(split[s]);
+            o.subgrid = static_cast<int>(s);
+            o.fine_cell = fijk;
+            o.reason = fmt_reason(o, opt.max_fine_resolution, opt.max_fine_cells_per_triangle,
+                                  f.stop != SubgridStop::point_singular);
+            over.push_back(o);
+        }
+    }
+    std::stable_sort(over.begin(), over.end(),
+                     [](const OverBudgetCell& a, const OverBudgetCell& b) { return a.triangles > b.triangles; });
+    if (over.size() > 8) over.resize(8);
+    report.worst = std::move(over);
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return grid;
+}
+
+}  // namespace gridshadow

@@ -1,0 +1,91 @@
+#pragma once
+// Builds the adaptive two-level grid (DESIGN §3) over the caster triangles of a scene.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "grid.hpp"
+#include "voxelize.hpp"
+
+namespace gridshadow {
+
+struct BuildOptions {
+    /// Most triangles a leaf voxel should hold (>= 1).
+    uint32_t budget = 32;
+    /// > 0: a single-level uniform grid with this many cells per axis, no sub-grids.
+    int uniform_resolution = 0;
+    /// Coarse cells per triangle (Kalojanov et al. 2011: 1/16 for the top level).
+    double coarse_density = 1.0 / 16.0;
+    /// Initial fine cells per triangle of an over-budget cell; refined until the budget is met.
+    double fine_density = 1.0;
+    /// Non-zero components force the coarse resolution.
+    glm::ivec3 coarse_resolution{0};
+    int max_coarse_resolution = 256;
+    /// Resolution cap per axis of a sub-grid: cells that still exceed the budget there are the
+    /// ones subdivision cannot help (many triangles through one point) and are reported.
+    int max_fine_resolution = 32;
+    /// Memory cap of a sub-grid: at most this many fine cells per triangle it holds.
+    double max_fine_cells_per_triangle = 256.0;
+    /// Linear growth of a sub-grid's resolution per refinement step.
+    double refine_factor = 1.5;
+    AssignOptions assign;
+    /// Called with the fraction done, from any thread, possibly concurrently.
+    std::function<void(double)> progress;
+};
+
+/// A leaf voxel left over the budget, and why.
+struct OverBudgetCell {
+    glm::ivec3 coarse_cell{0};
+    int subgrid = -1;          ///< -1: a coarse leaf (uniform grid)
+    glm::ivec3 fine_cell{0};
+    uint32_t triangles = 0;
+    glm::vec3 box_min{0.0f}, box_max{0.0f};
+    /// Most triangles of this voxel that share one vertex position, and that position.
+    uint32_t shared_vertex_triangles = 0;
+    glm::vec3 shared_vertex{0.0f};
+    std::string reason;
+};
+
+/// Why the refinement of a sub-grid stopped.
+enum class SubgridStop : uint8_t {
+    budget_met,      ///< every fine voxel within budget
+    point_singular,  ///< every over-budget voxel's triangles share one point
+    resolution_cap,  ///< max_fine_resolution reached on every axis
+    memory_cap,      ///< one more step would exceed max_fine_cells_per_triangle
+};
+
+struct BuildReport {
+    /// Per sub-grid, in sub-grid order.
+    std::vector<SubgridStop> subgrid_stops;
+    AssignCounters coarse_counters, fine_counters;
+    double seconds = 0.0;
+    /// Sub-grids refined up to the resolution or memory cap, still holding an over-budget voxel.
+    std::size_t subgrids_at_cap = 0;
+    /// Sub-grids stopped early because every over-budget voxel's triangles share one point.
+    std::size_t subgrids_point_singular = 0;
+    std::size_t refinement_steps = 0;
+    std::size_t over_budget_voxels = 0;
+    /// The worst few over-budget voxels, most triangles first.
+    std::vector<OverBudgetCell> worst;
+};
+
+/// Margin delta for a grid over `lo`..`hi` (world units): well above the float error of the
+/// shader's DDA positions, which grows with the coordinates' magnitude and the segment length.
+[[nodiscard]] float grid_margin(glm::vec3 lo, glm::vec3 hi);
+
+/// Margin of the coarse level: twice the fine margin, so that every enlarged fine box (whose far
+/// planes may round an ulp past the coarse cell's) lies inside its coarse cell's enlarged box and
+/// the coarse list is a superset of every fine list.
+[[nodiscard]] float coarse_margin(float delta);
+
+/// Cells per axis for `n` triangles at `density` cells per triangle in a box of `extent`:
+/// res = extent * cbrt(density * n / volume), axes that would get < 1 cell fixed at 1 first.
+[[nodiscard]] glm::ivec3 density_resolution(glm::vec3 extent, double n, double density, int max_res);
+
+/// Builds the grid over the triangles flagged as casters.
+[[nodiscard]] TwoLevelGrid build_grid(const SceneGeometry& scene, const BuildOptions& opt,
+                                      BuildReport& report);
+
+}  // namespace gridshadow

@@ -1,0 +1,218 @@
+#include "scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include <fmt/format.h>
+#include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
+
+#include "degenerate.hpp"
+#include "error.hpp"
+#include "mesh_loader.hpp"
+
+namespace gridshadow {
+namespace {
+
+using nlohmann::json;
+
+glm::dmat4 up_transform(UpAxis up) {
+    // Y-up files turn about +X by 90 degrees so that their +Y becomes the world's +Z.
+    if (up == UpAxis::y) return glm::rotate(glm::dmat4(1.0), glm::radians(90.0), glm::dvec3(1, 0, 0));
+    return glm::dmat4(1.0);
+}
+
+class SceneParser {
+public:
+    explicit SceneParser(std::string file) : file_(std::move(file)) {}
+
+    [[noreturn]] void fail(const std::string& where, const std::string& why) const {
+        throw InputError(fmt::format("{}: {}{}{}", file_, where, where.empty() ? "" : ": ", why));
+    }
+
+    void only_keys(const json& obj, const std::string& where,
+                   std::initializer_list<const char*> allowed) const {
+        if (!obj.is_object()) fail(where, "expected an object");
+        for (const auto& [key, value] : obj.items()) {
+            (void)value;
+            if (std::find_if(allowed.begin(), allowed.end(),
+                             [&](const char* a) { return key == a; }) == allowed.end()) {
+                std::string list;
+                for (const char* a : allowed) list += fmt::format("{}'{}'", list.empty() ? "" : ", ", a);
+                fail(where, fmt::format("unknown key '{}' (allowed: {})", key, list));
+            }
+        }
+    }
+
+    double number(const json& v, const std::string& where) const {
+        if (!v.is_number()) fail(where, "expected a number");
+        const double d = v.get<double>();
+        if (!std::isfinite(d)) fail(where, "not a finite number");
+        return d;
+    }
+
+    glm::dvec3 vec3(const json& v, const std::string& where) const {
+        if (!v.is_array() || v.size() != 3) fail(where, "expected an array of 3 numbers");
+        return {number(v[0], where), number(v[1], where), number(v[2], where)};
+    }
+
+    bool boolean(const json& v, const std::string& where) const {
+        if (!v.is_boolean()) fail(where, "expected true or false");
+        return v.get<bool>();
+    }
+
+    SceneMeshSpec mesh(const json& m, const std::string& where,
+                       const std::filesystem::path& dir) const {
+        only_keys(m, where, {"file", "up", "scale", "rotate", "translate", "caster"});
+        if (!m.contains("file") || !m["file"].is_string()) fail(where, "needs \"file\": a path");
+        SceneMeshSpec spec;
+        const std::filesystem::path file = m["file"].get<std::string>();
+        spec.file = file.is_absolute() ? file : dir / file;
+        UpAxis up = UpAxis::z;
+        if (m.contains("up")) {
+            if (!m["up"].is_string()) fail(where + ".up", "expected \"y\" or \"z\"");
+            const std::string u = m["up"].get<std::string>();
+            if (u != "y" && u != "z") fail(where + ".up", fmt::format("'{}' is not \"y\" or \"z\"", u));
+            up = u == "y" ? UpAxis::y : UpAxis::z;
+        }
+        glm::dvec3 scale(1.0), rotate(0.0), translate(0.0);
+        if (m.contains("scale")) {
+            scale = m["scale"].is_number() ? glm::dvec3(number(m["scale"], where + ".scale"))
+                                           : vec3(m["scale"], where + ".scale");
+            for (int a = 0; a < 3; ++a)
+                if (scale[a] == 0.0) fail(where + ".scale", "a zero scale flattens the mesh");
+        }
+        if (m.contains("rotate")) rotate = vec3(m["rotate"], where + ".rotate");
+        if (m.contains("translate")) translate = vec3(m["translate"], where + ".translate");
+        if (m.contains("caster")) spec.caster = boolean(m["caster"], where + ".caster");
+        // world_from_mesh = T * Rz * Ry * Rx * S * Up: scale in file axes, then Euler degrees.
+        glm::dmat4 w = glm::translate(glm::dmat4(1.0), translate);
+        w = glm::rotate(w, glm::radians(rotate.z), glm::dvec3(0, 0, 1));
+        w = glm::rotate(w, glm::radians(rotate.y), glm::dvec3(0, 1, 0));
+        w = glm::rotate(w, glm::radians(rotate.x), glm::dvec3(1, 0, 0));
+        w = glm::scale(w, scale);
+        spec.world_from_mesh = w * up_transform(up);
+        return spec;
+    }
+
+    GroundSpec ground(const json& g) const {
+        GroundSpec spec;
+        if (g.is_boolean()) {
+            spec.enabled = g.get<bool>();
+            return spec;
+        }
+        only_keys(g, "ground", {"enabled", "size", "height", "caster"});
+        if (g.contains("enabled")) spec.enabled = boolean(g["enabled"], "ground.enabled");
+        if (g.contains("size")) {
+            spec.size = static_cast<float>(number(g["size"], "ground.size"));
+            if (!(spec.size > 0.0f)) fail("ground.size", "must be positive");
+        }
+        if (g.contains("height")) spec.height = static_cast<float>(number(g["height"], "ground.height"));
+        if (g.contains("caster")) spec.caster = boolean(g["caster"], "ground.caster");
+        return spec;
+    }
+
+private:
+    std::string file_;
+};
+
+}  // namespace
+
+UpAxis parse_up_axis(const std::string& s) {
+    if (s == "y" || s == "Y") return UpAxis::y;
+    if (s == "z" || s == "Z") return UpAxis::z;
+    throw InputError(fmt::format("--up: '{}' is not y or z", s));
+}
+
+SceneSpec parse_scene_file(const std::filesystem::path& path) {
+    const std::string name = path.string();
+    std::ifstream in(path);
+    if (!in) throw InputError(fmt::format("{}: cannot open", name));
+    json doc;
+    try {
+        doc = json::parse(in);
+    } catch (const json::parse_error& e) {
+        throw InputError(fmt::format("{}: not valid JSON (byte {}): {}", name, e.byte,
+                                     std::string(e.what()).substr(std::string(e.what()).rfind(':') + 2)));
+    }
+    SceneParser p(name);
+    p.only_keys(doc, "", {"meshes", "ground"});
+    if (!doc.contains("meshes") || !doc["meshes"].is_array() || doc["meshes"].empty())
+        p.fail("", "needs \"meshes\": a non-empty array");
+    SceneSpec spec;
+    spec.source = name;
+    const auto dir = path.parent_path();
+    for (std::size_t i = 0; i < doc["meshes"].size(); ++i)
+        spec.meshes.push_back(p.mesh(doc["meshes"][i], fmt::format("meshes[{}]", i), dir));
+    if (doc.contains("ground")) spec.ground = p.ground(doc["ground"]);
+    return spec;
+}
+
+LoadedScene load_scene(const SceneSpec& spec) {
+    LoadedScene scene;
+    auto& geo = scene.geometry;
+    for (std::size_t i = 0; i < spec.meshes.size(); ++i) {
+        const SceneMeshSpec& m = spec.meshes[i];
+        LoadedMesh mesh;
+        try {
+            mesh = load_mesh(m.file);
+        } catch (const InputError& e) {
+            if (spec.source.empty()) throw;
+            throw InputError(fmt::format("{}: meshes[{}]: {}", spec.source, i, e.what()));
+        }
+        scene.triangles_in += mesh.triangles_in;
+        scene.degenerate_removed += mesh.degenerate_removed;
+        for (Triangle& t : mesh.triangles)
+            for (glm::vec3& v : t) {
+                const glm::dvec4 w = m.world_from_mesh * glm::dvec4(glm::dvec3(v), 1.0);
+                v = glm::vec3(w);
+            }
+        // Rounding to float in world space can collapse a thin triangle: count it too.
+        scene.degenerate_removed += remove_degenerate(mesh.triangles);
+        for (const Triangle& t : mesh.triangles)
+            for (const glm::vec3& v : t)
+                if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
+                    throw InputError(fmt::format("{}: transform overflows float", m.file.string()));
+        geo.triangles.insert(geo.triangles.end(), mesh.triangles.begin(), mesh.triangles.end());
+        geo.caster.insert(geo.caster.end(), mesh.triangles.size(), m.caster ? 1 : 0);
+    }
+    glm::vec3 lo(INFINITY), hi(-INFINITY);
+    for (const Triangle& t : geo.triangles)
+        for (const glm::vec3& v : t) {
+            lo = glm::min(lo, v);
+            hi = glm::max(hi, v);
+        }
+    if (spec.ground.enabled && !geo.triangles.empty()) {
+        const float half = spec.ground.size * glm::length(hi - lo);
+        const float z = spec.ground.height.value_or(lo.z);
+        const glm::vec2 c = 0.5f * (glm::vec2(lo) + glm::vec2(hi));
+        const glm::vec3 a(c.x - half, c.y - half, z), b(c.x + half, c.y - half, z),
+            d(c.x + half, c.y + half, z), e(c.x - half, c.y + half, z);
+        // Counter-clockwise seen from above: the normal points up, towards typical lights.
+        geo.triangles.push_back({a, b, d});
+        geo.triangles.push_back({a, d, e});
+        geo.caster.push_back(spec.ground.caster ? 1 : 0);
+        geo.caster.push_back(spec.ground.caster ? 1 : 0);
+        scene.ground_triangles = 2;
+        for (const glm::vec3& v : {a, d}) {
+            lo = glm::min(lo, v);
+            hi = glm::max(hi, v);
+        }
+    }
+    scene.bounds_min = lo;
+    scene.bounds_max = hi;
+    return scene;
+}
+
+LoadedScene load_scene_input(const std::filesystem::path& input, const MeshSceneOptions& opt) {
+    std::string ext = input.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (ext == ".json") return load_scene(parse_scene_file(input));
+    SceneSpec spec;
+    spec.meshes.push_back({input, up_transform(opt.up), true});
+    spec.ground.enabled = opt.ground;
+    return load_scene(spec);
+}
+
+}  // namespace gridshadow

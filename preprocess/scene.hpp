@@ -1,0 +1,71 @@
+#pragma once
+// Scenes: one or more meshes placed in a Z-up world, each casting shadows or not, plus an
+// optional generated ground plane that receives them. Input is a mesh file (the one caster) or
+// a JSON scene file (schema in README.md, "Scene files").
+
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+
+#include "grid.hpp"
+
+namespace gridshadow {
+
+enum class UpAxis { y, z };
+
+/// How a plain mesh file becomes a scene.
+struct MeshSceneOptions {
+    UpAxis up = UpAxis::z;
+    bool ground = true;
+};
+
+/// The ground plane: a square receiver at the casters' lowest point.
+struct GroundSpec {
+    bool enabled = true;
+    /// Half the side of the square, in units of the casters' bounding-box diagonal.
+    float size = 1.5f;
+    /// World height of the plane; default: the casters' minimum z.
+    std::optional<float> height;
+    bool caster = false;
+};
+
+struct SceneMeshSpec {
+    std::filesystem::path file;
+    glm::dmat4 world_from_mesh{1.0};
+    bool caster = true;
+};
+
+struct SceneSpec {
+    /// The scene file, for messages (empty for a plain mesh input).
+    std::string source;
+    std::vector<SceneMeshSpec> meshes;
+    GroundSpec ground;
+};
+
+/// A scene ready for building: its triangles in world space and where they came from.
+struct LoadedScene {
+    SceneGeometry geometry;
+    std::size_t triangles_in = 0;        ///< triangles the mesh files hold
+    std::size_t degenerate_removed = 0;  ///< exactly degenerate ones dropped (file or world space)
+    std::size_t ground_triangles = 0;    ///< generated, appended after the meshes
+    glm::vec3 bounds_min{0.0f}, bounds_max{0.0f};  ///< all triangles, world units
+};
+
+/// Parses a JSON scene file (strict: unknown keys are errors). Mesh paths are relative to it.
+[[nodiscard]] SceneSpec parse_scene_file(const std::filesystem::path& path);
+
+/// Loads every mesh of `spec`, transforms it to world space and adds the ground.
+[[nodiscard]] LoadedScene load_scene(const SceneSpec& spec);
+
+/// A scene file (.json) or a mesh file standing on a ground plane. Throws InputError.
+[[nodiscard]] LoadedScene load_scene_input(const std::filesystem::path& input,
+                                           const MeshSceneOptions& mesh_options);
+
+/// Parses "y" or "z"; throws InputError otherwise.
+[[nodiscard]] UpAxis parse_up_axis(const std::string& s);
+
+}  // namespace gridshadow

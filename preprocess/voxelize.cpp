@@ -1,0 +1,210 @@
+// The one translation unit of the grid builder that includes CGAL (each costs ~11 s to compile).
+#include "voxelize.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Intersections_3/Bbox_3_Triangle_3.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace gridshadow {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+Kernel::Triangle_3 to_cgal(const Triangle& t) {
+    auto p = [](const glm::vec3& v) { return Kernel::Point_3(v.x, v.y, v.z); };
+    return {p(t[0]), p(t[1]), p(t[2])};
+}
+
+// Per axis, the box bounds of cell i: the same expressions as enlarged_cell_box.
+double axis_lo(const GridLevel& l, int a, int i, float delta) {
+    const float scaled = static_cast<float>(i) * l.cell_size[a];
+    return static_cast<double>(l.origin[a] + scaled) - static_cast<double>(delta);
+}
+double axis_hi(const GridLevel& l, int a, int i, float delta) {
+    const float scaled = static_cast<float>(i + 1) * l.cell_size[a];
+    return static_cast<double>(l.origin[a] + scaled) + static_cast<double>(delta);
+}
+
+// The exact range of cells [first, last] on axis a whose enlarged extent overlaps [tlo, thi].
+// Starts from a float estimate, then corrects it with exact comparisons; empty if first > last.
+void axis_range(const GridLevel& l, int a, float delta, double tlo, double thi, int& first,
+                int& last) {
+    const int res = l.resolution[a];
+    const double inv = 1.0 / static_cast<double>(l.cell_size[a]);
+    auto estimate = [&](double x) {
+        const double f = std::floor((x - static_cast<double>(l.origin[a])) * inv);
+        return static_cast<int>(std::clamp(f, 0.0, static_cast<double>(res - 1)));
+    };
+    first = estimate(tlo);
+    while (first > 0 && axis_hi(l, a, first - 1, delta) >= tlo) --first;
+    while (first < res && axis_hi(l, a, first, delta) < tlo) ++first;
+    last = estimate(thi);
+    while (last < res - 1 && axis_lo(l, a, last + 1, delta) <= thi) ++last;
+    while (last >= 0 && axis_lo(l, a, last, delta) > thi) --last;
+}
+
+// Certified plane rejection: the triangle's plane, evaluated in double with a rigorous bound on
+// the rounding error, misses the box. Only a sure miss rejects; anything close goes to CGAL.
+struct PlaneFilter {
+    double a[3], n[3], n_abs[3];
+    explicit PlaneFilter(const Triangle& t) {
+        double e1[3], e2[3];
+        for (int i = 0; i < 3; ++i) {
+            a[i] = t[0][i];
+            e1[i] = static_cast<double>(t[1][i]) - a[i];
+            e2[i] = static_cast<double>(t[2][i]) - a[i];
+        }
+        for (int i = 0; i < 3; ++i) {
+            const int j = (i + 1) % 3, k = (i + 2) % 3;
+            n[i] = e1[j] * e2[k] - e1[k] * e2[j];
+            n_abs[i] = std::abs(e1[j] * e2[k]) + std::abs(e1[k] * e2[j]);
+        }
+    }
+    [[nodiscard]] bool surely_misses(const Box3d& b) const {
+        double s = 0.0, r = 0.0, mag = 0.0;
+        for (int i = 0; i < 3; ++i) {
+            const double c = 0.5 * (b.lo[i] + b.hi[i]) - a[i], h = 0.5 * (b.hi[i] - b.lo[i]);
+            s += n[i] * c;
+            r += std::abs(n[i]) * h;
+            // |c| and h are at most this, and their rounding errors are bounded relative to it.
+            mag += n_abs[i] * (std::abs(b.lo[i]) + std::abs(b.hi[i]) + std::abs(a[i]));
+        }
+        // Every rounding in n, c, h, s and r is at most ~16 units of 2^-53 relative to `mag`;
+        // 2^-45 is 256 units, and the absolute term covers underflow.
+        return std::abs(s) - r > std::ldexp(mag, -45) + 1e-290;
+    }
+};
+
+struct Pair {
+    uint32_t cell;
+    uint32_t tri;
+};
+
+void assign_one(const GridLevel& l, float delta, const Triangle& t, uint32_t id,
+                const AssignOptions& opt, std::vector<Pair>& out, AssignCounters& c) {
+    double tlo[3], thi[3];
+    for (int a = 0; a < 3; ++a) {
+        tlo[a] = std::min({t[0][a], t[1][a], t[2][a]});
+        thi[a] = std::max({t[0][a], t[1][a], t[2][a]});
+    }
+    int first[3], last[3];
+    for (int a = 0; a < 3; ++a) {
+        axis_range(l, a, delta, tlo[a], thi[a], first[a], last[a]);
+        if (first[a] > last[a]) return;
+    }
+    bool have_cgal = false;
+    Kernel::Triangle_3 ct;
+    const PlaneFilter plane(t);
+    for (int k = first[2]; k <= last[2]; ++k)
+        for (int j = first[1]; j <= last[1]; ++j)
+            for (int i = first[0]; i <= last[0]; ++i) {
+                ++c.candidates;
+                const Box3d b = enlarged_cell_box(l, {i, j, k}, delta);
+                const auto cell = static_cast<uint32_t>(cell_linear_index(l.resolution, {i, j, k}));
+                bool inside = opt.prefilter_inside;
+                for (int a = 0; a < 3 && inside; ++a) inside = tlo[a] >= b.lo[a] && thi[a] <= b.hi[a];
+                if (inside) {
+                    ++c.accepted_inside;
+                    out.push_back({cell, id});
+                    continue;
+                }
+                if (opt.prefilter_vertex) {
+                    bool vertex_in = false;
+                    for (const glm::vec3& v : t) {
+                        bool in = true;
+                        for (int a = 0; a < 3 && in; ++a) in = v[a] >= b.lo[a] && v[a] <= b.hi[a];
+                        vertex_in = vertex_in || in;
+                    }
+                    if (vertex_in) {
+                        ++c.accepted_vertex;
+                        out.push_back({cell, id});
+                        continue;
+                    }
+                }
+                if (opt.prefilter_plane && plane.surely_misses(b)) {
+                    ++c.rejected_plane;
+                    continue;
+                }
+                if (!have_cgal) {
+                    ct = to_cgal(t);
+                    have_cgal = true;
+                }
+                ++c.exact_tests;
+                const CGAL::Bbox_3 cb(b.lo[0], b.lo[1], b.lo[2], b.hi[0], b.hi[1], b.hi[2]);
+                if (CGAL::do_intersect(ct, cb)) {
+                    ++c.exact_accepted;
+                    out.push_back({cell, id});
+                }
+            }
+}
+
+}  // namespace
+
+AssignCounters& AssignCounters::operator+=(const AssignCounters& o) {
+    candidates += o.candidates;
+    accepted_inside += o.accepted_inside;
+    accepted_vertex += o.accepted_vertex;
+    rejected_plane += o.rejected_plane;
+    exact_tests += o.exact_tests;
+    exact_accepted += o.exact_accepted;
+    return *this;
+}
+
+Box3d enlarged_cell_box(const GridLevel& level, glm::ivec3 ijk, float delta) {
+    const glm::vec3 lo = cell_min_corner(level, ijk);
+    const glm::vec3 hi = cell_min_corner(level, ijk + glm::ivec3(1));
+    const double d = delta;
+    return Box3d{{lo.x - d, lo.y - d, lo.z - d}, {hi.x + d, hi.y + d, hi.z + d}};
+}
+
+bool exact_triangle_box_overlap(const Triangle& t, const Box3d& b) {
+    return CGAL::do_intersect(to_cgal(t),
+                              CGAL::Bbox_3(b.lo[0], b.lo[1], b.lo[2], b.hi[0], b.hi[1], b.hi[2]));
+}
+
+CellLists assign_triangles(const GridLevel& level, float delta, std::span<const Triangle> tris,
+                           std::span<const uint32_t> ids, const AssignOptions& opt,
+                           AssignCounters& counters) {
+    const std::size_t n_cells = static_cast<std::size_t>(level.resolution.x) *
+                                level.resolution.y * level.resolution.z;
+    // Fixed-size blocks, concatenated in order: the result does not depend on scheduling.
+    constexpr std::size_t kBlock = 4096;
+    const std::size_t n_blocks = (ids.size() + kBlock - 1) / kBlock;
+    std::vector<std::vector<Pair>> pairs(n_blocks);
+    std::vector<AssignCounters> block_counters(n_blocks);
+    auto run_block = [&](std::size_t b) {
+        const std::size_t end = std::min(ids.size(), (b + 1) * kBlock);
+        for (std::size_t i = b * kBlock; i < end; ++i)
+            assign_one(level, delta, tris[ids[i]], ids[i], opt, pairs[b], block_counters[b]);
+    };
+    if (opt.parallel && n_blocks > 1) {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_blocks),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
+                              for (std::size_t b = r.begin(); b != r.end(); ++b) run_block(b);
+                          });
+    } else {
+        for (std::size_t b = 0; b < n_blocks; ++b) run_block(b);
+    }
+    CellLists lists;
+    lists.begin.assign(n_cells + 1, 0);
+    std::size_t total = 0;
+    for (std::size_t b = 0; b < n_blocks; ++b) {
+        counters += block_counters[b];
+        total += pairs[b].size();
+        for (const Pair& p : pairs[b]) ++lists.begin[p.cell + 1];
+    }
+    for (std::size_t c = 0; c < n_cells; ++c) lists.begin[c + 1] += lists.begin[c];
+    lists.ids.resize(total);
+    std::vector<uint32_t> fill(lists.begin.begin(), lists.begin.end() - 1);
+    // Blocks in order and triangles in order within a block: ids ascend within each cell when
+    // `ids` is ascending.
+    for (const auto& block : pairs)
+        for (const Pair& p : block) lists.ids[fill[p.cell]++] = p.tri;
+    return lists;
+}
+
+}  // namespace gridshadow

@@ -1,0 +1,36 @@
+#include "grid.hpp"
+
+namespace gridshadow {
+
+std::size_t TwoLevelGrid::coarse_cell_count() const {
+    return static_cast<std::size_t>(coarse.resolution.x) *
+           static_cast<std::size_t>(coarse.resolution.y) *
+           static_cast<std::size_t>(coarse.resolution.z);
+}
+
+glm::vec3 cell_min_corner(const GridLevel& level, glm::ivec3 ijk) {
+    // Written per component so no compiler may contract it into an FMA (built -ffp-contract=off).
+    glm::vec3 r;
+    for (int a = 0; a < 3; ++a) {
+        const float scaled = static_cast<float>(ijk[a]) * level.cell_size[a];
+        r[a] = level.origin[a] + scaled;
+    }
+    return r;
+}
+
+uint32_t pack_subgrid_resolution(glm::ivec3 res) {
+    return static_cast<uint32_t>(res.x) | (static_cast<uint32_t>(res.y) << kSubgridResBits) |
+           (static_cast<uint32_t>(res.z) << (2 * kSubgridResBits));
+}
+
+glm::ivec3 unpack_subgrid_resolution(uint32_t packed) {
+    const uint32_t mask = (1u << kSubgridResBits) - 1u;
+    return {static_cast<int>(packed & mask), static_cast<int>((packed >> kSubgridResBits) & mask),
+            static_cast<int>((packed >> (2 * kSubgridResBits)) & mask)};
+}
+
+GridLevel subgrid_level(const SubgridRecord& s) {
+    return GridLevel{s.origin, s.cell_size, unpack_subgrid_resolution(s.resolution_packed)};
+}
+
+}  // namespace gridshadow

@@ -1,0 +1,99 @@
+#pragma once
+// The two-level grid as both the CPU builder and the GPU read it. Every struct the GPU reads has
+// a byte comment per field and a static_assert on its size; the packer copies these arrays into
+// textures verbatim (DESIGN §5), so this file is the single definition of the CPU<->GPU layout.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace gridshadow {
+
+/// One triangle: 3 vertex positions, world units.
+using Triangle = std::array<glm::vec3, 3>;
+
+/// Set in CellRecord::count when the cell points to a fine sub-grid.
+inline constexpr uint32_t kSubgridFlag = 0x80000000u;
+
+/// One grid cell, coarse or fine: one RG32UI texel.
+struct CellRecord {
+    uint32_t begin;  ///< bytes 0-3: first index into `references` (leaf), or a sub-grid index
+    uint32_t count;  ///< bytes 4-7: reference count (leaf), or kSubgridFlag (begin = sub-grid)
+};
+static_assert(sizeof(CellRecord) == 8);
+static_assert(offsetof(CellRecord, count) == 4);
+
+/// Bits per axis of SubgridRecord::resolution_packed: fine resolution is 1..1023 per axis.
+inline constexpr uint32_t kSubgridResBits = 10;
+inline constexpr int kMaxSubgridRes = (1 << kSubgridResBits) - 1;
+
+/// Header of one fine sub-grid: two RGBA32UI texels. Floats travel as their bit patterns so the
+/// shader sees exactly the values the CPU used for the cell boxes.
+struct SubgridRecord {
+    glm::vec3 origin;            ///< bytes 0-11: min corner of fine cell (0,0,0), world units
+    uint32_t cells_begin;        ///< bytes 12-15: index into `cells` of fine cell (0,0,0)
+    glm::vec3 cell_size;         ///< bytes 16-27: fine cell extent per axis, world units
+    uint32_t resolution_packed;  ///< bytes 28-31: rx | ry << 10 | rz << 20, each 1..1023
+};
+static_assert(sizeof(SubgridRecord) == 32);
+static_assert(offsetof(SubgridRecord, cells_begin) == 12);
+static_assert(offsetof(SubgridRecord, cell_size) == 16);
+static_assert(offsetof(SubgridRecord, resolution_packed) == 28);
+
+/// A regular grid: cell (i,j,k) spans [origin + ijk * cell_size, origin + (ijk+1) * cell_size].
+struct GridLevel {
+    glm::vec3 origin{0.0f};     ///< min corner, world units
+    glm::vec3 cell_size{1.0f};  ///< cell extent per axis, world units
+    glm::ivec3 resolution{1};   ///< cells per axis, >= 1
+};
+
+/// Adaptive two-level grid over the caster triangles of a scene.
+struct TwoLevelGrid {
+    GridLevel coarse;
+    /// Fine cell boxes are enlarged by delta, coarse ones by 2 delta (world units), before the
+    /// exact overlap test (DESIGN §2 C1).
+    float delta = 0.0f;
+    /// Triangle budget per voxel the grid was built for (informative; 0 = unbudgeted).
+    uint32_t budget = 0;
+    /// #coarse cells (x fastest, then y, then z), followed by the fine cells of each sub-grid.
+    std::vector<CellRecord> cells;
+    std::vector<SubgridRecord> subgrids;
+    /// Global triangle ids, grouped per leaf cell.
+    std::vector<uint32_t> references;
+
+    [[nodiscard]] std::size_t coarse_cell_count() const;
+};
+
+/// All triangles of a scene (casters and receivers) in id order, and which of them cast shadows.
+struct SceneGeometry {
+    std::vector<Triangle> triangles;  ///< #T triangles, world units
+    std::vector<uint8_t> caster;      ///< #T flags, 1 = casts shadows (is in the grid)
+};
+
+/// What a .gsg file holds: the scene to draw and the grid to trace.
+struct GridScene {
+    SceneGeometry scene;
+    TwoLevelGrid grid;
+};
+
+/// Linear index of cell (i, j, k) in a grid of resolution `res`, x fastest.
+[[nodiscard]] inline std::size_t cell_linear_index(glm::ivec3 res, glm::ivec3 ijk) {
+    return static_cast<std::size_t>(ijk.x) +
+           static_cast<std::size_t>(res.x) *
+               (static_cast<std::size_t>(ijk.y) +
+                static_cast<std::size_t>(res.y) * static_cast<std::size_t>(ijk.z));
+}
+
+/// Min corner of cell `ijk`: the one float expression the shader also evaluates (`precise`).
+[[nodiscard]] glm::vec3 cell_min_corner(const GridLevel& level, glm::ivec3 ijk);
+
+[[nodiscard]] uint32_t pack_subgrid_resolution(glm::ivec3 res);
+[[nodiscard]] glm::ivec3 unpack_subgrid_resolution(uint32_t packed);
+
+/// The fine level of sub-grid `s` as a GridLevel.
+[[nodiscard]] GridLevel subgrid_level(const SubgridRecord& s);
+
+}  // namespace gridshadow

@@ -1,0 +1,21 @@
+find_package(GTest CONFIG REQUIRED)
+
+# One unit-test binary keeps link time low; CGAL stays in the library's few translation units.
+add_executable(gridshadow_unit_tests
+  test_grid_builder.cpp
+  test_grid_file.cpp
+  test_mesh_loader.cpp
+  test_scene.cpp
+  test_voxelize.cpp
+  broken_overlap.cpp
+  grid_reference.cpp
+)
+find_package(TBB CONFIG REQUIRED)
+target_link_libraries(gridshadow_unit_tests PRIVATE gridshadow_preprocess TBB::tbb GTest::gtest_main gridshadow_warnings)
+target_compile_definitions(gridshadow_unit_tests PRIVATE
+  GRIDSHADOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GRIDSHADOW_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+include(GoogleTest)
+gtest_discover_tests(gridshadow_unit_tests DISCOVERY_TIMEOUT 60)
+
+add_subdirectory(gl)

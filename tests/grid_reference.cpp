@@ -1,0 +1,158 @@
+#include "grid_reference.hpp"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+#include <glm/common.hpp>
+
+#include "degenerate.hpp"
+#include "grid_builder.hpp"
+#include "voxelize.hpp"
+
+namespace gridshadow::test {
+namespace {
+
+glm::ivec3 unflatten(std::size_t c, glm::ivec3 res) {
+    return {static_cast<int>(c % res.x), static_cast<int>((c / res.x) % res.y),
+            static_cast<int>(c / (static_cast<std::size_t>(res.x) * res.y))};
+}
+
+void compare_cell(const SceneGeometry& scene, const TwoLevelGrid& grid, const CellRecord& cell,
+                  const Box3d& box, const std::string& where, ReferenceDiff& d) {
+    std::vector<uint32_t> listed(grid.references.begin() + cell.begin,
+                                 grid.references.begin() + cell.begin + cell.count);
+    std::sort(listed.begin(), listed.end());
+    for (uint32_t t = 0; t < scene.triangles.size(); ++t) {
+        if (!scene.caster[t]) continue;
+        ++d.pairs_checked;
+        // A bounding box that misses the cell box proves no overlap (exact float comparisons);
+        // every other pair goes to CGAL.
+        const Triangle& tri = scene.triangles[t];
+        bool bbox_overlap = true;
+        for (int a = 0; a < 3; ++a)
+            bbox_overlap = bbox_overlap &&
+                           std::max({tri[0][a], tri[1][a], tri[2][a]}) >= box.lo[a] &&
+                           std::min({tri[0][a], tri[1][a], tri[2][a]}) <= box.hi[a];
+        const bool exact = bbox_overlap && exact_triangle_box_overlap(tri, box);
+        const bool in_grid = std::binary_search(listed.begin(), listed.end(), t);
+        if (exact == in_grid) continue;
+        (exact ? d.missing : d.extra)++;
+        if (d.first_problem.empty())
+            d.first_problem = fmt::format("{}: triangle {} {}", where, t,
+                                          exact ? "missing" : "listed but does not touch the cell");
+    }
+}
+
+}  // namespace
+
+ReferenceDiff compare_with_exact_reference(const SceneGeometry& scene, const TwoLevelGrid& grid) {
+    ReferenceDiff d;
+    const std::size_t n_coarse = grid.coarse_cell_count();
+    for (std::size_t c = 0; c < n_coarse; ++c) {
+        const CellRecord& cell = grid.cells[c];
+        const glm::ivec3 ijk = unflatten(c, grid.coarse.resolution);
+        if (cell.count & kSubgridFlag) {
+            const SubgridRecord& sg = grid.subgrids[cell.begin];
+            const GridLevel fine = subgrid_level(sg);
+            const std::size_t n_fine = static_cast<std::size_t>(fine.resolution.x) *
+                                       fine.resolution.y * fine.resolution.z;
+            for (std::size_t f = 0; f < n_fine; ++f)
+                compare_cell(scene, grid, grid.cells[sg.cells_begin + f],
+                             enlarged_cell_box(fine, unflatten(f, fine.resolution), grid.delta),
+                             fmt::format("coarse cell {} fine cell {}", c, f), d);
+        } else {
+            compare_cell(scene, grid, cell,
+                         enlarged_cell_box(grid.coarse, ijk, coarse_margin(grid.delta)),
+                         fmt::format("coarse cell {}", c), d);
+        }
+    }
+    return d;
+}
+
+std::vector<Triangle> random_triangles(std::mt19937& rng, std::size_t n, glm::vec3 lo, glm::vec3 hi,
+                                       float max_size) {
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    std::vector<Triangle> out;
+    while (out.size() < n) {
+        const glm::vec3 c = lo + (hi - lo) * glm::vec3(u(rng), u(rng), u(rng));
+        Triangle t;
+        for (glm::vec3& v : t) {
+            v = c + max_size * (glm::vec3(u(rng), u(rng), u(rng)) - 0.5f);
+            v = glm::clamp(v, lo, hi);
+        }
+        if (!is_exactly_degenerate(t)) out.push_back(t);
+    }
+    return out;
+}
+
+std::vector<Triangle> adversarial_triangles(std::mt19937& rng, const GridLevel& level,
+                                            std::size_t n_each, glm::vec3 lo, glm::vec3 hi) {
+    std::uniform_int_distribution<int> axis(0, 2);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    auto plane = [&](int a) {  // an interior cell plane, exactly as the grid computes it
+        std::uniform_int_distribution<int> i(1, std::max(1, level.resolution[a] - 1));
+        glm::ivec3 ijk(0);
+        ijk[a] = i(rng);
+        return cell_min_corner(level, ijk)[a];
+    };
+    auto corner = [&]() {  // an interior cell corner
+        glm::vec3 p;
+        for (int a = 0; a < 3; ++a) p[a] = plane(a);
+        return p;
+    };
+    auto inside = [&]() { return lo + (hi - lo) * glm::vec3(u(rng), u(rng), u(rng)); };
+    const glm::vec3 cs = level.cell_size;
+    std::vector<Triangle> out;
+    auto add = [&](Triangle t) {
+        for (glm::vec3& v : t) v = glm::clamp(v, lo, hi);
+        if (!is_exactly_degenerate(t)) out.push_back(t);
+    };
+    for (std::size_t k = 0; k < n_each; ++k) {
+        {  // lying exactly in a cell plane
+            const int a = axis(rng);
+            const float x = plane(a);
+            Triangle t{inside(), inside(), inside()};
+            for (glm::vec3& v : t) v[a] = x;
+            // shrink towards the first vertex so it spans a few cells, not the whole grid
+            for (int i = 1; i < 3; ++i) t[i] = t[0] + (t[i] - t[0]) * 0.2f;
+            for (glm::vec3& v : t) v[a] = x;
+            add(t);
+        }
+        {  // touching a cell corner with one vertex, the rest away from it
+            const glm::vec3 p = corner();
+            add({p, p + cs * glm::vec3(0.3f, 0.1f, 0.05f), p + cs * glm::vec3(0.1f, 0.4f, 0.2f)});
+            add({p, p - cs * glm::vec3(0.3f, 0.1f, 0.05f), p - cs * glm::vec3(0.1f, 0.4f, 0.2f)});
+        }
+        {  // an edge lying along a cell edge line
+            const glm::vec3 p = corner();
+            const int a = axis(rng);
+            glm::vec3 q = p;
+            q[a] += cs[a] * 0.7f;
+            glm::vec3 r = p + cs * 0.3f;
+            r[a] = p[a];
+            add({p, q, r});
+        }
+        {  // sliver: long and very thin
+            const glm::vec3 p = inside();
+            const glm::vec3 d = cs * glm::vec3(3.1f, 1.7f, 2.3f);
+            add({p, p + d, p + d + glm::vec3(cs.x * 1e-5f, 0.0f, 0.0f)});
+        }
+        {  // tiny
+            const glm::vec3 p = inside();
+            add({p, p + cs * glm::vec3(1e-4f, 0, 0), p + cs * glm::vec3(0, 1e-4f, 1e-5f)});
+        }
+    }
+    // huge: across the whole level
+    add({lo, glm::vec3(hi.x, lo.y, hi.z), glm::vec3(lo.x, hi.y, 0.5f * (lo.z + hi.z))});
+    add({glm::vec3(hi.x, hi.y, lo.z), glm::vec3(lo.x, 0.3f * (lo.y + hi.y), hi.z), hi});
+    return out;
+}
+
+SceneGeometry caster_scene(std::vector<Triangle> tris) {
+    SceneGeometry s;
+    s.caster.assign(tris.size(), 1);
+    s.triangles = std::move(tris);
+    return s;
+}
+
+}  // namespace gridshadow::test

@@ -1,0 +1,39 @@
+#pragma once
+// Test support: the brute-force exact reference for triangle-cell assignment, and generators of
+// random and adversarial triangles.
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "grid.hpp"
+
+namespace gridshadow::test {
+
+/// Differences between a grid's lists and the brute-force CGAL test of every (caster, leaf voxel)
+/// pair against the voxel box enlarged by its level's margin.
+struct ReferenceDiff {
+    uint64_t pairs_checked = 0;
+    uint64_t missing = 0;  ///< the exact test says overlap, the grid does not list it
+    uint64_t extra = 0;    ///< the grid lists it, the exact test says no overlap
+    std::string first_problem;
+};
+
+[[nodiscard]] ReferenceDiff compare_with_exact_reference(const SceneGeometry& scene,
+                                                         const TwoLevelGrid& grid);
+
+/// Random triangles of size up to `max_size` inside [lo, hi].
+[[nodiscard]] std::vector<Triangle> random_triangles(std::mt19937& rng, std::size_t n, glm::vec3 lo,
+                                                     glm::vec3 hi, float max_size);
+
+/// Triangles that stress a grid level: on its cell planes, touching cells only at a corner or an
+/// edge, slivers, huge and tiny ones. All are clamped into [lo, hi].
+[[nodiscard]] std::vector<Triangle> adversarial_triangles(std::mt19937& rng, const GridLevel& level,
+                                                          std::size_t n_each, glm::vec3 lo,
+                                                          glm::vec3 hi);
+
+/// A scene of casters from a triangle list.
+[[nodiscard]] SceneGeometry caster_scene(std::vector<Triangle> tris);
+
+}  // namespace gridshadow::test

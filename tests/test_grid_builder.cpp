@@ -1,0 +1,210 @@
+// DESIGN §3: budgets met where geometrically possible, what cannot be met reported, work skipped
+// where the scene does not need it, builds deterministic.
+#include <gtest/gtest.h>
+
+#include <tbb/global_control.h>
+
+#include "grid_builder.hpp"
+#include "grid_file.hpp"
+#include "grid_reference.hpp"
+#include "grid_stats.hpp"
+#include "scene.hpp"
+
+namespace gridshadow {
+namespace {
+
+const std::string kTeapot = std::string(GRIDSHADOW_SOURCE_DIR) + "/meshes/teapot.obj";
+
+const LoadedScene& teapot() {
+    static const LoadedScene scene = load_scene_input(kTeapot, {});
+    return scene;
+}
+
+bool box_contains(const OverBudgetCell& o, glm::vec3 p) {
+    return glm::all(glm::lessThanEqual(o.box_min, p)) && glm::all(glm::lessThanEqual(p, o.box_max));
+}
+
+class TeapotBudget : public ::testing::TestWithParam<uint32_t> {};
+
+TEST_P(TeapotBudget, EveryVoxelWithinBudgetExceptAtTheResolutionCap) {
+    BuildOptions opt;
+    opt.budget = GetParam();
+    BuildReport report;
+    const TwoLevelGrid grid = build_grid(teapot().geometry, opt, report);
+    const GridStats st = compute_grid_stats(grid, opt.budget);
+    EXPECT_EQ(st.voxels_over_budget, report.over_budget_voxels);
+    EXPECT_GT(st.subgrids, 0u);
+    for (std::size_t c = 0; c < grid.coarse_cell_count(); ++c) {
+        const CellRecord& cell = grid.cells[c];
+        if (!(cell.count & kSubgridFlag)) {
+            EXPECT_LE(cell.count, opt.budget) << "coarse leaf " << c;
+            continue;
+        }
+        const SubgridRecord& sg = grid.subgrids[cell.begin];
+        const glm::ivec3 res = unpack_subgrid_resolution(sg.resolution_packed);
+        const std::size_t n = static_cast<std::size_t>(res.x) * res.y * res.z;
+        for (std::size_t f = 0; f < n; ++f) {
+            const CellRecord& fine = grid.cells[sg.cells_begin + f];
+            if (fine.count <= opt.budget) continue;
+            // Over budget only where subdivision cannot help: the cap was reached, or every
+            // triangle of the voxel passes through one point.
+            const std::span<const uint32_t> ids(grid.references.data() + fine.begin, fine.count);
+            bool one_point = false;
+            for (const glm::vec3& p : teapot().geometry.triangles[ids[0]]) {
+                bool all = true;
+                for (uint32_t id : ids) {
+                    const Triangle& t = teapot().geometry.triangles[id];
+                    all = all && (t[0] == p || t[1] == p || t[2] == p);
+                }
+                one_point = one_point || all;
+            }
+            const SubgridStop stop = report.subgrid_stops.at(cell.begin);
+            EXPECT_NE(stop, SubgridStop::budget_met) << "sub-grid " << cell.begin;
+            if (stop == SubgridStop::point_singular) {
+                EXPECT_TRUE(one_point);
+            }
+            if (stop == SubgridStop::resolution_cap) {
+                EXPECT_EQ(res, glm::ivec3(opt.max_fine_resolution));
+            }
+            if (stop == SubgridStop::memory_cap) {
+                EXPECT_GT(static_cast<double>(n) * opt.refine_factor * opt.refine_factor *
+                              opt.refine_factor,
+                          opt.max_fine_cells_per_triangle * opt.budget)
+                    << "a memory-capped sub-grid must be large";
+            }
+        }
+    }
+    // The teapot's worst places are the lid apex and the bottom centre, where the tessellation
+    // puts 40 triangles through one point (at budget 8 the spout's folded lip joins them).
+    const glm::vec3 apex(0.0f, 0.0f, 3.15f), bottom(0.0f, 0.0f, 0.0f);
+    if (opt.budget < 40) {
+        ASSERT_FALSE(report.worst.empty());
+    }
+    for (const OverBudgetCell& o : report.worst) {
+        if (opt.budget == 8 && o.triangles < 40) continue;
+        EXPECT_TRUE(box_contains(o, apex) || box_contains(o, bottom))
+            << o.triangles << " triangles in a voxel near " << o.shared_vertex.x << ","
+            << o.shared_vertex.y << "," << o.shared_vertex.z;
+        EXPECT_NE(o.reason.find("all 40 triangles meet at one point"), std::string::npos) << o.reason;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Budgets, TeapotBudget, ::testing::Values(8u, 16u, 32u, 64u));
+
+TEST(GridBuilder, TeapotAtBudget64MeetsItEverywhere) {
+    BuildOptions opt;
+    opt.budget = 64;
+    BuildReport report;
+    const TwoLevelGrid grid = build_grid(teapot().geometry, opt, report);
+    // 40 triangles at the apex fit a budget of 64: nothing is left over.
+    EXPECT_EQ(compute_grid_stats(grid, 64).voxels_over_budget, 0u);
+    EXPECT_EQ(report.subgrids_at_cap + report.subgrids_point_singular, 0u);
+}
+
+TEST(GridBuilder, SceneWithinBudgetIsOneCell) {
+    const auto scene = test::caster_scene(
+        {Triangle{glm::vec3(0), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)},
+         Triangle{glm::vec3(0, 0, 1), glm::vec3(1, 0, 1), glm::vec3(0, 1, 2)}});
+    BuildReport report;
+    const TwoLevelGrid grid = build_grid(scene, BuildOptions{}, report);
+    EXPECT_EQ(grid.coarse.resolution, glm::ivec3(1));
+    EXPECT_TRUE(grid.subgrids.empty());
+    ASSERT_EQ(grid.cells.size(), 1u);
+    EXPECT_EQ(grid.cells[0].count, 2u);
+}
+
+TEST(GridBuilder, NoSubgridsUnlessACellIsOverBudget) {
+    std::mt19937 rng(3);
+    const auto scene = test::caster_scene(test::random_triangles(rng, 300, glm::vec3(0), glm::vec3(10), 0.3f));
+    BuildOptions opt;
+    opt.budget = 1000;
+    opt.coarse_resolution = glm::ivec3(4);
+    BuildReport report;
+    const TwoLevelGrid grid = build_grid(scene, opt, report);
+    EXPECT_TRUE(grid.subgrids.empty());
+    EXPECT_EQ(grid.cells.size(), 64u);
+    opt.budget = 8;
+    const TwoLevelGrid split = build_grid(scene, opt, report);
+    EXPECT_FALSE(split.subgrids.empty());
+}
+
+TEST(GridBuilder, UniformGridHasNoSubgridsAndReportsOverBudget) {
+    BuildOptions opt;
+    opt.uniform_resolution = 10;
+    BuildReport report;
+    const TwoLevelGrid grid = build_grid(teapot().geometry, opt, report);
+    EXPECT_EQ(grid.coarse.resolution, glm::ivec3(10));
+    EXPECT_TRUE(grid.subgrids.empty());
+    EXPECT_EQ(grid.cells.size(), 1000u);
+    EXPECT_GT(report.over_budget_voxels, 0u);
+    ASSERT_FALSE(report.worst.empty());
+    EXPECT_NE(report.worst.front().reason.find("uniform"), std::string::npos);
+}
+
+TEST(GridBuilder, TrianglesThroughOnePointTerminateAndAreReported) {
+    std::vector<Triangle> fan;
+    const glm::vec3 hub(0.25f, 0.5f, 0.75f);
+    for (int i = 0; i < 100; ++i) {
+        const float a = 0.0628f * static_cast<float>(i), b = a + 0.05f;
+        fan.push_back({hub, hub + glm::vec3(std::cos(a), std::sin(a), 0.3f),
+                       hub + glm::vec3(std::cos(b), std::sin(b), -0.2f)});
+    }
+    BuildOptions opt;
+    opt.budget = 4;
+    opt.max_fine_resolution = 16;
+    BuildReport report;
+    const TwoLevelGrid grid = build_grid(test::caster_scene(fan), opt, report);
+    EXPECT_GT(report.subgrids_point_singular, 0u);
+    ASSERT_FALSE(report.worst.empty());
+    const OverBudgetCell& w = report.worst.front();
+    EXPECT_EQ(w.shared_vertex, hub);
+    EXPECT_EQ(w.shared_vertex_triangles, w.triangles);
+    EXPECT_NE(w.reason.find("meet at one point"), std::string::npos);
+    EXPECT_TRUE(validate_grid_scene({test::caster_scene(fan), grid}).empty());
+}
+
+TEST(GridBuilder, NoCastersGivesOneEmptyCell) {
+    SceneGeometry scene = test::caster_scene({Triangle{glm::vec3(0), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)}});
+    scene.caster[0] = 0;
+    BuildReport report;
+    const TwoLevelGrid grid = build_grid(scene, BuildOptions{}, report);
+    ASSERT_EQ(grid.cells.size(), 1u);
+    EXPECT_EQ(grid.cells[0].count, 0u);
+    EXPECT_TRUE(grid.references.empty());
+}
+
+TEST(GridBuilder, DensityResolutionHandlesFlatBoxes) {
+    const glm::ivec3 r = density_resolution(glm::vec3(10, 10, 1e-6f), 1000, 1.0, 256);
+    EXPECT_EQ(r.z, 1);
+    EXPECT_NEAR(r.x * r.y, 1000, 100);
+    const glm::ivec3 cube = density_resolution(glm::vec3(2), 8000, 1.0, 256);
+    EXPECT_EQ(cube, glm::ivec3(20));
+}
+
+TEST(GridBuilder, DeterministicAcrossRunsAndThreadCounts) {
+    BuildOptions opt;
+    opt.budget = 8;
+    BuildReport report;
+    const GridScene a{teapot().geometry, build_grid(teapot().geometry, opt, report)};
+    const GridScene b{teapot().geometry, build_grid(teapot().geometry, opt, report)};
+    std::vector<std::byte> c_bytes;
+    {
+        tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+        c_bytes = serialize_grid_scene({teapot().geometry, build_grid(teapot().geometry, opt, report)});
+    }
+    EXPECT_EQ(serialize_grid_scene(a), serialize_grid_scene(b));
+    EXPECT_EQ(serialize_grid_scene(a), c_bytes);
+}
+
+TEST(GridBuilder, TeapotGridMatchesExactReference) {
+    BuildOptions opt;
+    opt.budget = 16;
+    BuildReport report;
+    const TwoLevelGrid grid = build_grid(teapot().geometry, opt, report);
+    const auto d = test::compare_with_exact_reference(teapot().geometry, grid);
+    EXPECT_EQ(d.missing, 0u) << d.first_problem;
+    EXPECT_EQ(d.extra, 0u) << d.first_problem;
+}
+
+}  // namespace
+}  // namespace gridshadow

@@ -1,0 +1,103 @@
+// Scenes: mesh files on a generated ground, JSON scene files with strict validation.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "error.hpp"
+#include "scene.hpp"
+
+namespace gridshadow {
+namespace {
+
+const std::filesystem::path kMeshes = std::filesystem::path(GRIDSHADOW_SOURCE_DIR) / "meshes";
+
+std::filesystem::path write_temp(const std::string& name, const std::string& text) {
+    const auto dir = std::filesystem::path(::testing::TempDir()) / "scene_tests";
+    std::filesystem::create_directories(dir);
+    std::filesystem::copy_file(kMeshes / "cube.obj", dir / "cube.obj",
+                               std::filesystem::copy_options::overwrite_existing);
+    const auto p = dir / name;
+    std::ofstream(p) << text;
+    return p;
+}
+
+std::string error_of(const std::filesystem::path& p) {
+    try {
+        (void)load_scene_input(p, {});
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return {};
+}
+
+TEST(Scene, MeshStandsOnAGroundThatReceivesOnly) {
+    const LoadedScene s = load_scene_input(kMeshes / "cube.obj", {});
+    ASSERT_EQ(s.geometry.triangles.size(), 14u);
+    EXPECT_EQ(s.ground_triangles, 2u);
+    EXPECT_EQ(s.triangles_in, 12u);
+    for (std::size_t i = 0; i < 12; ++i) EXPECT_EQ(s.geometry.caster[i], 1);
+    EXPECT_EQ(s.geometry.caster[12], 0);
+    EXPECT_EQ(s.geometry.caster[13], 0);
+    for (const glm::vec3& v : s.geometry.triangles[12]) EXPECT_EQ(v.z, 0.0f);
+    // The ground faces up (counter-clockwise from above).
+    const Triangle& g = s.geometry.triangles[12];
+    EXPECT_GT(glm::cross(g[1] - g[0], g[2] - g[0]).z, 0.0f);
+    const LoadedScene bare = load_scene_input(kMeshes / "cube.obj", {UpAxis::z, false});
+    EXPECT_EQ(bare.geometry.triangles.size(), 12u);
+}
+
+TEST(Scene, UpYTurnsYIntoZ) {
+    const LoadedScene s = load_scene_input(kMeshes / "cube.obj", {UpAxis::y, false});
+    // The cube spans z in [0,1] in the file; with Y-up it must span y in [-1,0] and z in [-0.5,0.5].
+    EXPECT_NEAR(s.bounds_min.z, -0.5f, 1e-6f);
+    EXPECT_NEAR(s.bounds_max.z, 0.5f, 1e-6f);
+    EXPECT_NEAR(s.bounds_min.y, -1.0f, 1e-6f);
+    EXPECT_NEAR(s.bounds_max.y, 0.0f, 1e-6f);
+}
+
+TEST(Scene, FiveCubesScene) {
+    const LoadedScene s = load_scene_input(kMeshes / "five_cubes.json", {});
+    EXPECT_EQ(s.triangles_in, 60u);
+    EXPECT_EQ(s.geometry.triangles.size(), 62u);
+    EXPECT_EQ(s.degenerate_removed, 0u);
+}
+
+TEST(Scene, TransformsApplyScaleRotateTranslate) {
+    const auto p = write_temp("t.json", R"({"meshes": [{"file": "cube.obj", "scale": 2,
+        "rotate": [0, 0, 90], "translate": [10, 0, 0], "caster": false}], "ground": false})");
+    const LoadedScene s = load_scene_input(p, {});
+    ASSERT_EQ(s.geometry.triangles.size(), 12u);
+    EXPECT_EQ(s.geometry.caster[0], 0);
+    EXPECT_NEAR(s.bounds_min.x, 9.0f, 1e-5f);
+    EXPECT_NEAR(s.bounds_max.x, 11.0f, 1e-5f);
+    EXPECT_NEAR(s.bounds_max.z, 2.0f, 1e-5f);
+}
+
+TEST(Scene, StrictSchemaErrorsNameFileAndKey) {
+    struct Case {
+        const char* json;
+        const char* keyword;
+    };
+    for (const Case& c : {
+             Case{R"({"meshes": [{"file": "cube.obj", "colour": 1}]})", "unknown key 'colour'"},
+             Case{R"({"meshes": [{"file": "cube.obj"}], "lights": []})", "unknown key 'lights'"},
+             Case{R"({"meshes": [{"file": "nope.obj"}]})", "nope.obj"},
+             Case{R"({"meshes": [{"file": "cube.obj", "scale": 0}]})", "zero scale"},
+             Case{R"({"meshes": [{"file": "cube.obj", "rotate": [1, 2]}]})", "rotate"},
+             Case{R"({"meshes": [{"file": "cube.obj", "translate": [1, "a", 2]}]})", "translate"},
+             Case{R"({"meshes": [{"file": "cube.obj", "up": "x"}]})", "up"},
+             Case{R"({"meshes": []})", "non-empty"},
+             Case{R"({"meshes": [{"file": "cube.obj"}] )", "not valid JSON"},
+             Case{R"({"meshes": [{"file": "cube.obj"}], "ground": {"size": -1}})", "ground.size"},
+         }) {
+        const auto p = write_temp("bad.json", c.json);
+        const std::string why = error_of(p);
+        EXPECT_NE(why.find(c.keyword), std::string::npos) << c.json << " -> '" << why << "'";
+        EXPECT_NE(why.find(".json"), std::string::npos) << why;
+        EXPECT_EQ(why.find('\n'), std::string::npos) << "one line: " << why;
+    }
+}
+
+}  // namespace
+}  // namespace gridshadow

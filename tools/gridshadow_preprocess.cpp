@@ -1,0 +1,109 @@
+// gridshadow-preprocess: mesh or scene -> budgeted two-level grid (.gsg) with statistics.
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "build_stats.hpp"
+#include "error.hpp"
+#include "grid_builder.hpp"
+#include "grid_file.hpp"
+#include "scene.hpp"
+
+using namespace gridshadow;
+
+namespace {
+
+// Shows progress on stderr once a build has taken more than a second.
+class Progress {
+public:
+    void operator()(double fraction) {
+        const auto now = std::chrono::steady_clock::now();
+        std::lock_guard lock(mutex_);
+        if (now - start_ < std::chrono::seconds(1) || now - last_ < std::chrono::milliseconds(250)) return;
+        last_ = now;
+        shown_ = true;
+        if (tty_) std::fprintf(stderr, "\rbuilding grid: %3.0f%%", 100.0 * fraction);
+        else std::fprintf(stderr, "building grid: %3.0f%%\n", 100.0 * fraction);
+    }
+    void finish() {
+        if (shown_ && tty_) std::fprintf(stderr, "\rbuilding grid: done\n");
+    }
+
+private:
+    std::mutex mutex_;
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_{};
+    bool shown_ = false;
+    bool tty_ = ::isatty(2) != 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"Builds the budgeted two-level shadow grid of a mesh or scene file."};
+    std::string input, output, up = "z";
+    BuildOptions opt;
+    bool json = false, no_ground = false;
+    app.add_option("INPUT", input, "Mesh (.obj .off .ply .stl) or scene (.json)")->required();
+    app.add_option("-o,--output", output, "Output .gsg file")->required();
+    app.add_option("--budget", opt.budget, "Most triangles per voxel")->capture_default_str();
+    app.add_option("--uniform", opt.uniform_resolution,
+                   "Single-level uniform grid with N cells per axis (no sub-grids)");
+    app.add_option("--up", up, "Up axis of a mesh file: y or z")->capture_default_str();
+    app.add_flag("--no-ground", no_ground, "Do not add a ground plane under a mesh file");
+    app.add_option("--coarse-density", opt.coarse_density, "Coarse cells per triangle")->capture_default_str();
+    app.add_option("--fine-density", opt.fine_density, "Initial fine cells per triangle of a split cell")
+        ->capture_default_str();
+    app.add_option("--max-fine-res", opt.max_fine_resolution, "Sub-grid resolution cap per axis")
+        ->capture_default_str();
+    app.add_option("--max-fine-cells-per-tri", opt.max_fine_cells_per_triangle,
+                   "Sub-grid memory cap: fine cells per triangle of the split cell")
+        ->capture_default_str();
+    app.add_flag("--json", json, "Print the statistics as one JSON object on stdout");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        if (e.get_exit_code() == 0) return app.exit(e);
+        std::cerr << "error: " << e.what() << " (see --help)\n";
+        return 1;
+    }
+    try {
+        if (opt.budget < 1) throw InputError(fmt::format("--budget: {} is not at least 1", opt.budget));
+        if (opt.uniform_resolution < 0 || opt.uniform_resolution > 1024)
+            throw InputError(fmt::format("--uniform: {} is outside 1..1024", opt.uniform_resolution));
+        if (opt.max_fine_resolution < 1 || opt.max_fine_resolution > kMaxSubgridRes)
+            throw InputError(fmt::format("--max-fine-res: {} is outside 1..{}", opt.max_fine_resolution,
+                                         kMaxSubgridRes));
+        if (!(opt.coarse_density > 0.0) || !(opt.fine_density > 0.0))
+            throw InputError("--coarse-density and --fine-density must be positive");
+        const LoadedScene scene = load_scene_input(input, {parse_up_axis(up), !no_ground});
+        Progress progress;
+        opt.progress = [&](double f) { progress(f); };
+        BuildReport report;
+        const GridScene gs{scene.geometry, build_grid(scene.geometry, opt, report)};
+        progress.finish();
+        const std::size_t file_bytes = write_grid_file(output, gs);
+        if (json) {
+            auto j = build_stats_json(scene, gs.grid, report, file_bytes);
+            j["input"] = input;
+            j["output"] = output;
+            std::cout << j.dump(2) << "\n";
+        } else {
+            std::cout << fmt::format("{} -> {}\n", input, output)
+                      << build_stats_text(scene, gs.grid, report, file_bytes);
+        }
+    } catch (const InputError& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return 1;
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << input << ": " << e.what() << "\n";
+        return 1;
+    }
+    return 0;
+}
