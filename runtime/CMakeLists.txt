@@ -6,6 +6,8 @@ add_library(gridshadow_format STATIC
   grid.cpp
   grid_file.cpp
   grid_stats.cpp
+  texture_layout.cpp
+  cpu_traverse.cpp
 )
 target_include_directories(gridshadow_format PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gridshadow_format PUBLIC glm::glm fmt::fmt PRIVATE gridshadow_warnings)

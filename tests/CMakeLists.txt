@@ -2,10 +2,12 @@ find_package(GTest CONFIG REQUIRED)
 
 # One unit-test binary keeps link time low; CGAL stays in the library's few translation units.
 add_executable(gridshadow_unit_tests
+  test_cpu_traverse.cpp
   test_grid_builder.cpp
   test_grid_file.cpp
   test_mesh_loader.cpp
   test_scene.cpp
+  test_texture_layout.cpp
   test_voxelize.cpp
   broken_overlap.cpp
   grid_reference.cpp

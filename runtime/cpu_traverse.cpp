@@ -1,0 +1,170 @@
+#include "cpu_traverse.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include <glm/common.hpp>
+
+namespace gridshadow {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// 1/d with zero components replaced by +-1e-30 first: huge but finite reciprocals keep every t
+// finite and ordered (DESIGN §2 C2: safe reciprocals).
+float safe_inv(float d) { return 1.0f / (std::abs(d) > 1e-30f ? d : std::copysign(1e-30f, d)); }
+
+// Plane k of axis a of a level: the same expression as cell_min_corner.
+float plane(const GridLevel& l, int a, int k) {
+    const float scaled = static_cast<float>(k) * l.cell_size[a];
+    return l.origin[a] + scaled;
+}
+
+struct Walk {
+    const GridScene& gs;
+    const ShadowRay& ray;
+    const TraceSwitches& sw;
+    TraceCounters* counters;
+    std::vector<VisitedCell>* visited;
+    glm::vec3 inv;
+    glm::ivec3 step;
+
+    bool test_cell(const CellRecord& c) {
+        if (sw.skip_empty && c.count == 0) return false;
+        for (uint32_t r = c.begin; r < c.begin + c.count; ++r) {
+            const auto id = static_cast<int>(gs.grid.references[r]);
+            if (id == ray.exclude) continue;
+            if (counters) ++counters->triangle_tests;
+            if (intersect_watertight(gs.scene.triangles[static_cast<std::size_t>(id)], ray.origin,
+                                     ray.dir, 0.0f, ray.t_max))
+                return true;
+        }
+        return false;
+    }
+
+    // 3D-DDA over `level` for t in [t_begin, t_end]; `leaf(ijk, t0, t1)` returns true on a hit.
+    template <class Leaf>
+    bool dda(const GridLevel& level, float t_begin, float t_end, int* steps, Leaf&& leaf) {
+        const glm::ivec3 res = level.resolution;
+        glm::ivec3 cell;
+        glm::vec3 t_next;
+        for (int a = 0; a < 3; ++a) {
+            const float scaled = t_begin * ray.dir[a];
+            const float p = ray.origin[a] + scaled;
+            const float rel = (p - level.origin[a]) / level.cell_size[a];
+            cell[a] = std::clamp(static_cast<int>(std::floor(rel)), 0, res[a] - 1);
+        }
+        for (int a = 0; a < 3; ++a) {
+            // Exit t from the absolute plane, never by accumulating deltas (no drift).
+            t_next[a] = step[a] == 0 ? kInf
+                                     : (plane(level, a, cell[a] + (step[a] > 0 ? 1 : 0)) - ray.origin[a]) * inv[a];
+        }
+        float t = t_begin;
+        const int max_steps = res.x + res.y + res.z + 3;
+        for (int i = 0; i < max_steps; ++i) {
+            if (steps) ++*steps;
+            const float t_exit = std::min({t_next.x, t_next.y, t_next.z, t_end});
+            if (leaf(cell, t, t_exit)) return true;
+            if (t_exit >= t_end) break;
+            const int a = t_next.x <= t_next.y ? (t_next.x <= t_next.z ? 0 : 2) : (t_next.y <= t_next.z ? 1 : 2);
+            cell[a] += step[a];
+            if (cell[a] < 0 || cell[a] >= res[a]) break;
+            t = t_exit;
+            t_next[a] = (plane(level, a, cell[a] + (step[a] > 0 ? 1 : 0)) - ray.origin[a]) * inv[a];
+        }
+        return false;
+    }
+};
+
+}  // namespace
+
+glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 n) {
+    constexpr float kOrigin = 1.0f / 32.0f, kFloatScale = 1.0f / 65536.0f, kIntScale = 256.0f;
+    glm::vec3 out;
+    for (int a = 0; a < 3; ++a) {
+        const auto of_i = static_cast<int32_t>(kIntScale * n[a]);
+        const int32_t bits = std::bit_cast<int32_t>(p[a]) + (p[a] < 0.0f ? -of_i : of_i);
+        const float p_i = std::bit_cast<float>(bits);
+        const float scaled = kFloatScale * n[a];
+        out[a] = std::abs(p[a]) < kOrigin ? p[a] + scaled : p_i;
+    }
+    return out;
+}
+
+bool intersect_watertight(const Triangle& tri, glm::vec3 o, glm::vec3 d, float t_min, float t_max) {
+    const glm::vec3 ad = glm::abs(d);
+    const int kz = ad.x > ad.y ? (ad.x > ad.z ? 0 : 2) : (ad.y > ad.z ? 1 : 2);
+    int kx = kz == 2 ? 0 : kz + 1;
+    int ky = kx == 2 ? 0 : kx + 1;
+    if (d[kz] < 0.0f) std::swap(kx, ky);  // keep the winding
+    const float sx = d[kx] / d[kz], sy = d[ky] / d[kz], sz = 1.0f / d[kz];
+    const glm::vec3 a = tri[0] - o, b = tri[1] - o, c = tri[2] - o;
+    const float ax = a[kx] - sx * a[kz], ay = a[ky] - sy * a[kz];
+    const float bx = b[kx] - sx * b[kz], by = b[ky] - sy * b[kz];
+    const float cx = c[kx] - sx * c[kz], cy = c[ky] - sy * c[kz];
+    // Edge functions: an edge shared by two triangles gives exactly opposite values in both, so
+    // a ray through the edge (U = 0) is inside at least one of them. Zero counts as inside.
+    const float cxby = cx * by, cybx = cy * bx;
+    const float axcy = ax * cy, aycx = ay * cx;
+    const float bxay = bx * ay, byax = by * ax;
+    const float u = cxby - cybx, v = axcy - aycx, w = bxay - byax;
+    if ((u < 0.0f || v < 0.0f || w < 0.0f) && (u > 0.0f || v > 0.0f || w > 0.0f)) return false;
+    float det = u + v + w;
+    if (det == 0.0f) return false;
+    const float az = sz * a[kz], bz = sz * b[kz], cz = sz * c[kz];
+    const float uaz = u * az, vbz = v * bz, wcz = w * cz;
+    float t = uaz + vbz + wcz;
+    if (det < 0.0f) {
+        t = -t;
+        det = -det;
+    }
+    return t > t_min * det && t < t_max * det;
+}
+
+bool trace_shadow_ray_cpu(const GridScene& gs, const ShadowRay& ray, const TraceSwitches& sw,
+                          TraceCounters* counters, std::vector<VisitedCell>* visited) {
+    const TwoLevelGrid& g = gs.grid;
+    Walk w{gs, ray, sw, counters, visited, {}, {}};
+    for (int a = 0; a < 3; ++a) {
+        w.inv[a] = safe_inv(ray.dir[a]);
+        w.step[a] = ray.dir[a] > 0.0f ? 1 : (ray.dir[a] < 0.0f ? -1 : 0);
+    }
+    // A scene that is one cell: a plain loop, no walk.
+    if (g.cells.size() == 1 && g.subgrids.empty()) {
+        if (visited) visited->push_back({-1, glm::ivec3(0), 0.0f, ray.t_max});
+        return w.test_cell(g.cells[0]);
+    }
+    float t_enter = 0.0f, t_exit = ray.t_max;
+    if (sw.clip_to_grid) {
+        const glm::vec3 lo = g.coarse.origin, hi = cell_min_corner(g.coarse, g.coarse.resolution);
+        for (int a = 0; a < 3; ++a) {
+            const float t0 = (lo[a] - ray.origin[a]) * w.inv[a], t1 = (hi[a] - ray.origin[a]) * w.inv[a];
+            t_enter = std::max(t_enter, std::min(t0, t1));
+            t_exit = std::min(t_exit, std::max(t0, t1));
+        }
+        if (t_enter > t_exit) return false;
+    }
+    return w.dda(g.coarse, t_enter, t_exit, counters ? &counters->coarse_steps : nullptr,
+                 [&](glm::ivec3 ijk, float t0, float t1) {
+                     const CellRecord& c = g.cells[cell_linear_index(g.coarse.resolution, ijk)];
+                     if (!(c.count & kSubgridFlag)) {
+                         if (visited) visited->push_back({-1, ijk, t0, t1});
+                         return w.test_cell(c);
+                     }
+                     if (!sw.use_fine) return false;
+                     const SubgridRecord& sg = g.subgrids[c.begin];
+                     const GridLevel fine = subgrid_level(sg);
+                     const int s = static_cast<int>(c.begin);
+                     return w.dda(fine, t0, t1, counters ? &counters->fine_steps : nullptr,
+                                  [&](glm::ivec3 f, float f0, float f1) {
+                                      if (visited) visited->push_back({s, f, f0, f1});
+                                      return w.test_cell(g.cells[sg.cells_begin +
+                                                                 cell_linear_index(fine.resolution, f)]);
+                                  });
+                 });
+}
+
+}  // namespace gridshadow

@@ -1,0 +1,58 @@
+#pragma once
+// CPU mirror of the shader's shadow-ray traversal (shaders/traverse.glsl, intersect.glsl): the
+// same algorithm, the same float expressions in the same order, so tests can check the GPU
+// against it and check properties (cells cover the segment) the GPU cannot report.
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "grid.hpp"
+
+namespace gridshadow {
+
+/// Points origin + t * dir for t in (0, t_max); a point light sits at t = 1.
+struct ShadowRay {
+    glm::vec3 origin{0.0f};
+    glm::vec3 dir{0.0f, 0.0f, 1.0f};
+    float t_max = 1.0f;
+    int exclude = -1;  ///< triangle id never reported as a hit (the fragment's own)
+};
+
+/// Which "skip what the scene does not need" paths are taken (each can be switched off for the
+/// benchmark's ablation; every combination gives the same answer).
+struct TraceSwitches {
+    bool clip_to_grid = true;   ///< start and stop the walk where the ray meets the grid box
+    bool skip_empty = true;     ///< don't fetch the reference range of an empty cell
+    bool use_fine = true;       ///< walk sub-grids (false only valid when there are none)
+};
+
+struct TraceCounters {
+    int coarse_steps = 0;
+    int fine_steps = 0;
+    int triangle_tests = 0;
+};
+
+/// One cell the walk visited and the ray parameters over which it was in it.
+struct VisitedCell {
+    int subgrid = -1;        ///< -1: a coarse cell
+    glm::ivec3 ijk{0};       ///< cell index within its level
+    float t_enter = 0.0f, t_exit = 0.0f;
+};
+
+/// Ray-origin offset along `n` scaled with the coordinates' magnitude (Waechter & Binder 2019,
+/// "A Fast and Robust Method for Avoiding Self-Intersection", Ray Tracing Gems ch. 6).
+[[nodiscard]] glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 n);
+
+/// Watertight ray/triangle test (Woop, Benthin, Wald 2013) for t in (t_min, t_max).
+[[nodiscard]] bool intersect_watertight(const Triangle& tri, glm::vec3 origin, glm::vec3 dir,
+                                        float t_min, float t_max);
+
+/// True if a caster other than ray.exclude blocks the ray. `visited` (optional) receives every
+/// cell walked, in order.
+[[nodiscard]] bool trace_shadow_ray_cpu(const GridScene& gs, const ShadowRay& ray,
+                                        const TraceSwitches& sw = {}, TraceCounters* counters = nullptr,
+                                        std::vector<VisitedCell>* visited = nullptr);
+
+}  // namespace gridshadow
