@@ -1,5 +1,7 @@
 #include "mesh_scan.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -10,14 +12,13 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <system_error>
 #include <utility>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "error.hpp"
 
@@ -51,7 +52,8 @@ Source read_source(const std::filesystem::path& path) {
     Source src{path.string(), {}};
     std::error_code ec;
     const auto status = std::filesystem::status(path, ec);
-    if (!std::filesystem::exists(status)) src.fail("no such file");
+    if (status.type() == std::filesystem::file_type::not_found) src.fail("no such file");
+    if (ec) src.fail(fmt::format("cannot access the file ({})", ec.message()));
     if (!std::filesystem::is_regular_file(status)) src.fail("not a regular file");
     const auto size = std::filesystem::file_size(path, ec);
     if (ec) src.fail(fmt::format("cannot read the file size ({})", ec.message()));
@@ -110,7 +112,7 @@ std::string lower(string_view s) {
 
 // Lines as std::getline splits them.
 class LineReader {
-public:
+  public:
     explicit LineReader(string_view text) : text_(text) {}
     bool next(string_view& line) {
         if (pos_ >= text_.size()) return false;
@@ -121,8 +123,9 @@ public:
         return true;
     }
     std::size_t number() const { return number_; }
+    string_view rest() const { return pos_ < text_.size() ? text_.substr(pos_) : string_view(); }
 
-private:
+  private:
     string_view text_;
     std::size_t pos_ = 0;
     std::size_t number_ = 0;
@@ -130,7 +133,7 @@ private:
 
 // Tokens as `istream >> s` reads them, with the line each is on.
 class TokenReader {
-public:
+  public:
     TokenReader(string_view text, std::size_t pos, std::size_t line)
         : text_(text), pos_(pos), line_(line) {}
 
@@ -160,7 +163,7 @@ public:
     std::size_t line() const { return line_; }
     std::size_t bytes_left() const { return text_.size() - pos_; }
 
-private:
+  private:
     string_view text_;
     std::size_t pos_;
     std::size_t line_;
@@ -208,21 +211,24 @@ std::optional<std::int64_t> parse_int(string_view token) {
     }
     std::int64_t value = 0;
     const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
-    if (token.empty() || ec != std::errc{} || end != token.data() + token.size()) return std::nullopt;
+    if (token.empty() || ec != std::errc{} || end != token.data() + token.size())
+        return std::nullopt;
     return value;
 }
 
 void check_coordinate(const Source& src, std::size_t line, string_view token) {
     const auto v = parse_float(token);
     if (!v) src.fail_at(line, fmt::format("expected a number, found '{}'", shown(token)));
-    if (!std::isfinite(*v)) src.fail_at(line, fmt::format("non-finite coordinate '{}'", shown(token)));
+    if (!std::isfinite(*v))
+        src.fail_at(line, fmt::format("non-finite coordinate '{}'", shown(token)));
 }
 
 template <class T>
 T load(const char* p, bool big_endian) {
     std::array<char, sizeof(T)> bytes;
     std::memcpy(bytes.data(), p, sizeof(T));
-    if (big_endian != (std::endian::native == std::endian::big)) std::reverse(bytes.begin(), bytes.end());
+    if (big_endian != (std::endian::native == std::endian::big))
+        std::reverse(bytes.begin(), bytes.end());
     return std::bit_cast<T>(bytes);
 }
 
@@ -241,7 +247,8 @@ constexpr string_view kRepeatedPolygon =
 bool count_face(std::span<const std::int64_t> face, MeshScan& scan) {
     bool repeated = false;
     for (std::size_t i = 0; i < face.size() && !repeated; ++i)
-        repeated = std::find(face.begin() + static_cast<std::ptrdiff_t>(i) + 1, face.end(), face[i]) != face.end();
+        repeated = std::find(face.begin() + static_cast<std::ptrdiff_t>(i) + 1, face.end(),
+                             face[i]) != face.end();
     if (repeated && face.size() > 3) return false;
     ++scan.faces;
     scan.triangles += face.size() - 2;
@@ -286,22 +293,26 @@ MeshScan scan_obj(const Source& src) {
         face.clear();
         for (std::size_t i = 1; i < tok.size(); ++i) {
             const string_view first = tok[i].substr(0, tok[i].find('/'));
-            if (first.empty()) src.fail_at(n, fmt::format("face corner '{}' has no vertex index", shown(tok[i])));
+            if (first.empty())
+                src.fail_at(n, fmt::format("face corner '{}' has no vertex index", shown(tok[i])));
             const auto index = parse_int(first);
             if (!index) src.fail_at(n, fmt::format("bad face index '{}'", shown(first)));
             if (*index == 0) src.fail_at(n, "face index 0 (OBJ indices start at 1)");
             if (*index > 0) {
                 if (*index > static_cast<std::int64_t>(vertex_total))
-                    src.fail_at(n, fmt::format("face index {} out of range ({})", *index, range_text(1, vertex_total)));
+                    src.fail_at(n, fmt::format("face index {} out of range ({})", *index,
+                                               range_text(1, vertex_total)));
                 face.push_back(*index - 1);
             } else {
                 if (-*index > static_cast<std::int64_t>(vertices_so_far))
-                    src.fail_at(n, fmt::format("relative face index {} out of range ({} vertices so far)", *index,
-                                               vertices_so_far));
+                    src.fail_at(
+                        n, fmt::format("relative face index {} out of range ({} vertices so far)",
+                                       *index, vertices_so_far));
                 face.push_back(static_cast<std::int64_t>(vertices_so_far) + *index);
             }
         }
-        if (face.size() < 3) src.fail_at(n, fmt::format("face with {} vertices (at least 3 needed)", face.size()));
+        if (face.size() < 3)
+            src.fail_at(n, fmt::format("face with {} vertices (at least 3 needed)", face.size()));
         if (!count_face(face, scan)) src.fail_at(n, kRepeatedPolygon);
     }
     return scan;
@@ -310,50 +321,58 @@ MeshScan scan_obj(const Source& src) {
 // ---- OFF -------------------------------------------------------------------------------------
 
 // Checks that `tokens` numbers of at least one character each can fit in `room` bytes, so absurd
-// declared counts are refused before OpenMesh reserves memory for them.
+// declared counts are refused before OpenMesh reserves memory for them. (Faces count as their
+// vertex count alone, so that a short face gets its own message.)
 void check_fits(const Source& src, std::size_t line, std::uint64_t tokens, std::uint64_t room,
                 string_view what) {
     if (tokens > 0 && 2 * tokens - 1 > room)
-        src.fail_at(line, fmt::format("declares {}, which cannot fit in the {} bytes that follow (truncated?)", what,
-                                      room));
+        src.fail_at(
+            line,
+            fmt::format("declares {}, which cannot fit in the remaining {} bytes (truncated?)",
+                        what, room));
 }
 
 MeshScan scan_off_binary(const Source& src, std::size_t pos) {
     const string_view text = src.data;
-    const auto need = [&](std::uint64_t n, string_view where) {
-        if (text.size() - pos < n) src.fail(fmt::format("file ends {} (truncated?)", where));
-    };
-    need(12, "before the counts");
+    if (text.size() - pos < 12) src.fail("file ends before the counts (truncated?)");
     const std::uint64_t nv = load<std::uint32_t>(text.data() + pos, false);
     const std::uint64_t nf = load<std::uint32_t>(text.data() + pos + 4, false);
     pos += 12;
-    if (12 * nv + 16 * nf > text.size() - pos)
-        src.fail(fmt::format("declares {} vertices and {} faces, which cannot fit in the {} bytes that follow "
-                             "(truncated?)",
-                             nv, nf, text.size() - pos));
+    if (12 * nv + 4 * nf > text.size() - pos)
+        src.fail(fmt::format(
+            "declares {} vertices and {} faces, which cannot fit in the remaining {} bytes "
+            "(truncated?)",
+            nv, nf, text.size() - pos));
     for (std::uint64_t i = 0; i < nv; ++i, pos += 12)
         for (int c = 0; c < 3; ++c) {
             const float v = load<float>(text.data() + pos + 4 * c, false);
-            if (!std::isfinite(v)) src.fail(fmt::format("vertex {}: non-finite coordinate {}", i, v));
+            if (!std::isfinite(v))
+                src.fail(fmt::format("vertex {}: non-finite coordinate {}", i, v));
         }
     MeshScan scan;
     std::vector<std::int64_t> face;
     for (std::uint64_t i = 0; i < nf; ++i) {
-        const std::string where = fmt::format("after {} of {} faces", i, nf);
-        need(4, where);
+        const auto need = [&](std::uint64_t bytes) {
+            if (text.size() - pos < bytes)
+                src.fail(fmt::format("file ends after {} of {} faces (truncated?)", i, nf));
+        };
+        need(4);
         const std::uint32_t k = load<std::uint32_t>(text.data() + pos, false);
         pos += 4;
         if (k < 3) src.fail(fmt::format("face {}: {} vertices (at least 3 needed)", i, k));
-        need(4ull * k, where);
+        need(4ull * k);
         face.clear();
         for (std::uint32_t j = 0; j < k; ++j, pos += 4) {
             const std::uint32_t index = load<std::uint32_t>(text.data() + pos, false);
-            if (index >= nv) src.fail(fmt::format("face {}: index {} out of range ({})", i, index, range_text(0, nv)));
+            if (index >= nv)
+                src.fail(fmt::format("face {}: index {} out of range ({})", i, index,
+                                     range_text(0, nv)));
             face.push_back(index);
         }
         if (!count_face(face, scan)) src.fail(fmt::format("face {}: {}", i, kRepeatedPolygon));
     }
-    if (pos != text.size()) src.fail(fmt::format("{} bytes of unexpected data after the last face", text.size() - pos));
+    if (pos != text.size())
+        src.fail(fmt::format("{} bytes of unexpected data after the last face", text.size() - pos));
     return scan;
 }
 
@@ -369,18 +388,29 @@ MeshScan scan_off(const Source& src) {
     const bool normals = header.starts_with('N');
     if (normals) header.remove_prefix(1);
     if (header == "OFF BINARY") {
-        if (texcoords || colors || normals) src.fail_at(1, "binary OFF with ST, C or N is not supported");
+        if (texcoords || colors || normals)
+            src.fail_at(1, "binary OFF with ST, C or N is not supported");
         return scan_off_binary(src, header_end + 1);
     }
     if (header != "OFF")
-        src.fail_at(1, "not an OFF file: the first line must be [ST][C][N]OFF, with the counts on the next line");
+        src.fail_at(1,
+                    "not an OFF file: the first line must be [ST][C][N]OFF, with the counts on the "
+                    "next line");
 
     TokenReader in(text, std::min(header_end + 1, text.size()), 2);
-    const auto count = [&](string_view what) -> std::uint64_t {
+    const auto next = [&]() {
         const auto t = in.next();
+        if (t && t->starts_with('#'))
+            src.fail_at(in.line(),
+                        "comments are not supported (OpenMesh's OFF reader takes them for data)");
+        return t;
+    };
+    const auto count = [&](string_view what) -> std::uint64_t {
+        const auto t = next();
         if (!t) src.fail_at(in.line(), "file ends before the counts (truncated?)");
         const auto v = parse_int(*t);
-        if (!v || *v < 0 || *v > kMaxU32) src.fail_at(in.line(), fmt::format("bad {} count '{}'", what, shown(*t)));
+        if (!v || *v < 0 || *v > kMaxU32)
+            src.fail_at(in.line(), fmt::format("bad {} count '{}'", what, shown(*t)));
         return static_cast<std::uint64_t>(*v);
     };
     const std::uint64_t nv = count("vertex");
@@ -388,40 +418,49 @@ MeshScan scan_off(const Source& src) {
     const std::uint64_t nf = count("face");
     count("edge");
     // A missing edge count would make OpenMesh take the first coordinate for it.
-    if (in.line() != counts_line) src.fail_at(counts_line, "the counts line needs 3 numbers: vertices faces edges");
-    check_fits(src, counts_line, nv * (normals ? 6 : 3) + nf * 4, in.bytes_left(),
+    if (in.line() != counts_line)
+        src.fail_at(counts_line, "the counts line needs 3 numbers: vertices faces edges");
+    check_fits(src, counts_line, nv * (normals ? 6 : 3) + nf, in.bytes_left(),
                fmt::format("{} vertices and {} faces", nv, nf));
 
     for (std::uint64_t i = 0; i < nv; ++i) {
         for (int c = 0; c < (normals ? 6 : 3); ++c) {
-            const auto t = in.next();
-            if (!t) src.fail_at(in.line(), fmt::format("file ends after {} of {} vertices (truncated?)", i, nv));
+            const auto t = next();
+            if (!t)
+                src.fail_at(in.line(),
+                            fmt::format("file ends after {} of {} vertices (truncated?)", i, nv));
             check_coordinate(src, in.line(), *t);
         }
         // OpenMesh reads the rest of a vertex line as colour and texture coordinates.
         if (!colors && !texcoords && in.line_has_more())
-            src.fail_at(in.line(), "unexpected values after the vertex coordinates (colours need a COFF header)");
+            src.fail_at(
+                in.line(),
+                "unexpected values after the vertex coordinates (colours need a COFF header)");
         in.skip_line();
     }
 
     MeshScan scan;
     std::vector<std::int64_t> face;
     for (std::uint64_t i = 0; i < nf; ++i) {
-        const std::string truncated = fmt::format("file ends after {} of {} faces (truncated?)", i, nf);
-        const auto t = in.next();
-        if (!t) src.fail_at(in.line(), truncated);
+        const auto truncated = [&] {
+            src.fail_at(in.line(),
+                        fmt::format("file ends after {} of {} faces (truncated?)", i, nf));
+        };
+        const auto t = next();
+        if (!t) truncated();
         const std::size_t line = in.line();
         const auto k = parse_int(*t);
         if (!k || *k < 0) src.fail_at(line, fmt::format("bad face vertex count '{}'", shown(*t)));
         if (*k < 3) src.fail_at(line, fmt::format("face with {} vertices (at least 3 needed)", *k));
         face.clear();
         for (std::int64_t j = 0; j < *k; ++j) {
-            const auto it = in.next();
-            if (!it) src.fail_at(in.line(), truncated);
+            const auto it = next();
+            if (!it) truncated();
             const auto index = parse_int(*it);
             if (!index) src.fail_at(in.line(), fmt::format("bad face index '{}'", shown(*it)));
             if (*index < 0 || static_cast<std::uint64_t>(*index) >= nv)
-                src.fail_at(in.line(), fmt::format("face index {} out of range ({})", *index, range_text(0, nv)));
+                src.fail_at(in.line(), fmt::format("face index {} out of range ({})", *index,
+                                                   range_text(0, nv)));
             face.push_back(*index);
         }
         if (!count_face(face, scan)) src.fail_at(line, kRepeatedPolygon);
@@ -429,9 +468,12 @@ MeshScan scan_off(const Source& src) {
         if (colors)
             in.skip_line();
         else if (in.line_has_more())
-            src.fail_at(in.line(), "unexpected values after the face indices (face colours need a COFF header)");
+            src.fail_at(
+                in.line(),
+                "unexpected values after the face indices (face colours need a COFF header)");
     }
-    if (in.next()) src.fail_at(in.line(), "unexpected data after the last face (more faces than declared?)");
+    if (next())
+        src.fail_at(in.line(), "unexpected data after the last face (more faces than declared?)");
     return scan;
 }
 
@@ -441,11 +483,11 @@ enum class Scalar { int8, uint8, int16, uint16, int32, uint32, float32, float64 
 
 std::optional<Scalar> scalar_from_name(string_view name) {
     static constexpr std::pair<string_view, Scalar> kNames[] = {
-        {"char", Scalar::int8},     {"int8", Scalar::int8},       {"uchar", Scalar::uint8},
-        {"uint8", Scalar::uint8},   {"short", Scalar::int16},     {"int16", Scalar::int16},
-        {"ushort", Scalar::uint16}, {"uint16", Scalar::uint16},   {"int", Scalar::int32},
-        {"int32", Scalar::int32},   {"uint", Scalar::uint32},     {"uint32", Scalar::uint32},
-        {"float", Scalar::float32}, {"float32", Scalar::float32}, {"double", Scalar::float64},
+        {"char", Scalar::int8},      {"int8", Scalar::int8},       {"uchar", Scalar::uint8},
+        {"uint8", Scalar::uint8},    {"short", Scalar::int16},     {"int16", Scalar::int16},
+        {"ushort", Scalar::uint16},  {"uint16", Scalar::uint16},   {"int", Scalar::int32},
+        {"int32", Scalar::int32},    {"uint", Scalar::uint32},     {"uint32", Scalar::uint32},
+        {"float", Scalar::float32},  {"float32", Scalar::float32}, {"double", Scalar::float64},
         {"float64", Scalar::float64}};
     for (const auto& [n, s] : kNames)
         if (n == name) return s;
@@ -455,13 +497,17 @@ std::optional<Scalar> scalar_from_name(string_view name) {
 std::size_t scalar_size(Scalar s) {
     switch (s) {
         case Scalar::int8:
-        case Scalar::uint8: return 1;
+        case Scalar::uint8:
+            return 1;
         case Scalar::int16:
-        case Scalar::uint16: return 2;
+        case Scalar::uint16:
+            return 2;
         case Scalar::int32:
         case Scalar::uint32:
-        case Scalar::float32: return 4;
-        case Scalar::float64: return 8;
+        case Scalar::float32:
+            return 4;
+        case Scalar::float64:
+            return 8;
     }
     return 0;
 }
@@ -470,14 +516,22 @@ bool is_float(Scalar s) { return s == Scalar::float32 || s == Scalar::float64; }
 
 double read_scalar(const char* p, Scalar s, bool big_endian) {
     switch (s) {
-        case Scalar::int8: return load<std::int8_t>(p, big_endian);
-        case Scalar::uint8: return load<std::uint8_t>(p, big_endian);
-        case Scalar::int16: return load<std::int16_t>(p, big_endian);
-        case Scalar::uint16: return load<std::uint16_t>(p, big_endian);
-        case Scalar::int32: return load<std::int32_t>(p, big_endian);
-        case Scalar::uint32: return load<std::uint32_t>(p, big_endian);
-        case Scalar::float32: return load<float>(p, big_endian);
-        case Scalar::float64: return load<double>(p, big_endian);
+        case Scalar::int8:
+            return load<std::int8_t>(p, big_endian);
+        case Scalar::uint8:
+            return load<std::uint8_t>(p, big_endian);
+        case Scalar::int16:
+            return load<std::int16_t>(p, big_endian);
+        case Scalar::uint16:
+            return load<std::uint16_t>(p, big_endian);
+        case Scalar::int32:
+            return load<std::int32_t>(p, big_endian);
+        case Scalar::uint32:
+            return load<std::uint32_t>(p, big_endian);
+        case Scalar::float32:
+            return load<float>(p, big_endian);
+        case Scalar::float64:
+            return load<double>(p, big_endian);
     }
     return 0;
 }
@@ -493,8 +547,9 @@ enum class Role {
 
 struct PlyProperty {
     std::string name;
-    Scalar type{};            // value type; entry type of a list
-    std::string count_type;   // list count type name; empty for a scalar
+    Scalar type{};           // value type; entry type of a list
+    std::string count_name;  // list count type as written; empty for a scalar
+    Scalar count{};          // list count type
     Role role = Role::other;
     std::size_t line = 0;
 };
@@ -517,8 +572,8 @@ struct PlyHeader {
 };
 
 bool is_header_keyword(string_view t) {
-    return t == "format" || t == "comment" || t == "element" || t == "property" || t == "end_header" ||
-           t == "obj_info";
+    return t == "format" || t == "comment" || t == "element" || t == "property" ||
+           t == "end_header" || t == "obj_info";
 }
 
 PlyHeader parse_ply_header(const Source& src) {
@@ -541,36 +596,43 @@ PlyHeader parse_ply_header(const Source& src) {
         const std::size_t n = lines.number();
         split(line, tok);
         if (n == 1) {
-            if (trim(line) != "ply" && trim(line) != "PLY") src.fail_at(1, "not a PLY file: the first line must be 'ply'");
+            if (trim(line) != "ply" && trim(line) != "PLY")
+                src.fail_at(1, "not a PLY file: the first line must be 'ply'");
             continue;
         }
         if (n == 2) {
             if (tok.size() != 3 || tok[0] != "format")
-                src.fail_at(2, "expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
-            if (tok[1] == "ascii") header.encoding = PlyEncoding::ascii;
-            else if (tok[1] == "binary_little_endian") header.encoding = PlyEncoding::little_endian;
-            else if (tok[1] == "binary_big_endian") header.encoding = PlyEncoding::big_endian;
-            else src.fail_at(2, fmt::format("unknown PLY format '{}'", shown(tok[1])));
+                src.fail_at(2,
+                            "expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
+            if (tok[1] == "ascii")
+                header.encoding = PlyEncoding::ascii;
+            else if (tok[1] == "binary_little_endian")
+                header.encoding = PlyEncoding::little_endian;
+            else if (tok[1] == "binary_big_endian")
+                header.encoding = PlyEncoding::big_endian;
+            else
+                src.fail_at(2, fmt::format("unknown PLY format '{}'", shown(tok[1])));
             om_pos = offset_after(tok.back());
             continue;
         }
         if (tok.empty()) continue;  // whitespace to OpenMesh's tokenizer
         const string_view keyword = tok[0];
         if (keyword == "comment") {
-            om_pos = lines.number() > 0 ? offset_after(line) + 1 : 0;  // OpenMesh getline()s it
+            om_pos = offset_after(line) + 1;  // OpenMesh getline()s it
             continue;
         }
         if (keyword == "end_header") {
-            if (tok.size() != 1 || trim(line.substr(offset_after(tok[0]) - offset_after(line.substr(0, 0)))) != "")
-                src.fail_at(n, "unexpected text after end_header");
+            if (tok.size() != 1) src.fail_at(n, "unexpected text after end_header");
             header.ascii_start = offset_after(tok[0]);
             header.binary_start = std::min(offset_after(line) + 1, text.size());
             header.end_line = n;
             if (header.encoding != PlyEncoding::ascii) {
                 const bool crlf = text.substr(om_pos, 2) == "\r\n";
-                if (om_pos + (crlf ? 14 : 12) != header.binary_start || !(line == "end_header" || line == "end_header\r"))
-                    src.fail_at(n, "OpenMesh misplaces the binary data after this header (a comment, blank line or "
-                                   "trailing space just before or after end_header)");
+                if (om_pos + (crlf ? 14 : 12) != header.binary_start ||
+                    !(line == "end_header" || line == "end_header\r"))
+                    src.fail_at(n,
+                                "OpenMesh misplaces the binary data after this header (a comment, "
+                                "blank line or trailing space just before or after end_header)");
             }
             return header;
         }
@@ -579,25 +641,41 @@ PlyHeader parse_ply_header(const Source& src) {
             // OpenMesh reads obj_info text word by word as header keywords.
             for (std::size_t i = 1; i < tok.size(); ++i)
                 if (is_header_keyword(tok[i]))
-                    src.fail_at(n, fmt::format("OpenMesh reads the word '{}' in obj_info as a header keyword", tok[i]));
+                    src.fail_at(
+                        n,
+                        fmt::format("OpenMesh reads the word '{}' in obj_info as a header keyword",
+                                    tok[i]));
         } else if (keyword == "element") {
             const auto count = tok.size() == 3 ? parse_int(tok[2]) : std::nullopt;
-            if (!count || *count < 0 || *count > kMaxU32) src.fail_at(n, "expected 'element NAME COUNT'");
-            header.elements.push_back({std::string(tok[1]), static_cast<std::uint64_t>(*count), {}, n});
+            if (!count || *count < 0 || *count > kMaxU32)
+                src.fail_at(n, "expected 'element NAME COUNT'");
+            header.elements.push_back(
+                {std::string(tok[1]), static_cast<std::uint64_t>(*count), {}, n});
         } else if (keyword == "property") {
             if (header.elements.empty()) src.fail_at(n, "property before any element");
             PlyProperty p;
             p.line = n;
             const bool list = tok.size() > 1 && tok[1] == "list";
             if (list ? tok.size() != 5 : tok.size() != 3)
-                src.fail_at(n, "expected 'property TYPE NAME' or 'property list COUNT_TYPE TYPE NAME'");
+                src.fail_at(
+                    n, "expected 'property TYPE NAME' or 'property list COUNT_TYPE TYPE NAME'");
             const string_view type_name = list ? tok[3] : tok[1];
             const auto type = scalar_from_name(type_name);
-            if (!type || (list && !scalar_from_name(tok[2])))
-                src.fail_at(n, fmt::format("unknown property type '{}'", shown(list && type ? tok[2] : type_name)));
+            if (!type) src.fail_at(n, fmt::format("unknown property type '{}'", shown(type_name)));
             p.type = *type;
             p.name = std::string(tok.back());
-            if (list) p.count_type = std::string(tok[2]);
+            if (list) {
+                // OpenMesh refuses the file for other count types, even in elements it skips.
+                const string_view ct = tok[2];
+                if (ct != "uchar" && ct != "uint8" && ct != "uint16" && ct != "int")
+                    src.fail_at(
+                        n,
+                        fmt::format("list count type '{}' is not supported (OpenMesh reads uchar, "
+                                    "uint8, uint16 and int)",
+                                    shown(ct)));
+                p.count_name = std::string(ct);
+                p.count = *scalar_from_name(ct);
+            }
             header.elements.back().properties.push_back(std::move(p));
         } else {
             src.fail_at(n, fmt::format("unknown header keyword '{}'", shown(keyword)));
@@ -606,64 +684,81 @@ PlyHeader parse_ply_header(const Source& src) {
 }
 
 // Gives each property the role OpenMesh reads it in and refuses what it would misread.
-// Returns the index of the face element (elements.size() if none).
+// Returns the index of the face element (elements.size() if none); OpenMesh stops there.
 std::size_t check_ply_elements(const Source& src, std::vector<PlyElement>& elements) {
+    const auto face_it = std::find_if(elements.begin(), elements.end(),
+                                      [](const PlyElement& el) { return el.name == "face"; });
+    const auto face_at = static_cast<std::size_t>(face_it - elements.begin());
+    // OpenMesh's ascii reader takes the face count from the last face element.
+    if (face_it != elements.end() &&
+        std::any_of(face_it + 1, elements.end(),
+                    [](const PlyElement& el) { return el.name == "face"; }))
+        src.fail_at(face_it->line, "a second 'face' element");
     std::size_t vertex_at = elements.size();
-    std::size_t face_at = elements.size();
-    for (std::size_t e = 0; e < elements.size() && face_at == elements.size(); ++e) {
+    for (std::size_t e = 0; e < elements.size() && e <= face_at; ++e) {
         PlyElement& el = elements[e];
         const bool vertex = el.name == "vertex";
         const bool face = el.name == "face";
-        if (vertex) vertex_at = e;
-        if (face) face_at = e;
+        if (vertex) {
+            if (vertex_at != elements.size()) src.fail_at(el.line, "a second 'vertex' element");
+            vertex_at = e;
+        }
         int xyz[3] = {0, 0, 0};
         int index_lists = 0;
         for (PlyProperty& p : el.properties) {
             const string_view name = p.name;
-            if (!p.count_type.empty()) {
+            if (face && index_lists == 0 && p.count_name.empty())
+                src.fail_at(
+                    p.line,
+                    fmt::format(
+                        "face property '{}' before vertex_indices is not supported (OpenMesh "
+                        "discards it and misreads every face)",
+                        shown(name)));
+            if (!p.count_name.empty()) {
                 if (!face || (name != "vertex_indices" && name != "vertex_index"))
-                    src.fail_at(p.line, fmt::format("list property '{}' of element '{}' is not supported (OpenMesh "
-                                                    "misreads it)",
-                                                    shown(name), shown(el.name)));
-                const string_view ct = p.count_type;
-                if (ct != "uchar" && ct != "uint8" && ct != "uint16" && ct != "int")
-                    src.fail_at(p.line, fmt::format("list count type '{}' is not supported (OpenMesh reads uchar, "
-                                                    "uint8, uint16 and int)",
-                                                    shown(ct)));
-                if (is_float(p.type)) src.fail_at(p.line, "vertex indices must have an integer type");
+                    src.fail_at(
+                        p.line,
+                        fmt::format("list property '{}' of element '{}' is not supported (OpenMesh "
+                                    "misreads it)",
+                                    shown(name), shown(el.name)));
+                if (is_float(p.type))
+                    src.fail_at(p.line, "vertex indices must have an integer type");
                 p.role = Role::indices;
                 ++index_lists;
                 continue;
             }
-            const bool color = name == "red" || name == "green" || name == "blue" || name == "alpha" ||
-                               (vertex && (name == "diffuse_red" || name == "diffuse_green" || name == "diffuse_blue"));
+            const bool color =
+                name == "red" || name == "green" || name == "blue" || name == "alpha" ||
+                (vertex &&
+                 (name == "diffuse_red" || name == "diffuse_green" || name == "diffuse_blue"));
             if (vertex && (name == "x" || name == "y" || name == "z")) {
                 p.role = Role::coordinate;
                 ++xyz[name[0] - 'x'];
-            } else if (vertex && (name == "nx" || name == "ny" || name == "nz" || name == "u" || name == "v" ||
-                                  name == "s" || name == "t")) {
+            } else if (vertex && (name == "nx" || name == "ny" || name == "nz" || name == "u" ||
+                                  name == "v" || name == "s" || name == "t")) {
                 p.role = Role::number;
             } else if ((vertex || face) && color) {
                 p.role = Role::color;
                 if (p.type == Scalar::float64)
-                    src.fail_at(p.line, fmt::format("double colour '{}' is not supported (OpenMesh misreads it)", name));
+                    src.fail_at(
+                        p.line,
+                        fmt::format("double colour '{}' is not supported (OpenMesh misreads it)",
+                                    name));
             }
             if ((p.role == Role::coordinate || p.role == Role::number) && !is_float(p.type))
-                src.fail_at(p.line, fmt::format("vertex property '{}' must be float or double (OpenMesh reads it so)",
-                                                shown(name)));
+                src.fail_at(
+                    p.line,
+                    fmt::format(
+                        "vertex property '{}' must be float or double (OpenMesh reads it so)",
+                        shown(name)));
         }
         if (vertex && (xyz[0] != 1 || xyz[1] != 1 || xyz[2] != 1))
             src.fail_at(el.line, "the vertex element needs exactly one each of x, y and z");
         if (face && index_lists != 1)
             src.fail_at(el.line, "the face element needs exactly one vertex_indices list");
-        if (e != vertex_at && e != face_at && (el.name == "vertex" || el.name == "face"))
-            src.fail_at(el.line, fmt::format("a second '{}' element", el.name));
     }
-    for (std::size_t e = 0; e < face_at; ++e)
-        if (e != vertex_at && elements[e].name == "vertex")
-            src.fail_at(elements[e].line, "a second 'vertex' element");
     if (face_at < elements.size() && vertex_at > face_at)
-        src.fail_at(elements[face_at].line, "the face element must follow the vertex element");
+        src.fail_at(elements[face_at].line, "the face element needs a vertex element before it");
     return face_at;
 }
 
@@ -684,32 +779,34 @@ MeshScan scan_ply_binary(const Source& src, const PlyHeader& header, std::size_t
         const PlyElement& el = header.elements[e];
         std::uint64_t min_row = 0;
         for (const PlyProperty& p : el.properties)
-            min_row += p.role == Role::indices ? scalar_from_name(p.count_type).transform(scalar_size).value_or(0) +
-                                                     3 * scalar_size(p.type)
-                                               : scalar_size(p.type);
+            min_row += scalar_size(p.role == Role::indices ? p.count : p.type);
         if (min_row * el.count > text.size() - pos)
-            src.fail(fmt::format("declares {} '{}' elements, which cannot fit in the {} bytes left (truncated?)",
-                                 el.count, shown(el.name), text.size() - pos));
+            src.fail(
+                fmt::format("declares {} '{}' elements, which cannot fit in the remaining {} bytes "
+                            "(truncated?)",
+                            el.count, shown(el.name), text.size() - pos));
         for (std::uint64_t i = 0; i < el.count; ++i) {
             const auto need = [&](std::uint64_t bytes) {
                 if (text.size() - pos < bytes)
-                    src.fail(fmt::format("file ends inside {} {} of {} (truncated?)", shown(el.name), i, el.count));
+                    src.fail(fmt::format("file ends inside {} {} of {} (truncated?)",
+                                         shown(el.name), i, el.count));
             };
             for (const PlyProperty& p : el.properties) {
                 if (p.role != Role::indices) {
                     need(scalar_size(p.type));
                     if (p.role == Role::coordinate) {
-                        const auto v = static_cast<float>(read_scalar(text.data() + pos, p.type, big));
+                        const auto v =
+                            static_cast<float>(read_scalar(text.data() + pos, p.type, big));
                         if (!std::isfinite(v))
-                            src.fail(fmt::format("vertex {}: non-finite coordinate {} = {}", i, p.name, v));
+                            src.fail(fmt::format("vertex {}: non-finite coordinate {} = {}", i,
+                                                 p.name, v));
                     }
                     pos += scalar_size(p.type);
                     continue;
                 }
-                const Scalar count_type = *scalar_from_name(p.count_type);
-                need(scalar_size(count_type));
-                const double k = read_scalar(text.data() + pos, count_type, big);
-                pos += scalar_size(count_type);
+                need(scalar_size(p.count));
+                const double k = read_scalar(text.data() + pos, p.count, big);
+                pos += scalar_size(p.count);
                 if (k < 3) src.fail(fmt::format("face {}: {} vertices (at least 3 needed)", i, k));
                 const auto kk = static_cast<std::uint64_t>(k);
                 need(kk * scalar_size(p.type));
@@ -717,10 +814,12 @@ MeshScan scan_ply_binary(const Source& src, const PlyHeader& header, std::size_t
                 for (std::uint64_t j = 0; j < kk; ++j, pos += scalar_size(p.type)) {
                     const double index = read_scalar(text.data() + pos, p.type, big);
                     if (index < 0 || index >= static_cast<double>(nv))
-                        src.fail(fmt::format("face {}: index {} out of range ({})", i, index, range_text(0, nv)));
+                        src.fail(fmt::format("face {}: index {} out of range ({})", i, index,
+                                             range_text(0, nv)));
                     face.push_back(static_cast<std::int64_t>(index));
                 }
-                if (!count_face(face, scan)) src.fail(fmt::format("face {}: {}", i, kRepeatedPolygon));
+                if (!count_face(face, scan))
+                    src.fail(fmt::format("face {}: {}", i, kRepeatedPolygon));
             }
         }
     }
@@ -736,43 +835,58 @@ MeshScan scan_ply_ascii(const Source& src, const PlyHeader& header, std::size_t 
     std::vector<std::int64_t> face;
     for (std::size_t e = 0; e <= face_at && e < header.elements.size(); ++e) {
         const PlyElement& el = header.elements[e];
-        check_fits(src, header.end_line, el.count * (el.properties.size() + 3), in.bytes_left(),
+        check_fits(src, header.end_line, el.count * el.properties.size(), in.bytes_left(),
                    fmt::format("{} '{}' elements", el.count, shown(el.name)));
         for (std::uint64_t i = 0; i < el.count; ++i) {
             const auto next = [&] {
                 const auto t = in.next();
                 if (!t)
-                    src.fail_at(in.line(), fmt::format("file ends inside {} {} of {} (truncated?)", shown(el.name), i,
-                                                       el.count));
+                    src.fail_at(in.line(), fmt::format("file ends inside {} {} of {} (truncated?)",
+                                                       shown(el.name), i, el.count));
                 return *t;
             };
             for (const PlyProperty& p : el.properties) {
                 switch (p.role) {
-                    case Role::other: next(); break;
-                    case Role::coordinate: check_coordinate(src, in.line(), next()); break;
+                    case Role::other:
+                        next();
+                        break;
+                    case Role::coordinate:
+                        check_coordinate(src, in.line(), next());
+                        break;
                     case Role::number:
                     case Role::color: {
                         const string_view t = next();
-                        const bool ok = p.role == Role::number || is_float(p.type)
-                                            ? is_finite_number(t)
-                                            : parse_int(t).has_value() && std::abs(*parse_int(t)) <= kMaxU32 / 2;
-                        if (!ok) src.fail_at(in.line(), fmt::format("bad value '{}' for '{}'", shown(t), p.name));
+                        const auto integer = parse_int(t);
+                        const bool ok =
+                            p.role == Role::number || is_float(p.type)
+                                ? is_finite_number(t)
+                                : integer && *integer >= std::numeric_limits<std::int32_t>::min() &&
+                                      *integer <= std::numeric_limits<std::int32_t>::max();
+                        if (!ok)
+                            src.fail_at(in.line(),
+                                        fmt::format("bad value '{}' for '{}'", shown(t), p.name));
                         break;
                     }
                     case Role::indices: {
                         const string_view t = next();
                         const std::size_t line = in.line();
                         const auto k = parse_int(t);
-                        if (!k || *k < 0) src.fail_at(line, fmt::format("bad face vertex count '{}'", shown(t)));
-                        if (*k < 3) src.fail_at(line, fmt::format("face with {} vertices (at least 3 needed)", *k));
+                        if (!k || *k < 0)
+                            src.fail_at(line, fmt::format("bad face vertex count '{}'", shown(t)));
+                        if (*k < 3)
+                            src.fail_at(
+                                line, fmt::format("face with {} vertices (at least 3 needed)", *k));
                         face.clear();
                         for (std::int64_t j = 0; j < *k; ++j) {
                             const string_view it = next();
                             const auto index = parse_int(it);
-                            if (!index) src.fail_at(in.line(), fmt::format("bad face index '{}'", shown(it)));
+                            if (!index)
+                                src.fail_at(in.line(),
+                                            fmt::format("bad face index '{}'", shown(it)));
                             if (*index < 0 || static_cast<std::uint64_t>(*index) >= nv)
-                                src.fail_at(in.line(), fmt::format("face index {} out of range ({})", *index,
-                                                                   range_text(0, nv)));
+                                src.fail_at(in.line(),
+                                            fmt::format("face index {} out of range ({})", *index,
+                                                        range_text(0, nv)));
                             face.push_back(*index);
                         }
                         if (!count_face(face, scan)) src.fail_at(line, kRepeatedPolygon);
@@ -806,7 +920,8 @@ bool stl_merges(const std::array<float, 3>& a, const std::array<float, 3>& b) {
 void count_stl_facet(const std::array<std::array<float, 3>, 3>& v, MeshScan& scan) {
     ++scan.faces;
     ++scan.triangles;
-    if (stl_merges(v[0], v[1]) || stl_merges(v[0], v[2]) || stl_merges(v[1], v[2])) ++scan.repeated_index_triangles;
+    if (stl_merges(v[0], v[1]) || stl_merges(v[0], v[2]) || stl_merges(v[1], v[2]))
+        ++scan.repeated_index_triangles;
 }
 
 MeshScan scan_stl_binary(const Source& src, std::uint64_t n) {
@@ -818,7 +933,8 @@ MeshScan scan_stl_binary(const Source& src, std::uint64_t n) {
             for (int c = 0; c < 3; ++c) {
                 v[k][c] = load<float>(p + 12 * k + 4 * c, false);
                 if (!std::isfinite(v[k][c]))
-                    src.fail(fmt::format("triangle {}: non-finite vertex coordinate {}", i, v[k][c]));
+                    src.fail(
+                        fmt::format("triangle {}: non-finite vertex coordinate {}", i, v[k][c]));
             }
         count_stl_facet(v, scan);
     }
@@ -840,13 +956,17 @@ MeshScan scan_stl_ascii(const Source& src) {
         const bool om_outer = line.find("outer") != kNone || line.find("OUTER") != kNone;
         if (state == State::facet && keyword == "outer") {
             if (tok.size() != 2 || lower(tok[1]) != "loop") src.fail_at(n, "expected 'outer loop'");
-            if (!om_outer) src.fail_at(n, "OpenMesh only recognises 'outer loop' in lower or upper case");
+            if (!om_outer)
+                src.fail_at(n, "OpenMesh only recognises 'outer loop' in lower or upper case");
             std::array<std::array<float, 3>, 3> v;
             for (auto& vertex : v) {  // OpenMesh reads exactly the next three lines
                 if (!lines.next(line)) src.fail_at(n, "file ends inside a facet (truncated?)");
                 split(line, tok);
+                if (tok.empty() && trim(lines.rest()).empty())
+                    src.fail_at(lines.number(), "file ends inside a facet (truncated?)");
                 if (tok.size() != 4 || lower(tok[0]) != "vertex")
-                    src.fail_at(lines.number(), "expected 'vertex X Y Z' (a facet has exactly 3 vertices)");
+                    src.fail_at(lines.number(),
+                                "expected 'vertex X Y Z' (a facet has exactly 3 vertices)");
                 for (int c = 0; c < 3; ++c) {
                     check_coordinate(src, lines.number(), tok[c + 1]);
                     vertex[c] = *parse_float(tok[c + 1]);
@@ -856,23 +976,36 @@ MeshScan scan_stl_ascii(const Source& src) {
             state = State::loop;
             continue;
         }
-        if (om_outer) src.fail_at(n, "OpenMesh takes any line containing 'outer' for the start of a facet");
+        if (om_outer)
+            src.fail_at(n, "OpenMesh takes any line containing 'outer' for the start of a facet");
         const auto expect = [&](string_view word, State next) {
-            if (keyword != word) src.fail_at(n, fmt::format("expected '{}', found '{}'", word, shown(tok[0])));
+            if (keyword != word)
+                src.fail_at(n, fmt::format("expected '{}', found '{}'", word, shown(tok[0])));
             state = next;
         };
         switch (state) {
-            case State::outside: expect("solid", State::solid); break;
-            case State::solid:
-                if (keyword == "endsolid") state = State::outside;
-                else expect("facet", State::facet);
+            case State::outside:
+                expect("solid", State::solid);
                 break;
-            case State::facet: expect("outer", State::loop); break;
-            case State::loop: expect("endloop", State::endloop); break;
-            case State::endloop: expect("endfacet", State::solid); break;
+            case State::solid:
+                if (keyword == "endsolid")
+                    state = State::outside;
+                else
+                    expect("facet", State::facet);
+                break;
+            case State::facet:
+                expect("outer", State::loop);
+                break;
+            case State::loop:
+                expect("endloop", State::endloop);
+                break;
+            case State::endloop:
+                expect("endfacet", State::solid);
+                break;
         }
     }
-    if (state != State::outside) src.fail_at(lines.number(), "file ends before 'endsolid' (truncated?)");
+    if (state != State::outside)
+        src.fail_at(lines.number(), "file ends before 'endsolid' (truncated?)");
     return scan;
 }
 
@@ -883,12 +1016,16 @@ MeshScan scan_stl(const Source& src) {
     const std::uint64_t binary_size = 84 + 50 * n;
     if (text.size() >= 84 && binary_size == text.size()) return scan_stl_binary(src, n);
     const bool text_like = text.find('\0') == kNone;
-    if (text_like && lower(trim(text.substr(0, 80))).starts_with("solid")) return scan_stl_ascii(src);
+    if (text_like && lower(trim(text.substr(0, 80))).starts_with("solid"))
+        return scan_stl_ascii(src);
     if (text.size() >= 84 && !text_like)
-        src.fail(fmt::format("truncated or padded binary STL: the header declares {} triangles ({} bytes) but the "
-                             "file has {} bytes",
-                             n, binary_size, text.size()));
-    src.fail("not an STL file: ASCII STL starts with 'solid', binary STL is 84 bytes plus 50 per triangle");
+        src.fail(fmt::format(
+            "truncated or padded binary STL: the header declares {} triangles ({} bytes) but the "
+            "file has {} bytes",
+            n, binary_size, text.size()));
+    src.fail(
+        "not an STL file: ASCII STL starts with 'solid', binary STL is 84 bytes plus 50 per "
+        "triangle");
 }
 
 }  // namespace
@@ -905,10 +1042,14 @@ std::optional<MeshFormat> mesh_format_from_extension(const std::filesystem::path
 MeshScan scan_mesh(const std::filesystem::path& path, MeshFormat format) {
     const Source src = read_source(path);
     switch (format) {
-        case MeshFormat::obj: return scan_obj(src);
-        case MeshFormat::off: return scan_off(src);
-        case MeshFormat::ply: return scan_ply(src);
-        case MeshFormat::stl: return scan_stl(src);
+        case MeshFormat::obj:
+            return scan_obj(src);
+        case MeshFormat::off:
+            return scan_off(src);
+        case MeshFormat::ply:
+            return scan_ply(src);
+        case MeshFormat::stl:
+            return scan_stl(src);
     }
     src.fail("unknown mesh format");
 }

@@ -13,7 +13,8 @@ namespace gridshadow {
 enum class MeshFormat { obj, off, ply, stl };
 
 /// The format named by the file extension (case-insensitive: .obj .off .ply .stl), or nullopt.
-[[nodiscard]] std::optional<MeshFormat> mesh_format_from_extension(const std::filesystem::path& path);
+[[nodiscard]] std::optional<MeshFormat> mesh_format_from_extension(
+    const std::filesystem::path& path);
 
 /// What a mesh file holds, counted without OpenMesh.
 struct MeshScan {

@@ -8,9 +8,37 @@ add_library(gridshadow_format STATIC
   grid_stats.cpp
   texture_layout.cpp
   cpu_traverse.cpp
+  scene_packing.cpp
 )
 target_include_directories(gridshadow_format PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gridshadow_format PUBLIC glm::glm fmt::fmt PRIVATE gridshadow_warnings)
 
 # gridshadow_gl: GL loader, context backends, shader programs, image/array output.
 add_subdirectory(gl)
+
+# gridshadow_runtime: texture packing upload, the shadow renderer, camera and light. GL, GLM and
+# fmt only; the shaders are embedded so the tools run from any directory (DESIGN §6).
+add_library(gridshadow_runtime STATIC
+  scene_textures.cpp
+  shadow_renderer.cpp
+  view.cpp
+)
+gridshadow_embed_files(gridshadow_runtime
+  NAMESPACE gridshadow::shaders
+  BASENAME embedded_shaders
+  FILES
+    ${PROJECT_SOURCE_DIR}/shaders/fetch.glsl
+    ${PROJECT_SOURCE_DIR}/shaders/fullscreen.vert
+    ${PROJECT_SOURCE_DIR}/shaders/gbuffer.frag
+    ${PROJECT_SOURCE_DIR}/shaders/gbuffer.vert
+    ${PROJECT_SOURCE_DIR}/shaders/intersect.glsl
+    ${PROJECT_SOURCE_DIR}/shaders/offset.glsl
+    ${PROJECT_SOURCE_DIR}/shaders/segments.frag
+    ${PROJECT_SOURCE_DIR}/shaders/shade.frag
+    ${PROJECT_SOURCE_DIR}/shaders/shadowmap.frag
+    ${PROJECT_SOURCE_DIR}/shaders/shadowmap.vert
+    ${PROJECT_SOURCE_DIR}/shaders/traverse.glsl
+    ${PROJECT_SOURCE_DIR}/shaders/version.glsl
+)
+target_include_directories(gridshadow_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gridshadow_runtime PUBLIC gridshadow_format gridshadow_gl PRIVATE gridshadow_warnings)

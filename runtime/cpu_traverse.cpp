@@ -137,15 +137,18 @@ bool trace_shadow_ray_cpu(const GridScene& gs, const ShadowRay& ray, const Trace
         if (visited) visited->push_back({-1, glm::ivec3(0), 0.0f, ray.t_max});
         return w.test_cell(g.cells[0]);
     }
-    float t_enter = 0.0f, t_exit = ray.t_max;
+    // The walk must start where the segment enters the grid; clipping also stops it where the
+    // segment leaves, and a segment that misses the grid box costs nothing.
+    float t_enter = 0.0f, t_exit = ray.t_max, t_box_exit = ray.t_max;
+    const glm::vec3 lo = g.coarse.origin, hi = cell_min_corner(g.coarse, g.coarse.resolution);
+    for (int a = 0; a < 3; ++a) {
+        const float t0 = (lo[a] - ray.origin[a]) * w.inv[a], t1 = (hi[a] - ray.origin[a]) * w.inv[a];
+        t_enter = std::max(t_enter, std::min(t0, t1));
+        t_box_exit = std::min(t_box_exit, std::max(t0, t1));
+    }
     if (sw.clip_to_grid) {
-        const glm::vec3 lo = g.coarse.origin, hi = cell_min_corner(g.coarse, g.coarse.resolution);
-        for (int a = 0; a < 3; ++a) {
-            const float t0 = (lo[a] - ray.origin[a]) * w.inv[a], t1 = (hi[a] - ray.origin[a]) * w.inv[a];
-            t_enter = std::max(t_enter, std::min(t0, t1));
-            t_exit = std::min(t_exit, std::max(t0, t1));
-        }
-        if (t_enter > t_exit) return false;
+        if (t_enter > t_box_exit) return false;
+        t_exit = t_box_exit;
     }
     return w.dda(g.coarse, t_enter, t_exit, counters ? &counters->coarse_steps : nullptr,
                  [&](glm::ivec3 ijk, float t0, float t1) {

@@ -23,7 +23,7 @@ struct ShadowRay {
 /// Which "skip what the scene does not need" paths are taken (each can be switched off for the
 /// benchmark's ablation; every combination gives the same answer).
 struct TraceSwitches {
-    bool clip_to_grid = true;   ///< start and stop the walk where the ray meets the grid box
+    bool clip_to_grid = true;   ///< stop the walk where the ray leaves the grid box
     bool skip_empty = true;     ///< don't fetch the reference range of an empty cell
     bool use_fine = true;       ///< walk sub-grids (false only valid when there are none)
 };

@@ -5,3 +5,11 @@ target_link_libraries(gridshadow-preprocess PRIVATE gridshadow_preprocess CLI11:
 
 add_executable(gridshadow-teapot teapot_mesh.cpp)
 target_link_libraries(gridshadow-teapot PRIVATE glm::glm fmt::fmt CLI11::CLI11 gridshadow_warnings)
+
+# Shared by the render tool and the viewer: inputs to GridScenes, frame dumps.
+add_library(gridshadow_tools STATIC frame_dump.cpp render_inputs.cpp)
+target_include_directories(gridshadow_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gridshadow_tools PUBLIC gridshadow_preprocess gridshadow_runtime PRIVATE gridshadow_warnings)
+
+add_executable(gridshadow-render gridshadow_render.cpp)
+target_link_libraries(gridshadow-render PRIVATE gridshadow_tools CLI11::CLI11 gridshadow_warnings)

@@ -63,8 +63,12 @@ gridshadow_embed_files(gridshadow_gl_test_shaders
   NAMESPACE gridshadow::test_shaders
   BASENAME embedded_test_shaders
   FILES
-    ${CMAKE_CURRENT_SOURCE_DIR}/test_shaders/common.glsl
-    ${CMAKE_CURRENT_SOURCE_DIR}/test_shaders/triangle_ids.frag
-    ${CMAKE_CURRENT_SOURCE_DIR}/test_shaders/triangle_ids.vert
+    test_shaders/common.glsl
+    test_shaders/prelude.glsl
+    test_shaders/triangle_ids.frag
+    test_shaders/triangle_ids.vert
 )
 target_link_libraries(gridshadow_gl_test_shaders PRIVATE gridshadow_warnings)
+# Lets the tests compare the embedded copies with the files on disk (shader reloading).
+target_compile_definitions(gridshadow_gl_test_shaders INTERFACE
+  GRIDSHADOW_GL_TEST_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/test_shaders")

@@ -1,0 +1,89 @@
+#include "scene_packing.hpp"
+
+#include <bit>
+#include <cstring>
+
+#include <fmt/format.h>
+
+namespace gridshadow {
+namespace {
+
+PackedArray make_array(std::string name, TexelFormat format, std::vector<uint32_t> words,
+                       const TextureLimits& limits) {
+    PackedArray a;
+    a.name = std::move(name);
+    a.format = format;
+    const int comps = texel_components(format);
+    a.layout = choose_texture_layout(static_cast<int64_t>(words.size() / comps), limits, a.name);
+    int64_t capacity = a.layout.texels;
+    if (a.layout.storage == TextureStorage::array2d)
+        capacity = int64_t{a.layout.width()} * a.layout.height() * a.layout.layers;
+    words.resize(static_cast<std::size_t>(capacity * comps), 0u);
+    a.words = std::move(words);
+    return a;
+}
+
+uint32_t bits(float f) { return std::bit_cast<uint32_t>(f); }
+
+}  // namespace
+
+int texel_components(TexelFormat f) {
+    switch (f) {
+        case TexelFormat::r32ui: return 1;
+        case TexelFormat::rg32ui: return 2;
+        case TexelFormat::rgba32ui:
+        case TexelFormat::rgba32f: return 4;
+    }
+    return 1;
+}
+
+int64_t PackedScene::bytes() const {
+    int64_t b = 0;
+    for (const PackedArray* a : {&cells, &subgrids, &refs, &tris})
+        b += static_cast<int64_t>(a->words.size()) * 4;
+    return b;
+}
+
+int PackedScene::pages() const {
+    return cells.layout.pages() + subgrids.layout.pages() + refs.layout.pages() + tris.layout.pages();
+}
+
+PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
+    const TwoLevelGrid& g = gs.grid;
+    PackedScene p;
+    std::vector<uint32_t> w;
+    w.reserve(g.cells.size() * 2);
+    for (const CellRecord& c : g.cells) {
+        w.push_back(c.begin);
+        w.push_back(c.count);
+    }
+    p.cells = make_array("CELLS", TexelFormat::rg32ui, std::move(w), limits);
+    w.clear();
+    for (const SubgridRecord& s : g.subgrids) {
+        w.insert(w.end(), {bits(s.origin.x), bits(s.origin.y), bits(s.origin.z), s.cells_begin,
+                           bits(s.cell_size.x), bits(s.cell_size.y), bits(s.cell_size.z),
+                           s.resolution_packed});
+    }
+    p.subgrids = make_array("SUBGRIDS", TexelFormat::rgba32ui, std::move(w), limits);
+    p.refs = make_array("REFS", TexelFormat::r32ui, g.references, limits);
+    w.clear();
+    w.reserve(gs.scene.triangles.size() * 12);
+    for (const Triangle& t : gs.scene.triangles)
+        for (const glm::vec3& v : t) w.insert(w.end(), {bits(v.x), bits(v.y), bits(v.z), 0u});
+    p.tris = make_array("TRIS", TexelFormat::rgba32f, std::move(w), limits);
+
+    p.variant.single_cell = g.cells.size() == 1 && g.subgrids.empty();
+    p.variant.has_fine = !g.subgrids.empty();
+    std::size_t ground_begin = gs.scene.triangles.size();
+    while (ground_begin > 0 && !gs.scene.caster[ground_begin - 1]) --ground_begin;
+    for (const PackedArray* a : {&p.cells, &p.subgrids, &p.refs, &p.tris})
+        p.defines += glsl_layout_defines(a->name, a->layout);
+    p.defines += fmt::format("#define GS_SUBGRID_FLAG {}u\n#define GS_SUBGRID_RES_BITS {}\n",
+                             kSubgridFlag, kSubgridResBits);
+    p.defines += fmt::format("#define GS_SINGLE_CELL {}\n#define GS_HAS_FINE {}\n",
+                             p.variant.single_cell ? 1 : 0, p.variant.has_fine ? 1 : 0);
+    p.defines += fmt::format("#define GS_GROUND_BEGIN {}\n", ground_begin);
+    return p;
+}
+
+}  // namespace gridshadow

@@ -1,0 +1,47 @@
+#pragma once
+// CPU side of the texture packing (DESIGN §5): the grid and triangle arrays as texel words with
+// their layouts, and the #define block the shaders need, generated here so the two sides cannot
+// drift. The GL upload (scene_textures) copies these words verbatim.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "grid.hpp"
+#include "texture_layout.hpp"
+
+namespace gridshadow {
+
+/// Texel formats the packed arrays use.
+enum class TexelFormat : uint8_t { r32ui, rg32ui, rgba32ui, rgba32f };
+
+[[nodiscard]] int texel_components(TexelFormat f);
+
+struct PackedArray {
+    std::string name;  ///< GLSL name stem: CELLS, SUBGRIDS, REFS, TRIS
+    TexelFormat format = TexelFormat::r32ui;
+    TextureLayout layout;
+    /// texels * components 32-bit words (float arrays hold float bits), padded with zeros to
+    /// fill the layout's last page.
+    std::vector<uint32_t> words;
+};
+
+/// Shader variants a packed scene asks for.
+struct TraceVariant {
+    bool single_cell = false;  ///< the whole scene is one cell: a plain loop, no DDA
+    bool has_fine = false;     ///< the grid has sub-grids
+};
+
+struct PackedScene {
+    PackedArray cells, subgrids, refs, tris;
+    TraceVariant variant;
+    /// #define lines for the shaders (layouts, shared constants).
+    std::string defines;
+    [[nodiscard]] int64_t bytes() const;
+    [[nodiscard]] int pages() const;
+};
+
+/// Packs `gs` for textures within `limits`; throws InputError when an array cannot fit.
+[[nodiscard]] PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits);
+
+}  // namespace gridshadow

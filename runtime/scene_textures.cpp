@@ -1,0 +1,86 @@
+#include "scene_textures.hpp"
+
+#include <stdexcept>
+
+#include "gl_check.hpp"
+#include "shader_program.hpp"
+
+namespace gridshadow {
+namespace {
+
+struct GlFormat {
+    GLenum internal, format, type;
+};
+
+GlFormat gl_format(TexelFormat f) {
+    switch (f) {
+        case TexelFormat::r32ui: return {GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT};
+        case TexelFormat::rg32ui: return {GL_RG32UI, GL_RG_INTEGER, GL_UNSIGNED_INT};
+        case TexelFormat::rgba32ui: return {GL_RGBA32UI, GL_RGBA_INTEGER, GL_UNSIGNED_INT};
+        case TexelFormat::rgba32f: return {GL_RGBA32F, GL_RGBA, GL_FLOAT};
+    }
+    throw std::logic_error("texel format");
+}
+
+constexpr const char* kSamplers[4] = {"u_cells", "u_subgrids", "u_refs", "u_tris"};
+
+}  // namespace
+
+TextureLimits query_texture_limits() {
+    GLint buffer = 0, size = 0, layers = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &buffer);
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &size);
+    glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &layers);
+    gl_check("querying texture limits");
+    return {buffer, size, layers};
+}
+
+SceneTextures::SceneTextures(const PackedScene& packed) {
+    const PackedArray* arrays[4] = {&packed.cells, &packed.subgrids, &packed.refs, &packed.tris};
+    for (int i = 0; i < 4; ++i) {
+        const PackedArray& a = *arrays[i];
+        const GlFormat f = gl_format(a.format);
+        Texture& t = textures_[static_cast<std::size_t>(i)];
+        glGenTextures(1, &t.texture);
+        if (a.layout.storage == TextureStorage::buffer) {
+            t.target = GL_TEXTURE_BUFFER;
+            glGenBuffers(1, &t.buffer);
+            glBindBuffer(GL_TEXTURE_BUFFER, t.buffer);
+            glBufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(a.words.size() * 4), a.words.data(),
+                         GL_STATIC_DRAW);
+            glBindTexture(GL_TEXTURE_BUFFER, t.texture);
+            glTexBuffer(GL_TEXTURE_BUFFER, f.internal, t.buffer);
+        } else {
+            t.target = GL_TEXTURE_2D_ARRAY;
+            glBindTexture(GL_TEXTURE_2D_ARRAY, t.texture);
+            // Nearest and no mipmaps: texels are records, never filtered (DESIGN §5).
+            glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+            glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+            glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAX_LEVEL, 0);
+            glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+            glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, static_cast<GLint>(f.internal), a.layout.width(),
+                         a.layout.height(), a.layout.layers, 0, f.format, f.type, a.words.data());
+        }
+        gl_check(kSamplers[i]);
+    }
+    glBindTexture(GL_TEXTURE_BUFFER, 0);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
+}
+
+SceneTextures::~SceneTextures() {
+    for (Texture& t : textures_) {
+        glDeleteTextures(1, &t.texture);
+        if (t.buffer) glDeleteBuffers(1, &t.buffer);
+    }
+}
+
+void SceneTextures::bind(const ShaderProgram& program, int first_unit) const {
+    for (int i = 0; i < 4; ++i) {
+        glActiveTexture(static_cast<GLenum>(GL_TEXTURE0 + first_unit + i));
+        glBindTexture(textures_[static_cast<std::size_t>(i)].target, textures_[static_cast<std::size_t>(i)].texture);
+        program.set(kSamplers[i], first_unit + i);
+    }
+    glActiveTexture(GL_TEXTURE0);
+}
+
+}  // namespace gridshadow

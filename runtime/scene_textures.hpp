@@ -1,0 +1,49 @@
+#pragma once
+// GL side of the texture packing: uploads a PackedScene verbatim into texture buffers or 2D
+// texture arrays (nearest filtering, no mipmaps, integer texelFetch only) and binds them.
+//
+// | array     | format   | texels per record | storage when it fits a buffer | else          |
+// |-----------|----------|-------------------|-------------------------------|---------------|
+// | cells     | RG32UI   | 1 per cell        | usamplerBuffer                | usampler2DArray |
+// | subgrids  | RGBA32UI | 2 per sub-grid    | usamplerBuffer                | usampler2DArray |
+// | refs      | R32UI    | 1 per reference   | usamplerBuffer                | usampler2DArray |
+// | tris      | RGBA32F  | 3 per triangle    | samplerBuffer                 | sampler2DArray  |
+//
+// Index -> (x, y, layer) is texel_coord() (texture_layout.hpp), mirrored by fetch.glsl.
+
+#include <glad/gl.h>
+
+#include <array>
+
+#include "scene_packing.hpp"
+#include "texture_layout.hpp"
+
+namespace gridshadow {
+
+class ShaderProgram;
+
+/// The limits the current context reports.
+[[nodiscard]] TextureLimits query_texture_limits();
+
+class SceneTextures {
+public:
+    /// Uploads `packed`; requires a current context.
+    explicit SceneTextures(const PackedScene& packed);
+    ~SceneTextures();
+    SceneTextures(const SceneTextures&) = delete;
+    SceneTextures& operator=(const SceneTextures&) = delete;
+
+    /// Binds the four arrays to texture units first_unit .. first_unit+3 and points the program's
+    /// samplers (u_cells, u_subgrids, u_refs, u_tris) at them.
+    void bind(const ShaderProgram& program, int first_unit) const;
+
+private:
+    struct Texture {
+        GLenum target = 0;
+        GLuint texture = 0;
+        GLuint buffer = 0;  // texture buffers only
+    };
+    std::array<Texture, 4> textures_{};
+};
+
+}  // namespace gridshadow

@@ -1,0 +1,270 @@
+#include "shadow_renderer.hpp"
+
+#include <glad/gl.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "embedded_shaders.hpp"
+#include "framebuffer.hpp"
+#include "gpu_timer.hpp"
+#include "gl_check.hpp"
+#include "scene_textures.hpp"
+#include "shader_loader.hpp"
+#include "shader_program.hpp"
+
+namespace gridshadow {
+namespace {
+
+constexpr int kSceneTextureUnit = 4;  // units 0..3: G-buffer and shadow map
+
+glm::mat4 light_clip_from_world(const Light& light, const SceneGeometry& scene) {
+    glm::vec3 lo(INFINITY), hi(-INFINITY);
+    for (std::size_t i = 0; i < scene.triangles.size(); ++i)
+        for (const glm::vec3& v : scene.triangles[i]) {
+            lo = glm::min(lo, v);
+            hi = glm::max(hi, v);
+        }
+    const glm::vec3 c = 0.5f * (lo + hi);
+    const float r = std::max(0.5f * glm::length(hi - lo), 1e-6f);
+    if (light.directional) {
+        const glm::vec3 d = glm::normalize(light.value);
+        const glm::vec3 up = std::abs(d.z) > 0.99f ? glm::vec3(1, 0, 0) : glm::vec3(0, 0, 1);
+        const glm::mat4 view = glm::lookAt(c + d * (2.0f * r), c, up);
+        return glm::ortho(-r, r, -r, r, 0.5f * r, 3.5f * r) * view;
+    }
+    const glm::vec3 to_c = c - light.value;
+    const float dist = glm::length(to_c);
+    const glm::vec3 up = std::abs(glm::normalize(to_c).z) > 0.99f ? glm::vec3(1, 0, 0) : glm::vec3(0, 0, 1);
+    const float half = dist > r ? std::asin(std::min(1.0f, r / dist)) : glm::radians(80.0f);
+    return glm::perspective(2.0f * half, 1.0f, std::max(1e-4f * dist, dist - r), dist + r) *
+           glm::lookAt(light.value, c, up);
+}
+
+}  // namespace
+
+std::string_view method_name(Method m) {
+    switch (m) {
+        case Method::twolevel: return "twolevel";
+        case Method::uniform: return "uniform";
+        case Method::brute: return "brute";
+        case Method::shadowmap: return "shadowmap";
+    }
+    return "?";
+}
+
+Method parse_method(const std::string& name) {
+    for (Method m : {Method::twolevel, Method::uniform, Method::brute, Method::shadowmap})
+        if (name == method_name(m)) return m;
+    throw std::invalid_argument(fmt::format(
+        "unknown method '{}' (expected twolevel, uniform, brute or shadowmap)", name));
+}
+
+TwoLevelGrid single_cell_grid(const SceneGeometry& scene) {
+    TwoLevelGrid g;
+    glm::vec3 lo(INFINITY), hi(-INFINITY);
+    for (std::size_t i = 0; i < scene.triangles.size(); ++i) {
+        if (!scene.caster[i]) continue;
+        g.references.push_back(static_cast<uint32_t>(i));
+        for (const glm::vec3& v : scene.triangles[i]) {
+            lo = glm::min(lo, v);
+            hi = glm::max(hi, v);
+        }
+    }
+    if (!g.references.empty()) {
+        g.coarse.origin = lo;
+        g.coarse.cell_size = glm::max(hi - lo, glm::vec3(1e-30f));
+    }
+    g.cells.push_back({0, static_cast<uint32_t>(g.references.size())});
+    return g;
+}
+
+struct ShadowRenderer::Impl {
+    RenderSettings settings;
+    const SceneGeometry& scene;
+    PackedScene packed;
+    std::unique_ptr<SceneTextures> textures;
+    ShaderProgram gbuffer, shade, depth_only;
+    GLuint vao = 0, vbo = 0, empty_vao = 0;
+    // G-buffer: triangle id (R32I, -1 = none), world position; shading: colour, shadow code,
+    // optional cost; shadow map: depth only.
+    std::optional<Framebuffer> gbuffer_fbo, shade_fbo, map_fbo;
+    GpuTimer timer;
+    glm::mat4 light_clip{1.0f};
+    GLsizei vertex_count = 0;
+    float scene_radius = 1.0f;
+    GridLevel packed_grid;
+
+    Impl(const GridScene& gs, const TextureLimits& limits, const RenderSettings& s)
+        : settings(s), scene(gs.scene), packed(pack_scene(gs, limits)), packed_grid(gs.grid.coarse) {
+        textures = std::make_unique<SceneTextures>(packed);
+        std::string defines = packed.defines;
+        const bool shadowmap = s.method == Method::shadowmap;
+        if (!s.specialize_variant) {
+            // Walk the general two-level code even where the scene would not need it.
+            defines += "#undef GS_SINGLE_CELL\n#define GS_SINGLE_CELL 0\n#undef GS_HAS_FINE\n#define GS_HAS_FINE 1\n";
+        }
+        defines += fmt::format("#define GS_CLIP {}\n#define GS_SKIP_EMPTY {}\n#define GS_METHOD_SHADOWMAP {}\n",
+                               s.clip_to_grid ? 1 : 0, s.skip_empty_cells ? 1 : 0, shadowmap ? 1 : 0);
+        if (!s.skip_facing_away) defines += "#define GS_TRACE_FACING_AWAY 1\n";
+        if (s.cost_counters) defines += "#define GS_COUNTERS 1\n";
+        auto load = [&](std::vector<std::string> names) {
+            return load_shader_sources(shaders::embedded_file, names, s.shader_dir);
+        };
+        gbuffer = ShaderProgram(ProgramSources{"gbuffer", load({"gbuffer.vert"}), load({"gbuffer.frag"}), {}, ""});
+        shade = ShaderProgram(ProgramSources{"shade", load({"fullscreen.vert"}),
+                               load({"version.glsl", "fetch.glsl", "intersect.glsl", "offset.glsl",
+                                     "traverse.glsl", "shade.frag"}),
+                               {}, defines});
+        if (shadowmap)
+            depth_only = ShaderProgram(ProgramSources{"shadowmap", load({"shadowmap.vert"}), load({"shadowmap.frag"}), {}, ""});
+
+        std::vector<float> vertices;
+        vertices.reserve(scene.triangles.size() * 9);
+        glm::vec3 lo(INFINITY), hi(-INFINITY);
+        for (const Triangle& t : scene.triangles)
+            for (const glm::vec3& v : t) {
+                vertices.insert(vertices.end(), {v.x, v.y, v.z});
+                lo = glm::min(lo, v);
+                hi = glm::max(hi, v);
+            }
+        scene_radius = std::max(0.5f * glm::length(hi - lo), 1e-6f) +
+                       glm::length(s.camera.target - 0.5f * (lo + hi));
+        vertex_count = static_cast<GLsizei>(scene.triangles.size() * 3);
+        glGenVertexArrays(1, &vao);
+        glBindVertexArray(vao);
+        glGenBuffers(1, &vbo);
+        glBindBuffer(GL_ARRAY_BUFFER, vbo);
+        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)),
+                     vertices.data(), GL_STATIC_DRAW);
+        glEnableVertexAttribArray(0);
+        glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+        glGenVertexArrays(1, &empty_vao);
+        glBindVertexArray(0);
+
+        gbuffer_fbo.emplace(s.width, s.height, std::vector<GLenum>{GL_R32I, GL_RGBA32F}, true);
+        std::vector<GLenum> shade_formats{GL_RGBA8, GL_R8UI};
+        if (s.cost_counters) shade_formats.push_back(GL_RG32UI);
+        shade_fbo.emplace(s.width, s.height, shade_formats, false);
+        if (shadowmap) {
+            map_fbo.emplace(s.shadowmap_size, s.shadowmap_size, std::vector<GLenum>{}, true);
+            light_clip = light_clip_from_world(s.light, scene);
+        }
+        gl_check("creating the renderer");
+    }
+
+    ~Impl() {
+        glDeleteBuffers(1, &vbo);
+        glDeleteVertexArrays(1, &vao);
+        glDeleteVertexArrays(1, &empty_vao);
+    }
+
+    double render() {
+        const RenderSettings& s = settings;
+        timer.begin();
+        if (s.method == Method::shadowmap) {
+            map_fbo->clear();
+            glEnable(GL_DEPTH_TEST);
+            depth_only.use();
+            depth_only.set("u_light_clip_from_world", light_clip);
+            glBindVertexArray(vao);
+            // Only casters cast: they come first in id order unless a scene interleaves them,
+            // so draw each run of casters.
+            GLint first = -1;
+            for (std::size_t i = 0; i <= scene.caster.size(); ++i) {
+                const bool c = i < scene.caster.size() && scene.caster[i];
+                if (c && first < 0) first = static_cast<GLint>(i);
+                if (!c && first >= 0) {
+                    glDrawArrays(GL_TRIANGLES, first * 3, static_cast<GLsizei>(i - first) * 3);
+                    first = -1;
+                }
+            }
+        }
+        gbuffer_fbo->clear();
+        gbuffer_fbo->clear_color(0, glm::ivec4(-1));
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_LESS);
+        gbuffer.use();
+        gbuffer.set("u_clip_from_world",
+                    s.camera.clip_from_world(static_cast<float>(s.width) / s.height, scene_radius));
+        glBindVertexArray(vao);
+        glDrawArrays(GL_TRIANGLES, 0, vertex_count);
+
+        shade_fbo->bind();
+        glDisable(GL_DEPTH_TEST);
+        shade.use();
+        glActiveTexture(GL_TEXTURE0);
+        glBindTexture(GL_TEXTURE_2D, gbuffer_fbo->color_texture(0));
+        shade.set("u_gbuffer_triangle", 0);
+        glActiveTexture(GL_TEXTURE1);
+        glBindTexture(GL_TEXTURE_2D, gbuffer_fbo->color_texture(1));
+        shade.set("u_gbuffer_position", 1);
+        if (s.method == Method::shadowmap) {
+            glActiveTexture(GL_TEXTURE2);
+            glBindTexture(GL_TEXTURE_2D, map_fbo->depth_texture());
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+            shade.set("u_shadow_map", 2);
+            shade.set("u_light_clip_from_world", light_clip);
+            shade.set("u_shadow_bias", s.shadowmap_bias);
+        }
+        textures->bind(shade, kSceneTextureUnit);
+        shade.set("u_grid_origin", packed_grid.origin);
+        shade.set("u_grid_cell_size", packed_grid.cell_size);
+        shade.set("u_grid_res", packed_grid.resolution);
+        shade.set("u_eye", s.camera.eye);
+        shade.set("u_light", glm::vec4(s.light.value, s.light.directional ? 0.0f : 1.0f));
+        glBindVertexArray(empty_vao);
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        timer.end();
+        glBindFramebuffer(GL_FRAMEBUFFER, 0);
+        gl_check("rendering a frame");
+        return timer.elapsed_ms();
+    }
+};
+
+ShadowRenderer::ShadowRenderer(const GridScene& gs, const TextureLimits& limits, const RenderSettings& settings)
+    : impl_(std::make_unique<Impl>(gs, limits, settings)) {}
+
+ShadowRenderer::~ShadowRenderer() = default;
+
+double ShadowRenderer::render() { return impl_->render(); }
+
+FrameImages ShadowRenderer::read_back(bool positions) const {
+    const Impl& m = *impl_;
+    FrameImages f;
+    f.width = m.settings.width;
+    f.height = m.settings.height;
+    // Integers come back through their integer attachments (DESIGN §8), never recomputed.
+    f.rgba = m.shade_fbo->read_color<uint8_t>(0);
+    f.shadow = m.shade_fbo->read_color<uint8_t>(1);
+    f.triangle = m.gbuffer_fbo->read_color<int32_t>(0);
+    if (positions) {
+        const auto p4 = m.gbuffer_fbo->read_color<float>(1);
+        f.position.resize(f.triangle.size() * 3);
+        for (std::size_t i = 0; i < f.triangle.size(); ++i)
+            for (std::size_t k = 0; k < 3; ++k)
+                f.position[3 * i + k] = f.triangle[i] < 0 ? NAN : p4[4 * i + k];
+    }
+    if (m.settings.cost_counters) f.cost = m.shade_fbo->read_color<uint32_t>(2);
+    return f;
+}
+
+const PackedScene& ShadowRenderer::packed() const { return impl_->packed; }
+
+int ShadowRenderer::texture_pages() const {
+    return impl_->packed.pages() + (impl_->settings.method == Method::shadowmap ? 1 : 0);
+}
+
+int64_t ShadowRenderer::texture_bytes() const {
+    const int64_t map = impl_->settings.method == Method::shadowmap
+                            ? int64_t{impl_->settings.shadowmap_size} * impl_->settings.shadowmap_size * 4
+                            : 0;
+    return impl_->packed.bytes() + map;
+}
+
+}  // namespace gridshadow

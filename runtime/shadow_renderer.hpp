@@ -1,0 +1,82 @@
+#pragma once
+// The offscreen shadow renderer: a G-buffer pass (which triangle is visible where), an optional
+// shadow-map pass, and a full-screen shading pass that traces one shadow ray per visible pixel.
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "grid.hpp"
+#include "scene_packing.hpp"
+#include "view.hpp"
+
+namespace gridshadow {
+
+/// twolevel, uniform and brute trace rays through a grid (the caller builds the grid the method
+/// needs: two-level, one-level, one cell); shadowmap is the conventional depth comparison.
+enum class Method { twolevel, uniform, brute, shadowmap };
+
+[[nodiscard]] std::string_view method_name(Method m);
+/// Throws std::invalid_argument naming the valid methods.
+[[nodiscard]] Method parse_method(const std::string& name);
+
+struct RenderSettings {
+    int width = 1024;
+    int height = 1024;
+    Camera camera;
+    Light light;
+    Method method = Method::twolevel;
+    int shadowmap_size = 2048;
+    /// Depth bias of the shadow map, in [0,1] depth units.
+    float shadowmap_bias = 0.002f;
+    // "Skip what the scene does not need"; each can be switched off for the ablation.
+    bool clip_to_grid = true;        ///< rays stop where they leave the grid box
+    bool skip_empty_cells = true;    ///< empty cells fetch no references
+    bool skip_facing_away = true;    ///< pixels facing away from the light trace no ray
+    bool specialize_variant = true;  ///< no fine-level code without sub-grids, plain loop for one cell
+    bool cost_counters = false;      ///< per-pixel cells visited / triangles tested
+    /// Read shaders from here instead of the embedded copies (viewer reload).
+    std::optional<std::filesystem::path> shader_dir;
+};
+
+/// Read-back of one frame; every image is row-major with row 0 the TOP row.
+struct FrameImages {
+    int width = 0, height = 0;
+    std::vector<uint8_t> rgba;       ///< W*H*4
+    std::vector<int32_t> triangle;   ///< W*H, -1 where no geometry
+    std::vector<uint8_t> shadow;     ///< W*H: 0 lit, 1 shadowed, 2 facing away, 255 none
+    std::vector<float> position;     ///< W*H*3 world position, NaN where no geometry
+    std::vector<uint32_t> cost;      ///< W*H*2 (cells visited, triangles tested) with counters
+};
+
+class ShadowRenderer {
+public:
+    /// Needs a current GL context. `gs` holds the scene and the grid the method traces.
+    ShadowRenderer(const GridScene& gs, const TextureLimits& limits, const RenderSettings& settings);
+    ~ShadowRenderer();
+    ShadowRenderer(const ShadowRenderer&) = delete;
+    ShadowRenderer& operator=(const ShadowRenderer&) = delete;
+
+    /// Renders one frame; returns its GPU time in milliseconds (timer query).
+    double render();
+    /// The last frame's images. `positions` also reads the world positions (for --dump).
+    [[nodiscard]] FrameImages read_back(bool positions) const;
+
+    [[nodiscard]] const PackedScene& packed() const;
+    /// Texture pages and bytes of the packed scene (plus the shadow map for that method).
+    [[nodiscard]] int texture_pages() const;
+    [[nodiscard]] int64_t texture_bytes() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+/// A grid of one cell listing every caster: what `brute` traces (a plain loop, no walk).
+[[nodiscard]] TwoLevelGrid single_cell_grid(const SceneGeometry& scene);
+
+}  // namespace gridshadow

@@ -1,0 +1,38 @@
+#include "view.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace gridshadow {
+
+float Bounds::diagonal() const { return glm::length(hi - lo); }
+
+glm::mat4 Camera::clip_from_world(float aspect, float scene_radius) const {
+    const float dist = glm::length(target - eye);
+    const float far_plane = dist + 2.0f * scene_radius;
+    const float near_plane = std::max(far_plane * 1e-4f, dist - 2.0f * scene_radius);
+    return glm::perspective(glm::radians(fov_y_degrees), aspect, near_plane, far_plane) *
+           glm::lookAt(eye, target, up);
+}
+
+Camera frame_camera(const Bounds& focus, float aspect) {
+    Camera c;
+    const float radius = std::max(0.5f * focus.diagonal(), 1e-6f);
+    // Aim a little past the centre, towards where the default light throws the shadow.
+    c.target = focus.center() + glm::vec3(0.25f, -0.1f, -0.25f) * radius;
+    const glm::vec3 from = glm::normalize(glm::vec3(0.45f, -1.0f, 0.75f));
+    const float half = glm::radians(c.fov_y_degrees) * 0.5f;
+    const float fit = std::min(std::tan(half), std::tan(half) * aspect);
+    c.eye = c.target + from * (1.3f * radius / fit);
+    return c;
+}
+
+Light default_light(const Bounds& focus) {
+    const float r = 0.5f * focus.diagonal();
+    return {false, focus.center() + glm::vec3(-1.2f, -0.5f, 2.4f) * r};
+}
+
+}  // namespace gridshadow

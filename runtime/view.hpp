@@ -1,0 +1,38 @@
+#pragma once
+// Camera and light: what the renderer looks from and shines from. The world is Z-up.
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+namespace gridshadow {
+
+struct Camera {
+    glm::vec3 eye{3.0f, -5.0f, 3.0f};
+    glm::vec3 target{0.0f};
+    glm::vec3 up{0.0f, 0.0f, 1.0f};
+    float fov_y_degrees = 40.0f;
+    /// Clip-space transform for an image of aspect width / height; near and far enclose
+    /// everything within `scene_radius` of `target`.
+    [[nodiscard]] glm::mat4 clip_from_world(float aspect, float scene_radius) const;
+};
+
+struct Light {
+    bool directional = false;
+    /// Point light: its position. Directional: the direction from the scene towards the light.
+    glm::vec3 value{0.0f, 0.0f, 10.0f};
+};
+
+/// Axis-aligned bounds, world units.
+struct Bounds {
+    glm::vec3 lo{0.0f}, hi{0.0f};
+    [[nodiscard]] glm::vec3 center() const { return 0.5f * (lo + hi); }
+    [[nodiscard]] float diagonal() const;
+};
+
+/// A view of `focus` (the casters) from above and in front, its shadow in view.
+[[nodiscard]] Camera frame_camera(const Bounds& focus, float aspect);
+
+/// A point light above and to the side of `focus`.
+[[nodiscard]] Light default_light(const Bounds& focus);
+
+}  // namespace gridshadow

@@ -1,0 +1,71 @@
+// shade.frag (the #version line and the generated defines come first): one shadow decision per
+// visible pixel, then Lambert + ambient. Outputs the colour and the shadow code that --dump reads
+// back: 0 lit, 1 shadowed, 2 facing away from the light (not traced), 255 no geometry.
+
+uniform isampler2D u_gbuffer_triangle;
+uniform sampler2D u_gbuffer_position;
+uniform vec3 u_eye;
+uniform vec4 u_light;  // w = 1: point light at xyz; w = 0: direction towards the light
+
+#if GS_METHOD_SHADOWMAP
+uniform sampler2D u_shadow_map;
+uniform mat4 u_light_clip_from_world;
+uniform float u_shadow_bias;
+#endif
+
+layout(location = 0) out vec4 o_color;
+layout(location = 1) out uint o_shadow;
+#ifdef GS_COUNTERS
+layout(location = 2) out uvec2 o_cost;
+#endif
+
+const vec3 kBackground = vec3(0.16, 0.18, 0.22);
+const float kAmbient = 0.18;
+
+vec3 albedo(int id) {
+    return id < GS_GROUND_BEGIN ? vec3(0.85, 0.55, 0.32) : vec3(0.78, 0.80, 0.83);
+}
+
+void main() {
+    ivec2 px = ivec2(gl_FragCoord.xy);
+    int id = texelFetch(u_gbuffer_triangle, px, 0).x;
+    if (id < 0) {
+        o_color = vec4(kBackground, 1.0);
+        o_shadow = 255u;
+        return;
+    }
+    vec3 p = texelFetch(u_gbuffer_position, px, 0).xyz;
+    vec3 v0 = fetch_vertex(id, 0), v1 = fetch_vertex(id, 1), v2 = fetch_vertex(id, 2);
+    vec3 n = normalize(cross(v1 - v0, v2 - v0));
+    if (dot(n, u_eye - p) < 0.0) n = -n;  // the side the camera sees
+    bool point = u_light.w != 0.0;
+    vec3 to_light = point ? u_light.xyz - p : u_light.xyz;
+    float cos_theta = dot(n, normalize(to_light));
+    uint shadow = 2u;  // the light is behind the visible side: shadowed by rule, not traced
+#ifdef GS_TRACE_FACING_AWAY
+    bool trace = true;  // ablation: trace anyway, keep the rule's answer
+#else
+    bool trace = cos_theta > 0.0;
+#endif
+    if (trace) {
+#if GS_METHOD_SHADOWMAP
+        vec4 q = u_light_clip_from_world * vec4(p, 1.0);
+        vec3 s = q.xyz / q.w * 0.5 + 0.5;
+        bool inside = all(greaterThanEqual(s, vec3(0.0))) && all(lessThanEqual(s, vec3(1.0)));
+        bool blocked = inside && s.z - u_shadow_bias > texture(u_shadow_map, s.xy).x;
+        shadow = cos_theta <= 0.0 ? 2u : (blocked ? 1u : 0u);
+#else
+        vec3 o = offset_ray_origin(p, n);
+        vec3 dir = point ? u_light.xyz - o : u_light.xyz;
+        float t_max = point ? 1.0 : 3.0e38;
+        bool blocked = trace_shadow_ray(o, dir, t_max, id);
+        shadow = cos_theta <= 0.0 ? 2u : (blocked ? 1u : 0u);
+#endif
+    }
+    float lit = shadow == 0u ? cos_theta : 0.0;
+    o_color = vec4(albedo(id) * (kAmbient + (1.0 - kAmbient) * lit), 1.0);
+    o_shadow = shadow;
+#ifdef GS_COUNTERS
+    o_cost = uvec2(uint(g_cells_visited), uint(g_tris_tested));
+#endif
+}

@@ -1,0 +1,3 @@
+#version 400 core
+// shadowmap.frag: depth only.
+void main() {}

@@ -1,0 +1,147 @@
+// traverse.glsl: the shadow ray walks the coarse grid with a 3D-DDA and, in a cell that has one,
+// the cell's fine sub-grid; every listed triangle is tested against the whole segment, so any hit
+// ends the walk. Mirrored by trace_shadow_ray_cpu() in runtime/cpu_traverse.cpp.
+// DESIGN §2 C2: safe reciprocals, exit t recomputed from absolute planes (no drift), indices
+// clamped, loops bounded by nx+ny+nz+3 steps per level.
+//
+// Variants (generated defines): GS_SINGLE_CELL (the scene is one cell: a plain loop),
+// GS_HAS_FINE (the grid has sub-grids), GS_CLIP (clip to the grid box), GS_SKIP_EMPTY.
+
+uniform vec3 u_grid_origin;
+uniform vec3 u_grid_cell_size;
+uniform ivec3 u_grid_res;
+
+#ifdef GS_COUNTERS
+int g_cells_visited = 0;
+int g_tris_tested = 0;
+#endif
+
+// Infinity for axes the ray does not move along (never a constant division by zero).
+float gs_inf() { return uintBitsToFloat(0x7F800000u); }
+
+float safe_inv(float d) { return 1.0 / (abs(d) > 1e-30 ? d : (d < 0.0 ? -1e-30 : 1e-30)); }
+
+float grid_plane(float origin, float size, int k) {
+    precise float scaled = float(k) * size;
+    precise float p = origin + scaled;
+    return p;
+}
+
+bool test_cell(uvec2 cell, WatertightRay wr, vec3 dir, float t_max, int exclude) {
+#if GS_SKIP_EMPTY
+    if (cell.y == 0u) return false;
+#endif
+    int begin = int(cell.x);
+    int end = begin + int(cell.y);
+    for (int r = begin; r < end; ++r) {
+        int id = fetch_ref(r);
+        if (id == exclude) continue;
+#ifdef GS_COUNTERS
+        ++g_tris_tested;
+#endif
+        if (intersect_watertight(wr, fetch_vertex(id, 0), fetch_vertex(id, 1), fetch_vertex(id, 2), 0.0, t_max))
+            return true;
+    }
+    return false;
+}
+
+#if GS_HAS_FINE
+bool walk_subgrid(int s, vec3 o, vec3 dir, vec3 inv, ivec3 stp, float t_begin, float t_end,
+                  WatertightRay wr, float t_max, int exclude) {
+    Subgrid g = fetch_subgrid(s);
+    ivec3 cell;
+    vec3 t_next;
+    for (int a = 0; a < 3; ++a) {
+        precise float scaled = t_begin * dir[a];
+        precise float p = o[a] + scaled;
+        precise float rel = (p - g.origin[a]) / g.cell_size[a];
+        cell[a] = clamp(int(floor(rel)), 0, g.res[a] - 1);
+    }
+    for (int a = 0; a < 3; ++a) {
+        precise float tn = (grid_plane(g.origin[a], g.cell_size[a], cell[a] + (stp[a] > 0 ? 1 : 0)) - o[a]) * inv[a];
+        t_next[a] = stp[a] == 0 ? gs_inf() : tn;
+    }
+    int max_steps = g.res.x + g.res.y + g.res.z + 3;
+    for (int i = 0; i < max_steps; ++i) {
+#ifdef GS_COUNTERS
+        ++g_cells_visited;
+#endif
+        float t_exit = min(min(t_next.x, t_next.y), min(t_next.z, t_end));
+        int idx = g.cells_begin + cell.x + g.res.x * (cell.y + g.res.y * cell.z);
+        if (test_cell(fetch_cell(idx), wr, dir, t_max, exclude)) return true;
+        if (t_exit >= t_end) break;
+        int a = t_next.x <= t_next.y ? (t_next.x <= t_next.z ? 0 : 2) : (t_next.y <= t_next.z ? 1 : 2);
+        cell[a] += stp[a];
+        if (cell[a] < 0 || cell[a] >= g.res[a]) break;
+        precise float tn = (grid_plane(g.origin[a], g.cell_size[a], cell[a] + (stp[a] > 0 ? 1 : 0)) - o[a]) * inv[a];
+        t_next[a] = tn;
+    }
+    return false;
+}
+#endif
+
+/// True if a caster other than `exclude` blocks o + t * dir for t in (0, t_max).
+bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
+    WatertightRay wr = make_watertight_ray(o, dir);
+#if GS_SINGLE_CELL
+#ifdef GS_COUNTERS
+    ++g_cells_visited;
+#endif
+    return test_cell(fetch_cell(0), wr, dir, t_max, exclude);
+#else
+    vec3 inv = vec3(safe_inv(dir.x), safe_inv(dir.y), safe_inv(dir.z));
+    ivec3 stp = ivec3(dir.x > 0.0 ? 1 : (dir.x < 0.0 ? -1 : 0), dir.y > 0.0 ? 1 : (dir.y < 0.0 ? -1 : 0),
+                      dir.z > 0.0 ? 1 : (dir.z < 0.0 ? -1 : 0));
+    // The walk must start where the segment enters the grid; with GS_CLIP it also stops where
+    // the segment leaves it, and a segment that misses the grid box costs nothing.
+    float t_enter = 0.0;
+    float t_end = t_max;
+    float t_box_exit = t_max;
+    for (int a = 0; a < 3; ++a) {
+        precise float t0 = (u_grid_origin[a] - o[a]) * inv[a];
+        precise float t1 = (grid_plane(u_grid_origin[a], u_grid_cell_size[a], u_grid_res[a]) - o[a]) * inv[a];
+        t_enter = max(t_enter, min(t0, t1));
+        t_box_exit = min(t_box_exit, max(t0, t1));
+    }
+#if GS_CLIP
+    if (t_enter > t_box_exit) return false;
+    t_end = t_box_exit;
+#endif
+    ivec3 cell;
+    vec3 t_next;
+    for (int a = 0; a < 3; ++a) {
+        precise float scaled = t_enter * dir[a];
+        precise float p = o[a] + scaled;
+        precise float rel = (p - u_grid_origin[a]) / u_grid_cell_size[a];
+        cell[a] = clamp(int(floor(rel)), 0, u_grid_res[a] - 1);
+    }
+    for (int a = 0; a < 3; ++a) {
+        precise float tn = (grid_plane(u_grid_origin[a], u_grid_cell_size[a], cell[a] + (stp[a] > 0 ? 1 : 0)) - o[a]) * inv[a];
+        t_next[a] = stp[a] == 0 ? gs_inf() : tn;
+    }
+    float t = t_enter;
+    int max_steps = u_grid_res.x + u_grid_res.y + u_grid_res.z + 3;
+    for (int i = 0; i < max_steps; ++i) {
+#ifdef GS_COUNTERS
+        ++g_cells_visited;
+#endif
+        float t_exit = min(min(t_next.x, t_next.y), min(t_next.z, t_end));
+        uvec2 c = fetch_cell(cell.x + u_grid_res.x * (cell.y + u_grid_res.y * cell.z));
+        if ((c.y & GS_SUBGRID_FLAG) != 0u) {
+#if GS_HAS_FINE
+            if (walk_subgrid(int(c.x), o, dir, inv, stp, t, t_exit, wr, t_max, exclude)) return true;
+#endif
+        } else if (test_cell(c, wr, dir, t_max, exclude)) {
+            return true;
+        }
+        if (t_exit >= t_end) break;
+        int a = t_next.x <= t_next.y ? (t_next.x <= t_next.z ? 0 : 2) : (t_next.y <= t_next.z ? 1 : 2);
+        cell[a] += stp[a];
+        if (cell[a] < 0 || cell[a] >= u_grid_res[a]) break;
+        t = t_exit;
+        precise float tn = (grid_plane(u_grid_origin[a], u_grid_cell_size[a], cell[a] + (stp[a] > 0 ? 1 : 0)) - o[a]) * inv[a];
+        t_next[a] = tn;
+    }
+    return false;
+#endif
+}

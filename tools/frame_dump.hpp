@@ -1,0 +1,17 @@
+#pragma once
+// --dump DIR: the frame as NumPy arrays for verification by any tool (README, "Dumps").
+
+#include <filesystem>
+#include <string>
+
+#include "grid.hpp"
+#include "shadow_renderer.hpp"
+
+namespace gridshadow {
+
+/// Writes position.npy, triangle.npy, shadow.npy, triangles.npy, caster.npy and meta.json into
+/// `dir` (created if missing). Throws InputError naming the file on failure.
+void write_frame_dump(const std::filesystem::path& dir, const FrameImages& frame,
+                      const SceneGeometry& scene, const RenderSettings& settings, int max_texture_size);
+
+}  // namespace gridshadow

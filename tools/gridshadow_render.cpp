@@ -1,0 +1,181 @@
+// gridshadow-render: traces the shadows of a .gsg, mesh or scene offscreen and writes a PNG.
+#include <algorithm>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "error.hpp"
+#include "frame_dump.hpp"
+#include "gl_context.hpp"
+#include "image_io.hpp"
+#include "render_inputs.hpp"
+#include "scene_textures.hpp"
+
+using namespace gridshadow;
+
+namespace {
+
+glm::vec3 parse_vec3(const std::string& s, const char* option) {
+    glm::vec3 v;
+    char c1 = 0, c2 = 0;
+    std::istringstream in(s);
+    if (!(in >> v.x >> c1 >> v.y >> c2 >> v.z) || c1 != ',' || c2 != ',' || !in.eof() ||
+        !std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
+        throw InputError(fmt::format("{}: '{}' is not x,y,z", option, s));
+    return v;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"Renders ray-traced shadows of a .gsg, mesh or scene file offscreen."};
+    std::string input, output, size = "1024x1024", light, sun, eye, target, method = "twolevel",
+                backend = "osmesa", dump;
+    std::optional<uint32_t> budget;
+    int uniform_res = 32, max_texture_size = 0, repeat = 1;
+    RenderSettings rs;
+    bool json = false, no_clip = false, no_skip_empty = false, no_skip_facing = false, no_specialize = false;
+    app.add_option("INPUT", input, ".gsg, mesh (.obj .off .ply .stl) or scene (.json)")->required();
+    app.add_option("-o,--output", output, "Output PNG")->required();
+    app.add_option("--size", size, "WxH")->capture_default_str();
+    app.add_option("--light", light, "Point light position x,y,z (default: above and to the side)");
+    app.add_option("--sun", sun, "Directional light: direction towards the light dx,dy,dz");
+    app.add_option("--eye", eye, "Camera position x,y,z (default: frames the scene)");
+    app.add_option("--target", target, "Camera target x,y,z");
+    app.add_option("--method", method, "twolevel, uniform, brute or shadowmap")->capture_default_str();
+    app.add_option("--budget", budget, "twolevel: triangle budget per voxel (rebuilds a .gsg's grid)");
+    app.add_option("--uniform-res", uniform_res, "uniform: cells per axis")->capture_default_str();
+    app.add_option("--shadowmap-size", rs.shadowmap_size, "shadowmap: resolution")->capture_default_str();
+    app.add_option("--shadowmap-bias", rs.shadowmap_bias, "shadowmap: depth bias")->capture_default_str();
+    app.add_option("--max-texture-size", max_texture_size,
+                   "Lower the texture limits the packer believes to N texels a side (N^2 per buffer)");
+    app.add_option("--backend", backend, "osmesa or egl")->capture_default_str();
+    app.add_option("--repeat", repeat, "Frames timed after one warm-up frame (median reported)")->capture_default_str();
+    app.add_flag("--json", json, "Print one JSON object with the frame's statistics");
+    app.add_option("--dump", dump, "Write the frame as .npy arrays and meta.json into DIR");
+    app.add_flag("--no-clip", no_clip, "Ablation: do not stop rays at the grid box");
+    app.add_flag("--no-skip-empty", no_skip_empty, "Ablation: fetch reference ranges of empty cells");
+    app.add_flag("--no-skip-facing-away", no_skip_facing, "Ablation: trace pixels facing away from the light");
+    app.add_flag("--no-specialize", no_specialize, "Ablation: always use the general two-level shader");
+    app.add_flag("--cost", rs.cost_counters, "Count cells visited and triangles tested per pixel");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        if (e.get_exit_code() == 0) return app.exit(e);
+        std::cerr << "error: " << e.what() << " (see --help)\n";
+        return 1;
+    }
+    try {
+        if (std::sscanf(size.c_str(), "%dx%d", &rs.width, &rs.height) != 2 || rs.width < 1 ||
+            rs.height < 1 || rs.width > 16384 || rs.height > 16384)
+            throw InputError(fmt::format("--size: '{}' is not WxH within 1..16384", size));
+        if (repeat < 1 || repeat > 10000) throw InputError("--repeat: must be 1..10000");
+        if (max_texture_size != 0 && max_texture_size < 64)
+            throw InputError(fmt::format("--max-texture-size: {} is below the minimum of 64", max_texture_size));
+        if (!light.empty() && !sun.empty()) throw InputError("--light and --sun: give one light, not both");
+        GridRequest req;
+        try {
+            req.method = parse_method(method);
+        } catch (const std::invalid_argument& e) {
+            throw InputError(fmt::format("--method: {}", e.what()));
+        }
+        req.budget = budget;
+        req.uniform_resolution = uniform_res;
+        rs.method = req.method;
+        rs.clip_to_grid = !no_clip;
+        rs.skip_empty_cells = !no_skip_empty;
+        rs.skip_facing_away = !no_skip_facing;
+        rs.specialize_variant = !no_specialize;
+        Backend be;
+        try {
+            be = parse_backend(backend);
+        } catch (const std::invalid_argument& e) {
+            throw InputError(fmt::format("--backend: {}", e.what()));
+        }
+        if (be == Backend::glfw) throw InputError("--backend: glfw opens a window; use gridshadow-view");
+
+        const PreparedScene prepared = prepare_scene(input, req);
+        const float aspect = static_cast<float>(rs.width) / static_cast<float>(rs.height);
+        rs.camera = frame_camera(prepared.casters, aspect);
+        if (!target.empty()) rs.camera.target = parse_vec3(target, "--target");
+        if (!eye.empty()) rs.camera.eye = parse_vec3(eye, "--eye");
+        rs.light = default_light(prepared.casters);
+        if (!light.empty()) rs.light = {false, parse_vec3(light, "--light")};
+        if (!sun.empty()) {
+            rs.light = {true, parse_vec3(sun, "--sun")};
+            if (rs.light.value == glm::vec3(0.0f)) throw InputError("--sun: the direction is zero");
+        }
+
+        ContextOptions co;
+        co.backend = be;
+        co.width = 16;
+        co.height = 16;
+        std::unique_ptr<GlContext> ctx;
+        try {
+            ctx = create_context(co);
+        } catch (const std::runtime_error& e) {
+            throw InputError(fmt::format("{}: {}", backend, e.what()));
+        }
+        TextureLimits limits = query_texture_limits();
+        if (max_texture_size > 0) limits = limits.capped(max_texture_size);
+        ShadowRenderer renderer(prepared.gs, limits, rs);
+        (void)renderer.render();  // warm-up: shader compilation and first-use costs
+        std::vector<double> ms;
+        for (int i = 0; i < repeat; ++i) ms.push_back(renderer.render());
+        std::vector<double> sorted = ms;
+        std::sort(sorted.begin(), sorted.end());
+        const double median = sorted[sorted.size() / 2];
+        const FrameImages frame = renderer.read_back(!dump.empty());
+        std::size_t lit = 0, shadowed = 0, facing = 0;
+        for (uint8_t s : frame.shadow) {
+            lit += s == 0;
+            shadowed += s == 1;
+            facing += s == 2;
+        }
+        try {
+            write_png(output, frame.rgba, frame.width, frame.height, 4);
+        } catch (const std::runtime_error& e) {
+            throw InputError(e.what());
+        }
+        if (!dump.empty()) write_frame_dump(dump, frame, prepared.gs.scene, rs, max_texture_size > 0 ? max_texture_size : limits.max_size);
+        if (json) {
+            nlohmann::json j;
+            j["method"] = method;
+            j["width"] = rs.width;
+            j["height"] = rs.height;
+            j["frame_ms"] = median;
+            j["frame_ms_samples"] = ms;
+            j["shadowed_pixels"] = shadowed;
+            j["lit_pixels"] = lit;
+            j["facing_away_pixels"] = facing;
+            j["texture_pages"] = renderer.texture_pages();
+            j["texture_bytes"] = renderer.texture_bytes();
+            j["backend"] = backend;
+            j["renderer"] = ctx->description();
+            const char* threads = std::getenv("LP_NUM_THREADS");
+            j["lp_num_threads"] = threads ? threads : "";
+            j["triangles"] = prepared.gs.scene.triangles.size();
+            j["coarse_resolution"] = {prepared.gs.grid.coarse.resolution.x, prepared.gs.grid.coarse.resolution.y,
+                                      prepared.gs.grid.coarse.resolution.z};
+            j["subgrids"] = prepared.gs.grid.subgrids.size();
+            j["build_seconds"] = prepared.build_seconds;
+            j["output"] = output;
+            std::cout << j.dump(2) << "\n";
+        } else {
+            std::cout << fmt::format("{}: {}x{} {} on {}: {:.2f} ms/frame, {} lit, {} shadowed, {} facing away\n",
+                                     output, rs.width, rs.height, method, ctx->description(), median, lit,
+                                     shadowed, facing);
+        }
+    } catch (const InputError& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return 1;
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << input << ": " << e.what() << "\n";
+        return 1;
+    }
+    return 0;
+}
