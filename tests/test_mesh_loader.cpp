@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -20,8 +22,8 @@
 #include "mesh_loader.hpp"
 
 namespace glm {
-// Readable failures for triangle comparisons.
-void PrintTo(const vec3& v, std::ostream* os) {
+// Readable failures for triangle comparisons (static: the test binary holds other test files).
+static void PrintTo(const vec3& v, std::ostream* os) {
     *os << "(" << v.x << ", " << v.y << ", " << v.z << ")";
 }
 }  // namespace glm

@@ -102,9 +102,9 @@ std::vector<Candidate> candidate_displays(std::vector<std::string>& failures) {
                                 ? query_device_string(devices[i], EGL_DRM_DEVICE_FILE_EXT)
                                 : nullptr;
                         if (file != nullptr)
-                            name += fmt::format(" {}", file);
+                            name += fmt::format(" [{}]", file);
                         else if (has_extension(extensions, "EGL_MESA_device_software"))
-                            name += " (software)";
+                            name += " [software]";
                     }
                     EGLDisplay display =
                         get_platform_display(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
@@ -139,7 +139,8 @@ class EglContext final : public GlContext {
 public:
     explicit EglContext(const ContextOptions&) : GlContext(Backend::egl) {
         std::vector<std::string> failures;
-        for (const Candidate& candidate : candidate_displays(failures)) {
+        const std::vector<Candidate> candidates = candidate_displays(failures);
+        for (const Candidate& candidate : candidates) {
             std::string failure = open(candidate.display);
             if (failure.empty()) {
                 try {
@@ -155,8 +156,9 @@ public:
         std::string reasons;
         for (const std::string& failure : failures)
             reasons += (reasons.empty() ? "" : "; ") + failure;
-        throw std::runtime_error(fmt::format("EGL: no usable display ({})",
-                                             reasons.empty() ? "none found" : reasons));
+        // Without any display glvnd found no EGL driver at all.
+        throw std::runtime_error(fmt::format(
+            "EGL: {} ({})", candidates.empty() ? "no device found" : "no usable display", reasons));
     }
 
     ~EglContext() override { close(); }

@@ -12,10 +12,12 @@ target_link_libraries(gridshadow_gl_tests PRIVATE
 
 include(GoogleTest)
 # Mesa would otherwise fill ~/.cache/mesa_shader_cache; two llvmpipe threads match the shared
-# two-core machines.
-set(gl_test_environment
-  "MESA_SHADER_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mesa_shader_cache"
-  "LP_NUM_THREADS=2")
+# two-core machines. Each property holds one value: gtest_discover_tests splits list-valued
+# properties on ';' (escapes do not survive), so the second variable goes through
+# ENVIRONMENT_MODIFICATION.
 gtest_discover_tests(gridshadow_gl_tests
   DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "${gl_test_environment}" LABELS gl)
+  PROPERTIES
+    ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mesa_shader_cache"
+    ENVIRONMENT_MODIFICATION "LP_NUM_THREADS=set:2"
+    LABELS gl)

@@ -78,6 +78,29 @@ TEST(OsmesaContext, IsCore4xAndDescribesItself) {
     std::printf("OSMesa: %s\n", description.c_str());
 }
 
+TEST(GlCheck, NamesTheErrorAndDrainsIt) {
+    test::osmesa_context();
+    EXPECT_NO_THROW(gl_check("clean state"));
+    glEnable(0xffff);  // not a capability: GL_INVALID_ENUM
+    try {
+        gl_check("enable bogus cap");
+        FAIL() << "expected std::runtime_error";
+    } catch (const std::runtime_error& e) {
+        EXPECT_STREQ(e.what(), "enable bogus cap: GL_INVALID_ENUM");
+    }
+    EXPECT_NO_THROW(gl_check("drained"));
+    EXPECT_EQ(gl_error_name(0x1234), "GL error 0x1234");
+}
+
+TEST(GlCheck, DebugOutputInstallsOnCoreContexts) {
+    test::osmesa_context();
+    EXPECT_TRUE(install_gl_debug_output());
+    EXPECT_TRUE(glIsEnabled(GL_DEBUG_OUTPUT));
+    // Keep the shared context quiet for the tests after this one.
+    glDisable(GL_DEBUG_OUTPUT);
+    EXPECT_NO_THROW(gl_check("debug output"));
+}
+
 TEST(OsmesaContext, RejectsNonPositiveSize) {
     ContextOptions options;
     options.width = 0;

@@ -121,8 +121,7 @@ TEST(Npy, IntAndByteArraysUseTheirDtypesAndShapes) {
 }
 
 TEST(Npy, HeaderPaddingHoldsForManyShapes) {
-    // Each extra axis lengthens the dict by 3 characters, so 0..29 axes hit every padding case
-    // modulo 64 at least once.
+    // Each axis lengthens the dict by 3 characters, so 0..29 axes need 30 different paddings.
     for (std::size_t axes = 0; axes < 30; ++axes) {
         const std::vector<std::uint8_t> one(1);
         const std::vector<std::size_t> ones(axes, 1);
