@@ -20,6 +20,7 @@ add_subdirectory(gl)
 # fmt only; the shaders are embedded so the tools run from any directory (DESIGN §6).
 add_library(gridshadow_runtime STATIC
   scene_textures.cpp
+  segment_tracer.cpp
   shadow_renderer.cpp
   view.cpp
 )

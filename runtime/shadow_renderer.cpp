@@ -24,9 +24,12 @@ namespace {
 constexpr int kSceneTextureUnit = 4;  // units 0..3: G-buffer and shadow map
 
 glm::mat4 light_clip_from_world(const Light& light, const SceneGeometry& scene) {
+    // Fitted to the casters: only they are in the map, and a tight depth range keeps the bias
+    // meaningful. Receivers beyond the far plane still compare against it (see shade.frag).
     glm::vec3 lo(INFINITY), hi(-INFINITY);
     for (std::size_t i = 0; i < scene.triangles.size(); ++i)
-        for (const glm::vec3& v : scene.triangles[i]) {
+        if (scene.caster[i])
+            for (const glm::vec3& v : scene.triangles[i]) {
             lo = glm::min(lo, v);
             hi = glm::max(hi, v);
         }

@@ -51,8 +51,10 @@ void main() {
 #if GS_METHOD_SHADOWMAP
         vec4 q = u_light_clip_from_world * vec4(p, 1.0);
         vec3 s = q.xyz / q.w * 0.5 + 0.5;
-        bool inside = all(greaterThanEqual(s, vec3(0.0))) && all(lessThanEqual(s, vec3(1.0)));
-        bool blocked = inside && s.z - u_shadow_bias > texture(u_shadow_map, s.xy).x;
+        // Outside the map's footprint nothing casts; beyond its far plane a point is behind
+        // every caster the map holds, so it compares at depth 1.
+        bool inside = q.w > 0.0 && all(greaterThanEqual(s.xy, vec2(0.0))) && all(lessThanEqual(s.xy, vec2(1.0)));
+        bool blocked = inside && min(s.z, 1.0) - u_shadow_bias > texture(u_shadow_map, s.xy).x;
         shadow = cos_theta <= 0.0 ? 2u : (blocked ? 1u : 0u);
 #else
         vec3 o = offset_ray_origin(p, n);

@@ -21,3 +21,10 @@ include(GoogleTest)
 gtest_discover_tests(gridshadow_unit_tests DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(gl)
+
+# OSMesa image tests of the runtime (CPU-only, llvmpipe).
+add_executable(gridshadow_render_tests test_render.cpp grid_reference.cpp)
+target_link_libraries(gridshadow_render_tests PRIVATE gridshadow_tools GTest::gtest_main gridshadow_warnings)
+target_compile_definitions(gridshadow_render_tests PRIVATE GRIDSHADOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(gridshadow_render_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")

@@ -1,5 +1,7 @@
 #include "grid_reference.hpp"
 
+#include "cpu_traverse.hpp"
+
 #include <algorithm>
 
 #include <fmt/format.h>
@@ -145,6 +147,60 @@ std::vector<Triangle> adversarial_triangles(std::mt19937& rng, const GridLevel& 
     // huge: across the whole level
     add({lo, glm::vec3(hi.x, lo.y, hi.z), glm::vec3(lo.x, hi.y, 0.5f * (lo.z + hi.z))});
     add({glm::vec3(hi.x, hi.y, lo.z), glm::vec3(lo.x, 0.3f * (lo.y + hi.y), hi.z), hi});
+    return out;
+}
+
+// Segments that stress the walk: random, axis-parallel, starting exactly on cell planes and
+// corners, ending inside cells, and from surface points of the scene towards lights.
+std::vector<ShadowRay> stress_segments(const GridScene& gs, std::size_t n, uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    const GridLevel& c = gs.grid.coarse;
+    const glm::vec3 lo = c.origin, hi = cell_min_corner(c, c.resolution);
+    const glm::vec3 ext = hi - lo;
+    auto point = [&](float pad) { return lo - pad * ext + (1.0f + 2.0f * pad) * ext * glm::vec3(u(rng), u(rng), u(rng)); };
+    std::uniform_int_distribution<int> kind(0, 5);
+    std::vector<ShadowRay> out;
+    while (out.size() < n) {
+        ShadowRay r;
+        glm::vec3 a = point(0.2f), b = point(0.2f);
+        switch (kind(rng)) {
+            case 0: break;
+            case 1: {  // axis-parallel
+                const int ax = static_cast<int>(rng() % 3);
+                b = a;
+                b[ax] = point(0.2f)[ax];
+                break;
+            }
+            case 2: {  // start on a coarse cell corner
+                for (int ax = 0; ax < 3; ++ax) a[ax] = cell_min_corner(c, glm::ivec3(static_cast<int>(rng() % (c.resolution[ax] + 1))))[ax];
+                break;
+            }
+            case 3: {  // two axes fixed on cell planes: runs along a cell edge line
+                const int ax = static_cast<int>(rng() % 3);
+                for (int k = 0; k < 3; ++k) {
+                    if (k == ax) continue;
+                    a[k] = b[k] = cell_min_corner(c, glm::ivec3(static_cast<int>(rng() % (c.resolution[k] + 1))))[k];
+                }
+                break;
+            }
+            case 4: {  // from a point on a caster towards a light above
+                const std::size_t t = rng() % gs.scene.triangles.size();
+                const Triangle& tri = gs.scene.triangles[t];
+                float w0 = u(rng), w1 = u(rng);
+                if (w0 + w1 > 1.0f) { w0 = 1.0f - w0; w1 = 1.0f - w1; }
+                a = tri[0] + w0 * (tri[1] - tri[0]) + w1 * (tri[2] - tri[0]);
+                b = glm::vec3(lo.x + ext.x * u(rng), lo.y + ext.y * u(rng), hi.z + ext.z * 2.0f * u(rng));
+                r.exclude = static_cast<int>(t);
+                break;
+            }
+            default: b = a + (b - a) * 0.05f;  // short segments ending inside a cell
+        }
+        r.origin = a;
+        r.dir = b - a;
+        if (r.dir == glm::vec3(0.0f)) continue;
+        out.push_back(r);
+    }
     return out;
 }
 

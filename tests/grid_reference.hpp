@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "cpu_traverse.hpp"
 #include "grid.hpp"
 
 namespace gridshadow::test {
@@ -32,6 +33,10 @@ struct ReferenceDiff {
 [[nodiscard]] std::vector<Triangle> adversarial_triangles(std::mt19937& rng, const GridLevel& level,
                                                           std::size_t n_each, glm::vec3 lo,
                                                           glm::vec3 hi);
+
+/// Shadow segments that stress a grid walk: random, axis-parallel, starting on cell corners,
+/// running along cell edge lines, short ones, and from caster surface points upwards.
+[[nodiscard]] std::vector<ShadowRay> stress_segments(const GridScene& gs, std::size_t n, uint32_t seed);
 
 /// A scene of casters from a triangle list.
 [[nodiscard]] SceneGeometry caster_scene(std::vector<Triangle> tris);

@@ -28,60 +28,6 @@ GridScene teapot_grid(const BuildOptions& opt) {
     return {scene.geometry, build_grid(scene.geometry, opt, report)};
 }
 
-// Segments that stress the walk: random, axis-parallel, starting exactly on cell planes and
-// corners, ending inside cells, and from surface points of the scene towards lights.
-std::vector<ShadowRay> segments(const GridScene& gs, std::size_t n, uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> u(0.0f, 1.0f);
-    const GridLevel& c = gs.grid.coarse;
-    const glm::vec3 lo = c.origin, hi = cell_min_corner(c, c.resolution);
-    const glm::vec3 ext = hi - lo;
-    auto point = [&](float pad) { return lo - pad * ext + (1.0f + 2.0f * pad) * ext * glm::vec3(u(rng), u(rng), u(rng)); };
-    std::uniform_int_distribution<int> kind(0, 5);
-    std::vector<ShadowRay> out;
-    while (out.size() < n) {
-        ShadowRay r;
-        glm::vec3 a = point(0.2f), b = point(0.2f);
-        switch (kind(rng)) {
-            case 0: break;
-            case 1: {  // axis-parallel
-                const int ax = static_cast<int>(rng() % 3);
-                b = a;
-                b[ax] = point(0.2f)[ax];
-                break;
-            }
-            case 2: {  // start on a coarse cell corner
-                for (int ax = 0; ax < 3; ++ax) a[ax] = cell_min_corner(c, glm::ivec3(static_cast<int>(rng() % (c.resolution[ax] + 1))))[ax];
-                break;
-            }
-            case 3: {  // two axes fixed on cell planes: runs along a cell edge line
-                const int ax = static_cast<int>(rng() % 3);
-                for (int k = 0; k < 3; ++k) {
-                    if (k == ax) continue;
-                    a[k] = b[k] = cell_min_corner(c, glm::ivec3(static_cast<int>(rng() % (c.resolution[k] + 1))))[k];
-                }
-                break;
-            }
-            case 4: {  // from a point on a caster towards a light above
-                const std::size_t t = rng() % gs.scene.triangles.size();
-                const Triangle& tri = gs.scene.triangles[t];
-                float w0 = u(rng), w1 = u(rng);
-                if (w0 + w1 > 1.0f) { w0 = 1.0f - w0; w1 = 1.0f - w1; }
-                a = tri[0] + w0 * (tri[1] - tri[0]) + w1 * (tri[2] - tri[0]);
-                b = glm::vec3(lo.x + ext.x * u(rng), lo.y + ext.y * u(rng), hi.z + ext.z * 2.0f * u(rng));
-                r.exclude = static_cast<int>(t);
-                break;
-            }
-            default: b = a + (b - a) * 0.05f;  // short segments ending inside a cell
-        }
-        r.origin = a;
-        r.dir = b - a;
-        if (r.dir == glm::vec3(0.0f)) continue;
-        out.push_back(r);
-    }
-    return out;
-}
-
 // The visited pieces are contiguous in t and each lies in its cell's box enlarged by the level's
 // margin (checked in double at both ends: the boxes are convex).
 void expect_covering(const GridScene& gs, const ShadowRay& r, const std::vector<VisitedCell>& v,
@@ -123,7 +69,7 @@ TEST(CpuTraverse, GridWalkFindsExactlyWhatBruteForceFinds) {
     for (const Case& c : cases()) {
         SCOPED_TRACE(c.name);
         const GridScene gs = teapot_grid(c.opt);
-        const auto rays = segments(gs, 4000, 5);
+        const auto rays = test::stress_segments(gs, 4000, 5);
         int hits = 0;
         for (std::size_t i = 0; i < rays.size(); ++i) {
             const bool expect = brute_force(gs, rays[i]);
@@ -142,7 +88,7 @@ TEST(CpuTraverse, SkipSwitchesDoNotChangeAnswers) {
     BuildOptions opt;
     opt.budget = 16;
     const GridScene gs = teapot_grid(opt);
-    const auto rays = segments(gs, 1500, 9);
+    const auto rays = test::stress_segments(gs, 1500, 9);
     for (std::size_t i = 0; i < rays.size(); ++i) {
         const bool ref = trace_shadow_ray_cpu(gs, rays[i]);
         for (int mask = 0; mask < 4; ++mask) {
@@ -159,7 +105,7 @@ TEST(CpuTraverse, DisablingTheFineLevelIsCaught) {
     BuildOptions opt;
     opt.budget = 8;
     const GridScene gs = teapot_grid(opt);
-    const auto rays = segments(gs, 2000, 3);
+    const auto rays = test::stress_segments(gs, 2000, 3);
     int wrong = 0;
     TraceSwitches no_fine;
     no_fine.use_fine = false;

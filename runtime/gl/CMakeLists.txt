@@ -34,7 +34,6 @@ add_library(gridshadow_glad STATIC ${glad_dir}/src/gl.c)
 set_target_properties(gridshadow_glad PROPERTIES LINKER_LANGUAGE C POSITION_INDEPENDENT_CODE ON)
 # SYSTEM: users see glad's header but not its warnings.
 target_include_directories(gridshadow_glad SYSTEM PUBLIC ${glad_dir}/include)
-target_link_libraries(gridshadow_glad PUBLIC ${CMAKE_DL_LIBS})
 
 # --- the runtime GL library -------------------------------------------------------------------
 add_library(gridshadow_gl STATIC

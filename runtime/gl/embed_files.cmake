@@ -50,6 +50,7 @@ function(gridshadow_embed_files target)
     list(APPEND absolute_files ${absolute})
   endforeach()
 
+  list(JOIN names ", " names_text)
   set(header ${CMAKE_CURRENT_BINARY_DIR}/${arg_BASENAME}.hpp)
   set(source ${CMAKE_CURRENT_BINARY_DIR}/${arg_BASENAME}.cpp)
   # Files travel as trailing arguments (CMAKE_ARGV<n>) so paths with ';' need no escaping.
@@ -58,7 +59,7 @@ function(gridshadow_embed_files target)
     COMMAND ${CMAKE_COMMAND} -DHEADER=${header} -DSOURCE=${source} -DNAMESPACE=${arg_NAMESPACE}
             -P ${GRIDSHADOW_EMBED_FILES_SCRIPT} ${absolute_files}
     DEPENDS ${absolute_files} ${GRIDSHADOW_EMBED_FILES_SCRIPT}
-    COMMENT "Embedding ${names} into ${arg_BASENAME}.cpp"
+    COMMENT "Embedding ${names_text} into ${arg_BASENAME}.cpp"
     VERBATIM)
   target_sources(${target} PRIVATE ${source} ${header})
   target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,6 +1,7 @@
 #include "shader_program.hpp"
 
 #include <charconv>
+#include <optional>
 #include <regex>
 #include <stdexcept>
 #include <utility>
@@ -40,12 +41,34 @@ std::pair<std::size_t, int> find_version_line(std::string_view text) {
     return {std::string_view::npos, 0};
 }
 
-std::string source_name(std::string_view number, std::span<const std::string> names) {
-    std::size_t index = 0;
-    const auto [end, error] = std::from_chars(number.data(), number.data() + number.size(), index);
-    if (error == std::errc{} && end == number.data() + number.size() && index < names.size())
-        return names[index];
-    return fmt::format("<source {}>", number);
+std::optional<long> parse_number(std::string_view text) {
+    long value = 0;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (error != std::errc{} || end != text.data() + text.size()) return std::nullopt;
+    return value;
+}
+
+/// "name:line" for a reported source-string number and line (see shader_line_stride).
+std::string location(std::string_view source, std::string_view line,
+                     std::span<const std::string> names) {
+    const std::optional<long> reported_source = parse_number(source);
+    const std::optional<long> reported_line = parse_number(line);
+    if (!reported_source || !reported_line) return fmt::format("{}:{}", source, line);
+    long index = *reported_source;
+    long local_line = *reported_line;
+    if (*reported_line >= shader_line_stride) {
+        index = *reported_line / shader_line_stride;
+        local_line = *reported_line % shader_line_stride;
+    }
+    if (index >= 0 && static_cast<std::size_t>(index) < names.size())
+        return fmt::format("{}:{}", names[static_cast<std::size_t>(index)], local_line);
+    return fmt::format("<source {}>:{}", index, local_line);
+}
+
+std::size_t count_lines(std::string_view text) {
+    std::size_t lines = 0;
+    for (const char c : text) lines += c == '\n';
+    return lines + (!text.empty() && text.back() != '\n');
 }
 
 const char* stage_name(GLenum stage) {
@@ -109,13 +132,25 @@ AssembledShader assemble_shader(std::span<const ShaderSource> sources, std::stri
             fmt::format("{}: no #version line (the first source of a stage must have one)",
                         sources[0].name));
 
+    for (const ShaderSource& source : sources)
+        if (count_lines(source.text) >= static_cast<std::size_t>(shader_line_stride))
+            throw std::invalid_argument(fmt::format("{}: {} lines or more are not supported",
+                                                    source.name, shader_line_stride));
+    if (count_lines(defines) >= static_cast<std::size_t>(shader_line_stride))
+        throw std::invalid_argument("shader defines: too many lines");
+
+    // Source S is numbered from S * stride + 1: see shader_line_stride.
+    auto line_directive = [](std::size_t source) {
+        return fmt::format("#line {} {}\n", static_cast<long>(source) * shader_line_stride + 1,
+                           source);
+    };
     AssembledShader out;
     for (const ShaderSource& source : sources) out.source_names.push_back(source.name);
     // Source-string 0 is where the compiler starts counting, so the first source keeps its
     // own lines up to #version without any directive in front (nothing may precede #version).
     append_line_terminated(out.text, first.substr(0, version_end));
     if (!defines.empty()) {
-        out.text += fmt::format("#line 1 {}\n", sources.size());
+        out.text += line_directive(sources.size());
         out.source_names.emplace_back("<defines>");
         append_line_terminated(out.text, defines);
     }
@@ -123,7 +158,7 @@ AssembledShader assemble_shader(std::span<const ShaderSource> sources, std::stri
     out.text += fmt::format("#line {} 0\n", version_line + 1);
     if (version_end < first.size()) append_line_terminated(out.text, first.substr(version_end + 1));
     for (std::size_t i = 1; i < sources.size(); ++i) {
-        out.text += fmt::format("#line 1 {}\n", i);
+        out.text += line_directive(i);
         append_line_terminated(out.text, sources[i].text);
     }
     return out;
@@ -143,14 +178,13 @@ std::string map_shader_log(std::string_view log, std::span<const std::string> so
         const std::string line(log.substr(start, end - start));
         std::smatch m;
         if (std::regex_match(line, m, mesa))
-            out += fmt::format("{}:{}:{}: {}", source_name(m.str(1), source_names), m.str(2),
-                               m.str(3), m.str(4));
+            out += fmt::format("{}:{}: {}", location(m.str(1), m.str(2), source_names), m.str(3),
+                               m.str(4));
         else if (std::regex_match(line, m, nvidia))
-            out += fmt::format("{}:{}: {}", source_name(m.str(1), source_names), m.str(2),
-                               m.str(3));
+            out += fmt::format("{}: {}", location(m.str(1), m.str(2), source_names), m.str(3));
         else if (std::regex_match(line, m, khronos))
-            out += fmt::format("{}: {}:{}: {}", m.str(1), source_name(m.str(2), source_names),
-                               m.str(3), m.str(4));
+            out += fmt::format("{}: {}: {}", m.str(1), location(m.str(2), m.str(3), source_names),
+                               m.str(4));
         else
             out += line;
         if (end == log.size()) break;

@@ -18,8 +18,15 @@ struct ShaderSource {
     std::string text;
 };
 
+/// Line numbers of source S start at S * shader_line_stride + 1 in the assembled text. The
+/// source-string number of `#line N S` alone is not enough: Mesa 22 reports source 0 for
+/// errors in multi-token expressions (bison's default location rule drops it), while line
+/// numbers survive everywhere. So a line number >= the stride names its source by itself.
+inline constexpr long shader_line_stride = 100000;
+
 /// One stage's text as handed to the compiler, and the names behind its GLSL source-string
-/// numbers: `#line N S` directives make the driver report line N of source_names[S].
+/// numbers: `#line S*stride+1 S` directives before each piece make the driver report
+/// source-string S and line S*stride + n for line n of source_names[S].
 struct AssembledShader {
     std::string text;
     std::vector<std::string> source_names;
@@ -28,14 +35,17 @@ struct AssembledShader {
 /// Concatenates `sources` into one stage. The first source must contain the `#version` line
 /// (only comments and blank lines may precede it); `defines` (whole lines, e.g.
 /// "#define GS_FINE_LEVEL 1\n") is inserted right after it and reported as "<defines>".
-/// Throws std::invalid_argument if `sources` is empty or the first has no `#version`.
+/// Throws std::invalid_argument if `sources` is empty, the first has no `#version`, or a
+/// piece has shader_line_stride lines or more.
 [[nodiscard]] AssembledShader assemble_shader(std::span<const ShaderSource> sources,
                                               std::string_view defines);
 
-/// Rewrites a compile log so locations name the original files: Mesa's "0:12(5): error: ..."
-/// becomes "traverse.glsl:12:5: error: ...", NVIDIA's "0(12) : error C1008: ..." becomes
-/// "traverse.glsl:12: error C1008: ..." and AMD/Intel's "ERROR: 0:12: ..." becomes
-/// "ERROR: traverse.glsl:12: ...". Other lines pass through unchanged.
+/// Rewrites a compile log so locations name the original files: Mesa's "1:100012(5): error:
+/// ..." becomes "traverse.glsl:12:5: error: ...", NVIDIA's "1(100012) : error C1008: ..."
+/// becomes "traverse.glsl:12: error C1008: ..." and AMD/Intel's "ERROR: 1:100012: ..." becomes
+/// "ERROR: traverse.glsl:12: ..." (for source_names[1] == "traverse.glsl"). A line number of
+/// at least shader_line_stride decides the source over the reported source number (see
+/// above). Other lines pass through unchanged.
 [[nodiscard]] std::string map_shader_log(std::string_view log,
                                          std::span<const std::string> source_names);
 

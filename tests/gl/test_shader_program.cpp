@@ -1,7 +1,6 @@
 #include <glad/gl.h>
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -46,9 +45,9 @@ TEST(AssembleShader, InjectsDefinesAfterVersionAndNumbersSources) {
     EXPECT_EQ(assembled.source_names[1], "broken.glsl");
     EXPECT_EQ(assembled.source_names[2], "<defines>");
     const std::string& text = assembled.text;
-    EXPECT_EQ(text.rfind("// test prelude\n#version 330 core\n#line 1 2\n#define GS_SCALE", 0), 0u)
+    EXPECT_EQ(text.rfind("// test prelude\n#version 330 core\n#line 200001 2\n#define GS_SCALE", 0), 0u)
         << text;
-    EXPECT_NE(text.find("#line 3 0\n#line 1 1\nout vec4 color;"), std::string::npos) << text;
+    EXPECT_NE(text.find("#line 3 0\n#line 100001 1\nout vec4 color;"), std::string::npos) << text;
 }
 
 TEST(AssembleShader, RequiresVersionInFirstSource) {
@@ -67,6 +66,10 @@ TEST(MapShaderLog, RewritesMesaNvidiaAndAmdLocations) {
               "ERROR: b.glsl:3: 'x' : undeclared identifier");
     EXPECT_EQ(map_shader_log("9:1(1): error: x\nplain line", names),
               "<source 9>:1:1: error: x\nplain line");
+    // Mesa reports source 0 for some errors in other sources; the line number decides.
+    EXPECT_EQ(map_shader_log("0:100003(22): error: y", names), "b.glsl:3:22: error: y");
+    EXPECT_EQ(map_shader_log("1(100004) : error C0000: z", names), "b.glsl:4: error C0000: z");
+    EXPECT_EQ(map_shader_log("ERROR: 0:100002: w", names), "ERROR: b.glsl:2: w");
 }
 
 TEST(ShaderProgram, CompileErrorNamesFileAndLineOfSecondSource) {
@@ -80,8 +83,8 @@ TEST(ShaderProgram, CompileErrorNamesFileAndLineOfSecondSource) {
     EXPECT_NE(message.find("broken_test"), std::string::npos) << message;
     EXPECT_NE(message.find("fragment"), std::string::npos) << message;
     EXPECT_NE(message.find("broken.glsl:3:"), std::string::npos) << message;
+    EXPECT_EQ(message.find("prelude.glsl:"), std::string::npos) << message;
     EXPECT_NE(message.find("undeclared_thing"), std::string::npos) << message;
-    std::printf("%s\n", message.c_str());
     EXPECT_NO_THROW(gl_check("after a failed compile"));
 }
 

@@ -1,0 +1,32 @@
+#pragma once
+// Traces arbitrary shadow segments on the GPU with the product's traversal shaders (one segment
+// per pixel of an offscreen target), for tests against the CPU mirror and for benchmarks.
+
+#include <memory>
+#include <vector>
+
+#include "cpu_traverse.hpp"
+#include "grid.hpp"
+#include "texture_layout.hpp"
+
+namespace gridshadow {
+
+class SegmentTracer {
+public:
+    /// Needs a current GL context.
+    SegmentTracer(const GridScene& gs, const TextureLimits& limits);
+    ~SegmentTracer();
+    SegmentTracer(const SegmentTracer&) = delete;
+    SegmentTracer& operator=(const SegmentTracer&) = delete;
+
+    /// 1 where the segment is blocked, 0 where not, in input order.
+    [[nodiscard]] std::vector<uint8_t> trace(const std::vector<ShadowRay>& rays);
+    /// GPU milliseconds of the last trace() (timer query).
+    [[nodiscard]] double last_ms() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace gridshadow

@@ -1,0 +1,195 @@
+// Offscreen (OSMesa) tests of the GLSL runtime: the GPU traversal equals the CPU mirror on
+// thousands of segments, exact methods and texture limits agree pixel for pixel, and the
+// teapot's shadow lies where the light puts it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "gl_context.hpp"
+#include "grid_reference.hpp"
+#include "render_inputs.hpp"
+#include "scene_textures.hpp"
+#include "segment_tracer.hpp"
+#include "shadow_renderer.hpp"
+
+namespace gridshadow {
+namespace {
+
+const std::string kTeapot = std::string(GRIDSHADOW_SOURCE_DIR) + "/meshes/teapot.obj";
+const std::string kFiveCubes = std::string(GRIDSHADOW_SOURCE_DIR) + "/meshes/five_cubes.json";
+
+class Render : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() { context_ = create_context({}); }
+    static void TearDownTestSuite() { context_.reset(); }
+    static TextureLimits limits(int max_texture_size) {
+        const TextureLimits l = query_texture_limits();
+        return max_texture_size ? l.capped(max_texture_size) : l;
+    }
+    static inline std::unique_ptr<GlContext> context_;
+};
+
+PreparedScene prepared(const std::string& input, Method method, std::optional<uint32_t> budget = {},
+                       int uniform_res = 20) {
+    GridRequest r;
+    r.method = method;
+    r.budget = budget;
+    r.uniform_resolution = uniform_res;
+    return prepare_scene(input, r);
+}
+
+FrameImages render(const PreparedScene& p, Method method, int size, int max_texture_size,
+                   std::optional<Light> light = {}, bool positions = false,
+                   void (*tweak)(RenderSettings&) = nullptr) {
+    RenderSettings rs;
+    rs.width = rs.height = size;
+    rs.method = method;
+    rs.camera = frame_camera(p.casters, 1.0f);
+    rs.light = light ? *light : default_light(p.casters);
+    if (tweak) tweak(rs);
+    const TextureLimits l = max_texture_size ? query_texture_limits().capped(max_texture_size)
+                                             : query_texture_limits();
+    ShadowRenderer r(p.gs, l, rs);
+    (void)r.render();
+    return r.read_back(positions);
+}
+
+std::size_t count(const std::vector<uint8_t>& v, uint8_t value) {
+    return static_cast<std::size_t>(std::count(v.begin(), v.end(), value));
+}
+
+TEST_F(Render, GpuTraversalEqualsCpuMirrorOnSegments) {
+    struct Case {
+        Method method;
+        std::optional<uint32_t> budget;
+        int max_texture_size;
+    };
+    for (const Case& c : {Case{Method::twolevel, 8u, 0}, Case{Method::twolevel, 8u, 64},
+                          Case{Method::twolevel, 32u, 0}, Case{Method::uniform, {}, 64},
+                          Case{Method::brute, {}, 0}}) {
+        SCOPED_TRACE(::testing::Message() << method_name(c.method) << " budget "
+                                          << (c.budget ? *c.budget : 0) << " max " << c.max_texture_size);
+        const PreparedScene p = prepared(kTeapot, c.method, c.budget);
+        const auto rays = test::stress_segments(p.gs, c.method == Method::brute ? 3000 : 20000, 17);
+        SegmentTracer gpu(p.gs, limits(c.max_texture_size));
+        const std::vector<uint8_t> got = gpu.trace(rays);
+        ASSERT_EQ(got.size(), rays.size());
+        std::size_t blocked = 0, differ = 0;
+        for (std::size_t i = 0; i < rays.size(); ++i) {
+            const bool cpu = trace_shadow_ray_cpu(p.gs, rays[i]);
+            blocked += cpu;
+            if (got[i] != (cpu ? 1 : 0) && differ++ < 5)
+                ADD_FAILURE() << "segment " << i << ": gpu " << int(got[i]) << " cpu " << cpu;
+        }
+        EXPECT_EQ(differ, 0u);
+        EXPECT_GT(blocked, rays.size() / 20);
+    }
+}
+
+TEST_F(Render, ExactMethodsAndTextureLimitsAgreePixelForPixel) {
+    for (const std::string& input : {kTeapot, kFiveCubes}) {
+        for (std::optional<Light> light : {std::optional<Light>{}, std::optional<Light>{Light{true, glm::vec3(-0.4f, 0.7f, 1.0f)}}}) {
+            SCOPED_TRACE(::testing::Message() << input << (light ? " sun" : " point"));
+            const FrameImages ref = render(prepared(input, Method::twolevel), Method::twolevel, 160, 0, light);
+            const FrameImages small = render(prepared(input, Method::twolevel), Method::twolevel, 160, 64, light);
+            const FrameImages uni = render(prepared(input, Method::uniform), Method::uniform, 160, 0, light);
+            const FrameImages brute = render(prepared(input, Method::brute), Method::brute, 160, 64, light);
+            EXPECT_GT(count(ref.shadow, 1), 200u);
+            EXPECT_GT(count(ref.shadow, 0), 2000u);
+            EXPECT_EQ(ref.triangle, small.triangle);
+            EXPECT_EQ(ref.shadow, small.shadow) << "max-texture-size 64 changed the shadow";
+            EXPECT_EQ(ref.shadow, uni.shadow) << "uniform differs from twolevel";
+            EXPECT_EQ(ref.shadow, brute.shadow) << "brute differs from twolevel";
+        }
+    }
+}
+
+TEST_F(Render, SkipSwitchesDoNotChangeTheShadow) {
+    const PreparedScene p = prepared(kTeapot, Method::twolevel, 8u);
+    const FrameImages ref = render(p, Method::twolevel, 128, 0);
+    for (auto tweak : {+[](RenderSettings& s) { s.clip_to_grid = false; },
+                       +[](RenderSettings& s) { s.skip_empty_cells = false; },
+                       +[](RenderSettings& s) { s.skip_facing_away = false; },
+                       +[](RenderSettings& s) { s.specialize_variant = false; }}) {
+        EXPECT_EQ(render(p, Method::twolevel, 128, 0, {}, false, tweak).shadow, ref.shadow);
+    }
+    // The unspecialised shader walks a one-cell grid as a grid: still the same answer.
+    const PreparedScene one = prepared(kTeapot, Method::brute);
+    EXPECT_EQ(render(one, Method::brute, 96, 0, {}, false, +[](RenderSettings& s) { s.specialize_variant = false; }).shadow,
+              render(one, Method::brute, 96, 0).shadow);
+}
+
+// A light above and to the side puts the teapot's shadow on the ground: shadowed ground points see the
+// light through the teapot's box, and ground points whose light path crosses the solid middle
+// of the body are shadowed.
+TEST_F(Render, TeapotShadowLiesWhereTheLightSays) {
+    const PreparedScene p = prepared(kTeapot, Method::twolevel);
+    const Light light{false, glm::vec3(-5.0f, 0.5f, 4.0f)};
+    const FrameImages f = render(p, Method::twolevel, 256, 0, light, true);
+    const auto first_ground = static_cast<int32_t>(p.gs.scene.triangles.size() - 2);
+    auto crosses = [&](glm::vec3 a, glm::vec3 lo, glm::vec3 hi) {  // segment a -> light vs box
+        double t0 = 0.0, t1 = 1.0;
+        for (int k = 0; k < 3; ++k) {
+            const double d = static_cast<double>(light.value[k]) - a[k];
+            if (std::abs(d) < 1e-12) {
+                if (a[k] < lo[k] || a[k] > hi[k]) return false;
+                continue;
+            }
+            double ta = (lo[k] - a[k]) / d, tb = (hi[k] - a[k]) / d;
+            if (ta > tb) std::swap(ta, tb);
+            t0 = std::max(t0, ta);
+            t1 = std::min(t1, tb);
+        }
+        return t0 <= t1;
+    };
+    const glm::vec3 core_lo(-0.6f, -0.6f, 0.6f), core_hi(0.6f, 0.6f, 1.6f);  // inside the body
+    std::size_t ground_shadowed = 0, core_paths = 0;
+    for (std::size_t i = 0; i < f.shadow.size(); ++i) {
+        if (f.triangle[i] < first_ground) continue;
+        const glm::vec3 pos(f.position[3 * i], f.position[3 * i + 1], f.position[3 * i + 2]);
+        if (f.shadow[i] == 1) {
+            ++ground_shadowed;
+            EXPECT_TRUE(crosses(pos, p.casters.lo, p.casters.hi)) << "pixel " << i;
+        }
+        if (crosses(pos, core_lo, core_hi)) {
+            ++core_paths;
+            EXPECT_EQ(f.shadow[i], 1) << "pixel " << i << " sees the light through the teapot";
+        }
+    }
+    EXPECT_GT(ground_shadowed, 500u);
+    EXPECT_GT(core_paths, 200u);
+}
+
+TEST_F(Render, ShadowMapIsCloseButNotExact) {
+    const FrameImages exact = render(prepared(kTeapot, Method::twolevel), Method::twolevel, 160, 0);
+    const FrameImages map = render(prepared(kTeapot, Method::shadowmap), Method::shadowmap, 160, 0);
+    std::size_t agree = 0, traced = 0;
+    for (std::size_t i = 0; i < exact.shadow.size(); ++i) {
+        if (exact.shadow[i] > 1) continue;
+        ++traced;
+        agree += exact.shadow[i] == map.shadow[i];
+    }
+    EXPECT_GT(static_cast<double>(agree) / traced, 0.98);
+    EXPECT_EQ(exact.triangle, map.triangle);
+}
+
+TEST_F(Render, DumpValuesComeFromTheGpu) {
+    const PreparedScene p = prepared(kTeapot, Method::twolevel);
+    const FrameImages f = render(p, Method::twolevel, 64, 0, {}, true);
+    for (std::size_t i = 0; i < f.triangle.size(); ++i) {
+        if (f.triangle[i] < 0) {
+            EXPECT_EQ(f.shadow[i], 255);
+            EXPECT_TRUE(std::isnan(f.position[3 * i]));
+        } else {
+            EXPECT_LT(f.shadow[i], 3);
+            EXPECT_LT(f.triangle[i], static_cast<int32_t>(p.gs.scene.triangles.size()));
+        }
+    }
+    // Row 0 is the top: the camera looks down on the ground, so the bottom rows hit geometry
+    // and the top row of this framing shows sky at its corners.
+    EXPECT_GE(f.triangle[static_cast<std::size_t>(63 * 64 + 32)], 0);
+}
+
+}  // namespace
+}  // namespace gridshadow
