@@ -39,7 +39,8 @@ public:
             if (context_ != nullptr) break;
         }
         if (context_ == nullptr)
-            throw std::runtime_error("OSMesa: cannot create a core context (tried 4.5 down to 3.3)");
+            throw std::runtime_error(
+                "OSMesa: cannot create a core context (tried 4.5 down to 3.3)");
         // The default framebuffer is this buffer. Rendering normally goes into our own FBOs,
         // but a full-size buffer keeps glViewport's default and default-framebuffer reads sane.
         buffer_.resize(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_) * 4);

@@ -106,7 +106,9 @@ public:
     }
     ReadFramebufferScope(const ReadFramebufferScope&) = delete;
     ReadFramebufferScope& operator=(const ReadFramebufferScope&) = delete;
-    ~ReadFramebufferScope() { glBindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(previous_)); }
+    ~ReadFramebufferScope() {
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<GLuint>(previous_));
+    }
 
 private:
     GLint previous_ = 0;

@@ -73,8 +73,12 @@ TEST(Framebuffer, IntegerAttachmentsReadBackExactlyWithTopRowFirst) {
     ASSERT_EQ(ids.size(), static_cast<std::size_t>(width * height));
     ASSERT_EQ(tags.size(), ids.size());
     ASSERT_EQ(colors.size(), ids.size() * 4);
-    auto id = [&](int row, int column) { return ids[static_cast<std::size_t>(row * width + column)]; };
-    auto tag = [&](int row, int column) { return tags[static_cast<std::size_t>(row * width + column)]; };
+    auto id = [&](int row, int column) {
+        return ids[static_cast<std::size_t>(row * width + column)];
+    };
+    auto tag = [&](int row, int column) {
+        return tags[static_cast<std::size_t>(row * width + column)];
+    };
 
     // Row 0 is the top of the image.
     EXPECT_EQ(id(0, 0), 0);

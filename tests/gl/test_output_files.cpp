@@ -63,14 +63,17 @@ ParsedNpy parse_npy(const std::vector<unsigned char>& bytes) {
     const std::size_t header_length = bytes[8] | (static_cast<std::size_t>(bytes[9]) << 8);
     parsed.data_offset = 10 + header_length;
     EXPECT_LE(parsed.data_offset, bytes.size());
-    parsed.header.assign(bytes.begin() + 10, bytes.begin() + static_cast<std::ptrdiff_t>(parsed.data_offset));
-    parsed.data.assign(bytes.begin() + static_cast<std::ptrdiff_t>(parsed.data_offset), bytes.end());
+    parsed.header.assign(bytes.begin() + 10,
+                         bytes.begin() + static_cast<std::ptrdiff_t>(parsed.data_offset));
+    parsed.data.assign(bytes.begin() + static_cast<std::ptrdiff_t>(parsed.data_offset),
+                       bytes.end());
     return parsed;
 }
 
 /// Entries of `dir`, to prove a failed write left nothing behind.
 std::size_t entry_count(const fs::path& dir) {
-    return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+    return static_cast<std::size_t>(
+        std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
 }
 
 TEST(Npy, FloatArrayRoundTrips) {

@@ -45,7 +45,8 @@ TEST(AssembleShader, InjectsDefinesAfterVersionAndNumbersSources) {
     EXPECT_EQ(assembled.source_names[1], "broken.glsl");
     EXPECT_EQ(assembled.source_names[2], "<defines>");
     const std::string& text = assembled.text;
-    EXPECT_EQ(text.rfind("// test prelude\n#version 330 core\n#line 200001 2\n#define GS_SCALE", 0), 0u)
+    EXPECT_EQ(text.rfind("// test prelude\n#version 330 core\n#line 200001 2\n#define GS_SCALE", 0),
+              0u)
         << text;
     EXPECT_NE(text.find("#line 3 0\n#line 100001 1\nout vec4 color;"), std::string::npos) << text;
 }
@@ -99,7 +100,8 @@ TEST(ShaderProgram, CompileErrorInFirstSourceAfterVersionAndInDefines) {
     std::string message = compile_error(sources);
     EXPECT_NE(message.find("first.frag:4:"), std::string::npos) << message;
 
-    sources.fragment = {prelude, {"fine.frag", "out vec4 c;\nvoid main() { c = vec4(GS_OTHER); }\n"}};
+    sources.fragment = {prelude,
+                        {"fine.frag", "out vec4 c;\nvoid main() { c = vec4(GS_OTHER); }\n"}};
     sources.defines = "#define GS_OTHER 1\n#define GS_BAD (\nconst float x = GS_BAD;\n";
     message = compile_error(sources);
     EXPECT_NE(message.find("<defines>:3:"), std::string::npos) << message;
@@ -141,7 +143,8 @@ TEST(EmbeddedShaders, ListsSortedNamesAndMatchesFilesOnDisk) {
     ASSERT_EQ(std::vector<std::string_view>(names.begin(), names.end()), expected);
     const std::filesystem::path dir = GRIDSHADOW_GL_TEST_SHADER_DIR;
     for (const std::string_view name : names) {
-        const std::string embedded = load_shader_text(test_shaders::embedded_file, name, std::nullopt);
+        const std::string embedded =
+            load_shader_text(test_shaders::embedded_file, name, std::nullopt);
         const std::string on_disk = load_shader_text(test_shaders::embedded_file, name, dir);
         EXPECT_EQ(embedded, on_disk) << name;
         EXPECT_FALSE(embedded.empty());
