@@ -28,3 +28,8 @@ target_link_libraries(gridshadow_render_tests PRIVATE gridshadow_tools GTest::gt
 target_compile_definitions(gridshadow_render_tests PRIVATE GRIDSHADOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(gridshadow_render_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
+
+# Command-line interfaces (exit codes, messages, JSON keys, no partial outputs).
+add_test(NAME cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh
+  $<TARGET_FILE_DIR:gridshadow-preprocess> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
+set_tests_properties(cli PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")

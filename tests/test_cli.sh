@@ -1,0 +1,67 @@
+#!/bin/sh
+# Command-line behaviour of gridshadow-preprocess and gridshadow-render: the JSON keys scripts rely
+# on, one-line errors with exit status 1, and no output file left behind on failure.
+# Usage: test_cli.sh BUILD_TOOLS_DIR SOURCE_DIR WORK_DIR
+set -u
+tools=$1 src=$2 work=$3
+rm -rf "$work" && mkdir -p "$work"
+fails=0 passes=0
+check() {  # check NAME CONDITION...
+  name=$1; shift
+  if "$@"; then passes=$((passes + 1)); else fails=$((fails + 1)); echo "FAIL: $name"; fi
+}
+# expect_error NAME EXPECTED_SUBSTRING OUTPUT_FILE CMD...: exit 1, one stderr line "error: ...", no output file
+expect_error() {
+  name=$1 want=$2 out=$3; shift 3
+  "$@" >"$work/stdout" 2>"$work/stderr"; rc=$?
+  check "$name: exit 1 (got $rc)" [ "$rc" -eq 1 ]
+  check "$name: one line on stderr" [ "$(wc -l <"$work/stderr")" -eq 1 ]
+  check "$name: starts with 'error: '" grep -q '^error: ' "$work/stderr"
+  check "$name: mentions '$want'" grep -qF -- "$want" "$work/stderr"
+  check "$name: no output left" [ ! -e "$out" ]
+  check "$name: no temporary left" [ -z "$(ls "$(dirname "$out")" 2>/dev/null | grep '\.tmp\.' || true)" ]
+}
+
+pre="$tools/gridshadow-preprocess"
+ren="$tools/gridshadow-render"
+
+"$pre" "$src/meshes/teapot.obj" -o "$work/teapot.gsg" --json >"$work/stats.json"
+check "preprocess exits 0" [ $? -eq 0 ]
+for key in triangles_in triangles_degenerate_removed triangles budget coarse_resolution subgrids \
+           voxels tris_per_voxel voxels_over_budget references bytes build_seconds; do
+  check "json has $key" grep -q "\"$key\":" "$work/stats.json"
+done
+check "json min/mean/max" grep -q '"mean":' "$work/stats.json"
+check "teapot triangles_in 6400" grep -q '"triangles_in": 6400' "$work/stats.json"
+check "teapot degenerate 80" grep -q '"triangles_degenerate_removed": 80' "$work/stats.json"
+"$pre" "$src/meshes/teapot.obj" -o "$work/u50.gsg" --uniform 50 --json >"$work/u50.json"
+check "uniform 50 has 125000 voxels" grep -q '"voxels": 125000' "$work/u50.json"
+"$pre" "$src/meshes/five_cubes.json" -o "$work/cubes.gsg" >"$work/cubes.txt"
+check "scene file preprocesses" [ -s "$work/cubes.gsg" ]
+
+expect_error "missing input" "nope.obj" "$work/x.gsg" "$pre" "$work/nope.obj" -o "$work/x.gsg"
+printf 'v 0 0 0\nv 1 0 0\nf 1 2 9\n' >"$work/bad.obj"
+expect_error "bad index" "bad.obj" "$work/y.gsg" "$pre" "$work/bad.obj" -o "$work/y.gsg"
+expect_error "budget 0" "--budget" "$work/z.gsg" "$pre" "$src/meshes/cube.obj" -o "$work/z.gsg" --budget 0
+expect_error "unwritable output" "missing_dir/o.gsg" "$work/missing_dir/o.gsg" \
+  "$pre" "$src/meshes/cube.obj" -o "$work/missing_dir/o.gsg"
+head -c 100 "$work/teapot.gsg" >"$work/trunc.gsg"
+expect_error "truncated gsg" "trunc.gsg" "$work/t.png" "$ren" "$work/trunc.gsg" -o "$work/t.png"
+expect_error "unknown method" "--method" "$work/m.png" "$ren" "$work/teapot.gsg" -o "$work/m.png" --method fast
+expect_error "tiny texture limit" "--max-texture-size" "$work/s.png" \
+  "$ren" "$work/teapot.gsg" -o "$work/s.png" --max-texture-size 8
+
+"$ren" "$work/teapot.gsg" -o "$work/teapot.png" --size 96x64 --json --dump "$work/dump" >"$work/render.json"
+check "render exits 0" [ $? -eq 0 ]
+for key in method width height frame_ms shadowed_pixels lit_pixels facing_away_pixels texture_pages texture_bytes; do
+  check "render json has $key" grep -q "\"$key\":" "$work/render.json"
+done
+check "png written" [ -s "$work/teapot.png" ]
+for f in position triangle shadow triangles caster; do
+  check "dump has $f.npy" [ -s "$work/dump/$f.npy" ]
+done
+check "dump meta names the light" grep -q '"type": "point"' "$work/dump/meta.json"
+check "dump meta names the method" grep -q '"method": "twolevel"' "$work/dump/meta.json"
+
+echo "$passes passed, $fails failed"
+[ "$fails" -eq 0 ]
