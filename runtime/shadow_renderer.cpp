@@ -259,6 +259,20 @@ FrameImages ShadowRenderer::read_back(bool positions) const {
 
 const PackedScene& ShadowRenderer::packed() const { return impl_->packed; }
 
+void ShadowRenderer::set_view(const Camera& camera, const Light& light) {
+    impl_->settings.camera = camera;
+    impl_->settings.light = light;
+    if (impl_->settings.method == Method::shadowmap) impl_->light_clip = light_clip_from_world(light, impl_->scene);
+}
+
+const RenderSettings& ShadowRenderer::settings() const { return impl_->settings; }
+
+unsigned ShadowRenderer::color_texture() const { return impl_->shade_fbo->color_texture(0); }
+unsigned ShadowRenderer::shadow_texture() const { return impl_->shade_fbo->color_texture(1); }
+unsigned ShadowRenderer::cost_texture() const {
+    return impl_->settings.cost_counters ? impl_->shade_fbo->color_texture(2) : 0u;
+}
+
 int ShadowRenderer::texture_pages() const {
     return impl_->packed.pages() + (impl_->settings.method == Method::shadowmap ? 1 : 0);
 }

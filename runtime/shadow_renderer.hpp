@@ -66,6 +66,16 @@ public:
     /// The last frame's images. `positions` also reads the world positions (for --dump).
     [[nodiscard]] FrameImages read_back(bool positions) const;
 
+    /// Camera and light can change between frames without rebuilding anything.
+    void set_view(const Camera& camera, const Light& light);
+    [[nodiscard]] const RenderSettings& settings() const;
+
+    /// The last frame's targets (GL_TEXTURE_2D), for display: RGBA8 colour, R8UI shadow code,
+    /// RG32UI cost (0 without cost_counters).
+    [[nodiscard]] unsigned color_texture() const;
+    [[nodiscard]] unsigned shadow_texture() const;
+    [[nodiscard]] unsigned cost_texture() const;
+
     [[nodiscard]] const PackedScene& packed() const;
     /// Texture pages and bytes of the packed scene (plus the shadow map for that method).
     [[nodiscard]] int texture_pages() const;
