@@ -7,6 +7,7 @@ find_package(nlohmann_json CONFIG REQUIRED)
 add_library(gridshadow_preprocess STATIC
   build_stats.cpp
   degenerate.cpp
+  exact_shadow.cpp
   grid_builder.cpp
   mesh_loader.cpp
   mesh_scan.cpp

@@ -81,8 +81,9 @@ struct Walk {
 
 }  // namespace
 
-glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 n) {
-    constexpr float kOrigin = 1.0f / 32.0f, kFloatScale = 1.0f / 65536.0f, kIntScale = 256.0f;
+glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 n, float scale) {
+    const float kOrigin = scale * (1.0f / 32.0f), kFloatScale = scale * (1.0f / 65536.0f);
+    constexpr float kIntScale = 256.0f;
     glm::vec3 out;
     for (int a = 0; a < 3; ++a) {
         const auto of_i = static_cast<int32_t>(kIntScale * n[a]);
@@ -92,6 +93,17 @@ glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 n) {
         out[a] = std::abs(p[a]) < kOrigin ? p[a] + scaled : p_i;
     }
     return out;
+}
+
+float offset_scale(const SceneGeometry& scene) {
+    glm::vec3 lo(INFINITY), hi(-INFINITY);
+    for (const Triangle& t : scene.triangles)
+        for (const glm::vec3& v : t) {
+            lo = glm::min(lo, v);
+            hi = glm::max(hi, v);
+        }
+    const float d = scene.triangles.empty() ? 1.0f : std::sqrt((hi.x - lo.x) * (hi.x - lo.x) + (hi.y - lo.y) * (hi.y - lo.y) + (hi.z - lo.z) * (hi.z - lo.z));
+    return d > 0.0f && std::isfinite(d) ? d : 1.0f;
 }
 
 bool intersect_watertight(const Triangle& tri, glm::vec3 o, glm::vec3 d, float t_min, float t_max) {

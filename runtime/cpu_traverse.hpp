@@ -41,9 +41,14 @@ struct VisitedCell {
     float t_enter = 0.0f, t_exit = 0.0f;
 };
 
-/// Ray-origin offset along `n` scaled with the coordinates' magnitude (Waechter & Binder 2019,
-/// "A Fast and Robust Method for Avoiding Self-Intersection", Ray Tracing Gems ch. 6).
-[[nodiscard]] glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 n);
+/// Ray-origin offset along unit normal `n` scaled with the coordinates' magnitude (Waechter &
+/// Binder 2019, "A Fast and Robust Method for Avoiding Self-Intersection", Ray Tracing Gems
+/// ch. 6): 256 float ulps per axis, or scale/65536 within scale/32 of the origin, where `scale`
+/// is the scene's extent (their constants assume 1).
+[[nodiscard]] glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 n, float scale);
+
+/// The `scale` offset_ray_origin wants for a scene: its bounding-box diagonal (1 if empty).
+[[nodiscard]] float offset_scale(const SceneGeometry& scene);
 
 /// Watertight ray/triangle test (Woop, Benthin, Wald 2013) for t in (t_min, t_max).
 [[nodiscard]] bool intersect_watertight(const Triangle& tri, glm::vec3 origin, glm::vec3 dir,

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "cpu_traverse.hpp"
 #include "embedded_shaders.hpp"
 #include "framebuffer.hpp"
 #include "gpu_timer.hpp"
@@ -102,10 +103,12 @@ struct ShadowRenderer::Impl {
     GLsizei vertex_count = 0;
     float scene_radius = 1.0f;
     GridLevel packed_grid;
+    float offset_scale_ = 1.0f;
 
     Impl(const GridScene& gs, const TextureLimits& limits, const RenderSettings& s)
         : settings(s), scene(gs.scene), packed(pack_scene(gs, limits)), packed_grid(gs.grid.coarse) {
         textures = std::make_unique<SceneTextures>(packed);
+        offset_scale_ = offset_scale(gs.scene);
         std::string defines = packed.defines;
         const bool shadowmap = s.method == Method::shadowmap;
         if (!s.specialize_variant) {
@@ -220,6 +223,7 @@ struct ShadowRenderer::Impl {
         shade.set("u_grid_cell_size", packed_grid.cell_size);
         shade.set("u_grid_res", packed_grid.resolution);
         shade.set("u_eye", s.camera.eye);
+        shade.set("u_offset_scale", offset_scale_);
         shade.set("u_light", glm::vec4(s.light.value, s.light.directional ? 0.0f : 1.0f));
         glBindVertexArray(empty_vao);
         glDrawArrays(GL_TRIANGLES, 0, 3);

@@ -1,9 +1,11 @@
 // offset.glsl: ray-origin offset along the normal scaled with the coordinates' magnitude
-// (Waechter & Binder 2019), never a fixed absolute epsilon (DESIGN §2 C4). Mirrored by
-// offset_ray_origin() in runtime/cpu_traverse.cpp.
-vec3 offset_ray_origin(vec3 p, vec3 n) {
-    const float origin = 1.0 / 32.0;
-    const float float_scale = 1.0 / 65536.0;
+// (Waechter & Binder 2019), never a fixed absolute epsilon (DESIGN §2 C4). Their constants
+// assume a scene of unit size near the origin; `scale` (the scene's extent) carries them to any
+// size, so a scene shrunk by 1e-4 gets offsets shrunk alike. Mirrored by offset_ray_origin() in
+// runtime/cpu_traverse.cpp.
+vec3 offset_ray_origin(vec3 p, vec3 n, float scale) {
+    float origin = scale * (1.0 / 32.0);
+    float float_scale = scale * (1.0 / 65536.0);
     const float int_scale = 256.0;
     ivec3 of_i = ivec3(int_scale * n);
     vec3 p_i = intBitsToFloat(floatBitsToInt(p) + ivec3(p.x < 0.0 ? -of_i.x : of_i.x,

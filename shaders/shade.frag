@@ -6,6 +6,7 @@ uniform isampler2D u_gbuffer_triangle;
 uniform sampler2D u_gbuffer_position;
 uniform vec3 u_eye;
 uniform vec4 u_light;  // w = 1: point light at xyz; w = 0: direction towards the light
+uniform float u_offset_scale;  // the scene's extent, for offset_ray_origin
 
 #if GS_METHOD_SHADOWMAP
 uniform sampler2D u_shadow_map;
@@ -57,7 +58,7 @@ void main() {
         bool blocked = inside && min(s.z, 1.0) - u_shadow_bias > texture(u_shadow_map, s.xy).x;
         shadow = cos_theta <= 0.0 ? 2u : (blocked ? 1u : 0u);
 #else
-        vec3 o = offset_ray_origin(p, n);
+        vec3 o = offset_ray_origin(p, n, u_offset_scale);
         vec3 dir = point ? u_light.xyz - o : u_light.xyz;
         float t_max = point ? 1.0 : 3.0e38;
         bool blocked = trace_shadow_ray(o, dir, t_max, id);

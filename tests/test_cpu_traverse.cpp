@@ -139,16 +139,20 @@ TEST(Watertight, RaysThroughSharedEdgesAndVerticesAlwaysHit) {
 
 TEST(RayOffset, ScalesWithMagnitude) {
     const glm::vec3 n(0.0f, 0.0f, 1.0f);
-    const glm::vec3 near = offset_ray_origin(glm::vec3(0.001f, 0.0f, 0.001f), n);
+    const glm::vec3 near = offset_ray_origin(glm::vec3(0.001f, 0.0f, 0.001f), n, 1.0f);
     EXPECT_GT(near.z, 0.001f);
     EXPECT_LT(near.z, 0.001f + 1e-4f);
     for (float mag : {1.0f, 1e3f, 1e6f}) {
         const glm::vec3 p(mag, -mag, mag);
-        const glm::vec3 q = offset_ray_origin(p, n);
+        const glm::vec3 q = offset_ray_origin(p, n, 1.0f);
         EXPECT_EQ(q.x, p.x);
         EXPECT_GT(q.z, p.z);
         EXPECT_LT((q.z - p.z) / mag, 1e-4f) << mag;  // relative: a few hundred ulps
     }
+    // A scene shrunk by 1e-4 gets its near-origin offsets shrunk alike.
+    const glm::vec3 tiny = offset_ray_origin(glm::vec3(1e-5f, 0.0f, 1e-5f), n, 1e-4f);
+    EXPECT_GT(tiny.z, 1e-5f);
+    EXPECT_LT(tiny.z - 1e-5f, 1e-8f);
 }
 
 }  // namespace

@@ -1,5 +1,8 @@
 #include "frame_dump.hpp"
 
+#include <cstring>
+#include <fstream>
+
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
@@ -41,6 +44,112 @@ void write_frame_dump(const std::filesystem::path& dir, const FrameImages& f, co
     meta["height"] = f.height;
     const std::string text = meta.dump(2) + "\n";
     write_file_atomically(dir / "meta.json", std::as_bytes(std::span(text)));
+}
+
+}  // namespace gridshadow
+
+namespace gridshadow {
+namespace {
+
+// Reads a .npy (format 1.x/2.x, C order) with the expected dtype; returns its shape.
+template <class T>
+std::vector<std::size_t> read_npy(const std::filesystem::path& path, const char* dtype, std::vector<T>& out) {
+    const std::string name = path.string();
+    const auto bytes = read_file_bytes(path, std::size_t{4} << 30);
+    auto fail = [&](const std::string& why) -> void { throw InputError(fmt::format("{}: {}", name, why)); };
+    if (bytes.size() < 10 || std::memcmp(bytes.data(), "\x93NUMPY", 6) != 0) fail("not a .npy file");
+    const auto major = static_cast<uint8_t>(bytes[6]);
+    std::size_t header_len = 0, at = 0;
+    if (major == 1) {
+        header_len = static_cast<uint8_t>(bytes[8]) | (static_cast<std::size_t>(static_cast<uint8_t>(bytes[9])) << 8);
+        at = 10;
+    } else if (major == 2 || major == 3) {
+        if (bytes.size() < 12) fail("truncated header");
+        for (int k = 0; k < 4; ++k) header_len |= static_cast<std::size_t>(static_cast<uint8_t>(bytes[8 + k])) << (8 * k);
+        at = 12;
+    } else {
+        fail(fmt::format("unsupported .npy version {}", major));
+    }
+    if (at + header_len > bytes.size()) fail("truncated header");
+    const std::string header(reinterpret_cast<const char*>(bytes.data() + at), header_len);
+    if (header.find(fmt::format("'descr': '{}'", dtype)) == std::string::npos)
+        fail(fmt::format("dtype is not '{}'", dtype));
+    if (header.find("'fortran_order': False") == std::string::npos) fail("not C order");
+    const auto open = header.find("'shape': (");
+    if (open == std::string::npos) fail("no shape");
+    const auto close = header.find(')', open);
+    std::vector<std::size_t> shape;
+    std::string dims = header.substr(open + 10, close - open - 10);
+    std::size_t count = 1;
+    for (std::size_t pos = 0; pos < dims.size();) {
+        while (pos < dims.size() && (dims[pos] == ' ' || dims[pos] == ',')) ++pos;
+        if (pos >= dims.size()) break;
+        std::size_t used = 0;
+        const unsigned long long d = std::stoull(dims.substr(pos), &used);
+        shape.push_back(static_cast<std::size_t>(d));
+        count *= static_cast<std::size_t>(d);
+        pos += used;
+    }
+    const std::size_t data_at = at + header_len;
+    if (bytes.size() - data_at != count * sizeof(T))
+        fail(fmt::format("{} data bytes for shape of {} elements", bytes.size() - data_at, count));
+    out.resize(count);
+    if (count) std::memcpy(out.data(), bytes.data() + data_at, count * sizeof(T));
+    return shape;
+}
+
+glm::vec3 json_vec3(const nlohmann::json& j, const std::string& file) {
+    if (!j.is_array() || j.size() != 3) throw InputError(fmt::format("{}: expected [x, y, z]", file));
+    return {j[0].get<float>(), j[1].get<float>(), j[2].get<float>()};
+}
+
+}  // namespace
+
+FrameDump read_frame_dump(const std::filesystem::path& dir) {
+    FrameDump d;
+    FrameImages& f = d.frame;
+    const auto s_shadow = read_npy(dir / "shadow.npy", "|u1", f.shadow);
+    if (s_shadow.size() != 2) throw InputError(fmt::format("{}: expected shape (H, W)", (dir / "shadow.npy").string()));
+    f.height = static_cast<int>(s_shadow[0]);
+    f.width = static_cast<int>(s_shadow[1]);
+    auto expect = [&](const std::vector<std::size_t>& got, std::vector<std::size_t> want, const char* file) {
+        if (got != want) throw InputError(fmt::format("{}: shape does not match shadow.npy", (dir / file).string()));
+    };
+    const auto H = s_shadow[0], W = s_shadow[1];
+    expect(read_npy(dir / "triangle.npy", "<i4", f.triangle), {H, W}, "triangle.npy");
+    expect(read_npy(dir / "position.npy", "<f4", f.position), {H, W, 3}, "position.npy");
+    std::vector<float> tris;
+    const auto s_tris = read_npy(dir / "triangles.npy", "<f4", tris);
+    if (s_tris.size() != 3 || s_tris[1] != 3 || s_tris[2] != 3)
+        throw InputError(fmt::format("{}: expected shape (T, 3, 3)", (dir / "triangles.npy").string()));
+    expect(read_npy(dir / "caster.npy", "|u1", d.scene.caster), {s_tris[0]}, "caster.npy");
+    d.scene.triangles.resize(s_tris[0]);
+    for (std::size_t t = 0; t < s_tris[0]; ++t)
+        for (std::size_t k = 0; k < 3; ++k)
+            d.scene.triangles[t][k] = glm::vec3(tris[9 * t + 3 * k], tris[9 * t + 3 * k + 1], tris[9 * t + 3 * k + 2]);
+    for (int32_t id : f.triangle)
+        if (id < -1 || id >= static_cast<int32_t>(s_tris[0]))
+            throw InputError(fmt::format("{}: triangle id {} out of range", (dir / "triangle.npy").string(), id));
+    const std::string meta_name = (dir / "meta.json").string();
+    std::ifstream in(dir / "meta.json");
+    if (!in) throw InputError(fmt::format("{}: cannot open", meta_name));
+    try {
+        const nlohmann::json meta = nlohmann::json::parse(in);
+        const auto& light = meta.at("light");
+        if (light.at("type") == "point") {
+            d.light = {false, json_vec3(light.at("position"), meta_name)};
+        } else if (light.at("type") == "directional") {
+            d.light = {true, json_vec3(light.at("direction"), meta_name)};
+        } else {
+            throw InputError(fmt::format("{}: unknown light type", meta_name));
+        }
+        d.eye = json_vec3(meta.at("camera").at("eye"), meta_name);
+        d.method = meta.at("method").get<std::string>();
+        d.max_texture_size = meta.value("max_texture_size", 0);
+    } catch (const nlohmann::json::exception& e) {
+        throw InputError(fmt::format("{}: {}", meta_name, e.what()));
+    }
+    return d;
 }
 
 }  // namespace gridshadow

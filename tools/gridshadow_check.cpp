@@ -1,0 +1,74 @@
+// gridshadow-check: verifies a gridshadow-render --dump against the exact CGAL reference.
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "error.hpp"
+#include "image_io.hpp"
+#include "shadow_check.hpp"
+
+using namespace gridshadow;
+
+int main(int argc, char** argv) {
+    CLI::App app{"Checks a --dump's shadows against the exact CGAL reference; exit 2 on holes or acne."};
+    std::string dir, image;
+    bool json = false;
+    CheckOptions opt;
+    app.add_option("DUMP_DIR", dir, "Directory written by gridshadow-render --dump")->required();
+    app.add_flag("--json", json, "Print the metrics as one JSON object");
+    app.add_option("--image", image, "Write a PNG of the verdicts (holes red, acne blue, ambiguous yellow)");
+    app.add_option("--band-relative", opt.relative, "Ambiguity band relative to |p|")->capture_default_str();
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        if (e.get_exit_code() == 0) return app.exit(e);
+        std::cerr << "error: " << e.what() << " (see --help)\n";
+        return 1;
+    }
+    try {
+        const FrameDump dump = read_frame_dump(dir);
+        const CheckReport r = check_dump(dump, opt);
+        if (!image.empty()) {
+            std::vector<uint8_t> px(r.classes.size() * 3, 0);
+            for (std::size_t i = 0; i < r.classes.size(); ++i) {
+                uint8_t rgb[3] = {0, 0, 0};
+                switch (r.classes[i]) {
+                    case PixelClass::none: break;
+                    case PixelClass::lit_ok: rgb[0] = rgb[1] = rgb[2] = 200; break;
+                    case PixelClass::shadow_ok: rgb[0] = rgb[1] = rgb[2] = 90; break;
+                    case PixelClass::facing_ok: rgb[0] = rgb[1] = rgb[2] = 50; break;
+                    case PixelClass::hole: rgb[0] = 255; break;
+                    case PixelClass::acne: rgb[2] = 255; break;
+                    case PixelClass::facing_wrong: rgb[0] = 255; rgb[2] = 255; break;
+                    case PixelClass::ambiguous: rgb[0] = 255; rgb[1] = 220; break;
+                }
+                std::copy(rgb, rgb + 3, px.begin() + static_cast<std::ptrdiff_t>(3 * i));
+            }
+            try {
+                write_png(image, px, dump.frame.width, dump.frame.height, 3);
+            } catch (const std::runtime_error& e) {
+                throw InputError(e.what());
+            }
+        }
+        if (json) {
+            auto j = check_report_json(r, opt);
+            j["dump"] = dir;
+            j["method"] = dump.method;
+            std::cout << j.dump(2) << "\n";
+        } else {
+            std::cout << fmt::format("{}: {} traced, {} holes ({} clusters, largest {}), {} acne, {} facing-rule "
+                                     "errors, {} ambiguous ({:.4f}% of traced); recall {:.6f}, precision {:.6f}\n",
+                                     dir, r.traced, r.holes, r.hole_clusters, r.largest_hole_cluster, r.acne,
+                                     r.facing_wrong, r.ambiguous, r.traced ? 100.0 * r.ambiguous / r.traced : 0.0,
+                                     r.recall, r.precision);
+        }
+        return r.passed() ? 0 : 2;
+    } catch (const InputError& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return 1;
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << dir << ": " << e.what() << "\n";
+        return 1;
+    }
+}
