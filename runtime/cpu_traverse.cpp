@@ -82,8 +82,8 @@ struct Walk {
 }  // namespace
 
 glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 n, float scale) {
-    const float kOrigin = scale * (1.0f / 32.0f), kFloatScale = scale * (1.0f / 65536.0f);
-    constexpr float kIntScale = 256.0f;
+    const float kOrigin = scale * kOffsetOriginZone, kFloatScale = scale * kOffsetNearOrigin;
+    constexpr auto kIntScale = static_cast<float>(kOffsetUlps);
     glm::vec3 out;
     for (int a = 0; a < 3; ++a) {
         const auto of_i = static_cast<int32_t>(kIntScale * n[a]);
@@ -93,6 +93,12 @@ glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 n, float scale) {
         out[a] = std::abs(p[a]) < kOrigin ? p[a] + scaled : p_i;
     }
     return out;
+}
+
+std::string glsl_offset_defines() {
+    return "#define GS_OFFSET_ULPS " + std::to_string(kOffsetUlps) + ".0\n" +
+           "#define GS_OFFSET_NEAR_ORIGIN " + std::to_string(1.0 / kOffsetNearOrigin) + "\n" +
+           "#define GS_OFFSET_ORIGIN_ZONE " + std::to_string(1.0 / kOffsetOriginZone) + "\n";
 }
 
 float offset_scale(const SceneGeometry& scene) {

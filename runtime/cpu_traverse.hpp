@@ -4,6 +4,7 @@
 // against it and check properties (cells cover the segment) the GPU cannot report.
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -41,10 +42,23 @@ struct VisitedCell {
     float t_enter = 0.0f, t_exit = 0.0f;
 };
 
+/// The ray-origin offset's constants (shared with offset.glsl through generated #defines):
+/// kOffsetUlps float ulps per axis, or kOffsetNearOrigin of the scene's extent within
+/// kOffsetOriginZone of it from the origin.
+inline constexpr int kOffsetUlps = 32;
+inline constexpr float kOffsetNearOrigin = 1.0f / 262144.0f;  // 32 ulps of the scene's extent
+inline constexpr float kOffsetOriginZone = 1.0f / 32.0f;
+
+/// #define lines carrying the offset constants to GLSL.
+[[nodiscard]] std::string glsl_offset_defines();
+
 /// Ray-origin offset along unit normal `n` scaled with the coordinates' magnitude (Waechter &
 /// Binder 2019, "A Fast and Robust Method for Avoiding Self-Intersection", Ray Tracing Gems
-/// ch. 6): 256 float ulps per axis, or scale/65536 within scale/32 of the origin, where `scale`
-/// is the scene's extent (their constants assume 1).
+/// ch. 6): kOffsetUlps float ulps per axis, or scale * kOffsetNearOrigin within
+/// scale * kOffsetOriginZone of the origin, where `scale` is the scene's extent (their constants
+/// assume 1). Their 256 ulps (and 1/65536 near the origin) cover ray-traced hit points;
+/// rasterized positions are off by a few ulps of their triangle's vertices, so 32 ulps of the
+/// point, or of the scene's extent near the origin, suffice and keep contact shadows 8x tighter.
 [[nodiscard]] glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 n, float scale);
 
 /// The `scale` offset_ray_origin wants for a scene: its bounding-box diagonal (1 if empty).

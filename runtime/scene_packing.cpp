@@ -1,5 +1,7 @@
 #include "scene_packing.hpp"
 
+#include "cpu_traverse.hpp"
+
 #include <bit>
 #include <cstring>
 
@@ -83,6 +85,7 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     p.defines += fmt::format("#define GS_SINGLE_CELL {}\n#define GS_HAS_FINE {}\n",
                              p.variant.single_cell ? 1 : 0, p.variant.has_fine ? 1 : 0);
     p.defines += fmt::format("#define GS_GROUND_BEGIN {}\n", ground_begin);
+    p.defines += glsl_offset_defines();
     return p;
 }
 

@@ -27,12 +27,12 @@ struct SegmentTracer::Impl {
     GLuint vao = 0;
     double ms = 0.0;
 
-    Impl(const GridScene& gs, const TextureLimits& limits)
+    Impl(const GridScene& gs, const TextureLimits& limits, const std::optional<std::filesystem::path>& dir)
         : packed(pack_scene(gs, limits)), textures(packed), coarse(gs.grid.coarse) {
         const std::string defines =
             packed.defines + "#define GS_CLIP 1\n#define GS_SKIP_EMPTY 1\n#define GS_METHOD_SHADOWMAP 0\n";
-        auto load = [](std::vector<std::string> names) {
-            return load_shader_sources(shaders::embedded_file, names, std::nullopt);
+        auto load = [&](std::vector<std::string> names) {
+            return load_shader_sources(shaders::embedded_file, names, dir);
         };
         program = ShaderProgram(ProgramSources{
             "segments", load({"fullscreen.vert"}),
@@ -43,8 +43,9 @@ struct SegmentTracer::Impl {
     ~Impl() { glDeleteVertexArrays(1, &vao); }
 };
 
-SegmentTracer::SegmentTracer(const GridScene& gs, const TextureLimits& limits)
-    : impl_(std::make_unique<Impl>(gs, limits)) {}
+SegmentTracer::SegmentTracer(const GridScene& gs, const TextureLimits& limits,
+                             const std::optional<std::filesystem::path>& shader_dir)
+    : impl_(std::make_unique<Impl>(gs, limits, shader_dir)) {}
 
 SegmentTracer::~SegmentTracer() = default;
 

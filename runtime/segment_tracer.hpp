@@ -2,7 +2,9 @@
 // Traces arbitrary shadow segments on the GPU with the product's traversal shaders (one segment
 // per pixel of an offscreen target), for tests against the CPU mirror and for benchmarks.
 
+#include <filesystem>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "cpu_traverse.hpp"
@@ -13,8 +15,10 @@ namespace gridshadow {
 
 class SegmentTracer {
 public:
-    /// Needs a current GL context.
-    SegmentTracer(const GridScene& gs, const TextureLimits& limits);
+    /// Needs a current GL context. `shader_dir`: read shaders from there instead of the
+    /// embedded copies.
+    SegmentTracer(const GridScene& gs, const TextureLimits& limits,
+                  const std::optional<std::filesystem::path>& shader_dir = std::nullopt);
     ~SegmentTracer();
     SegmentTracer(const SegmentTracer&) = delete;
     SegmentTracer& operator=(const SegmentTracer&) = delete;

@@ -219,6 +219,7 @@ struct ShadowRenderer::Impl {
             shade.set("u_shadow_bias", s.shadowmap_bias);
         }
         textures->bind(shade, kSceneTextureUnit);
+        if (s.extra_bindings) s.extra_bindings(shade, packed);
         shade.set("u_grid_origin", packed_grid.origin);
         shade.set("u_grid_cell_size", packed_grid.cell_size);
         shade.set("u_grid_res", packed_grid.resolution);

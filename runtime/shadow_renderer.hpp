@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -15,6 +16,8 @@
 #include "view.hpp"
 
 namespace gridshadow {
+
+class ShaderProgram;
 
 /// twolevel, uniform and brute trace rays through a grid (the caller builds the grid the method
 /// needs: two-level, one-level, one cell); shadowmap is the conventional depth comparison.
@@ -41,6 +44,9 @@ struct RenderSettings {
     bool cost_counters = false;      ///< per-pixel cells visited / triangles tested
     /// Read shaders from here instead of the embedded copies (viewer reload).
     std::optional<std::filesystem::path> shader_dir;
+    /// Called with the shading program bound, after the scene's textures, before each draw:
+    /// binds what replacement shaders from shader_dir need (tests' variants).
+    std::function<void(const ShaderProgram&, const PackedScene&)> extra_bindings;
 };
 
 /// Read-back of one frame; every image is row-major with row 0 the TOP row.

@@ -4,9 +4,10 @@
 // size, so a scene shrunk by 1e-4 gets offsets shrunk alike. Mirrored by offset_ray_origin() in
 // runtime/cpu_traverse.cpp.
 vec3 offset_ray_origin(vec3 p, vec3 n, float scale) {
-    float origin = scale * (1.0 / 32.0);
-    float float_scale = scale * (1.0 / 65536.0);
-    const float int_scale = 256.0;
+    // Constants generated from runtime/cpu_traverse.hpp (GS_OFFSET_*: reciprocals for the zones).
+    float origin = scale * (1.0 / GS_OFFSET_ORIGIN_ZONE);
+    float float_scale = scale * (1.0 / GS_OFFSET_NEAR_ORIGIN);
+    const float int_scale = GS_OFFSET_ULPS;
     ivec3 of_i = ivec3(int_scale * n);
     vec3 p_i = intBitsToFloat(floatBitsToInt(p) + ivec3(p.x < 0.0 ? -of_i.x : of_i.x,
                                                          p.y < 0.0 ? -of_i.y : of_i.y,

@@ -33,3 +33,13 @@ gtest_discover_tests(gridshadow_render_tests DISCOVERY_TIMEOUT 60
 add_test(NAME cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh
   $<TARGET_FILE_DIR:gridshadow-preprocess> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
 set_tests_properties(cli PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
+
+# Exact verification of rendered shadows (OSMesa + CGAL reference), stress and broken variants.
+add_executable(gridshadow_verify_tests test_verification.cpp verification_scenes.cpp)
+target_link_libraries(gridshadow_verify_tests PRIVATE gridshadow_tools GTest::gtest_main gridshadow_warnings)
+target_compile_definitions(gridshadow_verify_tests PRIVATE GRIDSHADOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(gridshadow_verify_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache" TIMEOUT 600)
+
+# gridshadow-view under Xvfb (screenshots judged by a C++ checker), no-display message, idle CPU.
+add_subdirectory(viewer)

@@ -17,3 +17,5 @@ target_link_libraries(gridshadow-render PRIVATE gridshadow_tools CLI11::CLI11 gr
 
 add_executable(gridshadow-check gridshadow_check.cpp)
 target_link_libraries(gridshadow-check PRIVATE gridshadow_tools CLI11::CLI11 gridshadow_warnings)
+
+add_subdirectory(viewer)

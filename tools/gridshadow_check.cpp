@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
     app.add_flag("--json", json, "Print the metrics as one JSON object");
     app.add_option("--image", image, "Write a PNG of the verdicts (holes red, acne blue, ambiguous yellow)");
     app.add_option("--band-relative", opt.relative, "Ambiguity band relative to |p|")->capture_default_str();
+    int list = 0;
+    app.add_option("--list", list, "Print the first N holes, acne and facing-rule errors (x, y, triangle, position)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -50,6 +52,16 @@ int main(int argc, char** argv) {
             } catch (const std::runtime_error& e) {
                 throw InputError(e.what());
             }
+        }
+        for (std::size_t i = 0, shown = 0; i < r.classes.size() && static_cast<int>(shown) < list; ++i) {
+            const PixelClass c = r.classes[i];
+            if (c != PixelClass::hole && c != PixelClass::acne && c != PixelClass::facing_wrong) continue;
+            ++shown;
+            const auto& f = dump.frame;
+            std::cerr << fmt::format("{} at x {} y {}: triangle {}, position ({:.9g}, {:.9g}, {:.9g}), ours {}\n",
+                                     c == PixelClass::hole ? "hole" : c == PixelClass::acne ? "acne" : "facing rule",
+                                     i % f.width, i / f.width, f.triangle[i], f.position[3 * i], f.position[3 * i + 1],
+                                     f.position[3 * i + 2], int(f.shadow[i]));
         }
         if (json) {
             auto j = check_report_json(r, opt);

@@ -62,6 +62,8 @@ int main(int argc, char** argv) {
     app.add_flag("--no-skip-facing-away", no_skip_facing, "Ablation: trace pixels facing away from the light");
     app.add_flag("--no-specialize", no_specialize, "Ablation: always use the general two-level shader");
     app.add_flag("--cost", rs.cost_counters, "Count cells visited and triangles tested per pixel");
+    std::string shader_dir;
+    app.add_option("--shader-dir", shader_dir, "Read the shaders from DIR instead of the embedded copies");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -90,6 +92,7 @@ int main(int argc, char** argv) {
         rs.skip_empty_cells = !no_skip_empty;
         rs.skip_facing_away = !no_skip_facing;
         rs.specialize_variant = !no_specialize;
+        if (!shader_dir.empty()) rs.shader_dir = shader_dir;
         Backend be;
         try {
             be = parse_backend(backend);

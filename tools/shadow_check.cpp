@@ -84,9 +84,16 @@ CheckReport check_dump(const FrameDump& d, const CheckOptions& opt) {
         const glm::dvec3 helper = std::abs(n.x) < 0.6 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
         const glm::dvec3 t1 = glm::normalize(glm::cross(n, helper)), t2 = glm::cross(n, t1);
         const glm::dvec3 up = p + eps * n;
-        const bool answer = ref.blocked(p, t);
+        // The tracer's own origin, as the shader computes it (the CPU mirror's expressions).
+        const glm::vec3 pf(p), nf = glm::normalize(glm::cross(tri[1] - tri[0], tri[2] - tri[0]));
+        const glm::vec3 o = offset_ray_origin(pf, glm::dot(nf, glm::vec3(eye) - pf) < 0.0f ? -nf : nf,
+                                              static_cast<float>(scale));
+        // The answer for the surface point is the answer just above it, on the light's side:
+        // p itself may sit an ulp below its triangle, where a neighbour legitimately blocks.
+        const bool answer = ref.blocked(p + 0.25 * eps * n, t);
         bool stable = !grazing;
-        for (const glm::dvec3& q : {up, up + eps * t1, up - eps * t1, up + eps * t2, up - eps * t2}) {
+        for (const glm::dvec3& q : {glm::dvec3(o), p + 0.5 * eps * n, p + 0.75 * eps * n, up, up + eps * t1,
+                                    up - eps * t1, up + eps * t2, up - eps * t2}) {
             if (!stable) break;
             stable = ref.blocked(q, t) == answer;
         }
@@ -141,8 +148,9 @@ nlohmann::json check_report_json(const CheckReport& r, const CheckOptions& o) {
             {"ambiguous", r.ambiguous},
             {"ambiguous_fraction_of_traced", r.traced ? static_cast<double>(r.ambiguous) / r.traced : 0.0},
             {"band", {{"relative", o.relative}, {"scale_fraction", o.scale_fraction},
-                      {"rule", "eps = max(relative * |p|_inf, scale_fraction * scene diagonal); ambiguous if the exact "
-                               "answer at p differs from that at p + eps n and p + eps n +- eps t1, +- eps t2"}}},
+                      {"rule", "eps = max(relative * |p|_inf, scale_fraction * scene diagonal); the reference answer is the "
+                               "exact one at p + eps/4 n (n towards the visible side); ambiguous if it differs at the "
+                               "tracer's ray origin, at p + k/4 eps n (k = 2..4) or at p + eps n +- eps t1, +- eps t2"}}},
             {"passed", r.passed()},
             {"seconds", r.seconds}};
 }

@@ -8,11 +8,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cpu_traverse.hpp"
 #include "frame_dump.hpp"
 
 namespace gridshadow {
 
-/// Per-pixel verdict.
+/// Per-pixel verdict. The surface point p is a float approximation a few ulps off its triangle,
+/// so the reference answers for the point just above it: exactly at p + eps/4 n, n the normal on
+/// the visible side. A traced pixel is ambiguous when that answer differs at the tracer's own ray
+/// origin, at p + k/4 eps n (k = 2..4) or at p + eps n +- eps t1, +- eps t2 (t1, t2 tangents):
+/// within that band a correct tracer may answer either way.
 enum class PixelClass : uint8_t {
     none,            ///< no geometry
     lit_ok,          ///< lit by us and by the reference
@@ -37,10 +42,10 @@ struct CheckReport {
 
 struct CheckOptions {
     /// Band half-width: max(relative * |p|_inf, scale_fraction * scene diagonal). The tracer
-    /// moves its ray origin by at most 256 float ulps per axis (<= 2^-15 |p|) or 2^-16 of the
-    /// scene's extent near the origin; the band is twice that.
-    double relative = 1.0 / 16384.0;
-    double scale_fraction = 1.0 / 32768.0;
+    /// moves its ray origin by at most kOffsetUlps float ulps per axis (<= kOffsetUlps * 2^-23
+    /// |p|) or kOffsetNearOrigin of the scene's extent near the origin; the band is twice that.
+    double relative = 2.0 * kOffsetUlps / 8388608.0;
+    double scale_fraction = 2.0 * kOffsetNearOrigin;
 };
 
 [[nodiscard]] CheckReport check_dump(const FrameDump& dump, const CheckOptions& options = {});

@@ -1,0 +1,350 @@
+// DESIGN §2 C5 against the exact reference: zero holes and zero acne outside the ambiguity band
+// on every scene, light, texture limit, exact method and numerical stress; and every failure of
+// the original experiment, rebuilt as a test-only broken variant, is caught.
+//
+// GRIDSHADOW_STRESS=thorough widens the stress sweep (CI runs the quick one).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <iostream>
+#include <random>
+
+#include <fmt/format.h>
+
+#include "exact_shadow.hpp"
+#include "gl_context.hpp"
+#include "grid_builder.hpp"
+#include "scene_textures.hpp"
+#include "segment_tracer.hpp"
+#include "shader_program.hpp"
+#include "verification_scenes.hpp"
+
+namespace gridshadow {
+namespace {
+
+using test::render_and_check;
+using test::VerifyRun;
+
+const std::string kBroken = std::string(GRIDSHADOW_SOURCE_DIR) + "/tests/broken/";
+
+bool thorough() {
+    const char* s = std::getenv("GRIDSHADOW_STRESS");
+    return s && std::string(s) == "thorough";
+}
+
+class Verification : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() { context_ = create_context({}); }
+    static void TearDownTestSuite() { context_.reset(); }
+    static inline std::unique_ptr<GlContext> context_;
+};
+
+std::string describe(const CheckReport& r) {
+    return fmt::format("traced {} holes {} (largest cluster {}) acne {} facing-wrong {} ambiguous {}", r.traced,
+                       r.holes, r.largest_hole_cluster, r.acne, r.facing_wrong, r.ambiguous);
+}
+
+// The band's share of traced pixels depends on the scene: thin slivers and far offsets put more
+// pixels within it, exactly grazing lights put whole faces in it. Holes and acne never.
+void expect_exact(const CheckReport& r, double max_ambiguous = 0.02, std::size_t min_traced = 1000) {
+    EXPECT_TRUE(r.passed()) << describe(r);
+    EXPECT_GT(r.traced, min_traced);
+    EXPECT_LE(static_cast<double>(r.ambiguous), max_ambiguous * static_cast<double>(r.traced)) << describe(r);
+}
+
+TEST_F(Verification, EveryScenLightLimitAndMethodIsExact) {
+    for (const std::string name : {"teapot", "five_cubes", "slivers", "sheet", "touching"}) {
+        const SceneGeometry scene = test::verification_scene(name);
+        BuildReport report;
+        BuildOptions opt;
+        opt.budget = 16;
+        const TwoLevelGrid grid = build_grid(scene, opt, report);
+        const Bounds b = caster_bounds(scene);
+        const glm::ivec3 res = grid.coarse.resolution;
+        std::vector<std::pair<std::string, Light>> lights = {
+            {"default point", default_light(b)},
+            {"directional", Light{true, glm::vec3(-0.4f, 0.7f, 1.0f)}},
+            // Exactly on a grid corner (the grid's top face) and on an interior cell plane.
+            {"on a cell corner", Light{false, cell_min_corner(grid.coarse, glm::ivec3(res.x / 2, res.y / 3, res.z))}},
+            {"on a cell plane", Light{false, glm::vec3(cell_min_corner(grid.coarse, glm::ivec3(res.x / 3, 0, 0)).x,
+                                                       b.center().y, b.hi.z + 2.0f * (b.hi.z - b.lo.z))}},
+            // Inside the grid box, beside the casters.
+            {"inside the grid", Light{false, glm::vec3(b.hi.x - 0.02f * (b.hi.x - b.lo.x), b.lo.y + 0.03f * (b.hi.y - b.lo.y),
+                                                       b.lo.z + 0.9f * (b.hi.z - b.lo.z))}},
+        };
+        for (const auto& [light_name, light] : lights) {
+            for (int max_tex : {0, 64}) {
+                for (Method m : {Method::twolevel, Method::uniform}) {
+                    if (max_tex == 64 && m == Method::uniform) continue;
+                    SCOPED_TRACE(fmt::format("{} / {} / max texture {} / {}", name, light_name, max_tex, method_name(m)));
+                    VerifyRun run;
+                    run.method = m;
+                    run.max_texture_size = max_tex;
+                    run.light = light;
+                    expect_exact(render_and_check(scene, run));
+                }
+            }
+        }
+        SCOPED_TRACE(name + " / brute");
+        VerifyRun brute;
+        brute.method = Method::brute;
+        brute.size = 64;
+        expect_exact(render_and_check(scene, brute));
+    }
+}
+
+// The bar: the ambiguity band holds under 0.05 % of the teapot's traced pixels.
+TEST_F(Verification, TeapotAmbiguityBandIsTight) {
+    VerifyRun run;
+    run.size = 512;
+    const CheckReport r = render_and_check(test::verification_scene("teapot"), run);
+    expect_exact(r, 0.0005, 100000);
+}
+
+TEST_F(Verification, CameraLookingAlongTheGround) {
+    const SceneGeometry scene = test::verification_scene("teapot");
+    const Bounds b = caster_bounds(scene);
+    VerifyRun run;
+    run.size = 192;
+    Camera c;
+    // Eye just above the ground, looking along it at the teapot: the ground is seen at grazing
+    // angles all the way to the horizon.
+    c.eye = glm::vec3(b.hi.x + 1.2f * (b.hi.x - b.lo.x), b.center().y + 0.3f, 0.15f);
+    c.target = glm::vec3(b.center().x, b.center().y, 0.6f);
+    run.camera = c;
+    run.light = Light{false, glm::vec3(-4.0f, -3.0f, 6.0f)};
+    expect_exact(render_and_check(scene, run), 0.01);
+}
+
+TEST_F(Verification, NumericalStress) {
+    struct Transform {
+        glm::dvec3 translate;
+        double scale;
+        double degrees;
+    };
+    std::vector<Transform> transforms = {{{1e3, -2e3, 5e2}, 1.0, 37.0}, {{0, 0, 0}, 1e-4, 0.0}, {{3e5, 1e5, -2e5}, 100.0, 12.0}};
+    if (thorough())
+        transforms.insert(transforms.end(), {{{1e4, 1e4, 1e4}, 1.0, 0.0}, {{1e6, -1e6, 2e6}, 1000.0, 58.0},
+                                             {{0, 0, 0}, 1e4, 73.0}, {{-5e5, 0, 0}, 10.0, 121.0}, {{1, 2, 3}, 1e-3, 201.0}});
+    const std::vector<std::string> scenes = thorough() ? std::vector<std::string>{"teapot", "sheet", "touching", "slivers"}
+                                                       : std::vector<std::string>{"teapot", "sheet"};
+    for (const std::string& name : scenes) {
+        const SceneGeometry base = test::verification_scene(name);
+        const Bounds b0 = caster_bounds(base);
+        for (const Transform& t : transforms) {
+            SCOPED_TRACE(fmt::format("{} translated ({}, {}, {}) scaled {} rotated {}", name, t.translate.x, t.translate.y,
+                                     t.translate.z, t.scale, t.degrees));
+            const SceneGeometry scene = test::transformed(base, t.translate, t.scale, t.degrees);
+            VerifyRun run;
+            const Light l0 = default_light(b0);
+            run.light = Light{false, test::transform_point(l0.value, t.translate, t.scale, t.degrees)};
+            expect_exact(render_and_check(scene, run), 0.05);
+            // Rays parallel to an axis, and a light grazing the ground.
+            run.light = Light{true, test::transform_direction(glm::vec3(0, 0, 1), 0.0)};
+            expect_exact(render_and_check(scene, run), 0.05);
+            run.light = Light{true, test::transform_direction(glm::vec3(1.0f, 0.3f, 0.03f), t.degrees)};
+            expect_exact(render_and_check(scene, run), 0.05, 100);
+        }
+    }
+}
+
+TEST_F(Verification, GeometryOnCellPlanes) {
+    // Two touching cubes span x in [-0.5, 1.5]: with two cells per axis the middle plane is their
+    // shared face x = 0.5, and the cubes' other faces lie on the grid box's planes' neighbours.
+    const SceneGeometry scene = test::verification_scene("touching");
+    for (int res : {2, 4}) {
+        VerifyRun run;
+        run.method = Method::uniform;
+        run.uniform_resolution = res;
+        SCOPED_TRACE(res);
+        expect_exact(render_and_check(scene, run));
+        run.light = Light{true, glm::vec3(1.0f, 0.2f, 1.0f)};
+        expect_exact(render_and_check(scene, run));
+        // Exactly parallel to two faces of each cube: those faces are grazing, all ambiguous,
+        // and still nothing is wrong.
+        run.light = Light{true, glm::vec3(1.0f, 0.0f, 1.0f)};
+        expect_exact(render_and_check(scene, run), 0.3);
+    }
+}
+
+// Closed meshes probed from inside: every ray must hit.
+TEST_F(Verification, RaysFromInsideClosedMeshesAlwaysHit) {
+    for (double offset : {0.0, 1e3, 1e5}) {
+        const SceneGeometry scene = test::transformed(test::verification_scene("five_cubes"), glm::dvec3(offset), 1.0, 0.0);
+        GridScene gs{scene, {}};
+        BuildReport report;
+        gs.grid = build_grid(scene, BuildOptions{}, report);
+        // The first cube spans [-0.5, 0.5]^2 x [0, 1] before the offset.
+        std::mt19937 rng(4);
+        std::uniform_real_distribution<float> u(0.02f, 0.98f), far(-20.0f, 20.0f);
+        std::vector<ShadowRay> rays;
+        for (int i = 0; i < 5000; ++i) {
+            ShadowRay r;
+            r.origin = glm::vec3(glm::dvec3(u(rng) - 0.5f, u(rng) - 0.5f, u(rng)) + glm::dvec3(offset));
+            const glm::vec3 target = glm::vec3(glm::dvec3(far(rng), far(rng), far(rng)) + glm::dvec3(offset));
+            r.dir = target - r.origin;
+            rays.push_back(r);
+        }
+        SegmentTracer gpu(gs, query_texture_limits().capped(64));
+        const auto got = gpu.trace(rays);
+        std::size_t misses = 0;
+        for (uint8_t g : got) misses += g != 1;
+        EXPECT_EQ(misses, 0u) << "offset " << offset;
+    }
+}
+
+// ---- The detectors bite: each broken variant must be caught. -------------------------------
+
+TEST_F(Verification, CatchesAGridThatDropsOneTriangleFromOneCell) {
+    const SceneGeometry scene = test::verification_scene("sheet");
+    VerifyRun run;
+    run.size = 192;
+    run.budget = 64;  // large leaves: many sheet triangles lie in one cell only
+    run.light = Light{false, glm::vec3(0.1f, 0.05f, 6.0f)};
+    expect_exact(render_and_check(scene, run));
+    run.edit_grid = [](GridScene& gs) {
+        // Drop, from the one cell that lists it, the sheet triangle nearest the sheet's middle
+        // among those listed exactly once (a triangle also listed in a neighbour on the ray's
+        // path would still be found there: every triangle is tested on the whole segment).
+        TwoLevelGrid& g = gs.grid;
+        std::vector<int> listed(gs.scene.triangles.size(), 0);
+        for (uint32_t r : g.references) ++listed[r];
+        int best = -1;
+        float best_d = INFINITY;
+        for (std::size_t t = 0; t + 3 < gs.scene.triangles.size(); ++t) {  // sheet triangles come first
+            if (listed[t] != 1 || t >= 512) continue;
+            const Triangle& tri = gs.scene.triangles[t];
+            const glm::vec3 c = (tri[0] + tri[1] + tri[2]) / 3.0f;
+            const float d = glm::length(glm::vec2(c) - glm::vec2(0.1f, 0.05f));
+            if (d < best_d) best_d = d, best = static_cast<int>(t);
+        }
+        ASSERT_GE(best, 0);
+        for (CellRecord& cell : g.cells) {
+            if ((cell.count & kSubgridFlag) || cell.count == 0) continue;
+            auto first = g.references.begin() + cell.begin, last = first + cell.count;
+            auto it = std::find(first, last, static_cast<uint32_t>(best));
+            if (it == last) continue;
+            std::rotate(first, it, it + 1);  // move it to the front, then skip it
+            ++cell.begin;
+            --cell.count;
+            return;
+        }
+    };
+    const CheckReport broken = render_and_check(scene, run);
+    std::cout << "[ broken   ] " << ::testing::UnitTest::GetInstance()->current_test_info()->name() << ": "
+              << describe(broken) << "\n";
+    EXPECT_GT(broken.holes, 0u) << describe(broken);
+    EXPECT_GT(broken.largest_hole_cluster, 3u) << "a triangle-shaped hole, not a stray pixel";
+    EXPECT_FALSE(broken.passed());
+}
+
+TEST_F(Verification, CatchesAFixedAbsoluteEpsilonAtALargeOffset) {
+    const SceneGeometry scene = test::transformed(test::verification_scene("teapot"), glm::dvec3(1e5, 1e5, 0.0), 10.0, 0.0);
+    VerifyRun run;
+    run.size = 160;
+    const Bounds b = caster_bounds(scene);
+    run.light = default_light(b);
+    expect_exact(render_and_check(scene, run));
+    run.shader_dir = test::shader_dir_with({{"offset.glsl", kBroken + "offset_fixed_epsilon.glsl"}}, "fixed_epsilon");
+    const CheckReport broken = render_and_check(scene, run);
+    std::cout << "[ broken   ] " << ::testing::UnitTest::GetInstance()->current_test_info()->name() << ": "
+              << describe(broken) << "\n";
+    EXPECT_GT(broken.acne, 0u) << describe(broken);
+}
+
+TEST_F(Verification, CatchesNormalizedFloatTexelCoordinates) {
+    const SceneGeometry scene = test::verification_scene("teapot");
+    VerifyRun run;
+    run.size = 160;
+    run.max_texture_size = 64;  // pages: the paged path is where the coordinates are used
+    expect_exact(render_and_check(scene, run));
+    run.shader_dir = test::shader_dir_with({{"fetch.glsl", kBroken + "fetch_normalized_coordinates.glsl"}}, "normalized");
+    const CheckReport broken = render_and_check(scene, run);
+    std::cout << "[ broken   ] " << ::testing::UnitTest::GetInstance()->current_test_info()->name() << ": "
+              << describe(broken) << "\n";
+    EXPECT_FALSE(broken.passed()) << describe(broken);
+}
+
+TEST_F(Verification, CatchesASamplerArrayIndexedPerPixel) {
+    const SceneGeometry scene = test::verification_scene("teapot");
+    VerifyRun run;
+    run.size = 160;
+    run.max_texture_size = 64;  // several triangle pages
+    expect_exact(render_and_check(scene, run));
+    run.shader_dir = test::shader_dir_with({{"fetch.glsl", kBroken + "fetch_sampler_array.glsl"}}, "sampler_array");
+    // One GL_TEXTURE_2D per triangle page, bound to u_tri_pages[k] (test-only).
+    static std::vector<GLuint> pages;
+    run.extra_bindings = [](const ShaderProgram& program, const PackedScene& packed) {
+        const TextureLayout& l = packed.tris.layout;
+        ASSERT_EQ(l.storage, TextureStorage::array2d);
+        ASSERT_LE(l.layers, 8);
+        if (pages.empty()) {
+            pages.resize(static_cast<std::size_t>(l.layers));
+            glGenTextures(l.layers, pages.data());
+            const std::size_t per_page = static_cast<std::size_t>(l.width()) * l.height() * 4;
+            for (int k = 0; k < l.layers; ++k) {
+                glBindTexture(GL_TEXTURE_2D, pages[static_cast<std::size_t>(k)]);
+                glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+                glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+                glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, l.width(), l.height(), 0, GL_RGBA, GL_FLOAT,
+                             packed.tris.words.data() + per_page * static_cast<std::size_t>(k));
+            }
+        }
+        for (int k = 0; k < 8; ++k) {
+            glActiveTexture(static_cast<GLenum>(GL_TEXTURE12 + k));
+            glBindTexture(GL_TEXTURE_2D, pages[static_cast<std::size_t>(std::min(k, l.layers - 1))]);
+            program.set(fmt::format("u_tri_pages[{}]", k), 12 + k);
+        }
+        glActiveTexture(GL_TEXTURE0);
+    };
+    const CheckReport broken = render_and_check(scene, run);
+    std::cout << "[ broken   ] " << ::testing::UnitTest::GetInstance()->current_test_info()->name() << ": "
+              << describe(broken) << "\n";
+    glDeleteTextures(static_cast<GLsizei>(pages.size()), pages.data());
+    pages.clear();
+    EXPECT_FALSE(broken.passed()) << describe(broken);
+}
+
+// A non-watertight test on shared edges: segments through the sheet's vertices and edge
+// midpoints, built exactly (dyadic coordinates), decided by the exact reference.
+TEST_F(Verification, CatchesANonWatertightTriangleTestOnSharedEdges) {
+    const SceneGeometry scene = test::verification_scene("sheet");
+    GridScene gs{scene, {}};
+    BuildReport report;
+    gs.grid = build_grid(scene, BuildOptions{}, report);
+    std::vector<ShadowRay> rays;
+    std::vector<glm::vec3> ends;
+    const glm::vec3 d(0.125f, 0.0625f, 1.0f);  // dyadic: p - d and p + d are exact
+    for (int j = 1; j < 16; ++j)
+        for (int i = 1; i < 16; ++i) {
+            const float x = i / 8.0f - 1.0f, y = j / 8.0f - 1.0f;
+            const float z = 1.0f + static_cast<float>((i * 7 + j * 3) % 5) / 16.0f;
+            const float zx = 1.0f + static_cast<float>(((i + 1) * 7 + j * 3) % 5) / 16.0f;
+            for (const glm::vec3 target : {glm::vec3(x, y, z), glm::vec3(x + 1.0f / 16.0f, y, 0.5f * (z + zx))}) {
+                ShadowRay r;
+                r.origin = target - d;
+                r.dir = 2.0f * d;  // ends at target + d
+                rays.push_back(r);
+            }
+        }
+    const ExactShadowReference exact(scene, false, glm::dvec3(0.0));
+    auto misses = [&](const std::optional<std::filesystem::path>& dir) {
+        SegmentTracer gpu(gs, query_texture_limits(), dir);
+        const auto got = gpu.trace(rays);
+        std::size_t wrong = 0, blocked = 0;
+        for (std::size_t i = 0; i < rays.size(); ++i) {
+            const ExactShadowReference seg(scene, false, glm::dvec3(rays[i].origin + rays[i].dir));
+            const bool ref = seg.blocked(glm::dvec3(rays[i].origin), -1);
+            blocked += ref;
+            wrong += (got[i] == 1) != ref;
+        }
+        EXPECT_EQ(blocked, rays.size()) << "every segment passes through the sheet";
+        return wrong;
+    };
+    EXPECT_EQ(misses(std::nullopt), 0u);
+    const auto broken_dir = test::shader_dir_with({{"intersect.glsl", kBroken + "intersect_moller_trumbore.glsl"}}, "mt");
+    EXPECT_GT(misses(broken_dir), 0u);
+}
+
+}  // namespace
+}  // namespace gridshadow

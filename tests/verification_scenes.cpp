@@ -1,0 +1,171 @@
+#include "verification_scenes.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <fmt/format.h>
+#include <glm/gtc/matrix_transform.hpp>
+#include <gtest/gtest.h>
+
+#include "degenerate.hpp"
+#include "grid_builder.hpp"
+#include "scene.hpp"
+#include "scene_textures.hpp"
+
+namespace gridshadow::test {
+namespace {
+
+const std::filesystem::path kSource = GRIDSHADOW_SOURCE_DIR;
+
+std::filesystem::path temp_dir() {
+    const auto d = std::filesystem::path(::testing::TempDir()) / "verification_scenes";
+    std::filesystem::create_directories(d);
+    return d;
+}
+
+std::filesystem::path write_obj(const std::string& name, const std::vector<glm::vec3>& v,
+                                const std::vector<glm::ivec3>& f) {
+    const auto path = temp_dir() / name;
+    std::ofstream out(path);
+    for (const glm::vec3& p : v) out << fmt::format("v {:.9g} {:.9g} {:.9g}\n", p.x, p.y, p.z);
+    for (const glm::ivec3& t : f) out << fmt::format("f {} {} {}\n", t.x + 1, t.y + 1, t.z + 1);
+    return path;
+}
+
+std::filesystem::path slivers() {
+    // 300 long thin triangles in a fan, tilted, floating above z = 0.
+    std::vector<glm::vec3> v;
+    std::vector<glm::ivec3> f;
+    for (int i = 0; i < 300; ++i) {
+        const float a = 0.021f * static_cast<float>(i);
+        const glm::vec3 c(0.0f, 0.0f, 0.6f + 0.3f * std::sin(3.0f * a));
+        const glm::vec3 d(std::cos(a), std::sin(a), 0.2f);
+        const glm::vec3 w(-std::sin(a) * 0.004f, std::cos(a) * 0.004f, 0.0f);
+        const int b = static_cast<int>(v.size());
+        v.push_back(c + 0.1f * d);
+        v.push_back(c + 2.0f * d);
+        v.push_back(c + 2.0f * d + w);
+        f.push_back({b, b + 1, b + 2});
+    }
+    // A foot so the scene stands on the ground.
+    const int b = static_cast<int>(v.size());
+    v.insert(v.end(), {glm::vec3(-0.05f, -0.05f, 0.0f), glm::vec3(0.05f, -0.05f, 0.0f), glm::vec3(0.0f, 0.05f, 0.6f)});
+    f.push_back({b, b + 1, b + 2});
+    return write_obj("slivers.obj", v, f);
+}
+
+std::filesystem::path sheet() {
+    // A wavy open sheet, vertices on a 1/8 grid with z on a 1/16 grid (all dyadic: segments
+    // through its vertices and edge midpoints can be built exactly).
+    std::vector<glm::vec3> v;
+    std::vector<glm::ivec3> f;
+    const int n = 16;
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i)
+            v.push_back(glm::vec3(i / 8.0f - 1.0f, j / 8.0f - 1.0f, 1.0f + static_cast<float>((i * 7 + j * 3) % 5) / 16.0f));
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            const int a = j * (n + 1) + i;
+            f.push_back({a, a + 1, a + n + 2});
+            f.push_back({a, a + n + 2, a + n + 1});
+        }
+    // Legs to the ground, so the ground is placed under it.
+    const int b = static_cast<int>(v.size());
+    v.insert(v.end(), {glm::vec3(-1.0f, -1.0f, 0.0f), glm::vec3(-0.95f, -1.0f, 0.0f), glm::vec3(-1.0f, -1.0f, 1.0f)});
+    f.push_back({b, b + 1, b + 2});
+    return write_obj("sheet.obj", v, f);
+}
+
+std::filesystem::path touching() {
+    const auto path = temp_dir() / "touching.json";
+    std::filesystem::copy_file(kSource / "meshes/cube.obj", temp_dir() / "cube.obj",
+                               std::filesystem::copy_options::overwrite_existing);
+    // Two unit cubes sharing the face x = 0.5, the second one a little higher.
+    std::ofstream(path) << R"({"meshes": [{"file": "cube.obj"}, {"file": "cube.obj", "translate": [1, 0, 0.25]}]})";
+    return path;
+}
+
+}  // namespace
+
+SceneGeometry verification_scene(const std::string& name) {
+    std::filesystem::path input;
+    if (name == "teapot") input = kSource / "meshes/teapot.obj";
+    else if (name == "five_cubes") input = kSource / "meshes/five_cubes.json";
+    else if (name == "slivers") input = slivers();
+    else if (name == "sheet") input = sheet();
+    else if (name == "touching") input = touching();
+    else throw std::invalid_argument(name);
+    return load_scene_input(input, {}).geometry;
+}
+
+glm::vec3 transform_direction(glm::vec3 d, double degrees) {
+    const glm::dmat4 r = glm::rotate(glm::dmat4(1.0), glm::radians(degrees), glm::normalize(glm::dvec3(1, 2, 3)));
+    return glm::vec3(glm::dvec3(r * glm::dvec4(glm::dvec3(d), 0.0)));
+}
+
+glm::vec3 transform_point(glm::vec3 p, glm::dvec3 translate, double scale, double degrees) {
+    const glm::dmat4 r = glm::rotate(glm::dmat4(1.0), glm::radians(degrees), glm::normalize(glm::dvec3(1, 2, 3)));
+    return glm::vec3(translate + glm::dvec3(r * glm::dvec4(scale * glm::dvec3(p), 1.0)));
+}
+
+SceneGeometry transformed(const SceneGeometry& s, glm::dvec3 translate, double scale, double degrees) {
+    SceneGeometry out;
+    for (std::size_t i = 0; i < s.triangles.size(); ++i) {
+        Triangle t = s.triangles[i];
+        for (glm::vec3& v : t) v = transform_point(v, translate, scale, degrees);
+        if (is_exactly_degenerate(t)) continue;
+        out.triangles.push_back(t);
+        out.caster.push_back(s.caster[i]);
+    }
+    return out;
+}
+
+CheckReport render_and_check(const SceneGeometry& scene, const VerifyRun& run) {
+    GridScene gs{scene, {}};
+    BuildOptions opt;
+    BuildReport report;
+    switch (run.method) {
+        case Method::twolevel:
+            opt.budget = run.budget;
+            gs.grid = build_grid(scene, opt, report);
+            break;
+        case Method::uniform:
+            opt.uniform_resolution = run.uniform_resolution;
+            gs.grid = build_grid(scene, opt, report);
+            break;
+        default: gs.grid = single_cell_grid(scene);
+    }
+    if (run.edit_grid) run.edit_grid(gs);
+    const Bounds casters = caster_bounds(scene);
+    RenderSettings rs;
+    rs.width = rs.height = run.size;
+    rs.method = run.method;
+    rs.camera = run.camera ? *run.camera : frame_camera(casters, 1.0f);
+    rs.light = run.light ? *run.light : default_light(casters);
+    if (run.shader_dir) rs.shader_dir = *run.shader_dir;
+    rs.extra_bindings = run.extra_bindings;
+    TextureLimits limits = query_texture_limits();
+    if (run.max_texture_size) limits = limits.capped(run.max_texture_size);
+    ShadowRenderer renderer(gs, limits, rs);
+    (void)renderer.render();
+    FrameDump dump;
+    dump.frame = renderer.read_back(true);
+    dump.scene = scene;
+    dump.light = rs.light;
+    dump.eye = rs.camera.eye;
+    return check_dump(dump);
+}
+
+std::string shader_dir_with(const std::vector<std::pair<std::string, std::string>>& replacements,
+                            const std::string& tag) {
+    const auto dir = temp_dir() / ("shaders_" + tag);
+    std::filesystem::create_directories(dir);
+    for (const auto& e : std::filesystem::directory_iterator(kSource / "shaders"))
+        std::filesystem::copy_file(e.path(), dir / e.path().filename(), std::filesystem::copy_options::overwrite_existing);
+    for (const auto& [name, path] : replacements)
+        std::filesystem::copy_file(path, dir / name, std::filesystem::copy_options::overwrite_existing);
+    return dir.string();
+}
+
+}  // namespace gridshadow::test

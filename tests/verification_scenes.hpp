@@ -1,0 +1,52 @@
+#pragma once
+// Test scenes grouped by property, and helpers to render them and check the result exactly.
+
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "cpu_traverse.hpp"
+#include "grid.hpp"
+#include "render_inputs.hpp"
+#include "shadow_check.hpp"
+#include "shadow_renderer.hpp"
+
+namespace gridshadow::test {
+
+/// Scene by name: "teapot", "five_cubes" (closed), "slivers" (many long thin triangles),
+/// "sheet" (open, wavy, dyadic coordinates), "touching" (two cubes sharing a face), each
+/// standing on a receiving ground plane.
+[[nodiscard]] SceneGeometry verification_scene(const std::string& name);
+
+/// world = translate + rotate(axis (1,2,3), degrees) * scale * p, rounded to float; degenerate
+/// results are dropped.
+[[nodiscard]] SceneGeometry transformed(const SceneGeometry& s, glm::dvec3 translate, double scale,
+                                        double degrees);
+/// The same transform for a point and for a direction.
+[[nodiscard]] glm::vec3 transform_point(glm::vec3 p, glm::dvec3 translate, double scale, double degrees);
+[[nodiscard]] glm::vec3 transform_direction(glm::vec3 d, double degrees);
+
+struct VerifyRun {
+    Method method = Method::twolevel;
+    uint32_t budget = 16;
+    int uniform_resolution = 16;
+    int max_texture_size = 0;  ///< 0: the context's limits
+    int size = 128;
+    std::optional<Light> light;   ///< default: above and to the side
+    std::optional<Camera> camera; ///< default: frames the casters
+    std::optional<std::string> shader_dir;  ///< broken variants: shaders read from here
+    /// Test-only edit of the built grid before packing (broken variants).
+    void (*edit_grid)(GridScene&) = nullptr;
+    /// Extra textures the replacement shaders need (RenderSettings::extra_bindings).
+    std::function<void(const ShaderProgram&, const PackedScene&)> extra_bindings;
+};
+
+/// Renders `scene` offscreen (a context must be current) and checks the frame exactly.
+[[nodiscard]] CheckReport render_and_check(const SceneGeometry& scene, const VerifyRun& run);
+
+/// A directory holding the shipped shaders with `replacements` (file name -> path of a
+/// test-only file) swapped in.
+[[nodiscard]] std::string shader_dir_with(const std::vector<std::pair<std::string, std::string>>& replacements,
+                                          const std::string& tag);
+
+}  // namespace gridshadow::test

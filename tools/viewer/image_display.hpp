@@ -1,0 +1,56 @@
+#pragma once
+// Shows the renderer's last frame in the window: a full-screen triangle that fetches the colour
+// image, the raw shadow mask or the traversal-cost heatmap from the renderer's own textures (no
+// read-back), into the default framebuffer.
+
+#include <glm/vec2.hpp>
+
+#include "shader_program.hpp"
+
+namespace gridshadow::viewer {
+
+/// What the window shows of the frame.
+enum class DisplayMode { image, mask, cost };
+
+/// Which counter of the cost texture the heatmap shows.
+enum class CostChannel { cells, triangles };
+
+/// How counts map onto the heat ramp: 0 -> first stop, `max` (and above) -> last stop.
+struct CostScale {
+    CostChannel channel = CostChannel::cells;
+    float max = 64.0f;
+    /// log(1 + v) / log(1 + max) instead of v / max: long tails stay readable.
+    bool log = true;
+    bool operator==(const CostScale&) const = default;
+};
+
+/// The textures of one frame (GL_TEXTURE_2D names from ShadowRenderer).
+struct FrameTextures {
+    unsigned color = 0;   ///< RGBA8
+    unsigned shadow = 0;  ///< R8UI shadow codes
+    unsigned cost = 0;    ///< RG32UI (cells visited, triangles tested); 0 without counters
+};
+
+/// The heat ramp position of count `v` under `scale`, in [0, 1]; the shader's formula.
+[[nodiscard]] float cost_to_ramp(float v, const CostScale& scale);
+
+class ImageDisplay {
+public:
+    /// Compiles the display program; needs a current context.
+    ImageDisplay();
+    ~ImageDisplay();
+    ImageDisplay(const ImageDisplay&) = delete;
+    ImageDisplay& operator=(const ImageDisplay&) = delete;
+
+    /// Draws `mode` of `frame` over the whole default framebuffer of `viewport` pixels. An image
+    /// of another size (while a resize settles) is stretched by nearest texel, so an image of the
+    /// window's size appears pixel for pixel. Falls back to the colour image without counters.
+    void draw(const FrameTextures& frame, DisplayMode mode, const CostScale& scale,
+              glm::ivec2 viewport) const;
+
+private:
+    ShaderProgram program_;
+    unsigned vao_ = 0;
+};
+
+}  // namespace gridshadow::viewer

@@ -1,0 +1,30 @@
+#pragma once
+// What the person watching has chosen: method and its parameters, what is shown. The command
+// line sets the first values, the HUD and the keys change them, the app turns changes into grid
+// rebuilds and renderer re-creations.
+
+#include <cstdint>
+
+#include "grid_overlay.hpp"
+#include "image_display.hpp"
+#include "shadow_renderer.hpp"
+
+namespace gridshadow::viewer {
+
+struct ViewSettings {
+    Method method = Method::twolevel;
+    /// twolevel: triangle budget per voxel of the grid to trace.
+    uint32_t budget = 32;
+    /// uniform: cells per axis.
+    int uniform_resolution = 32;
+    int shadowmap_size = 2048;
+    float shadowmap_bias = 0.002f;
+    DisplayMode display = DisplayMode::image;
+    CostScale cost;
+    bool grid_overlay = false;
+    GridOverlayOptions grid;
+    bool hud = true;
+    bool operator==(const ViewSettings&) const = default;
+};
+
+}  // namespace gridshadow::viewer

@@ -1,0 +1,125 @@
+#include "viewer_options.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "key_bindings.hpp"
+
+namespace gridshadow::viewer {
+namespace {
+
+struct OptionError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+glm::vec3 parse_vec3(const std::string& s, const char* option) {
+    glm::vec3 v;
+    char c1 = 0, c2 = 0;
+    std::istringstream in(s);
+    if (!(in >> v.x >> c1 >> v.y >> c2 >> v.z) || c1 != ',' || c2 != ',' || !in.eof() ||
+        !std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
+        throw OptionError(fmt::format("{}: '{}' is not x,y,z", option, s));
+    return v;
+}
+
+}  // namespace
+
+std::variant<ViewerOptions, int> parse_viewer_options(int argc, char** argv) {
+    ViewerOptions o;
+    ViewSettings& s = o.settings;
+    CLI::App app{
+        "Interactive viewer of pixel-exact ray-traced shadows (needs a display; without one use "
+        "gridshadow-render)."};
+    std::string input, size = "1280x720", method = "twolevel", show = "image", channel = "cells",
+                light, sun, screenshot;
+    std::string shader_dir = GRIDSHADOW_SOURCE_DIR "/shaders";
+    std::optional<uint32_t> budget;
+    float cost_max = 0.0f;
+    bool no_hud = false;
+    app.add_option("INPUT", input, ".gsg, mesh (.obj .off .ply .stl) or scene (.json); default: the teapot");
+    app.add_option("--size", size, "Window size WxH")->capture_default_str();
+    app.add_option("--method", method, "twolevel, uniform, brute or shadowmap")->capture_default_str();
+    app.add_option("--budget", budget, "twolevel: triangle budget per voxel (rebuilds a .gsg's grid)");
+    app.add_option("--uniform-res", s.uniform_resolution, "uniform: cells per axis")->capture_default_str();
+    app.add_option("--shadowmap-size", s.shadowmap_size, "shadowmap: resolution")->capture_default_str();
+    app.add_option("--shadowmap-bias", s.shadowmap_bias, "shadowmap: depth bias")->capture_default_str();
+    app.add_option("--light", light, "Point light position x,y,z (default: above and to the side)");
+    app.add_option("--sun", sun, "Directional light: direction towards the light dx,dy,dz");
+    app.add_option("--show", show, "image, mask (raw shadow codes) or cost (traversal heatmap)")->capture_default_str();
+    app.add_option("--cost-channel", channel, "cost heatmap: cells (visited) or triangles (tested)")->capture_default_str();
+    app.add_option("--cost-max", cost_max, "cost heatmap: count at the top of the ramp (default 64 cells, 256 triangles)");
+    app.add_flag("--grid", s.grid_overlay, "Draw the grid wireframe (coarse, sub-grid boxes, fine cells)");
+    app.add_flag("--no-hud", no_hud, "Start with the HUD hidden (H toggles it)");
+    app.add_option("--frames", o.frames, "Scripted: draw N frames, print statistics and exit");
+    app.add_option("--screenshot", screenshot, "Scripted: write the last frame, HUD included, as PNG");
+    app.add_option("--orbit", o.orbit_degrees, "Scripted: turn the camera DEGREES per frame");
+    app.add_option("--light-path", o.light_degrees, "Scripted: move the light DEGREES of azimuth per frame");
+    app.add_flag("--json", o.json, "Scripted: print the statistics as one JSON object");
+    app.add_flag("--reload", o.reload, "Reload the shaders from --shader-dir after the first frame (what R does)");
+    app.add_option("--shader-dir", shader_dir, "Where R reloads the shaders from")->capture_default_str();
+    app.add_flag("--continuous", o.continuous, "Redraw every frame even when nothing changed (for comparison)");
+    app.footer("Keys and mouse:\n" + key_bindings_text());
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        if (e.get_exit_code() == 0) return app.exit(e);
+        std::cerr << "error: " << e.what() << " (see --help)\n";
+        return 1;
+    }
+    try {
+        o.input = input.empty() ? std::filesystem::path(GRIDSHADOW_SOURCE_DIR "/meshes/teapot.obj")
+                                : std::filesystem::path(input);
+        o.shader_dir = shader_dir;
+        if (std::sscanf(size.c_str(), "%dx%d", &o.width, &o.height) != 2 || o.width < 16 ||
+            o.height < 16 || o.width > 16384 || o.height > 16384)
+            throw OptionError(fmt::format("--size: '{}' is not WxH within 16..16384", size));
+        try {
+            s.method = parse_method(method);
+        } catch (const std::invalid_argument& e) {
+            throw OptionError(fmt::format("--method: {}", e.what()));
+        }
+        if (budget && *budget < 1) throw OptionError("--budget: must be at least 1");
+        o.budget = budget;
+        if (budget) s.budget = *budget;
+        if (s.uniform_resolution < 1 || s.uniform_resolution > 1024)
+            throw OptionError("--uniform-res: must be 1..1024");
+        if (s.shadowmap_size < 16 || s.shadowmap_size > 16384)
+            throw OptionError("--shadowmap-size: must be 16..16384");
+        if (!std::isfinite(s.shadowmap_bias) || s.shadowmap_bias < 0.0f)
+            throw OptionError("--shadowmap-bias: must be a finite number >= 0");
+        if (!light.empty() && !sun.empty()) throw OptionError("--light and --sun: give one light, not both");
+        if (!light.empty()) o.light = Light{false, parse_vec3(light, "--light")};
+        if (!sun.empty()) {
+            o.light = Light{true, parse_vec3(sun, "--sun")};
+            if (o.light->value == glm::vec3(0.0f)) throw OptionError("--sun: the direction is zero");
+        }
+        if (show == "image") s.display = DisplayMode::image;
+        else if (show == "mask") s.display = DisplayMode::mask;
+        else if (show == "cost") s.display = DisplayMode::cost;
+        else throw OptionError(fmt::format("--show: '{}' is not image, mask or cost", show));
+        if (channel == "cells") s.cost.channel = CostChannel::cells;
+        else if (channel == "triangles") s.cost.channel = CostChannel::triangles;
+        else throw OptionError(fmt::format("--cost-channel: '{}' is not cells or triangles", channel));
+        s.cost.max = cost_max > 0.0f ? cost_max : (s.cost.channel == CostChannel::cells ? 64.0f : 256.0f);
+        s.hud = !no_hud;
+        if (o.frames < 0) throw OptionError("--frames: must be >= 0");
+        if (!screenshot.empty() && o.frames == 0) throw OptionError("--screenshot: needs --frames N");
+        o.screenshot = screenshot;
+        if (!std::isfinite(o.orbit_degrees) || !std::isfinite(o.light_degrees))
+            throw OptionError("--orbit, --light-path: must be finite");
+        if (!std::filesystem::exists(o.input))
+            throw OptionError(fmt::format("{}: no such file", o.input.string()));
+    } catch (const OptionError& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return 1;
+    }
+    return o;
+}
+
+}  // namespace gridshadow::viewer
