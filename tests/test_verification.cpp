@@ -348,3 +348,49 @@ TEST_F(Verification, CatchesANonWatertightTriangleTestOnSharedEdges) {
 
 }  // namespace
 }  // namespace gridshadow
+
+namespace gridshadow {
+namespace {
+
+// Not a test: prints the table of docs/accuracy.md. Run with
+//   gridshadow_verify_tests --gtest_also_run_disabled_tests --gtest_filter=*AccuracyTable*
+TEST_F(Verification, DISABLED_AccuracyTable) {
+    struct Transform {
+        const char* name;
+        glm::dvec3 translate;
+        double scale;
+        double degrees;
+    };
+    const Transform transforms[] = {{"identity", {0, 0, 0}, 1.0, 0.0},
+                                    {"+1e3, rotated 37°", {1e3, -2e3, 5e2}, 1.0, 37.0},
+                                    {"+1e6, ×1e3, rotated 58°", {1e6, -1e6, 2e6}, 1e3, 58.0},
+                                    {"×1e-4", {0, 0, 0}, 1e-4, 0.0},
+                                    {"×1e4, rotated 73°", {0, 0, 0}, 1e4, 73.0}};
+    const int size = 384;
+    std::cout << "| scene | transform | texture limit | method | traced | holes | acne | facing-rule errors | ambiguous | ambiguous % |\n"
+              << "| --- | --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+    for (const std::string name : {"teapot", "five_cubes", "slivers", "sheet", "touching"}) {
+        const SceneGeometry base = test::verification_scene(name);
+        const Light l0 = default_light(caster_bounds(base));
+        for (const Transform& t : transforms) {
+            const SceneGeometry scene = test::transformed(base, t.translate, t.scale, t.degrees);
+            for (int max_tex : {0, 64}) {
+                for (Method m : {Method::twolevel, Method::uniform, Method::brute}) {
+                    if (m != Method::twolevel && (max_tex != 0 || std::string(t.name) != "identity")) continue;
+                    VerifyRun run;
+                    run.size = m == Method::brute ? 128 : size;
+                    run.method = m;
+                    run.max_texture_size = max_tex;
+                    run.light = Light{false, test::transform_point(l0.value, t.translate, t.scale, t.degrees)};
+                    const CheckReport r = render_and_check(scene, run);
+                    std::cout << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3f} |\n", name, t.name,
+                                             max_tex ? max_tex : 16384, method_name(m), r.traced, r.holes, r.acne,
+                                             r.facing_wrong, r.ambiguous, 100.0 * r.ambiguous / std::max<std::size_t>(1, r.traced));
+                }
+            }
+        }
+    }
+}
+
+}  // namespace
+}  // namespace gridshadow

@@ -41,6 +41,6 @@ inline constexpr float kCoarseLineAlpha = 0.30f;
 inline constexpr glm::vec3 kSubgridBoxColor{1.00f, 0.80f, 0.15f};
 inline constexpr float kSubgridBoxAlpha = 0.90f;
 inline constexpr glm::vec3 kFineLineColor{0.20f, 0.90f, 1.00f};
-inline constexpr float kFineLineAlpha = 0.35f;
+inline constexpr float kFineLineAlpha = 0.22f;
 
 }  // namespace gridshadow::viewer

@@ -146,11 +146,17 @@ HudActions Hud::draw(ViewSettings& settings, const HudInfo& info, glm::ivec2 vie
         text(info.job);
         ImGui::ProgressBar(static_cast<float>(info.progress), ImVec2(-1.0f, 0.0f));
     }
+    const ImVec4 red(1.0f, 0.4f, 0.35f, 1.0f);
     if (!info.message.empty()) {
-        if (info.message_is_error)
-            ImGui::TextColored(ImVec4(1.0f, 0.4f, 0.35f, 1.0f), "%s", info.message.c_str());
-        else
-            ImGui::TextWrapped("%s", info.message.c_str());
+        if (info.message_is_error) ImGui::PushStyleColor(ImGuiCol_Text, red);
+        ImGui::TextWrapped("%s", info.message.c_str());
+        if (info.message_is_error) ImGui::PopStyleColor();
+    }
+    // Compile errors go first: they are what the person editing shaders is looking for.
+    if (!info.shader_error.empty()) {
+        ImGui::PushStyleColor(ImGuiCol_Text, red);
+        ImGui::TextWrapped("%s", info.shader_error.c_str());
+        ImGui::PopStyleColor();
     }
 
     if (ImGui::CollapsingHeader("Method", ImGuiTreeNodeFlags_DefaultOpen)) {
@@ -189,7 +195,7 @@ HudActions Hud::draw(ViewSettings& settings, const HudInfo& info, glm::ivec2 vie
 
     if (ImGui::CollapsingHeader("Grid", ImGuiTreeNodeFlags_DefaultOpen)) grid_statistics(info);
 
-    if (ImGui::CollapsingHeader("Light", ImGuiTreeNodeFlags_DefaultOpen)) {
+    if (ImGui::CollapsingHeader("Light and camera", ImGuiTreeNodeFlags_DefaultOpen)) {
         const glm::vec3 v = info.light.value;
         text(fmt::format("{} ({:.3f}, {:.3f}, {:.3f})", info.light.directional ? "sun towards" : "point at", v.x, v.y, v.z));
         if (info.light_rig != nullptr)
@@ -203,8 +209,8 @@ HudActions Hud::draw(ViewSettings& settings, const HudInfo& info, glm::ivec2 vie
         ImGui::SameLine();
         if (ImGui::Button("reset (L)")) act.reset_light = true;
         const Camera& c = info.camera;
-        text(fmt::format("eye ({:.2f}, {:.2f}, {:.2f}) target ({:.2f}, {:.2f}, {:.2f})", c.eye.x, c.eye.y, c.eye.z,
-                         c.target.x, c.target.y, c.target.z));
+        text(fmt::format("camera at ({:.2f}, {:.2f}, {:.2f})", c.eye.x, c.eye.y, c.eye.z));
+        text(fmt::format("looking at ({:.2f}, {:.2f}, {:.2f})", c.target.x, c.target.y, c.target.z));
         if (ImGui::Button("frame scene (F)")) act.frame_scene = true;
     }
 
@@ -248,9 +254,8 @@ HudActions Hud::draw(ViewSettings& settings, const HudInfo& info, glm::ivec2 vie
         ImGui::TextWrapped("R reloads from %s", info.shader_dir.c_str());
         if (ImGui::Button("reload (R)")) act.reload_shaders = true;
         if (!info.shader_error.empty()) {
-            ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.4f, 0.35f, 1.0f));
-            ImGui::TextWrapped("%s", info.shader_error.c_str());
-            ImGui::PopStyleColor();
+            ImGui::SameLine();
+            ImGui::TextColored(red, "last reload failed (error above)");
         }
     }
 

@@ -276,7 +276,8 @@ void ViewerApp::sync_renderer() {
             shader_error_ = e.what();
             std::cerr << "error: shader reload from " << want.shader_dir->string() << " failed:\n"
                       << shader_error_ << std::endl;
-            message_ = "shader reload failed (see Shaders)";
+            message_ = fmt::format("shader reload from {} failed; still running the previous shaders",
+                                   want.shader_dir->string());
             message_is_error_ = true;
         } else {
             failed_config_ = want;
