@@ -343,7 +343,10 @@ TEST_F(Verification, CatchesANonWatertightTriangleTestOnSharedEdges) {
     };
     EXPECT_EQ(misses(std::nullopt), 0u);
     const auto broken_dir = test::shader_dir_with({{"intersect.glsl", kBroken + "intersect_moller_trumbore.glsl"}}, "mt");
-    EXPECT_GT(misses(broken_dir), 0u);
+    const std::size_t broken_misses = misses(broken_dir);
+    std::cout << "[ broken   ] CatchesANonWatertightTriangleTestOnSharedEdges: " << broken_misses << " of "
+              << rays.size() << " segments wrong\n";
+    EXPECT_GT(broken_misses, 0u);
 }
 
 }  // namespace
