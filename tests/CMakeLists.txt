@@ -43,3 +43,12 @@ gtest_discover_tests(gridshadow_verify_tests DISCOVERY_TIMEOUT 60
 
 # gridshadow-view under Xvfb (screenshots judged by a C++ checker), no-display message, idle CPU.
 add_subdirectory(viewer)
+
+# Benchmarks as smoke tests, so they never rot (seconds; the published numbers come from full runs).
+if(TARGET gridshadow-bench)
+  add_test(NAME bench_smoke COMMAND gridshadow-bench --quick --scenes teapot --out ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke)
+  set_tests_properties(bench_smoke PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache" TIMEOUT 300)
+endif()
+if(TARGET gridshadow-microbench)
+  add_test(NAME microbench_smoke COMMAND gridshadow-microbench --benchmark_min_time=0.01)
+endif()

@@ -22,3 +22,4 @@ add_executable(gridshadow-check gridshadow_check.cpp)
 target_link_libraries(gridshadow-check PRIVATE gridshadow_tools CLI11::CLI11 gridshadow_warnings)
 
 add_subdirectory(viewer)
+add_subdirectory(bench)

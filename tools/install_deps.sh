@@ -12,5 +12,5 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libopenmesh-dev libglm-dev libfmt-dev libcli11-dev nlohmann-json3-dev \
   libgtest-dev libgmock-dev libbenchmark-dev libtbb-dev libstb-dev \
   libosmesa6-dev libegl-dev libgl-dev libglfw3-dev libimgui-dev \
-  python3-glad xvfb xauth \
+  python3-glad xvfb xauth libembree-dev gnuplot-nox \
   >/dev/null

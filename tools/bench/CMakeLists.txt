@@ -1,0 +1,16 @@
+# gridshadow-bench and the micro benchmarks. Embree 3 is a benchmark-only dependency.
+find_package(embree 3 CONFIG)
+find_package(benchmark CONFIG)
+if(embree_FOUND)
+  add_executable(gridshadow-bench gridshadow_bench.cpp bench_scenes.cpp embree_anchor.cpp)
+  target_link_libraries(gridshadow-bench PRIVATE gridshadow_tools gridshadow_teapot embree CLI11::CLI11 TBB::tbb gridshadow_warnings)
+  target_compile_definitions(gridshadow-bench PRIVATE GRIDSHADOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+else()
+  message(STATUS "Embree 3 not found: gridshadow-bench is not built")
+endif()
+
+if(benchmark_FOUND)
+  add_executable(gridshadow-microbench micro_benchmarks.cpp)
+  target_link_libraries(gridshadow-microbench PRIVATE gridshadow_preprocess benchmark::benchmark gridshadow_warnings)
+  target_compile_definitions(gridshadow-microbench PRIVATE GRIDSHADOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,0 +1,328 @@
+// gridshadow-bench: run time against error, against every alternative, measured side by side in
+// one run: build time, GPU bytes, frame time (GPU timer queries, median after a warm-up), rays/s
+// and exact error (gridshadow-check's reference) per scene x method x parameter; the ablation of
+// each skip switch; Embree 3 on exactly the same shadow rays; preprocess scaling 1k..4M.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "bench_scenes.hpp"
+#include "embree_anchor.hpp"
+#include "gl_context.hpp"
+#include "grid_builder.hpp"
+#include "render_inputs.hpp"
+#include "scene_textures.hpp"
+#include "segment_tracer.hpp"
+#include "shadow_check.hpp"
+
+using namespace gridshadow;
+using namespace gridshadow::bench;
+
+namespace {
+
+struct Config {
+    int size = 1024;
+    int repeat = 5;
+    bool check = true;
+};
+
+struct RunRow {
+    std::string scene, method, param;
+    std::size_t triangles = 0;
+    double build_s = 0, frame_ms = 0, rays_per_s = 0;
+    int64_t gpu_bytes = 0;
+    std::size_t traced = 0, holes = 0, acne = 0, facing_wrong = 0, ambiguous = 0;
+    double mismatched_pct = 0;
+};
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+GridScene grid_for(const BenchScene& s, Method m, int param, double* build_s) {
+    GridScene gs{s.geometry, {}};
+    BuildOptions opt;
+    BuildReport report;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (m == Method::twolevel) {
+        opt.budget = static_cast<uint32_t>(param);
+        gs.grid = build_grid(s.geometry, opt, report);
+    } else if (m == Method::uniform) {
+        opt.uniform_resolution = param;
+        gs.grid = build_grid(s.geometry, opt, report);
+    } else {
+        gs.grid = single_cell_grid(s.geometry);
+    }
+    *build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return gs;
+}
+
+RenderSettings settings_for(const BenchScene& s, Method m, int size) {
+    RenderSettings rs;
+    rs.width = rs.height = size;
+    rs.method = m;
+    rs.camera = frame_camera(s.focus, 1.0f);
+    rs.light = default_light(s.focus);
+    return rs;
+}
+
+RunRow measure(const BenchScene& s, const GridScene& gs, RenderSettings rs, const Config& c, std::string method,
+               std::string param, double build_s, FrameImages* keep = nullptr) {
+    ShadowRenderer r(gs, query_texture_limits(), rs);
+    (void)r.render();
+    std::vector<double> ms;
+    for (int i = 0; i < c.repeat; ++i) ms.push_back(r.render());
+    RunRow row;
+    row.scene = s.name;
+    row.method = std::move(method);
+    row.param = std::move(param);
+    row.triangles = s.geometry.triangles.size();
+    row.build_s = build_s;
+    row.frame_ms = median(ms);
+    row.gpu_bytes = r.texture_bytes();
+    FrameDump dump;
+    dump.frame = r.read_back(true);
+    for (uint8_t v : dump.frame.shadow) row.traced += v <= 1;
+    row.rays_per_s = row.traced / (row.frame_ms * 1e-3);
+    if (c.check) {
+        dump.scene = s.geometry;
+        dump.light = rs.light;
+        dump.eye = rs.camera.eye;
+        const CheckReport cr = check_dump(dump);
+        row.holes = cr.holes;
+        row.acne = cr.acne;
+        row.facing_wrong = cr.facing_wrong;
+        row.ambiguous = cr.ambiguous;
+        row.mismatched_pct = 100.0 * static_cast<double>(cr.holes + cr.acne + cr.facing_wrong) / std::max<std::size_t>(1, cr.traced);
+    }
+    if (keep) *keep = std::move(dump.frame);
+    return row;
+}
+
+// The shadow rays of a frame, exactly as the shader builds them (CPU mirror of shade.frag).
+std::vector<ShadowRay> frame_rays(const FrameImages& f, const SceneGeometry& scene, const RenderSettings& rs) {
+    std::vector<ShadowRay> rays;
+    const float scale = offset_scale(scene);
+    for (std::size_t i = 0; i < f.shadow.size(); ++i) {
+        if (f.shadow[i] > 1) continue;
+        const glm::vec3 p(f.position[3 * i], f.position[3 * i + 1], f.position[3 * i + 2]);
+        const Triangle& t = scene.triangles[static_cast<std::size_t>(f.triangle[i])];
+        glm::vec3 n = glm::normalize(glm::cross(t[1] - t[0], t[2] - t[0]));
+        if (glm::dot(n, rs.camera.eye - p) < 0.0f) n = -n;
+        ShadowRay r;
+        r.origin = offset_ray_origin(p, n, scale);
+        r.dir = rs.light.directional ? rs.light.value : rs.light.value - r.origin;
+        r.t_max = rs.light.directional ? 3.0e38f : 1.0f;
+        r.exclude = f.triangle[i];
+        rays.push_back(r);
+    }
+    return rays;
+}
+
+void write_csv(const std::string& path, const std::vector<RunRow>& rows) {
+    std::ofstream out(path);
+    out << "scene,method,param,triangles,build_s,gpu_bytes,frame_ms,rays_per_s,traced,holes,acne,facing_wrong,ambiguous,mismatched_pct\n";
+    for (const RunRow& r : rows)
+        out << fmt::format("{},{},{},{},{:.6f},{},{:.3f},{:.0f},{},{},{},{},{},{:.5f}\n", r.scene, r.method, r.param, r.triangles,
+                           r.build_s, r.gpu_bytes, r.frame_ms, r.rays_per_s, r.traced, r.holes, r.acne, r.facing_wrong,
+                           r.ambiguous, r.mismatched_pct);
+}
+
+nlohmann::json row_json(const RunRow& r) {
+    return {{"scene", r.scene}, {"method", r.method}, {"param", r.param}, {"triangles", r.triangles},
+            {"build_s", r.build_s}, {"gpu_bytes", r.gpu_bytes}, {"frame_ms", r.frame_ms}, {"rays_per_s", r.rays_per_s},
+            {"traced", r.traced}, {"holes", r.holes}, {"acne", r.acne}, {"facing_wrong", r.facing_wrong},
+            {"ambiguous", r.ambiguous}, {"mismatched_pct", r.mismatched_pct}};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"Benchmarks gridshadow against every alternative, side by side in one run."};
+    bool quick = false, no_embree = false;
+    std::string out_dir = "bench-results", scenes_arg;
+    Config c;
+    app.add_flag("--quick", quick, "Seconds-long smoke run (small frames, few parameters)");
+    app.add_option("--out", out_dir, "Directory for CSV, JSON and plots")->capture_default_str();
+    app.add_option("--scenes", scenes_arg, "Comma-separated scenes (default: all of the mode)");
+    app.add_option("--size", c.size, "Frame width and height")->capture_default_str();
+    app.add_option("--repeat", c.repeat, "Timed frames per run (median)")->capture_default_str();
+    app.add_flag("--no-embree", no_embree, "Skip the Embree anchor");
+    CLI11_PARSE(app, argc, argv);
+    try {
+        const std::string src = GRIDSHADOW_SOURCE_DIR;
+        if (quick) {
+            c.size = std::min(c.size, 128);
+            c.repeat = std::min(c.repeat, 2);
+        }
+        std::vector<std::string> scenes = quick ? std::vector<std::string>{"teapot", "stadium"}
+                                                : std::vector<std::string>{"teapot", "five_cubes", "teapot_100k", "teapot_1m", "stadium"};
+        if (!scenes_arg.empty()) {
+            scenes.clear();
+            std::stringstream ss(scenes_arg);
+            for (std::string s; std::getline(ss, s, ',');) scenes.push_back(s);
+        }
+        const std::vector<int> budgets = quick ? std::vector<int>{8, 32} : std::vector<int>{4, 8, 16, 32, 64, 128};
+        const std::vector<int> uniform = quick ? std::vector<int>{16, 64} : std::vector<int>{8, 16, 32, 64, 128, 256};
+        const std::vector<int> maps = quick ? std::vector<int>{1024} : std::vector<int>{1024, 2048, 4096, 8192};
+        const std::vector<float> biases = quick ? std::vector<float>{0.002f} : std::vector<float>{0.0005f, 0.002f, 0.008f};
+        std::filesystem::create_directories(out_dir);
+        auto ctx = create_context({});
+        std::vector<RunRow> rows, ablation;
+        nlohmann::json embree_rows = nlohmann::json::array();
+        for (const std::string& name : scenes) {
+            const BenchScene s = make_bench_scene(name, src);
+            std::cerr << fmt::format("{}: {} triangles\n", name, s.geometry.triangles.size());
+            FrameImages reference_frame;
+            double build_s = 0;
+            for (int b : budgets) {
+                const GridScene gs = grid_for(s, Method::twolevel, b, &build_s);
+                rows.push_back(measure(s, gs, settings_for(s, Method::twolevel, c.size), c, "twolevel", std::to_string(b),
+                                       build_s, b == 32 ? &reference_frame : nullptr));
+            }
+            for (int u : uniform) {
+                const GridScene gs = grid_for(s, Method::uniform, u, &build_s);
+                rows.push_back(measure(s, gs, settings_for(s, Method::uniform, c.size), c, "uniform", std::to_string(u), build_s));
+            }
+            if (s.geometry.triangles.size() <= 10000) {  // brute force only where it finishes
+                const GridScene gs = grid_for(s, Method::brute, 0, &build_s);
+                Config bc = c;
+                bc.repeat = 1;
+                rows.push_back(measure(s, gs, settings_for(s, Method::brute, c.size), bc, "brute", "", build_s));
+            }
+            for (int m : maps)
+                for (float bias : biases) {
+                    const GridScene gs = grid_for(s, Method::shadowmap, 0, &build_s);
+                    RenderSettings rs = settings_for(s, Method::shadowmap, c.size);
+                    rs.shadowmap_size = m;
+                    rs.shadowmap_bias = bias;
+                    rows.push_back(measure(s, gs, rs, c, "shadowmap", fmt::format("{}/{}", m, bias), 0.0));
+                }
+            // Ablation: each skip switched off in turn, twolevel at budget 32.
+            const GridScene gs32 = grid_for(s, Method::twolevel, 32, &build_s);
+            for (int k = 0; k < 5; ++k) {
+                RenderSettings rs = settings_for(s, Method::twolevel, c.size);
+                const char* what[] = {"all skips on", "no clip", "no empty-cell skip", "no facing-away skip", "no specialized variant"};
+                if (k == 1) rs.clip_to_grid = false;
+                if (k == 2) rs.skip_empty_cells = false;
+                if (k == 3) rs.skip_facing_away = false;
+                if (k == 4) rs.specialize_variant = false;
+                Config ac = c;
+                ac.check = false;
+                ablation.push_back(measure(s, gs32, rs, ac, "twolevel", what[k], build_s));
+            }
+            if (!no_embree) {
+                const RenderSettings rs = settings_for(s, Method::twolevel, c.size);
+                const auto rays = frame_rays(reference_frame, s.geometry, rs);
+                const EmbreeResult e = embree_trace(s.geometry, rays, 3);
+                SegmentTracer gpu(gs32, query_texture_limits());
+                std::vector<double> ms;
+                std::vector<uint8_t> ours;
+                for (int i = 0; i < 4; ++i) {
+                    ours = gpu.trace(rays);
+                    if (i) ms.push_back(gpu.last_ms());
+                }
+                std::size_t differ = 0;
+                for (std::size_t i = 0; i < rays.size(); ++i) differ += ours[i] != e.blocked[i];
+                double our_build = 0;
+                (void)grid_for(s, Method::twolevel, 32, &our_build);
+                const double ours_rps = rays.size() / (median(ms) * 1e-3), embree_rps = rays.size() / e.trace_seconds;
+                embree_rows.push_back({{"scene", name}, {"rays", rays.size()}, {"gridshadow_rays_per_s", ours_rps},
+                                       {"embree_rays_per_s", embree_rps}, {"ratio", ours_rps / embree_rps},
+                                       {"answers_differ", differ}, {"gridshadow_build_s", our_build},
+                                       {"embree_build_s", e.build_seconds}, {"build_ratio", our_build / e.build_seconds}});
+                std::cerr << embree_rows.back().dump() << "\n";
+            }
+        }
+        // Preprocess scaling: 1k .. 4M triangles.
+        nlohmann::json scaling = nlohmann::json::array();
+        const std::vector<int> levels = quick ? std::vector<int>{4, 8, 16} : std::vector<int>{4, 8, 16, 32, 64, 125, 250};
+        double sx = 0, sy = 0, sxx = 0, sxy = 0;
+        for (int level : levels) {
+            const SceneGeometry g = teapot_casters(src, level);
+            std::vector<double> t;
+            for (int i = 0; i < (quick ? 1 : 3); ++i) {
+                BuildReport report;
+                BuildOptions opt;
+                (void)build_grid(g, opt, report);
+                t.push_back(report.seconds);
+            }
+            const double sec = median(t);
+            const double x = std::log(static_cast<double>(g.triangles.size())), y = std::log(sec);
+            sx += x, sy += y, sxx += x * x, sxy += x * y;
+            scaling.push_back({{"triangles", g.triangles.size()}, {"build_s", sec}});
+            std::cerr << fmt::format("preprocess {} triangles: {:.4f} s\n", g.triangles.size(), sec);
+        }
+        const double n = static_cast<double>(levels.size());
+        const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+
+        write_csv(out_dir + "/results.csv", rows);
+        write_csv(out_dir + "/ablation.csv", ablation);
+        {
+            std::ofstream sc(out_dir + "/scaling.csv");
+            sc << "triangles,build_s\n";
+            for (const auto& p : scaling) sc << p["triangles"].get<std::size_t>() << "," << p["build_s"].get<double>() << "\n";
+        }
+        nlohmann::json all;
+        all["machine"] = {{"renderer", ctx->description()}, {"lp_num_threads", std::getenv("LP_NUM_THREADS") ? std::getenv("LP_NUM_THREADS") : ""}};
+        all["size"] = c.size;
+        all["repeat"] = c.repeat;
+        all["runs"] = nlohmann::json::array();
+        for (const RunRow& r : rows) all["runs"].push_back(row_json(r));
+        all["ablation"] = nlohmann::json::array();
+        for (const RunRow& r : ablation) all["ablation"].push_back(row_json(r));
+        all["embree"] = embree_rows;
+        all["preprocess_scaling"] = {{"points", scaling}, {"loglog_slope", slope}};
+        std::ofstream(out_dir + "/results.json") << all.dump(2) << "\n";
+        std::cout << fmt::format("wrote {}/results.csv, ablation.csv, scaling.csv, results.json; preprocess log-log slope {:.3f}\n",
+                                 out_dir, slope);
+        // Plots (gnuplot, when installed).
+        const std::string gp = out_dir + "/plots.gp";
+        std::ofstream(gp) << fmt::format(R"(set terminal pngcairo size 900,600
+set datafile separator ','
+set key outside right
+set grid
+set output '{0}/pareto.png'
+set title 'Frame time vs error (exact reference), {1}x{1}'
+set xlabel 'frame ms (GPU timer, median)'
+set ylabel 'mismatched pixels (% of traced)'
+set logscale x
+plot for [s in 'teapot five_cubes teapot_100k teapot_1m stadium'] for [m in 'twolevel uniform brute shadowmap'] \
+  '< grep "^'.s.','.m.'," {0}/results.csv' using 7:14 with points pt 7 title s.' '.m
+set output '{0}/budget.png'
+set title 'twolevel: frame time and GPU memory vs budget'
+set xlabel 'budget (triangles per voxel)'
+set ylabel 'frame ms'
+set y2label 'GPU bytes'
+set logscale x 2
+set ytics nomirror
+set y2tics
+plot for [s in 'teapot five_cubes teapot_100k teapot_1m stadium'] '< grep "^'.s.',twolevel," {0}/results.csv' using 3:7 with linespoints title s.' ms', \
+     for [s in 'teapot five_cubes teapot_100k teapot_1m stadium'] '< grep "^'.s.',twolevel," {0}/results.csv' using 3:6 axes x1y2 with linespoints dt 2 title s.' bytes'
+unset y2tics
+unset y2label
+set output '{0}/scaling.png'
+set title sprintf('Preprocess time vs triangles (log-log slope %.3f)', {2})
+set xlabel 'triangles'
+set ylabel 'build seconds'
+set logscale xy
+plot '{0}/scaling.csv' using 1:2 skip 1 with linespoints pt 7 title 'gridshadow-preprocess (grid build)'
+)",
+                                         out_dir, c.size, slope);
+        if (std::system("command -v gnuplot >/dev/null 2>&1") == 0 &&
+            std::system(("gnuplot " + gp + " 2>/dev/null").c_str()) == 0)
+            std::cout << fmt::format("plots: {0}/pareto.png {0}/budget.png {0}/scaling.png\n", out_dir);
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return 1;
+    }
+    return 0;
+}
