@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_scenes.hpp"
+#include "bench_summary.hpp"
 #include "embree_anchor.hpp"
 #include "gl_context.hpp"
 #include "grid_builder.hpp"
@@ -156,8 +157,17 @@ int main(int argc, char** argv) {
     app.add_option("--size", c.size, "Frame width and height")->capture_default_str();
     app.add_option("--repeat", c.repeat, "Timed frames per run (median)")->capture_default_str();
     app.add_flag("--no-embree", no_embree, "Skip the Embree anchor");
+    std::string summarize;
+    app.add_option("--summarize", summarize, "Only write DIR/summary.md from DIR/results.json");
     CLI11_PARSE(app, argc, argv);
     try {
+        if (!summarize.empty()) {
+            std::ifstream in(summarize + "/results.json");
+            if (!in) throw std::runtime_error(summarize + "/results.json: cannot open");
+            std::ofstream(summarize + "/summary.md") << summarize_results(nlohmann::json::parse(in));
+            std::cout << summarize << "/summary.md\n";
+            return 0;
+        }
         const std::string src = GRIDSHADOW_SOURCE_DIR;
         if (quick) {
             c.size = std::min(c.size, 128);
@@ -282,11 +292,12 @@ int main(int argc, char** argv) {
         all["embree"] = embree_rows;
         all["preprocess_scaling"] = {{"points", scaling}, {"loglog_slope", slope}};
         std::ofstream(out_dir + "/results.json") << all.dump(2) << "\n";
-        std::cout << fmt::format("wrote {}/results.csv, ablation.csv, scaling.csv, results.json; preprocess log-log slope {:.3f}\n",
+        std::ofstream(out_dir + "/summary.md") << summarize_results(all);
+        std::cout << fmt::format("wrote {}/results.csv, ablation.csv, scaling.csv, results.json, summary.md; preprocess log-log slope {:.3f}\n",
                                  out_dir, slope);
         // Plots (gnuplot, when installed).
         const std::string gp = out_dir + "/plots.gp";
-        std::ofstream(gp) << fmt::format(R"(set terminal pngcairo size 900,600
+        std::ofstream(gp) << fmt::format(R"(set terminal pngcairo size 900,600 noenhanced
 set datafile separator ','
 set key outside right
 set grid

@@ -1,0 +1,84 @@
+#include "bench_summary.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <map>
+
+#include <fmt/format.h>
+
+namespace gridshadow::bench {
+
+std::string summarize_results(const nlohmann::json& r) {
+    std::string md;
+    md += fmt::format("Machine: {} (`LP_NUM_THREADS={}`), frames {}x{}, median of {} after a warm-up.\n\n",
+                      r["machine"]["renderer"].get<std::string>(), r["machine"]["lp_num_threads"].get<std::string>(),
+                      r["size"].get<int>(), r["size"].get<int>(), r["repeat"].get<int>());
+    std::map<std::string, std::vector<nlohmann::json>> by_scene;
+    std::vector<std::string> order;
+    for (const auto& run : r["runs"]) {
+        const std::string s = run["scene"];
+        if (!by_scene.count(s)) order.push_back(s);
+        by_scene[s].push_back(run);
+    }
+    std::string targets;
+    for (const std::string& s : order) {
+        const auto& runs = by_scene[s];
+        md += fmt::format("### {} ({} triangles)\n\n", s, runs.front()["triangles"].get<std::size_t>());
+        md += "| method | param | frame ms | Mrays/s | GPU bytes | build s | holes | acne | mismatched % |\n"
+              "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+        const nlohmann::json* best_two = nullptr;
+        const nlohmann::json* brute = nullptr;
+        for (const auto& x : runs) {
+            md += fmt::format("| {} | {} | {:.1f} | {:.2f} | {} | {:.3f} | {} | {} | {:.4f} |\n", x["method"].get<std::string>(),
+                              x["param"].get<std::string>(), x["frame_ms"].get<double>(), x["rays_per_s"].get<double>() * 1e-6,
+                              x["gpu_bytes"].get<int64_t>(), x["build_s"].get<double>(), x["holes"].get<std::size_t>(),
+                              x["acne"].get<std::size_t>(), x["mismatched_pct"].get<double>());
+            if (x["method"] == "twolevel" && (!best_two || x["frame_ms"].get<double>() < (*best_two)["frame_ms"].get<double>()))
+                best_two = &x;
+            if (x["method"] == "brute") brute = &x;
+        }
+        md += "\n";
+        if (!best_two) continue;
+        // Best uniform at equal or smaller memory than the best twolevel.
+        const nlohmann::json* best_uni = nullptr;
+        for (const auto& x : runs)
+            if (x["method"] == "uniform" && x["gpu_bytes"].get<int64_t>() <= (*best_two)["gpu_bytes"].get<int64_t>() &&
+                (!best_uni || x["frame_ms"].get<double>() < (*best_uni)["frame_ms"].get<double>()))
+                best_uni = &x;
+        const double two_ms = (*best_two)["frame_ms"].get<double>();
+        targets += fmt::format("| {} | twolevel {} at {:.1f} ms | ", s, (*best_two)["param"].get<std::string>(), two_ms);
+        targets += brute ? fmt::format("{:.0f}x | ", (*brute)["frame_ms"].get<double>() / two_ms) : std::string("— | ");
+        targets += best_uni ? fmt::format("{:.2f}x (uniform {}) | ", (*best_uni)["frame_ms"].get<double>() / two_ms,
+                                          (*best_uni)["param"].get<std::string>())
+                            : std::string("no uniform fits its memory | ");
+        // Shadow map error at (about) equal frame time: the closest frame time.
+        const nlohmann::json* sm = nullptr;
+        for (const auto& x : runs)
+            if (x["method"] == "shadowmap" &&
+                (!sm || std::abs(x["frame_ms"].get<double>() - two_ms) < std::abs((*sm)["frame_ms"].get<double>() - two_ms)))
+                sm = &x;
+        targets += sm ? fmt::format("shadowmap {} at {:.1f} ms: {:.3f} % mismatched |\n", (*sm)["param"].get<std::string>(),
+                                    (*sm)["frame_ms"].get<double>(), (*sm)["mismatched_pct"].get<double>())
+                      : std::string("— |\n");
+    }
+    md += "### Targets\n\n| scene | fastest exact | speed-up over brute | speed-up over best uniform at <= memory | "
+          "shadow map error at about equal frame time |\n| --- | --- | ---: | ---: | --- |\n" + targets + "\n";
+    md += "### Ablation (twolevel, budget 32): frame ms with one skip switched off\n\n| scene | switch | frame ms |\n| --- | --- | ---: |\n";
+    for (const auto& a : r["ablation"])
+        md += fmt::format("| {} | {} | {:.1f} |\n", a["scene"].get<std::string>(), a["param"].get<std::string>(), a["frame_ms"].get<double>());
+    md += "\n### Embree 3 on the same shadow rays (the twolevel budget-32 frame's rays)\n\n"
+          "| scene | rays | gridshadow Mrays/s (GPU pass) | Embree Mrays/s (all cores) | ratio | answers that differ | grid build s | Embree BVH build s | build ratio |\n"
+          "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+    for (const auto& e : r["embree"])
+        md += fmt::format("| {} | {} | {:.2f} | {:.2f} | {:.2f} | {} | {:.3f} | {:.3f} | {:.2f} |\n", e["scene"].get<std::string>(),
+                          e["rays"].get<std::size_t>(), e["gridshadow_rays_per_s"].get<double>() * 1e-6,
+                          e["embree_rays_per_s"].get<double>() * 1e-6, e["ratio"].get<double>(), e["answers_differ"].get<std::size_t>(),
+                          e["gridshadow_build_s"].get<double>(), e["embree_build_s"].get<double>(), e["build_ratio"].get<double>());
+    md += fmt::format("\n### Preprocess scaling (log-log slope {:.3f})\n\n| triangles | grid build s |\n| ---: | ---: |\n",
+                      r["preprocess_scaling"]["loglog_slope"].get<double>());
+    for (const auto& p : r["preprocess_scaling"]["points"])
+        md += fmt::format("| {} | {:.4f} |\n", p["triangles"].get<std::size_t>(), p["build_s"].get<double>());
+    return md;
+}
+
+}  // namespace gridshadow::bench
