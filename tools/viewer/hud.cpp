@@ -98,6 +98,8 @@ Hud::Hud(GLFWwindow* window) {
     ImGui::CreateContext();
     ImGuiIO& io = ImGui::GetIO();
     io.IniFilename = nullptr;  // no imgui.ini wherever the viewer happens to run
+    // A drag that misses a widget should not carry the panel away.
+    io.ConfigWindowsMoveFromTitleBarOnly = true;
     ImGui::StyleColorsDark();
     // Callbacks stay the app's: it forwards each event and then decides whether it is a gesture.
     if (!ImGui_ImplGlfw_InitForOpenGL(window, false)) {
@@ -139,11 +141,11 @@ HudActions Hud::draw(ViewSettings& settings, const HudInfo& info, glm::ivec2 vie
     text(fmt::format("{}: {} triangles, {} casters", info.input, info.triangles, info.casters));
     ImGui::TextWrapped("%s%s", info.gl_description.c_str(),
                        info.lp_threads.empty() ? "" : fmt::format(", LP_NUM_THREADS={}", info.lp_threads).c_str());
-    text(fmt::format("{:.1f} fps   GPU {:.1f} ms/frame", info.fps, info.gpu_ms));
+    text(fmt::format("{:.1f} fps ({:.0f} ms/frame), GPU {:.1f} ms", info.fps, info.frame_ms, info.gpu_ms));
     text(fmt::format("{} redraws, {} shadow frames ({})", info.frames_drawn, info.shadow_renders,
                      info.on_demand ? "on demand" : "continuous"));
     if (info.busy) {
-        text(info.job);
+        text(fmt::format("{}, {:.1f} s", info.job, info.job_seconds));
         ImGui::ProgressBar(static_cast<float>(info.progress), ImVec2(-1.0f, 0.0f));
     }
     const ImVec4 red(1.0f, 0.4f, 0.35f, 1.0f);
@@ -233,6 +235,15 @@ HudActions Hud::draw(ViewSettings& settings, const HudInfo& info, glm::ivec2 vie
             ImGui::SameLine();
             ImGui::Checkbox("log", &settings.cost.log);
             heat_legend(settings.cost);
+        }
+        static constexpr std::array<float, 4> scales{1.0f, 0.5f, 1.0f / 3.0f, 0.25f};
+        static constexpr std::array<const char*, 4> scale_names{"full", "1/2", "1/3", "1/4"};
+        const std::string preview = fmt::format("{:.2f} of the window", settings.render_scale);
+        if (ImGui::BeginCombo("traced resolution", preview.c_str())) {
+            for (std::size_t i = 0; i < scales.size(); ++i)
+                if (ImGui::Selectable(scale_names[i], std::abs(scales[i] - settings.render_scale) < 1e-3f))
+                    settings.render_scale = scales[i];
+            ImGui::EndCombo();
         }
         ImGui::Checkbox("grid wireframe (G)", &settings.grid_overlay);
         if (settings.grid_overlay) {

@@ -25,14 +25,16 @@ struct HudInfo {
     std::size_t casters = 0;
     std::string gl_description;  ///< renderer and GL version
     std::string lp_threads;      ///< LP_NUM_THREADS, empty when unset
-    double fps = 0.0;            ///< redraws per second while redrawing continuously
-    double gpu_ms = 0.0;         ///< last shadow frame, GPU timer query
+    double fps = 0.0;            ///< 1000 / frame_ms
+    double frame_ms = 0.0;       ///< wall time of the last frame that traced shadows, to the swap
+    double gpu_ms = 0.0;         ///< the same frame's shadow rendering, GPU timer query
     unsigned long frames_drawn = 0;    ///< window redraws so far
     unsigned long shadow_renders = 0;  ///< ShadowRenderer::render calls so far
     bool on_demand = true;             ///< false with --continuous
     bool busy = false;                 ///< a load or build is running
     double progress = 0.0;
     std::string job;
+    double job_seconds = 0.0;
     bool have_grid = false;
     GridKey key;
     const GridStats* stats = nullptr;

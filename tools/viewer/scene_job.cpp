@@ -49,6 +49,7 @@ void SceneJob::launch(std::function<void(SceneJobResult&)> work) {
     done_.store(false);
     progress_.store(0.0);
     result_ = {};
+    started_ = std::chrono::steady_clock::now();
     thread_ = std::thread([this, work = std::move(work)] {
         try {
             work(result_);

@@ -4,6 +4,7 @@
 // data, which the main thread uploads when it takes the result.
 
 #include <atomic>
+#include <chrono>
 #include <compare>
 #include <cstdint>
 #include <filesystem>
@@ -64,6 +65,10 @@ public:
     [[nodiscard]] double progress() const { return progress_.load(std::memory_order_relaxed); }
     /// What the job is doing, for the HUD ("loading teapot.obj", "building twolevel, budget 16").
     [[nodiscard]] const std::string& description() const { return description_; }
+    /// Seconds since the job started (loading has no progress to report, only time).
+    [[nodiscard]] double elapsed_seconds() const {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+    }
 
     /// Joins the finished worker and hands over its result. Only after finished().
     [[nodiscard]] SceneJobResult take_result();
@@ -76,6 +81,7 @@ private:
     std::atomic<bool> done_{false};
     std::atomic<double> progress_{0.0};
     std::string description_;
+    std::chrono::steady_clock::time_point started_{};
     // Written by the worker before done_ is released, read by the owner after acquiring it.
     SceneJobResult result_;
 };

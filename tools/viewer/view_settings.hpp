@@ -24,6 +24,9 @@ struct ViewSettings {
     bool grid_overlay = false;
     GridOverlayOptions grid;
     bool hud = true;
+    /// Traced resolution as a fraction of the window's (the display stretches it), so that a
+    /// CPU renderer stays interactive on a large window.
+    float render_scale = 1.0f;
     bool operator==(const ViewSettings&) const = default;
 };
 

@@ -105,7 +105,9 @@ ViewerApp::~ViewerApp() {
 void ViewerApp::report(std::string message, bool error) {
     message_ = one_line(std::move(message));
     message_is_error_ = error;
-    (error ? std::cerr : std::cout) << (error ? "error: " : "gridshadow-view: ") << message_ << std::endl;
+    // --json keeps stdout to the one JSON object.
+    (error || options_.json ? std::cerr : std::cout) << (error ? "error: " : "gridshadow-view: ") << message_
+                                                     << std::endl;
     request_redraw();
 }
 
@@ -179,6 +181,8 @@ void ViewerApp::poll_job() {
         scene_ = std::move(r.prepared);
         scene_path_ = r.input;
         scene_bounds_ = bounds_of(scene_->gs.scene);
+        casters_ = static_cast<std::size_t>(
+            std::count(scene_->gs.scene.caster.begin(), scene_->gs.scene.caster.end(), uint8_t{1}));
         grid_cache_.clear();
         TwoLevelGrid grid = std::move(scene_->gs.grid);
         set_grid(std::move(grid), r.key, r.stats, scene_->build_seconds);
@@ -188,10 +192,8 @@ void ViewerApp::poll_job() {
         else light_.reset(scene_->casters);
         first_scene_ = false;
         glfwSetWindowTitle(window_, fmt::format("gridshadow-view: {}", scene_path_.filename().string()).c_str());
-        std::size_t casters = 0;
-        for (uint8_t c : scene_->gs.scene.caster) casters += c;
-        report(fmt::format("loaded {}: {} triangles ({} casters), grid in {:.2f} s", scene_path_.string(),
-                           scene_->gs.scene.triangles.size(), casters, build_seconds_),
+        report(fmt::format("loaded {}: {} triangles, grid in {:.2f} s", scene_path_.filename().string(),
+                           scene_->gs.scene.triangles.size(), build_seconds_),
                false);
     } else if (scene_) {
         set_grid(std::move(r.prepared.gs.grid), r.key, r.stats, r.prepared.build_seconds);
@@ -227,8 +229,10 @@ ViewerApp::RendererConfig ViewerApp::wanted_config() const {
         c.width = renderer_config_.width;
         c.height = renderer_config_.height;
     } else {
-        c.width = framebuffer_size_.x;
-        c.height = framebuffer_size_.y;
+        const float k = std::clamp(settings_.render_scale, 0.05f, 1.0f);
+        c.width = std::max(1, static_cast<int>(std::lround(static_cast<float>(framebuffer_size_.x) * k)));
+        c.height = std::max(1, static_cast<int>(std::lround(static_cast<float>(framebuffer_size_.y) * k)));
+        if (framebuffer_size_.x < 1 || framebuffer_size_.y < 1) c.width = c.height = 0;
     }
     c.shadowmap_size = settings_.shadowmap_size;
     c.shadowmap_bias = settings_.shadowmap_bias;
@@ -304,7 +308,7 @@ HudInfo ViewerApp::hud_info() const {
     if (scene_) {
         h.input = scene_path_.filename().string();
         h.triangles = scene_->gs.scene.triangles.size();
-        for (uint8_t c : scene_->gs.scene.caster) h.casters += c;
+        h.casters = casters_;
         h.have_grid = true;
         h.key = grid_key_;
         h.stats = &grid_stats_;
@@ -314,7 +318,8 @@ HudInfo ViewerApp::hud_info() const {
     }
     h.gl_description = context_->description();
     if (const char* t = std::getenv("LP_NUM_THREADS")) h.lp_threads = t;
-    h.fps = fps_;
+    h.fps = frame_ms_ > 0.0 ? 1000.0 / frame_ms_ : 0.0;
+    h.frame_ms = frame_ms_;
     h.gpu_ms = gpu_ms_;
     h.frames_drawn = frames_drawn_;
     h.shadow_renders = shadow_renders_;
@@ -322,6 +327,7 @@ HudInfo ViewerApp::hud_info() const {
     h.busy = job_.running();
     h.progress = job_.progress();
     h.job = job_.description();
+    h.job_seconds = job_.elapsed_seconds();
     if (renderer_) {
         h.texture_pages = renderer_->texture_pages();
         h.texture_bytes = renderer_->texture_bytes();
@@ -366,7 +372,9 @@ void ViewerApp::save_numbered_screenshot() {
 }
 
 void ViewerApp::draw_frame(bool scripted_screenshot) {
-    if (renderer_ && view_dirty_) {
+    const double start = glfwGetTime();
+    const bool traced = renderer_ && view_dirty_;
+    if (traced) {
         renderer_->set_view(camera_.camera(), light_.light());
         gpu_ms_ = renderer_->render();
         ++shadow_renders_;
@@ -401,13 +409,9 @@ void ViewerApp::draw_frame(bool scripted_screenshot) {
     }
     context_->swap_buffers();
 
-    const double now = glfwGetTime();
-    if (last_frame_time_ >= 0.0) {
-        const double dt = now - last_frame_time_;
-        // Only back-to-back frames say something about speed; after idling the gap is just idle.
-        if (dt > 0.0 && dt < 1.0) fps_ = fps_ == 0.0 ? 1.0 / dt : 0.8 * fps_ + 0.2 / dt;
-    }
-    last_frame_time_ = now;
+    // The rate of frames that trace, as fast as they come when the view keeps changing; redraws
+    // for the HUD alone would flatter it, and intervals would count idle time.
+    if (traced) frame_ms_ = 1000.0 * (glfwGetTime() - start);
     ++frames_drawn_;
     if (redraw_frames_ > 0) --redraw_frames_;
 }

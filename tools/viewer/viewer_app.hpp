@@ -107,6 +107,7 @@ private:
     std::optional<PreparedScene> scene_;
     std::filesystem::path scene_path_;
     Bounds scene_bounds_;  // all triangles
+    std::size_t casters_ = 0;
     bool first_scene_ = true;
     GridKey grid_key_;
     GridStats grid_stats_;
@@ -138,7 +139,7 @@ private:
     glm::ivec2 framebuffer_size_{0};
     double resize_time_ = -1.0;
 
-    double gpu_ms_ = 0.0, fps_ = 0.0, last_frame_time_ = -1.0;
+    double gpu_ms_ = 0.0, frame_ms_ = 0.0;
     unsigned long frames_drawn_ = 0, shadow_renders_ = 0;
     std::string message_;
     bool message_is_error_ = false;

@@ -54,6 +54,8 @@ std::variant<ViewerOptions, int> parse_viewer_options(int argc, char** argv) {
     app.add_option("--show", show, "image, mask (raw shadow codes) or cost (traversal heatmap)")->capture_default_str();
     app.add_option("--cost-channel", channel, "cost heatmap: cells (visited) or triangles (tested)")->capture_default_str();
     app.add_option("--cost-max", cost_max, "cost heatmap: count at the top of the ramp (default 64 cells, 256 triangles)");
+    app.add_option("--render-scale", s.render_scale, "Trace at this fraction of the window's resolution (0.05..1)")
+        ->capture_default_str();
     app.add_flag("--grid", s.grid_overlay, "Draw the grid wireframe (coarse, sub-grid boxes, fine cells)");
     app.add_flag("--no-hud", no_hud, "Start with the HUD hidden (H toggles it)");
     app.add_option("--frames", o.frames, "Scripted: draw N frames, print statistics and exit");
@@ -108,6 +110,8 @@ std::variant<ViewerOptions, int> parse_viewer_options(int argc, char** argv) {
         else throw OptionError(fmt::format("--cost-channel: '{}' is not cells or triangles", channel));
         s.cost.max = cost_max > 0.0f ? cost_max : (s.cost.channel == CostChannel::cells ? 64.0f : 256.0f);
         s.hud = !no_hud;
+        if (!(s.render_scale >= 0.05f && s.render_scale <= 1.0f))
+            throw OptionError("--render-scale: must be within 0.05..1");
         if (o.frames < 0) throw OptionError("--frames: must be >= 0");
         if (!screenshot.empty() && o.frames == 0) throw OptionError("--screenshot: needs --frames N");
         o.screenshot = screenshot;
