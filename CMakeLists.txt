@@ -10,6 +10,19 @@ endif()
 
 option(GRIDSHADOW_BUILD_PREPROCESS "Build the CGAL/OpenMesh preprocessor and the tools that use it" ON)
 option(GRIDSHADOW_BUILD_TESTS "Build the test suite (top-level builds only)" ${PROJECT_IS_TOP_LEVEL})
+option(GRIDSHADOW_FUZZ "Build the libFuzzer targets in tests/fuzz with ASan and UBSan (clang only; use a separate build directory)" OFF)
+
+if(GRIDSHADOW_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GRIDSHADOW_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage instrumentation and sanitizers for all our C++ code, so libFuzzer sees into the
+  # libraries; the fuzz executables add -fsanitize=fuzzer (libFuzzer's main) at link time.
+  add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:-fsanitize=fuzzer-no-link,address,undefined>"
+                      "$<$<COMPILE_LANGUAGE:CXX>:-fno-sanitize-recover=undefined>"
+                      "$<$<COMPILE_LANGUAGE:CXX>:-fno-omit-frame-pointer>")
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Warnings for our own code only; dependencies are included as SYSTEM.
 add_library(gridshadow_warnings INTERFACE)

@@ -10,6 +10,7 @@ add_library(gridshadow_preprocess STATIC
   exact_shadow.cpp
   grid_builder.cpp
   mesh_loader.cpp
+  memory_limit.cpp
   mesh_scan.cpp
   scene.cpp
   voxelize.cpp

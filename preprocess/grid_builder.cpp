@@ -16,6 +16,15 @@
 namespace gridshadow {
 namespace {
 
+// Planned bytes per cell: its list offset and fill cursor while assigning, its record, and the
+// record twice more while the file is serialized.
+constexpr uint64_t kPlannedBytesPerCell = 4 + 4 + 8 + 2 * 8;
+// Planned bytes per (triangle, cell) pair: the pair, its cell-list entry, the reference, and the
+// reference twice more while the file is serialized.
+constexpr uint64_t kPlannedBytesPerPair = 8 + 4 + 4 + 2 * 4;
+// The shader indexes cells and references with 32-bit signed integers (as the .gsg reader).
+constexpr uint64_t kMaxReferences = 0x7FFFFFFFu;
+
 struct FineResult {
     GridLevel level;
     CellLists lists;
@@ -38,8 +47,12 @@ bool share_one_point(std::span<const Triangle> tris, std::span<const uint32_t> i
     return false;
 }
 
+// `coarse_bytes` is what the build already holds; each refinement step must fit in what the
+// memory limit leaves beside it (a check of the step alone, so the outcome does not depend on
+// which sub-grids other threads are building at the time).
 FineResult build_fine(const GridLevel& coarse, glm::ivec3 ci, std::span<const Triangle> tris,
-                      std::span<const uint32_t> ids, float delta, const BuildOptions& opt) {
+                      std::span<const uint32_t> ids, float delta, const BuildOptions& opt,
+                      uint64_t coarse_bytes) {
     const glm::vec3 lo = cell_min_corner(coarse, ci);
     const glm::vec3 hi = cell_min_corner(coarse, ci + glm::ivec3(1));
     const glm::vec3 extent = hi - lo;
@@ -63,6 +76,14 @@ FineResult build_fine(const GridLevel& coarse, glm::ivec3 ci, std::span<const Tr
         r.level.origin = lo;
         r.level.resolution = res;
         for (int a = 0; a < 3; ++a) r.level.cell_size[a] = extent[a] / static_cast<float>(res[a]);
+        const uint64_t step_candidates = count_candidate_pairs(r.level, delta, tris, ids);
+        check_memory_limit(
+            "building a sub-grid",
+            coarse_bytes + static_cast<uint64_t>(cells) * kPlannedBytesPerCell +
+                step_candidates * kPlannedBytesPerPair,
+            opt.max_memory_bytes,
+            fmt::format(" ({}x{}x{} fine cells, {} candidate triangle-cell pairs)", res.x, res.y,
+                        res.z, step_candidates));
         r.counters = AssignCounters{};
         r.lists = assign_triangles(r.level, delta, tris, ids, serial, r.counters);
         ++r.steps;
@@ -152,7 +173,7 @@ glm::ivec3 density_resolution(glm::vec3 extent, double n, double density, int ma
         for (int a = 0; a < 3; ++a) {
             if (fixed[a]) continue;
             const double r = extent[a] * k;
-            if (r < 1.0) {
+            if (!(r >= 1.0)) {  // NaN too (a zero or infinite extent): one cell on that axis
                 fixed[a] = true;
                 res[a] = 1;
                 changed = true;
@@ -213,9 +234,24 @@ TwoLevelGrid build_grid(const SceneGeometry& scene, const BuildOptions& opt, Bui
     grid.coarse.resolution = res;
     for (int a = 0; a < 3; ++a) grid.coarse.cell_size[a] = extent[a] / static_cast<float>(res[a]);
 
+    // Plan the memory before allocating any of it.
+    const std::size_t n_coarse = grid.coarse_cell_count();
+    const uint64_t scene_bytes = tris.size() * (sizeof(Triangle) + 1);
+    const uint64_t candidates =
+        count_candidate_pairs(grid.coarse, coarse_margin(delta), tris, casters);
+    check_memory_limit("building the grid",
+                       scene_bytes + n_coarse * kPlannedBytesPerCell + candidates * kPlannedBytesPerPair,
+                       opt.max_memory_bytes,
+                       fmt::format(" ({}x{}x{} coarse cells, {} candidate triangle-cell pairs)", res.x,
+                                   res.y, res.z, candidates));
+
     const CellLists coarse = assign_triangles(grid.coarse, coarse_margin(delta), tris, casters,
                                               opt.assign, report.coarse_counters);
-    const std::size_t n_coarse = grid.coarse_cell_count();
+    const uint64_t coarse_bytes = scene_bytes + n_coarse * kPlannedBytesPerCell +
+                                  coarse.ids.size() * kPlannedBytesPerPair;
+    const uint64_t fine_allowance =
+        opt.max_memory_bytes > coarse_bytes ? opt.max_memory_bytes - coarse_bytes : 0;
+    std::atomic<uint64_t> fine_bytes{0};
     if (opt.progress) opt.progress(0.1);
 
     std::vector<std::size_t> split;  // coarse cells that get a sub-grid
@@ -231,7 +267,15 @@ TwoLevelGrid build_grid(const SceneGeometry& scene, const BuildOptions& opt, Bui
     tbb::parallel_for(std::size_t{0}, split.size(), [&](std::size_t s) {
         const std::size_t c = split[s];
         const std::span<const uint32_t> ids(coarse.ids.data() + coarse.begin[c], coarse.count(c));
-        fine[s] = build_fine(grid.coarse, coarse_ijk(c), tris, ids, delta, opt);
+        fine[s] = build_fine(grid.coarse, coarse_ijk(c), tris, ids, delta, opt, coarse_bytes);
+        // The running total only grows, so whether it passes the allowance does not depend on
+        // the order the sub-grids finish in: the outcome is deterministic.
+        const uint64_t mine = (fine[s].lists.begin.size() - 1) * kPlannedBytesPerCell +
+                              fine[s].lists.ids.size() * kPlannedBytesPerPair;
+        if (fine_bytes += mine; fine_bytes > fine_allowance)
+            throw MemoryLimitError(memory_limit_message(
+                "building the sub-grids", coarse_bytes + fine_allowance + 1, opt.max_memory_bytes,
+                fmt::format(" (more than the {} MiB the coarse level leaves)", fine_allowance / kMiB)));
         if (opt.progress) opt.progress(0.1 + 0.9 * static_cast<double>(++done) / split.size());
     });
 
@@ -292,6 +336,11 @@ TwoLevelGrid build_grid(const SceneGeometry& scene, const BuildOptions& opt, Bui
             over.push_back(o);
         }
     }
+    if (grid.references.size() > kMaxReferences || grid.cells.size() > kMaxReferences)
+        throw std::length_error(fmt::format(
+            "the grid has {} cells and {} references, more than the shader can index (2^31-1); "
+            "use a larger --budget or lower densities",
+            grid.cells.size(), grid.references.size()));
     std::stable_sort(over.begin(), over.end(),
                      [](const OverBudgetCell& a, const OverBudgetCell& b) { return a.triangles > b.triangles; });
     if (over.size() > 8) over.resize(8);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "grid.hpp"
+#include "memory_limit.hpp"
 #include "voxelize.hpp"
 
 namespace gridshadow {
@@ -31,6 +32,10 @@ struct BuildOptions {
     /// Linear growth of a sub-grid's resolution per refinement step.
     double refine_factor = 1.5;
     AssignOptions assign;
+    /// Memory the build may plan for, bytes: the scene, the coarse cells and every candidate
+    /// triangle-cell pair are counted before anything is allocated, the sub-grids as they are
+    /// built; beyond it build_grid throws MemoryLimitError.
+    uint64_t max_memory_bytes = default_memory_limit();
     /// Called with the fraction done, from any thread, possibly concurrently.
     std::function<void(double)> progress;
 };

@@ -73,13 +73,24 @@ void read_with_openmesh(const std::filesystem::path& path, Mesh& mesh) {
 
 }  // namespace
 
-LoadedMesh load_mesh(const std::filesystem::path& path) {
+LoadedMesh load_mesh(const std::filesystem::path& path, std::uint64_t max_memory_bytes) {
     const auto format = mesh_format_from_extension(path);
     if (!format)
         fail(path, fmt::format("unknown mesh format '{}' (supported: .obj, .off, .ply, .stl)",
                                path.extension().string()));
+    // The scan holds the whole file: refuse one larger than the limit before reading it.
+    std::error_code ec;
+    if (const std::uintmax_t size = std::filesystem::file_size(path, ec);
+        !ec && std::filesystem::is_regular_file(path, ec) && size > max_memory_bytes)
+        fail(path, memory_limit_message("reading the file", size, max_memory_bytes));
     const MeshScan scan = scan_mesh(path, *format);
     if (scan.triangles == 0) fail(path, "no triangles");
+    // Counts the file cannot hold were refused by the scan; these are real triangles.
+    if (scan.triangles > max_memory_bytes / kLoadBytesPerTriangle)
+        fail(path, memory_limit_message(
+                       "loading the mesh",
+                       static_cast<std::uint64_t>(scan.triangles) * kLoadBytesPerTriangle,
+                       max_memory_bytes, fmt::format(" ({} triangles)", scan.triangles)));
 
     Mesh mesh;
     read_with_openmesh(path, mesh);

@@ -38,7 +38,7 @@ constexpr std::int64_t kMaxU32 = std::numeric_limits<std::uint32_t>::max();
 
 struct Source {
     std::string path;  // as given, for messages
-    std::string data;  // the whole file
+    string_view data;  // the whole file
 
     [[noreturn]] void fail(string_view reason) const {
         throw InputError(fmt::format("{}: {}", path, reason));
@@ -48,8 +48,9 @@ struct Source {
     }
 };
 
-Source read_source(const std::filesystem::path& path) {
-    Source src{path.string(), {}};
+// The whole file, refused with the same messages the scan gives (path, reason).
+std::string read_whole_file(const std::filesystem::path& path) {
+    const Source src{path.string(), {}};
     std::error_code ec;
     const auto status = std::filesystem::status(path, ec);
     if (status.type() == std::filesystem::file_type::not_found) src.fail("no such file");
@@ -60,14 +61,15 @@ Source read_source(const std::filesystem::path& path) {
     if (size == 0) src.fail("empty file");
     std::ifstream in(path, std::ios::binary);
     if (!in) src.fail("cannot open the file");
+    std::string data;
     try {
-        src.data.resize(size);
+        data.resize(size);
     } catch (const std::exception&) {
         src.fail("file too large to read into memory");
     }
-    in.read(src.data.data(), static_cast<std::streamsize>(size));
+    in.read(data.data(), static_cast<std::streamsize>(size));
     if (static_cast<std::uintmax_t>(in.gcount()) != size) src.fail("read error");
-    return src;
+    return data;
 }
 
 // A token for a one-line message.
@@ -390,7 +392,9 @@ MeshScan scan_off(const Source& src) {
     if (header == "OFF BINARY") {
         if (texcoords || colors || normals)
             src.fail_at(1, "binary OFF with ST, C or N is not supported");
-        return scan_off_binary(src, header_end + 1);
+        // A file that ends with the header line has no '\n' to skip (found by fuzz_off: the
+        // position past the end made the size check underflow and read out of bounds).
+        return scan_off_binary(src, std::min(header_end + 1, text.size()));
     }
     if (header != "OFF")
         src.fail_at(1,
@@ -612,6 +616,10 @@ PlyHeader parse_ply_header(const Source& src) {
                 header.encoding = PlyEncoding::big_endian;
             else
                 src.fail_at(2, fmt::format("unknown PLY format '{}'", shown(tok[1])));
+            // OpenMesh loops forever on a version it cannot read as a number (found by fuzz_ply).
+            if (const auto version = parse_float(tok[2]); !version || *version != 1.0f)
+                src.fail_at(2, fmt::format("PLY version '{}' is not supported (only 1.0)",
+                                           shown(tok[2])));
             om_pos = offset_after(tok.back());
             continue;
         }
@@ -1039,8 +1047,9 @@ std::optional<MeshFormat> mesh_format_from_extension(const std::filesystem::path
     return std::nullopt;
 }
 
-MeshScan scan_mesh(const std::filesystem::path& path, MeshFormat format) {
-    const Source src = read_source(path);
+MeshScan scan_mesh_data(std::string_view data, const std::string& name, MeshFormat format) {
+    const Source src{name, data};
+    if (data.empty()) src.fail("empty file");
     switch (format) {
         case MeshFormat::obj:
             return scan_obj(src);
@@ -1052,6 +1061,11 @@ MeshScan scan_mesh(const std::filesystem::path& path, MeshFormat format) {
             return scan_stl(src);
     }
     src.fail("unknown mesh format");
+}
+
+MeshScan scan_mesh(const std::filesystem::path& path, MeshFormat format) {
+    const std::string data = read_whole_file(path);
+    return scan_mesh_data(data, path.string(), format);
 }
 
 }  // namespace gridshadow

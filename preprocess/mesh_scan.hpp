@@ -7,6 +7,8 @@
 #include <cstddef>
 #include <filesystem>
 #include <optional>
+#include <string>
+#include <string_view>
 
 namespace gridshadow {
 
@@ -31,5 +33,10 @@ struct MeshScan {
 /// repeated index, declared counts the file cannot hold, truncation, trailing data, and layouts
 /// OpenMesh is known to misread.
 [[nodiscard]] MeshScan scan_mesh(const std::filesystem::path& path, MeshFormat format);
+
+/// Scans the bytes of a mesh file held in memory, exactly as scan_mesh scans the file; `name`
+/// prefixes the messages in place of the path. (The fuzz targets' entry point.)
+[[nodiscard]] MeshScan scan_mesh_data(std::string_view data, const std::string& name,
+                                      MeshFormat format);
 
 }  // namespace gridshadow

@@ -17,6 +17,11 @@ namespace {
 
 using nlohmann::json;
 
+bool within_coordinate_limit(const glm::vec3& v) {
+    return std::abs(v.x) <= kMaxCoordinate && std::abs(v.y) <= kMaxCoordinate &&
+           std::abs(v.z) <= kMaxCoordinate;
+}
+
 glm::dmat4 up_transform(UpAxis up) {
     // Y-up files turn about +X by 90 degrees so that their +Y becomes the world's +Z.
     if (up == UpAxis::y) return glm::rotate(glm::dmat4(1.0), glm::radians(90.0), glm::dvec3(1, 0, 0));
@@ -34,8 +39,8 @@ public:
     void only_keys(const json& obj, const std::string& where,
                    std::initializer_list<const char*> allowed) const {
         if (!obj.is_object()) fail(where, "expected an object");
-        for (const auto& [key, value] : obj.items()) {
-            (void)value;
+        for (const auto& item : obj.items()) {
+            const std::string& key = item.key();  // not a structured binding: clang 14 cannot capture one
             if (std::find_if(allowed.begin(), allowed.end(),
                              [&](const char* a) { return key == a; }) == allowed.end()) {
                 std::string list;
@@ -155,8 +160,11 @@ LoadedScene load_scene(const SceneSpec& spec) {
     for (std::size_t i = 0; i < spec.meshes.size(); ++i) {
         const SceneMeshSpec& m = spec.meshes[i];
         LoadedMesh mesh;
+        // What the meshes loaded so far keep (triangles and flags) is no longer available.
+        const std::uint64_t kept = geo.triangles.size() * (sizeof(Triangle) + 1);
+        const std::uint64_t left = spec.max_memory_bytes > kept ? spec.max_memory_bytes - kept : 0;
         try {
-            mesh = load_mesh(m.file);
+            mesh = load_mesh(m.file, left);
         } catch (const InputError& e) {
             if (spec.source.empty()) throw;
             throw InputError(fmt::format("{}: meshes[{}]: {}", spec.source, i, e.what()));
@@ -171,29 +179,49 @@ LoadedScene load_scene(const SceneSpec& spec) {
         // Rounding to float in world space can collapse a thin triangle: count it too.
         scene.degenerate_removed += remove_degenerate(mesh.triangles);
         for (const Triangle& t : mesh.triangles)
-            for (const glm::vec3& v : t)
+            for (const glm::vec3& v : t) {
                 if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
                     throw InputError(fmt::format("{}: transform overflows float", m.file.string()));
+                if (!within_coordinate_limit(v))
+                    throw InputError(fmt::format(
+                        "{}: vertex ({}, {}, {}) lies beyond +-2^60 (about 1.15e18){}: the exact "
+                        "grid and the shader need coordinates whose products stay finite in float",
+                        m.file.string(), v.x, v.y, v.z, spec.source.empty() ? "" : " in world space"));
+            }
         geo.triangles.insert(geo.triangles.end(), mesh.triangles.begin(), mesh.triangles.end());
         geo.caster.insert(geo.caster.end(), mesh.triangles.size(), m.caster ? 1 : 0);
     }
+    add_ground_plane(scene, spec.ground);
+    if (scene.ground_triangles > 0)
+        for (const glm::vec3& v : geo.triangles.back())
+            if (!within_coordinate_limit(v))
+                throw InputError(fmt::format(
+                    "{}: the ground plane ({} scene diagonals wide) reaches beyond +-2^60 (about "
+                    "1.15e18); make it smaller or leave it out",
+                    spec.source.empty() ? spec.meshes.front().file.string() : spec.source,
+                    2 * spec.ground.size));
+    return scene;
+}
+
+void add_ground_plane(LoadedScene& scene, const GroundSpec& ground) {
+    auto& geo = scene.geometry;
     glm::vec3 lo(INFINITY), hi(-INFINITY);
     for (const Triangle& t : geo.triangles)
         for (const glm::vec3& v : t) {
             lo = glm::min(lo, v);
             hi = glm::max(hi, v);
         }
-    if (spec.ground.enabled && !geo.triangles.empty()) {
-        const float half = spec.ground.size * glm::length(hi - lo);
-        const float z = spec.ground.height.value_or(lo.z);
+    if (ground.enabled && !geo.triangles.empty()) {
+        const float half = ground.size * glm::length(hi - lo);
+        const float z = ground.height.value_or(lo.z);
         const glm::vec2 c = 0.5f * (glm::vec2(lo) + glm::vec2(hi));
         const glm::vec3 a(c.x - half, c.y - half, z), b(c.x + half, c.y - half, z),
             d(c.x + half, c.y + half, z), e(c.x - half, c.y + half, z);
         // Counter-clockwise seen from above: the normal points up, towards typical lights.
         geo.triangles.push_back({a, b, d});
         geo.triangles.push_back({a, d, e});
-        geo.caster.push_back(spec.ground.caster ? 1 : 0);
-        geo.caster.push_back(spec.ground.caster ? 1 : 0);
+        geo.caster.push_back(ground.caster ? 1 : 0);
+        geo.caster.push_back(ground.caster ? 1 : 0);
         scene.ground_triangles = 2;
         for (const glm::vec3& v : {a, d}) {
             lo = glm::min(lo, v);
@@ -202,14 +230,18 @@ LoadedScene load_scene(const SceneSpec& spec) {
     }
     scene.bounds_min = lo;
     scene.bounds_max = hi;
-    return scene;
 }
 
 LoadedScene load_scene_input(const std::filesystem::path& input, const MeshSceneOptions& opt) {
     std::string ext = input.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (ext == ".json") return load_scene(parse_scene_file(input));
+    if (ext == ".json") {
+        SceneSpec spec = parse_scene_file(input);
+        spec.max_memory_bytes = opt.max_memory_bytes;
+        return load_scene(spec);
+    }
     SceneSpec spec;
+    spec.max_memory_bytes = opt.max_memory_bytes;
     spec.meshes.push_back({input, up_transform(opt.up), true});
     spec.ground.enabled = opt.ground;
     return load_scene(spec);

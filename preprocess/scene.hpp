@@ -4,6 +4,7 @@
 // a JSON scene file (schema in README.md, "Scene files").
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -12,6 +13,7 @@
 #include <glm/mat4x4.hpp>
 
 #include "grid.hpp"
+#include "memory_limit.hpp"
 
 namespace gridshadow {
 
@@ -21,6 +23,8 @@ enum class UpAxis { y, z };
 struct MeshSceneOptions {
     UpAxis up = UpAxis::z;
     bool ground = true;
+    /// Memory the loaded scene may take, all meshes together (load_mesh refuses beyond it).
+    std::uint64_t max_memory_bytes = default_memory_limit();
 };
 
 /// The ground plane: a square receiver at the casters' lowest point.
@@ -44,6 +48,8 @@ struct SceneSpec {
     std::string source;
     std::vector<SceneMeshSpec> meshes;
     GroundSpec ground;
+    /// Memory the loaded scene may take, all meshes together (not part of the file).
+    std::uint64_t max_memory_bytes = default_memory_limit();
 };
 
 /// A scene ready for building: its triangles in world space and where they came from.
@@ -64,6 +70,9 @@ struct LoadedScene {
 /// A scene file (.json) or a mesh file standing on a ground plane. Throws InputError.
 [[nodiscard]] LoadedScene load_scene_input(const std::filesystem::path& input,
                                            const MeshSceneOptions& mesh_options);
+
+/// Appends the ground plane of `spec` under the scene's triangles (updates bounds and counts).
+void add_ground_plane(LoadedScene& scene, const GroundSpec& spec);
 
 /// Parses "y" or "z"; throws InputError otherwise.
 [[nodiscard]] UpAxis parse_up_axis(const std::string& s);

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <stdexcept>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Intersections_3/Bbox_3_Triangle_3.h>
@@ -84,18 +86,26 @@ struct Pair {
     uint32_t tri;
 };
 
-void assign_one(const GridLevel& l, float delta, const Triangle& t, uint32_t id,
-                const AssignOptions& opt, std::vector<Pair>& out, AssignCounters& c) {
-    double tlo[3], thi[3];
+// The cells [first, last] per axis whose enlarged boxes the triangle's bounding box overlaps;
+// false if none.
+bool cell_range(const GridLevel& l, float delta, const Triangle& t, double tlo[3], double thi[3],
+                int first[3], int last[3]) {
     for (int a = 0; a < 3; ++a) {
         tlo[a] = std::min({t[0][a], t[1][a], t[2][a]});
         thi[a] = std::max({t[0][a], t[1][a], t[2][a]});
     }
-    int first[3], last[3];
     for (int a = 0; a < 3; ++a) {
         axis_range(l, a, delta, tlo[a], thi[a], first[a], last[a]);
-        if (first[a] > last[a]) return;
+        if (first[a] > last[a]) return false;
     }
+    return true;
+}
+
+void assign_one(const GridLevel& l, float delta, const Triangle& t, uint32_t id,
+                const AssignOptions& opt, std::vector<Pair>& out, AssignCounters& c) {
+    double tlo[3], thi[3];
+    int first[3], last[3];
+    if (!cell_range(l, delta, t, tlo, thi, first, last)) return;
     bool have_cgal = false;
     Kernel::Triangle_3 ct;
     const PlaneFilter plane(t);
@@ -166,6 +176,20 @@ bool exact_triangle_box_overlap(const Triangle& t, const Box3d& b) {
                               CGAL::Bbox_3(b.lo[0], b.lo[1], b.lo[2], b.hi[0], b.hi[1], b.hi[2]));
 }
 
+uint64_t count_candidate_pairs(const GridLevel& level, float delta, std::span<const Triangle> tris,
+                               std::span<const uint32_t> ids) {
+    uint64_t total = 0;
+    for (uint32_t id : ids) {
+        double tlo[3], thi[3];
+        int first[3], last[3];
+        if (!cell_range(level, delta, tris[id], tlo, thi, first, last)) continue;
+        total += static_cast<uint64_t>(last[0] - first[0] + 1) *
+                 static_cast<uint64_t>(last[1] - first[1] + 1) *
+                 static_cast<uint64_t>(last[2] - first[2] + 1);
+    }
+    return total;
+}
+
 CellLists assign_triangles(const GridLevel& level, float delta, std::span<const Triangle> tris,
                            std::span<const uint32_t> ids, const AssignOptions& opt,
                            AssignCounters& counters) {
@@ -197,6 +221,9 @@ CellLists assign_triangles(const GridLevel& level, float delta, std::span<const 
         total += pairs[b].size();
         for (const Pair& p : pairs[b]) ++lists.begin[p.cell + 1];
     }
+    // The offsets are 32-bit (as the shader's): refuse rather than wrap.
+    if (total > UINT32_MAX)
+        throw std::length_error("more than 2^32 triangle-cell pairs in one grid level");
     for (std::size_t c = 0; c < n_cells; ++c) lists.begin[c + 1] += lists.begin[c];
     lists.ids.resize(total);
     std::vector<uint32_t> fill(lists.begin.begin(), lists.begin.end() - 1);

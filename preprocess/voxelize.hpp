@@ -53,6 +53,12 @@ struct AssignOptions {
     bool parallel = true;
 };
 
+/// The (triangle, cell) pairs whose bounding boxes overlap, as assign_triangles counts them in
+/// `candidates`, without testing any: an upper bound on the pairs it lists, for planning memory.
+[[nodiscard]] uint64_t count_candidate_pairs(const GridLevel& level, float delta,
+                                             std::span<const Triangle> tris,
+                                             std::span<const uint32_t> ids);
+
 /// Assigns triangles `ids` (indices into `tris`) to the cells of `level`.
 [[nodiscard]] CellLists assign_triangles(const GridLevel& level, float delta,
                                          std::span<const Triangle> tris,

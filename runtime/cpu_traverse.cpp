@@ -55,7 +55,11 @@ struct Walk {
             const float scaled = t_begin * ray.dir[a];
             const float p = ray.origin[a] + scaled;
             const float rel = (p - level.origin[a]) / level.cell_size[a];
-            cell[a] = std::clamp(static_cast<int>(std::floor(rel)), 0, res[a] - 1);
+            // Clamped as a float, as the shader does: converting a float outside int's range
+            // is undefined (found by fuzz_gsg under UBSan: a segment far outside the grid).
+            // fmax/fmin take NaN to the bound, as GLSL's clamp does on IEEE hardware.
+            cell[a] = static_cast<int>(
+                std::fmin(std::fmax(std::floor(rel), 0.0f), static_cast<float>(res[a] - 1)));
         }
         for (int a = 0; a < 3; ++a) {
             // Exit t from the absolute plane, never by accumulating deltas (no drift).
@@ -87,7 +91,10 @@ glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 n, float scale) {
     glm::vec3 out;
     for (int a = 0; a < 3; ++a) {
         const auto of_i = static_cast<int32_t>(kIntScale * n[a]);
-        const int32_t bits = std::bit_cast<int32_t>(p[a]) + (p[a] < 0.0f ? -of_i : of_i);
+        // Unsigned, so that it wraps as GLSL's int arithmetic does: near -0 (bits 0x80000000) a
+        // signed sum overflows, which is undefined in C++ (the near-origin branch discards it).
+        const uint32_t bits =
+            std::bit_cast<uint32_t>(p[a]) + static_cast<uint32_t>(p[a] < 0.0f ? -of_i : of_i);
         const float p_i = std::bit_cast<float>(bits);
         const float scaled = kFloatScale * n[a];
         out[a] = std::abs(p[a]) < kOrigin ? p[a] + scaled : p_i;

@@ -73,6 +73,11 @@ struct SceneGeometry {
     std::vector<uint8_t> caster;      ///< #T flags, 1 = casts shadows (is in the grid)
 };
 
+/// Largest |coordinate| of a triangle vertex, world units: 2^60. The grid margin, the scene's
+/// diagonal and the watertight test's products of coordinate differences must stay finite in
+/// float (a diagonal beyond ~1.8e19 overflows), so scenes reaching further are refused.
+inline constexpr float kMaxCoordinate = 0x1p60f;
+
 /// What a .gsg file holds: the scene to draw and the grid to trace.
 struct GridScene {
     SceneGeometry scene;

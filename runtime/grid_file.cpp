@@ -232,8 +232,12 @@ std::string validate_grid_scene(const GridScene& gs) {
         return fmt::format("{} caster flags for {} triangles", caster.size(), tris.size());
     if (tris.size() > kMaxIndexable) return "more triangles than the shader can index";
     for (std::size_t i = 0; i < tris.size(); ++i) {
-        for (const glm::vec3& v : tris[i])
+        for (const glm::vec3& v : tris[i]) {
             if (!finite3(v)) return fmt::format("triangle {} has a NaN or infinite coordinate", i);
+            if (std::abs(v.x) > kMaxCoordinate || std::abs(v.y) > kMaxCoordinate ||
+                std::abs(v.z) > kMaxCoordinate)
+                return fmt::format("triangle {} has a coordinate beyond +-2^60", i);
+        }
         if (caster[i] > 1) return fmt::format("caster flag of triangle {} is {}", i, caster[i]);
     }
     if (!finite3(g.coarse.origin) || !finite3(g.coarse.cell_size))

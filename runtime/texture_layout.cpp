@@ -29,7 +29,7 @@ TextureLayout choose_texture_layout(int64_t texels, const TextureLimits& limits,
     const int64_t per_layer = int64_t{l.width()} * l.height();
     const int64_t layers = (l.texels + per_layer - 1) / per_layer;
     if (layers > limits.max_layers || l.texels > int64_t{INT32_MAX})
-        throw InputError(fmt::format(
+        throw TextureLimitError(fmt::format(
             "{}: {} texels do not fit the GL limits (buffer {} texels; 2D array {}x{} x {} layers = "
             "{} texels)",
             what, l.texels, limits.max_buffer_texels, l.width(), l.width(), limits.max_layers,

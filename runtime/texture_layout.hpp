@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <string>
 
+#include "error.hpp"
+
 #include <glm/vec3.hpp>
 
 namespace gridshadow {
@@ -37,8 +39,15 @@ struct TextureLayout {
     [[nodiscard]] int pages() const { return layers; }
 };
 
-/// Chooses the layout of an array of `texels` texels; throws InputError naming `what` and the
-/// numbers when it cannot fit the limits.
+/// An array too large for the context's texture limits (an InputError without a file prefix:
+/// the caller knows which scene it packs).
+class TextureLimitError : public InputError {
+public:
+    using InputError::InputError;
+};
+
+/// Chooses the layout of an array of `texels` texels; throws TextureLimitError naming `what` and
+/// the numbers when it cannot fit the limits.
 [[nodiscard]] TextureLayout choose_texture_layout(int64_t texels, const TextureLimits& limits,
                                                   const std::string& what);
 

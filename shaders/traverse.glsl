@@ -55,7 +55,8 @@ bool walk_subgrid(int s, vec3 o, vec3 dir, vec3 inv, ivec3 stp, float t_begin, f
         precise float scaled = t_begin * dir[a];
         precise float p = o[a] + scaled;
         precise float rel = (p - g.origin[a]) / g.cell_size[a];
-        cell[a] = clamp(int(floor(rel)), 0, g.res[a] - 1);
+        // Clamped as a float: int() of a float outside int's range is undefined.
+        cell[a] = int(clamp(floor(rel), 0.0, float(g.res[a] - 1)));
     }
     for (int a = 0; a < 3; ++a) {
         precise float tn = (grid_plane(g.origin[a], g.cell_size[a], cell[a] + (stp[a] > 0 ? 1 : 0)) - o[a]) * inv[a];
@@ -113,7 +114,7 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
         precise float scaled = t_enter * dir[a];
         precise float p = o[a] + scaled;
         precise float rel = (p - u_grid_origin[a]) / u_grid_cell_size[a];
-        cell[a] = clamp(int(floor(rel)), 0, u_grid_res[a] - 1);
+        cell[a] = int(clamp(floor(rel), 0.0, float(u_grid_res[a] - 1)));
     }
     for (int a = 0; a < 3; ++a) {
         precise float tn = (grid_plane(u_grid_origin[a], u_grid_cell_size[a], cell[a] + (stp[a] > 0 ? 1 : 0)) - o[a]) * inv[a];

@@ -52,3 +52,6 @@ endif()
 if(TARGET gridshadow-microbench)
   add_test(NAME microbench_smoke COMMAND gridshadow-microbench --benchmark_min_time=0.01)
 endif()
+
+# Fuzz targets' corpus replay (every build) and the libFuzzer executables (-DGRIDSHADOW_FUZZ=ON).
+add_subdirectory(fuzz)

@@ -2,6 +2,7 @@
 // finds (so it never skips a cell that matters), and the cells it visits cover the segment.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "cpu_traverse.hpp"
@@ -153,6 +154,47 @@ TEST(RayOffset, ScalesWithMagnitude) {
     const glm::vec3 tiny = offset_ray_origin(glm::vec3(1e-5f, 0.0f, 1e-5f), n, 1e-4f);
     EXPECT_GT(tiny.z, 1e-5f);
     EXPECT_LT(tiny.z - 1e-5f, 1e-8f);
+}
+
+// Regression (found by fuzz_gsg under UBSan): the ulp offset of a coordinate just below -0 (bit
+// pattern 0x800000xx) overflowed a signed 32-bit sum, undefined behaviour even though the
+// near-origin branch discards that value. The sum now wraps as in GLSL.
+TEST(RayOffset, NegativeDenormalsDoNotOverflow) {
+    const float tiny_negative = -std::numeric_limits<float>::denorm_min() * 21;  // bits 0x80000015
+    const glm::vec3 p(tiny_negative, -0.0f, tiny_negative);
+    const glm::vec3 q = offset_ray_origin(p, glm::vec3(-1.0f, 0.0f, -1.0f), 1.0f);
+    const float scaled = kOffsetNearOrigin;
+    EXPECT_EQ(q.x, tiny_negative - scaled);
+    EXPECT_EQ(q.y, -0.0f);
+    EXPECT_EQ(q.z, tiny_negative - scaled);
+}
+
+// Regression (found by fuzz_gsg under UBSan): a walk starting far outside the grid (no clipping)
+// converted a huge float cell coordinate to int, undefined behaviour. It is clamped as a float
+// now, in the shader too; every visited cell is in range.
+TEST(CpuTraverse, WalkStartingFarOutsideTheGridStaysInRange) {
+    BuildOptions opt;
+    opt.budget = 8;
+    const GridScene gs = teapot_grid(opt);
+    TraceSwitches sw;
+    sw.clip_to_grid = false;
+    for (float far : {1e12f, -1e30f, 3e38f}) {
+        ShadowRay ray;
+        ray.origin = glm::vec3(far, 0.25f * far, 0.5f);
+        ray.dir = -ray.origin;
+        std::vector<VisitedCell> visited;
+        (void)trace_shadow_ray_cpu(gs, ray, sw, nullptr, &visited);
+        for (const VisitedCell& v : visited)
+            for (int a = 0; a < 3; ++a) {
+                EXPECT_GE(v.ijk[a], 0) << far;
+                const int res = v.subgrid < 0
+                                    ? gs.grid.coarse.resolution[a]
+                                    : unpack_subgrid_resolution(
+                                          gs.grid.subgrids[static_cast<std::size_t>(v.subgrid)]
+                                              .resolution_packed)[a];
+                EXPECT_LT(v.ijk[a], res) << far;
+            }
+    }
 }
 
 }  // namespace

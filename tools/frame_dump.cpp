@@ -1,5 +1,6 @@
 #include "frame_dump.hpp"
 
+#include <charconv>
 #include <cstring>
 #include <fstream>
 
@@ -78,17 +79,24 @@ std::vector<std::size_t> read_npy(const std::filesystem::path& path, const char*
     const auto open = header.find("'shape': (");
     if (open == std::string::npos) fail("no shape");
     const auto close = header.find(')', open);
+    if (close == std::string::npos) fail("unterminated shape");
     std::vector<std::size_t> shape;
-    std::string dims = header.substr(open + 10, close - open - 10);
+    const std::string dims = header.substr(open + 10, close - open - 10);
+    // Every element must be in the file, so the count can never exceed its size: checking that
+    // as we go also keeps the product from overflowing.
     std::size_t count = 1;
     for (std::size_t pos = 0; pos < dims.size();) {
         while (pos < dims.size() && (dims[pos] == ' ' || dims[pos] == ',')) ++pos;
         if (pos >= dims.size()) break;
-        std::size_t used = 0;
-        const unsigned long long d = std::stoull(dims.substr(pos), &used);
-        shape.push_back(static_cast<std::size_t>(d));
-        count *= static_cast<std::size_t>(d);
-        pos += used;
+        std::size_t d = 0;
+        const auto [end, ec] = std::from_chars(dims.data() + pos, dims.data() + dims.size(), d);
+        if (ec != std::errc{} || end == dims.data() + pos)
+            fail(fmt::format("bad shape '({})'", dims));
+        shape.push_back(d);
+        if (d != 0 && count > bytes.size() / sizeof(T) / d)
+            fail(fmt::format("shape ({}) needs more data than the file holds", dims));
+        count *= d;
+        pos = static_cast<std::size_t>(end - dims.data());
     }
     const std::size_t data_at = at + header_len;
     if (bytes.size() - data_at != count * sizeof(T))
@@ -106,10 +114,18 @@ glm::vec3 json_vec3(const nlohmann::json& j, const std::string& file) {
 }  // namespace
 
 FrameDump read_frame_dump(const std::filesystem::path& dir) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec))
+        throw InputError(fmt::format("{}: {}", dir.string(),
+                                     std::filesystem::exists(dir, ec) ? "not a directory (expected a --dump DIR)"
+                                                                      : "no such directory"));
     FrameDump d;
     FrameImages& f = d.frame;
     const auto s_shadow = read_npy(dir / "shadow.npy", "|u1", f.shadow);
     if (s_shadow.size() != 2) throw InputError(fmt::format("{}: expected shape (H, W)", (dir / "shadow.npy").string()));
+    if (s_shadow[0] < 1 || s_shadow[1] < 1 || s_shadow[0] > 16384 || s_shadow[1] > 16384)
+        throw InputError(fmt::format("{}: image size {}x{} is outside 1..16384", (dir / "shadow.npy").string(),
+                                     s_shadow[1], s_shadow[0]));
     f.height = static_cast<int>(s_shadow[0]);
     f.width = static_cast<int>(s_shadow[1]);
     auto expect = [&](const std::vector<std::size_t>& got, std::vector<std::size_t> want, const char* file) {

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "cli_error.hpp"
 #include "error.hpp"
 #include "image_io.hpp"
 #include "shadow_check.hpp"
@@ -25,7 +26,7 @@ int main(int argc, char** argv) {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         if (e.get_exit_code() == 0) return app.exit(e);
-        std::cerr << "error: " << e.what() << " (see --help)\n";
+        std::cerr << "error: " << one_line(e.what()) << " (see --help)\n";
         return 1;
     }
     try {
@@ -77,10 +78,10 @@ int main(int argc, char** argv) {
         }
         return r.passed() ? 0 : 2;
     } catch (const InputError& e) {
-        std::cerr << "error: " << e.what() << "\n";
+        std::cerr << "error: " << one_line(e.what()) << "\n";
         return 1;
     } catch (const std::exception& e) {
-        std::cerr << "error: " << dir << ": " << e.what() << "\n";
+        std::cerr << "error: " << dir << ": " << one_line(e.what()) << "\n";
         return 1;
     }
 }

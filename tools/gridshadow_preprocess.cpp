@@ -11,9 +11,11 @@
 #include <fmt/format.h>
 
 #include "build_stats.hpp"
+#include "cli_error.hpp"
 #include "error.hpp"
 #include "grid_builder.hpp"
 #include "grid_file.hpp"
+#include "memory_limit.hpp"
 #include "scene.hpp"
 
 using namespace gridshadow;
@@ -66,11 +68,15 @@ int main(int argc, char** argv) {
                    "Sub-grid memory cap: fine cells per triangle of the split cell")
         ->capture_default_str();
     app.add_flag("--json", json, "Print the statistics as one JSON object on stdout");
+    uint64_t max_memory_mib = default_memory_limit() / kMiB;
+    app.add_option("--max-memory", max_memory_mib,
+                   "Memory limit in MiB for loading and building (default: half the physical memory)")
+        ->capture_default_str();
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         if (e.get_exit_code() == 0) return app.exit(e);
-        std::cerr << "error: " << e.what() << " (see --help)\n";
+        std::cerr << "error: " << one_line(e.what()) << " (see --help)\n";
         return 1;
     }
     try {
@@ -82,7 +88,11 @@ int main(int argc, char** argv) {
                                          kMaxSubgridRes));
         if (!(opt.coarse_density > 0.0) || !(opt.fine_density > 0.0))
             throw InputError("--coarse-density and --fine-density must be positive");
-        const LoadedScene scene = load_scene_input(input, {parse_up_axis(up), !no_ground});
+        if (max_memory_mib < 1) throw InputError("--max-memory: must be at least 1 (MiB)");
+        const uint64_t max_memory =
+            max_memory_mib > UINT64_MAX / kMiB ? UINT64_MAX : max_memory_mib * kMiB;
+        opt.max_memory_bytes = max_memory;
+        const LoadedScene scene = load_scene_input(input, {parse_up_axis(up), !no_ground, max_memory});
         Progress progress;
         opt.progress = [&](double f) { progress(f); };
         BuildReport report;
@@ -99,10 +109,10 @@ int main(int argc, char** argv) {
                       << build_stats_text(scene, gs.grid, report, file_bytes);
         }
     } catch (const InputError& e) {
-        std::cerr << "error: " << e.what() << "\n";
+        std::cerr << "error: " << one_line(e.what()) << "\n";
         return 1;
     } catch (const std::exception& e) {
-        std::cerr << "error: " << input << ": " << e.what() << "\n";
+        std::cerr << "error: " << input << ": " << one_line(e.what()) << "\n";
         return 1;
     }
     return 0;

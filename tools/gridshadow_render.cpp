@@ -1,6 +1,8 @@
 // gridshadow-render: traces the shadows of a .gsg, mesh or scene offscreen and writes a PNG.
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
+#include <memory>
 #include <iostream>
 #include <sstream>
 
@@ -8,12 +10,17 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_error.hpp"
 #include "error.hpp"
 #include "frame_dump.hpp"
 #include "gl_context.hpp"
 #include "image_io.hpp"
+#include "memory_limit.hpp"
 #include "render_inputs.hpp"
 #include "scene_textures.hpp"
+#include "shader_program.hpp"
+#include "shadow_renderer.hpp"
+#include "texture_layout.hpp"
 
 using namespace gridshadow;
 
@@ -27,6 +34,33 @@ glm::vec3 parse_vec3(const std::string& s, const char* option) {
         !std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
         throw InputError(fmt::format("{}: '{}' is not x,y,z", option, s));
     return v;
+}
+
+// One line naming the shader file and line of the first error: "DIR/traverse.glsl:20:57:
+// illegal use of reserved word `this' (shade: fragment shader failed to compile; 1 more line of
+// log)". With --shader-dir the file is named by its path in DIR.
+std::string shader_error_line(const ShaderBuildError& e, const std::string& shader_dir) {
+    std::vector<std::string> lines;
+    std::istringstream log(e.log());
+    for (std::string line; std::getline(log, line);)
+        if (!one_line(line).empty()) lines.push_back(one_line(line));
+    if (lines.empty()) return e.heading() + " (no log)";
+    std::string first = lines.front();
+    for (const std::string& line : lines)
+        if (line.find("error") != std::string::npos) {
+            first = line;
+            break;
+        }
+    if (const auto colon = first.find(':'); !shader_dir.empty() && colon != std::string::npos) {
+        const std::filesystem::path file = std::filesystem::path(shader_dir) / first.substr(0, colon);
+        std::error_code ec;
+        if (std::filesystem::is_regular_file(file, ec)) first = file.string() + first.substr(colon);
+    }
+    // "file:line:col: error: reason" -> "file:line:col: reason"
+    if (const auto at = first.find(": error: "); at != std::string::npos) first.erase(at, 7);
+    const std::size_t more = lines.size() - 1;
+    return fmt::format("{} ({}{})", first, e.heading(),
+                       more == 0 ? std::string() : fmt::format("; {} more line{} of log", more, more > 1 ? "s" : ""));
 }
 
 }  // namespace
@@ -62,13 +96,18 @@ int main(int argc, char** argv) {
     app.add_flag("--no-skip-facing-away", no_skip_facing, "Ablation: trace pixels facing away from the light");
     app.add_flag("--no-specialize", no_specialize, "Ablation: always use the general two-level shader");
     app.add_flag("--cost", rs.cost_counters, "Count cells visited and triangles tested per pixel");
+    uint64_t max_memory_mib = default_memory_limit() / kMiB;
+    app.add_option("--max-memory", max_memory_mib,
+                   "Memory limit in MiB for loading and building a mesh or scene (default: half the "
+                   "physical memory)")
+        ->capture_default_str();
     std::string shader_dir;
     app.add_option("--shader-dir", shader_dir, "Read the shaders from DIR instead of the embedded copies");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         if (e.get_exit_code() == 0) return app.exit(e);
-        std::cerr << "error: " << e.what() << " (see --help)\n";
+        std::cerr << "error: " << one_line(e.what()) << " (see --help)\n";
         return 1;
     }
     try {
@@ -86,6 +125,8 @@ int main(int argc, char** argv) {
             throw InputError(fmt::format("--method: {}", e.what()));
         }
         req.budget = budget;
+        if (max_memory_mib < 1) throw InputError("--max-memory: must be at least 1 (MiB)");
+        req.build.max_memory_bytes = max_memory_mib > UINT64_MAX / kMiB ? UINT64_MAX : max_memory_mib * kMiB;
         req.uniform_resolution = uniform_res;
         rs.method = req.method;
         rs.clip_to_grid = !no_clip;
@@ -125,7 +166,17 @@ int main(int argc, char** argv) {
         }
         TextureLimits limits = query_texture_limits();
         if (max_texture_size > 0) limits = limits.capped(max_texture_size);
-        ShadowRenderer renderer(prepared.gs, limits, rs);
+        std::unique_ptr<ShadowRenderer> renderer_owner;
+        try {
+            renderer_owner = std::make_unique<ShadowRenderer>(prepared.gs, limits, rs);
+        } catch (const TextureLimitError& e) {
+            throw InputError(fmt::format(
+                "{}: too large for this GL context's textures (refused before upload): {}", input,
+                e.what()));
+        } catch (const ShaderBuildError& e) {
+            throw InputError(shader_error_line(e, shader_dir));
+        }
+        ShadowRenderer& renderer = *renderer_owner;
         (void)renderer.render();  // warm-up: shader compilation and first-use costs
         std::vector<double> ms;
         for (int i = 0; i < repeat; ++i) ms.push_back(renderer.render());
@@ -167,6 +218,18 @@ int main(int argc, char** argv) {
             j["subgrids"] = prepared.gs.grid.subgrids.size();
             j["build_seconds"] = prepared.build_seconds;
             j["output"] = output;
+            if (rs.cost_counters) {
+                double cells = 0, tris = 0;
+                std::size_t traced = 0;
+                for (std::size_t i = 0; i < frame.shadow.size(); ++i) {
+                    if (frame.shadow[i] > 1) continue;
+                    ++traced;
+                    cells += frame.cost[2 * i];
+                    tris += frame.cost[2 * i + 1];
+                }
+                j["cells_visited_per_traced_pixel"] = traced ? cells / traced : 0.0;
+                j["triangles_tested_per_traced_pixel"] = traced ? tris / traced : 0.0;
+            }
             std::cout << j.dump(2) << "\n";
         } else {
             std::cout << fmt::format("{}: {}x{} {} on {}: {:.2f} ms/frame, {} lit, {} shadowed, {} facing away\n",
@@ -174,10 +237,10 @@ int main(int argc, char** argv) {
                                      shadowed, facing);
         }
     } catch (const InputError& e) {
-        std::cerr << "error: " << e.what() << "\n";
+        std::cerr << "error: " << one_line(e.what()) << "\n";
         return 1;
     } catch (const std::exception& e) {
-        std::cerr << "error: " << input << ": " << e.what() << "\n";
+        std::cerr << "error: " << input << ": " << one_line(e.what()) << "\n";
         return 1;
     }
     return 0;

@@ -50,7 +50,9 @@ PreparedScene prepare_scene(const std::filesystem::path& input, const GridReques
         p.gs = read_grid_file(input);
         p.from_gsg = true;
     } else {
-        p.gs.scene = load_scene_input(input, {}).geometry;
+        MeshSceneOptions mesh_options;
+        mesh_options.max_memory_bytes = request.build.max_memory_bytes;
+        p.gs.scene = load_scene_input(input, mesh_options).geometry;
     }
     p.casters = caster_bounds(p.gs.scene);
     rebuild_grid(p, request);

@@ -115,8 +115,8 @@ GLuint compile_stage(GLenum stage, std::span<const ShaderSource> sources, std::s
     if (ok != GL_TRUE) {
         const std::string log = map_shader_log(shader_log(shader), assembled.source_names);
         glDeleteShader(shader);
-        throw std::runtime_error(fmt::format("{}: {} shader failed to compile:\n{}", label,
-                                             stage_name(stage), log.empty() ? "(no log)" : log));
+        throw ShaderBuildError(fmt::format("{}: {} shader failed to compile", label, stage_name(stage)),
+                               log);
     }
     return shader;
 }
@@ -233,8 +233,7 @@ ShaderProgram::ShaderProgram(const ProgramSources& sources) {
         const std::string log = program_log(id_);
         glDeleteProgram(id_);
         id_ = 0;
-        throw std::runtime_error(fmt::format("{}: program failed to link:\n{}", sources.label,
-                                             log.empty() ? "(no log)" : log));
+        throw ShaderBuildError(fmt::format("{}: program failed to link", sources.label), log);
     }
 }
 

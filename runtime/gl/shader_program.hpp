@@ -2,6 +2,7 @@
 #include <glad/gl.h>
 
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -61,11 +62,26 @@ struct ProgramSources {
     std::string defines;
 };
 
+/// A stage that failed to compile or a program that failed to link. what() is the whole
+/// multi-line message "<label>: <stage> shader failed to compile:\n<log>"; heading() its first
+/// line without the colon, log() the compiler's log with locations as file:line.
+class ShaderBuildError : public std::runtime_error {
+public:
+    ShaderBuildError(std::string heading, std::string log)
+        : std::runtime_error(heading + ":\n" + (log.empty() ? "(no log)" : log)),
+          heading_(std::move(heading)), log_(std::move(log)) {}
+    [[nodiscard]] const std::string& heading() const { return heading_; }
+    [[nodiscard]] const std::string& log() const { return log_; }
+
+private:
+    std::string heading_, log_;
+};
+
 /// A linked GL program. Move-only; deletes the program with it. Requires a current context.
 class ShaderProgram {
 public:
     ShaderProgram() = default;
-    /// Compiles and links. Throws std::runtime_error "<label>: <stage> shader failed to
+    /// Compiles and links. Throws ShaderBuildError "<label>: <stage> shader failed to
     /// compile:\n<log with file:line>" (or "failed to link") on failure, with no GL objects left.
     explicit ShaderProgram(const ProgramSources& sources);
     ShaderProgram(ShaderProgram&& other) noexcept;
