@@ -254,7 +254,11 @@ int main(int argc, char** argv) {
         }
         // Preprocess scaling: 1k .. 4M triangles.
         nlohmann::json scaling = nlohmann::json::array();
-        const std::vector<int> levels = quick ? std::vector<int>{4, 8, 16} : std::vector<int>{4, 8, 16, 32, 64, 125, 250};
+        std::vector<int> levels = quick ? std::vector<int>{4, 8, 16} : std::vector<int>{4, 8, 16, 32, 64, 125, 250};
+        if (!std::filesystem::exists(src + "/../shared/data/teapot.bpt")) {
+            std::cerr << "../shared/data/teapot.bpt not found beside the source tree: preprocess scaling skipped\n";
+            levels.clear();
+        }
         double sx = 0, sy = 0, sxx = 0, sxy = 0;
         for (int level : levels) {
             const SceneGeometry g = teapot_casters(src, level);
@@ -272,7 +276,7 @@ int main(int argc, char** argv) {
             std::cerr << fmt::format("preprocess {} triangles: {:.4f} s\n", g.triangles.size(), sec);
         }
         const double n = static_cast<double>(levels.size());
-        const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+        const double slope = n >= 2 ? (n * sxy - sx * sy) / (n * sxx - sx * sx) : 0.0;
 
         write_csv(out_dir + "/results.csv", rows);
         write_csv(out_dir + "/ablation.csv", ablation);
