@@ -180,13 +180,19 @@ LoadedScene load_scene(const SceneSpec& spec) {
         scene.degenerate_removed += remove_degenerate(mesh.triangles);
         for (const Triangle& t : mesh.triangles)
             for (const glm::vec3& v : t) {
+                // Named as the loader names a mesh of this scene: "scene.json: meshes[i]: file".
+                const auto where = [&] {
+                    return spec.source.empty()
+                               ? m.file.string()
+                               : fmt::format("{}: meshes[{}]: {}", spec.source, i, m.file.string());
+                };
                 if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
-                    throw InputError(fmt::format("{}: transform overflows float", m.file.string()));
+                    throw InputError(fmt::format("{}: transform overflows float", where()));
                 if (!within_coordinate_limit(v))
                     throw InputError(fmt::format(
                         "{}: vertex ({}, {}, {}) lies beyond +-2^60 (about 1.15e18){}: the exact "
                         "grid and the shader need coordinates whose products stay finite in float",
-                        m.file.string(), v.x, v.y, v.z, spec.source.empty() ? "" : " in world space"));
+                        where(), v.x, v.y, v.z, spec.source.empty() ? "" : " in world space"));
             }
         geo.triangles.insert(geo.triangles.end(), mesh.triangles.begin(), mesh.triangles.end());
         geo.caster.insert(geo.caster.end(), mesh.triangles.size(), m.caster ? 1 : 0);

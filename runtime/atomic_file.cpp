@@ -1,10 +1,12 @@
 #include "atomic_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
+#include <string>
 #include <fstream>
 
 #include <fmt/format.h>
@@ -13,7 +15,48 @@
 
 namespace gridshadow {
 
+std::size_t remove_stale_temporaries(const std::filesystem::path& path) {
+    const std::string prefix = path.filename().string() + ".tmp.";
+    const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
+    std::error_code ec;
+    std::filesystem::directory_iterator it(dir, ec), end;
+    std::size_t removed = 0;
+    for (; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (!name.starts_with(prefix)) continue;
+        const std::string digits = name.substr(prefix.size());
+        if (digits.empty() || digits.size() > 9 ||
+            digits.find_first_not_of("0123456789") != std::string::npos)
+            continue;
+        const long pid = std::stol(digits);
+        // ESRCH: no such process. EPERM means it exists (another user's): keep its file.
+        if (pid <= 0 || pid == static_cast<long>(::getpid()) ||
+            ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH)
+            continue;
+        std::error_code rm;
+        if (std::filesystem::remove(it->path(), rm)) ++removed;
+    }
+    return removed;
+}
+
+void check_output_path(const std::filesystem::path& path) {
+    const std::string target = path.string();
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        throw InputError(fmt::format("{}: is a directory", target));
+    const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
+    const auto status = std::filesystem::status(dir, ec);
+    if (status.type() == std::filesystem::file_type::not_found)
+        throw InputError(fmt::format("{}: the directory {} does not exist", target, dir.string()));
+    if (!std::filesystem::is_directory(status))
+        throw InputError(fmt::format("{}: {} is not a directory", target, dir.string()));
+    if (::access(dir.c_str(), W_OK | X_OK) != 0)
+        throw InputError(fmt::format("{}: cannot write into {}: {}", target, dir.string(),
+                                     std::strerror(errno)));
+}
+
 void write_file_atomically(const std::filesystem::path& path, std::span<const std::byte> bytes) {
+    remove_stale_temporaries(path);
     const std::string target = path.string();
     const std::string temp = fmt::format("{}.tmp.{}", target, static_cast<long>(::getpid()));
     const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);

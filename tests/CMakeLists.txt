@@ -55,3 +55,22 @@ endif()
 
 # Fuzz targets' corpus replay (every build) and the libFuzzer executables (-DGRIDSHADOW_FUZZ=ON).
 add_subdirectory(fuzz)
+
+# Every bad input through the real command-line tools: exit 1, one line "error: FILE: reason",
+# nothing left behind (`sh tests/errors_table.sh build/tools . WORK --markdown` prints the table
+# of docs/errors.md). Mounts small tmpfs for the full-disk and read-only rows where allowed.
+add_test(NAME errors_table COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/errors_table.sh
+  $<TARGET_FILE_DIR:gridshadow-preprocess> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/errors_work)
+set_tests_properties(errors_table PROPERTIES TIMEOUT 300
+  ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
+
+# kill -9 while building and while writing leaves no partial .gsg; stale temporaries are cleaned.
+add_test(NAME faults COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_faults.sh
+  $<TARGET_FILE_DIR:gridshadow-preprocess> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/faults_work)
+set_tests_properties(faults PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
+  ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
+
+# The same input gives the same .gsg bytes twice and on one core (taskset -c 0).
+add_test(NAME determinism COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_determinism.sh
+  $<TARGET_FILE_DIR:gridshadow-preprocess> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/determinism_work)
+set_tests_properties(determinism PROPERTIES TIMEOUT 300)

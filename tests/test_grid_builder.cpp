@@ -4,10 +4,13 @@
 
 #include <tbb/global_control.h>
 
+#include <cmath>
+
 #include "grid_builder.hpp"
 #include "grid_file.hpp"
 #include "grid_reference.hpp"
 #include "grid_stats.hpp"
+#include "memory_limit.hpp"
 #include "scene.hpp"
 
 namespace gridshadow {
@@ -179,6 +182,50 @@ TEST(GridBuilder, DensityResolutionHandlesFlatBoxes) {
     EXPECT_NEAR(r.x * r.y, 1000, 100);
     const glm::ivec3 cube = density_resolution(glm::vec3(2), 8000, 1.0, 256);
     EXPECT_EQ(cube, glm::ivec3(20));
+}
+
+TEST(GridBuilder, DensityResolutionOfZeroOrInfiniteExtentsIsOneCell) {
+    // Regression (fuzz_ply/off/stl, UBSan): an infinite extent made r = inf * 0 = NaN, and NaN
+    // was converted to int. Such an axis now gets one cell, as a flat one does.
+    const glm::ivec3 r = density_resolution(glm::vec3(INFINITY, 1, 1), 1000, 1.0, 256);
+    EXPECT_EQ(r, glm::ivec3(1));
+    const glm::ivec3 zero = density_resolution(glm::vec3(0, 0, 0), 1000, 1e30, 256);
+    EXPECT_EQ(zero, glm::ivec3(1));
+}
+
+// The build plans its memory before allocating: refused with both numbers and the option.
+TEST(GridBuilder, MemoryLimitRefusesAHugeUniformGridBeforeAllocating) {
+    BuildOptions opt;
+    opt.uniform_resolution = 1024;  // 2^30 cells: tens of GiB
+    opt.max_memory_bytes = 256 * kMiB;
+    BuildReport report;
+    try {
+        (void)build_grid(teapot().geometry, opt, report);
+        FAIL() << "a 1024^3 grid was built in 256 MiB";
+    } catch (const MemoryLimitError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("1024x1024x1024 coarse cells"), std::string::npos) << what;
+        EXPECT_NE(what.find("memory limit of 256 MiB"), std::string::npos) << what;
+        EXPECT_NE(what.find("--max-memory"), std::string::npos) << what;
+    }
+}
+
+TEST(GridBuilder, MemoryLimitRefusesSubgridsDeterministically) {
+    BuildOptions opt;
+    opt.budget = 8;
+    opt.fine_density = 1e6;  // every sub-grid jumps to its resolution cap at once
+    opt.max_fine_resolution = 1023;
+    opt.max_fine_cells_per_triangle = 1e9;
+    opt.max_memory_bytes = 64 * kMiB;
+    for (int threads : {1, 2}) {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+        BuildReport report;
+        EXPECT_THROW((void)build_grid(teapot().geometry, opt, report), MemoryLimitError) << threads;
+    }
+    // The default limit (half the machine's memory) builds the teapot as before.
+    BuildOptions plain;
+    BuildReport report;
+    EXPECT_NO_THROW((void)build_grid(teapot().geometry, plain, report));
 }
 
 TEST(GridBuilder, DeterministicAcrossRunsAndThreadCounts) {

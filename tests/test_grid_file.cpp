@@ -2,9 +2,15 @@
 // makes the reader refuse the file.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
+#include <fstream>
 #include <random>
 
+#include <fmt/format.h>
+
+#include "atomic_file.hpp"
 #include "byte_io.hpp"
 #include "error.hpp"
 #include "grid_builder.hpp"
@@ -170,6 +176,50 @@ TEST(GridFile, MissingFileIsAClearError) {
     } catch (const InputError& e) {
         EXPECT_EQ(std::string(e.what()).rfind("/nonexistent/grid.gsg: ", 0), 0u) << e.what();
     }
+}
+
+TEST(GridFile, CoordinatesBeyondTwoToTheSixtyAreRefused) {
+    GridScene gs = small_grid_scene();
+    gs.scene.triangles[0][1].y = 0x1p61f;  // finite, but its square overflows float
+    EXPECT_NE(validate_grid_scene(gs).find("beyond +-2^60"), std::string::npos);
+}
+
+TEST(AtomicFile, StaleTemporariesOfDeadWritersAreRemovedLiveOnesKept) {
+    const auto dir = std::filesystem::path(::testing::TempDir()) / "gsg_stale_temporaries";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const auto target = dir / "x.gsg";
+    // A pid that cannot be running: above the kernel's pid_max ceiling (2^22).
+    const auto dead = dir / "x.gsg.tmp.99999999";
+    const auto live = dir / fmt::format("x.gsg.tmp.{}", static_cast<long>(::getppid()));
+    const auto other = dir / "y.gsg.tmp.99999999";  // another output's: not ours to remove
+    const auto not_a_pid = dir / "x.gsg.tmp.notes";
+    for (const auto& p : {dead, live, other, not_a_pid}) std::ofstream(p) << "partial";
+    write_grid_file(target, small_grid_scene());
+    EXPECT_TRUE(std::filesystem::exists(target));
+    EXPECT_FALSE(std::filesystem::exists(dead));
+    EXPECT_TRUE(std::filesystem::exists(live));
+    EXPECT_TRUE(std::filesystem::exists(other));
+    EXPECT_TRUE(std::filesystem::exists(not_a_pid));
+    std::filesystem::remove_all(dir);
+}
+
+TEST(AtomicFile, OutputPathIsCheckedBeforeAnyWork) {
+    const auto dir = std::filesystem::path(::testing::TempDir()) / "gsg_output_checks";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir / "a_directory.gsg");
+    const auto refusal_of = [](const std::filesystem::path& p) -> std::string {
+        try {
+            check_output_path(p);
+        } catch (const InputError& e) {
+            return e.what();
+        }
+        return {};
+    };
+    EXPECT_TRUE(refusal_of(dir / "fine.gsg").empty());
+    EXPECT_NE(refusal_of(dir / "a_directory.gsg").find("is a directory"), std::string::npos);
+    EXPECT_NE(refusal_of(dir / "missing" / "x.gsg").find("does not exist"), std::string::npos);
+    std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -20,6 +20,7 @@
 
 #include "error.hpp"
 #include "mesh_loader.hpp"
+#include "mesh_scan.hpp"
 
 namespace glm {
 // Readable failures for triangle comparisons (static: the test binary holds other test files).
@@ -626,6 +627,63 @@ TEST_F(MeshLoader, CountMismatchAfterOpenMeshRefused) {
         {glm::vec3{-m, 0, 0}, glm::vec3{m, 0, 0}, glm::vec3{0, 0, 1}}};
     EXPECT_TRUE(refused(write("mesh.stl", stl_binary(tris)),
                         "OpenMesh loaded 1 triangles but the file holds 2"));
+}
+
+// ---- Fuzz findings and limits (tests/fuzz, docs/errors.md) ------------------------------------
+
+TEST_F(MeshLoader, BinaryOffEndingAfterItsHeaderRefused) {
+    // Regression (fuzz_off, ASan): without a newline after "OFF BINARY" the scan started one byte
+    // past the end, its remaining-size check underflowed and it read out of bounds.
+    EXPECT_TRUE(refused(write("mesh.off", "OFF BINARY"), "file ends before the counts"));
+    EXPECT_TRUE(refused(write("mesh.off", "OFF BINARY\n"), "file ends before the counts"));
+}
+
+TEST_F(MeshLoader, PlyVersionOtherThanOneRefused) {
+    // Regression (fuzz_ply, timeout): OpenMesh loops forever on a version it cannot read as a
+    // number ("format ascii abc"); only 1.0 is accepted now.
+    for (const char* version : {"abc", "%.0", "1.0x", "2.0"}) {
+        std::string s = ply_ascii(kVertices, kFaces);
+        s.replace(s.find("1.0"), 3, version);
+        EXPECT_TRUE(refused(write("mesh.ply", s), "PLY version")) << version;
+    }
+    std::string one = ply_ascii(kVertices, kFaces);
+    one.replace(one.find("1.0"), 3, "1");
+    expect_reference(write("mesh.ply", one));
+}
+
+TEST_F(MeshLoader, MemoryLimitRefusesBeforeReading) {
+    const fs::path path = write("mesh.obj", obj_text(kVertices, kFaces));
+    const auto message = [&](std::uint64_t limit) -> std::string {
+        try {
+            (void)load_mesh(path, limit);
+        } catch (const InputError& e) {
+            return e.what();
+        }
+        return {};
+    };
+    // Smaller than the file: refused before the scan reads it.
+    const std::string file = message(8);
+    EXPECT_NE(file.find("reading the file needs"), std::string::npos) << file;
+    EXPECT_NE(file.find("--max-memory"), std::string::npos) << file;
+    // The file fits, its 4 triangles at kLoadBytesPerTriangle each do not.
+    const std::string tris = message(fs::file_size(path) + kLoadBytesPerTriangle);
+    EXPECT_NE(tris.find("loading the mesh needs"), std::string::npos) << tris;
+    EXPECT_NE(tris.find("(4 triangles)"), std::string::npos) << tris;
+    EXPECT_TRUE(message(4 * kLoadBytesPerTriangle + fs::file_size(path)).empty());
+}
+
+TEST_F(MeshLoader, ScanOfBytesInMemoryMatchesTheScanOfTheFile) {
+    const std::string text = obj_text(kVertices, kFaces);
+    const MeshScan from_file = scan_mesh(write("mesh.obj", text), MeshFormat::obj);
+    const MeshScan in_memory = scan_mesh_data(text, "mesh.obj", MeshFormat::obj);
+    EXPECT_EQ(from_file.faces, in_memory.faces);
+    EXPECT_EQ(from_file.triangles, in_memory.triangles);
+    try {
+        (void)scan_mesh_data("", "named.stl", MeshFormat::stl);
+        ADD_FAILURE() << "empty bytes accepted";
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()), "named.stl: empty file");
+    }
 }
 
 }  // namespace

@@ -99,5 +99,29 @@ TEST(Scene, StrictSchemaErrorsNameFileAndKey) {
     }
 }
 
+// Coordinates whose squares overflow float broke the grid margin and diagonal (found by the mesh
+// fuzz targets: a vertex at 4.5e30 gave an infinite margin, NaN resolutions, and a build that
+// spent minutes in CGAL's exact arithmetic). Beyond 2^60 the scene is refused, file named.
+TEST(Scene, CoordinatesBeyondTwoToTheSixtyAreRefused) {
+    const auto dir = std::filesystem::path(::testing::TempDir()) / "scene_tests";
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "far.obj") << "v 0 0 0\nv 4.5e30 0 0\nv 0 1 0\nf 1 2 3\n";
+    const std::string plain = error_of(dir / "far.obj");
+    EXPECT_EQ(plain.rfind((dir / "far.obj").string() + ": vertex", 0), 0u) << plain;
+    EXPECT_NE(plain.find("2^60"), std::string::npos) << plain;
+    // Within the limit in the file, beyond it once scaled: named as the scene's mesh.
+    const auto scene = write_temp("scaled.json", R"({"meshes": [{"file": "cube.obj", "scale": 1e30}]})");
+    const std::string scaled = error_of(scene);
+    EXPECT_NE(scaled.find("scaled.json: meshes[0]: "), std::string::npos) << scaled;
+    EXPECT_NE(scaled.find("in world space"), std::string::npos) << scaled;
+    // A ground plane that would reach beyond it.
+    std::ofstream(dir / "wide.obj") << "v -1e18 0 0\nv 1e18 0 0\nv 0 1 0\nf 1 2 3\n";
+    const std::string ground = error_of(dir / "wide.obj");
+    EXPECT_NE(ground.find("ground plane"), std::string::npos) << ground;
+    MeshSceneOptions no_ground;
+    no_ground.ground = false;
+    EXPECT_NO_THROW((void)load_scene_input(dir / "wide.obj", no_ground));
+}
+
 }  // namespace
 }  // namespace gridshadow

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "atomic_file.hpp"
 #include "cli_error.hpp"
 #include "error.hpp"
 #include "image_io.hpp"
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
         return 1;
     }
     try {
+        if (!image.empty()) check_output_path(image);  // before the work, not after it
         const FrameDump dump = read_frame_dump(dir);
         const CheckReport r = check_dump(dump, opt);
         if (!image.empty()) {

@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "atomic_file.hpp"
 #include "build_stats.hpp"
 #include "cli_error.hpp"
 #include "error.hpp"
@@ -92,6 +93,7 @@ int main(int argc, char** argv) {
         const uint64_t max_memory =
             max_memory_mib > UINT64_MAX / kMiB ? UINT64_MAX : max_memory_mib * kMiB;
         opt.max_memory_bytes = max_memory;
+        check_output_path(output);  // before the work, not after it
         const LoadedScene scene = load_scene_input(input, {parse_up_axis(up), !no_ground, max_memory});
         Progress progress;
         opt.progress = [&](double f) { progress(f); };

@@ -1,5 +1,10 @@
 // gridshadow-render: traces the shadows of a .gsg, mesh or scene offscreen and writes a PNG.
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -10,6 +15,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "atomic_file.hpp"
 #include "cli_error.hpp"
 #include "error.hpp"
 #include "frame_dump.hpp"
@@ -61,6 +67,22 @@ std::string shader_error_line(const ShaderBuildError& e, const std::string& shad
     const std::size_t more = lines.size() - 1;
     return fmt::format("{} ({}{})", first, e.heading(),
                        more == 0 ? std::string() : fmt::format("; {} more line{} of log", more, more > 1 ? "s" : ""));
+}
+
+// The --dump directory must be creatable (or a writable directory) before anything is rendered
+// or written: the dump is several files, each written atomically, so a refusal must come first.
+void check_dump_dir(const std::filesystem::path& dir) {
+    std::error_code ec;
+    std::filesystem::path existing = dir;
+    while (!existing.empty() && !std::filesystem::exists(existing, ec))
+        existing = existing.has_parent_path() ? existing.parent_path() : std::filesystem::path();
+    if (existing.empty()) existing = ".";
+    if (!std::filesystem::is_directory(existing, ec))
+        throw InputError(fmt::format("{}: {} is not a directory", dir.string(), existing.string()));
+    if (::access(existing.c_str(), W_OK | X_OK) != 0)
+        throw InputError(fmt::format("{}: cannot {} {}: {}", dir.string(),
+                                     existing == dir ? "write into" : "create it in", existing.string(),
+                                     std::strerror(errno)));
 }
 
 }  // namespace
@@ -115,6 +137,10 @@ int main(int argc, char** argv) {
             rs.height < 1 || rs.width > 16384 || rs.height > 16384)
             throw InputError(fmt::format("--size: '{}' is not WxH within 1..16384", size));
         if (repeat < 1 || repeat > 10000) throw InputError("--repeat: must be 1..10000");
+        if (rs.shadowmap_size < 16 || rs.shadowmap_size > 16384)
+            throw InputError(fmt::format("--shadowmap-size: {} is outside 16..16384", rs.shadowmap_size));
+        if (!std::isfinite(rs.shadowmap_bias))
+            throw InputError("--shadowmap-bias: must be a finite number");
         if (max_texture_size != 0 && max_texture_size < 64)
             throw InputError(fmt::format("--max-texture-size: {} is below the minimum of 64", max_texture_size));
         if (!light.empty() && !sun.empty()) throw InputError("--light and --sun: give one light, not both");
@@ -124,6 +150,9 @@ int main(int argc, char** argv) {
         } catch (const std::invalid_argument& e) {
             throw InputError(fmt::format("--method: {}", e.what()));
         }
+        if (budget && *budget < 1) throw InputError(fmt::format("--budget: {} is not at least 1", *budget));
+        if (uniform_res < 1 || uniform_res > 1024)
+            throw InputError(fmt::format("--uniform-res: {} is outside 1..1024", uniform_res));
         req.budget = budget;
         if (max_memory_mib < 1) throw InputError("--max-memory: must be at least 1 (MiB)");
         req.build.max_memory_bytes = max_memory_mib > UINT64_MAX / kMiB ? UINT64_MAX : max_memory_mib * kMiB;
@@ -142,11 +171,24 @@ int main(int argc, char** argv) {
         }
         if (be == Backend::glfw) throw InputError("--backend: glfw opens a window; use gridshadow-view");
 
+        check_output_path(output);  // before the work, not after it
+        if (!dump.empty()) check_dump_dir(dump);
+        // The frame's attachments (G-buffer, depth, shading, cost) and what is read back of them.
+        constexpr uint64_t kFrameBytesPerPixel = 48;
+        try {
+            check_memory_limit(fmt::format("--size {}x{}", rs.width, rs.height),
+                               uint64_t(rs.width) * uint64_t(rs.height) * kFrameBytesPerPixel,
+                               req.build.max_memory_bytes);
+        } catch (const MemoryLimitError& e) {
+            throw InputError(e.what());  // about the option, not the input
+        }
         const PreparedScene prepared = prepare_scene(input, req);
         const float aspect = static_cast<float>(rs.width) / static_cast<float>(rs.height);
         rs.camera = frame_camera(prepared.casters, aspect);
         if (!target.empty()) rs.camera.target = parse_vec3(target, "--target");
         if (!eye.empty()) rs.camera.eye = parse_vec3(eye, "--eye");
+        if (rs.camera.eye == rs.camera.target)
+            throw InputError("--eye and --target: the camera needs two different points");
         rs.light = default_light(prepared.casters);
         if (!light.empty()) rs.light = {false, parse_vec3(light, "--light")};
         if (!sun.empty()) {

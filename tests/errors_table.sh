@@ -1,0 +1,379 @@
+#!/bin/sh
+# Every kind of bad input a user can feed the command-line tools, run for real through
+# gridshadow-preprocess, gridshadow-render and gridshadow-check. For each refusal: exit status 1,
+# exactly one line on stderr starting with "error: " and naming the file (or option) at fault, no
+# output file and no temporary file left behind. A few inputs that must be ACCEPTED (non-manifold
+# and polygonal faces are kept, degenerate ones dropped and counted) are checked too.
+#
+# Usage: errors_table.sh TOOLS_DIR SOURCE_DIR WORK_DIR [--markdown]
+#   --markdown  print the rows of the table in docs/errors.md (input, command, message, exit)
+#               instead of pass/fail lines.
+# Runs inside WORK_DIR, so messages name short relative paths. Needs python3 (to craft binary
+# files). Rows that need a tmpfs mount (full disk, read-only directory) are skipped, and say so,
+# where mounting is not allowed.
+set -u
+tools=$(cd "$1" && pwd) src=$(cd "$2" && pwd) work=$3 mode=${4:-}
+pre="$tools/gridshadow-preprocess" ren="$tools/gridshadow-render" chk="$tools/gridshadow-check"
+rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+export MESA_SHADER_CACHE_DIR="${MESA_SHADER_CACHE_DIR:-$work/mesa_cache}"
+fails=0 passes=0 rows=0 section=""
+
+fail() { fails=$((fails + 1)); echo "FAIL: $*"; }
+pass() { passes=$((passes + 1)); }
+# The command as the table shows it: tool names without their directory.
+shown_command() {
+  out=""
+  for a in "$@"; do
+    case $a in "$tools"/*) a=${a#"$tools"/} ;; esac
+    case $a in *" "*) a="'$a'" ;; esac
+    out="$out${out:+ }$a"
+  done
+  printf '%s' "$out"
+}
+row() {  # row INPUT COMMAND MESSAGE EXIT
+  rows=$((rows + 1))
+  [ "$mode" = --markdown ] || return 0
+  msg=$(printf '%s' "$3" | sed 's/|/\\|/g')
+  printf '| %s | %s | `%s` | `` %s `` | %s |\n' "$section" "$1" "$2" "$msg" "$4"
+}
+heading() { section=$1; }
+
+# refuse INPUT WANT OUTPUT CMD...: exit 1, one line "error: ..." naming WANT, OUTPUT not created.
+refuse() {
+  input=$1 want=$2 out=$3; shift 3
+  rm -f "$out"
+  "$@" >stdout.txt 2>stderr.txt </dev/null; rc=$?
+  msg=$(cat stderr.txt)
+  name="$section: $input"
+  [ "$rc" -eq 1 ] || fail "$name: exit status $rc, expected 1 ($msg)"
+  [ "$(wc -l <stderr.txt)" -eq 1 ] || fail "$name: $(wc -l <stderr.txt) lines on stderr: $msg"
+  case $msg in "error: "*) ;; *) fail "$name: does not start with 'error: ': $msg" ;; esac
+  case $msg in *"$want"*) ;; *) fail "$name: does not name '$want': $msg" ;; esac
+  [ ! -e "$out" ] || fail "$name: left $out behind"
+  leftovers=$(ls -a "$(dirname "$out")" 2>/dev/null | grep '\.tmp\.' || true)
+  [ -z "$leftovers" ] || fail "$name: left temporary files: $leftovers"
+  [ ! -s stdout.txt ] || fail "$name: printed on stdout: $(head -c 200 stdout.txt)"
+  pass
+  row "$input" "$(shown_command "$@")" "$msg" "$rc"
+}
+# accept INPUT JSON_KEY VALUE CMD...: exit 0 and "JSON_KEY": VALUE in the --json statistics.
+accept() {
+  input=$1 key=$2 value=$3; shift 3
+  "$@" --json >stdout.txt 2>stderr.txt </dev/null; rc=$?
+  name="$section: $input"
+  [ "$rc" -eq 0 ] || fail "$name: exit status $rc, expected 0 ($(cat stderr.txt))"
+  grep -q "\"$key\": $value[,}]\?$" stdout.txt || fail "$name: no \"$key\": $value in $(tr -d '\n ' <stdout.txt | head -c 300)"
+  pass
+  row "$input" "$(shown_command "$@")" "accepted: \"$key\": $value" "$rc"
+}
+skip() {  # skip INPUT WHY
+  echo "skipped: $section: $1 ($2)"
+  row "$1" "" "skipped here: $2" "—"
+}
+
+# Binary files and edits that sh cannot write portably.
+py() { python3 -c "$@"; }
+patch_gsg() {  # patch_gsg IN OUT MODE: edits a .gsg, then recomputes the checksums it breaks
+  python3 - "$@" <<'EOF'
+import struct, sys, zlib
+src, dst, mode = sys.argv[1:4]
+b = bytearray(open(src, "rb").read())
+TABLE, ENTRY, HEADER_CRC = 104, 36, 104 + 5 * 36
+def entry(i):
+    e = TABLE + i * ENTRY
+    return struct.unpack_from("<QQ", b, e + 16)
+def fix(sections=True):
+    if sections:
+        for i in range(5):
+            off, size = entry(i)
+            if off + size <= len(b):
+                struct.pack_into("<I", b, TABLE + i * ENTRY + 32, zlib.crc32(b[off:off + size]))
+    struct.pack_into("<I", b, HEADER_CRC, zlib.crc32(b[:HEADER_CRC]))
+if mode == "version":         # a file from a newer gridshadow (checked before any checksum)
+    struct.pack_into("<I", b, 8, 2)
+elif mode == "flip":          # one flipped bit in the references section
+    off, size = entry(4); b[off + size // 2] ^= 0x10
+elif mode == "flip-header":   # one flipped bit in the header's bounds
+    b[30] ^= 0x01
+elif mode == "cell-range":    # a cell whose reference range runs past the references
+    off, size = entry(2); struct.pack_into("<II", b, off, 10**9, 5); fix()
+elif mode == "ref-range":     # a reference naming a triangle that does not exist
+    off, size = entry(4); struct.pack_into("<I", b, off, 10**9); fix()
+elif mode == "subgrid-ptr":   # a coarse cell pointing at a sub-grid that does not exist
+    off, size = entry(2); struct.pack_into("<II", b, off, 12345, 0x80000000); fix()
+elif mode == "section-offset":# a section table entry pointing outside the file
+    struct.pack_into("<Q", b, TABLE + 2 * ENTRY + 16, 1 << 40); fix(sections=False)
+elif mode == "count":         # header counts larger than the sections hold
+    struct.pack_into("<Q", b, 16, 1 << 30); fix(sections=False)
+elif mode == "trailing":      # bytes after the last section
+    b += b"\0" * 7
+open(dst, "wb").write(b)
+EOF
+}
+
+cp "$src/meshes/cube.obj" "$src/meshes/teapot.obj" .
+tri='v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n'
+
+# ---------------------------------------------------------------------------------------------
+heading "mesh file"
+for ext in obj off ply stl; do
+  refuse "missing .$ext" "nope.$ext" out.gsg "$pre" "nope.$ext" -o out.gsg
+done
+for ext in obj off ply stl; do
+  : >"empty.$ext"
+  refuse "empty .$ext" "empty.$ext" out.gsg "$pre" "empty.$ext" -o out.gsg
+done
+for ext in obj off ply stl; do
+  printf 'this is not a mesh\n\001\002 1 2 3 garbage\n' >"garbage.$ext"
+  refuse "text garbage .$ext" "garbage.$ext" out.gsg "$pre" "garbage.$ext" -o out.gsg
+done
+py "import random; r = random.Random(7); open('binary_garbage.stl', 'wb').write(bytes(r.randrange(256) for _ in range(3000)))"
+refuse "binary garbage .stl" "binary_garbage.stl" out.gsg "$pre" binary_garbage.stl -o out.gsg
+mkdir -p a_directory.obj
+refuse "a directory" "a_directory.obj" out.gsg "$pre" a_directory.obj -o out.gsg
+printf "$tri"'f 1 2 3\n' >mesh.xyz
+refuse "unknown extension" "mesh.xyz" out.gsg "$pre" mesh.xyz -o out.gsg
+
+# Truncated files: every encoding.
+printf "$tri"'f 1 2 3\nf 1 2 4\nv 1 1' >truncated.obj
+refuse "truncated .obj (inside a vertex)" "truncated.obj" out.gsg "$pre" truncated.obj -o out.gsg
+printf 'OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1' >truncated.off
+refuse "truncated ASCII .off" "truncated.off" out.gsg "$pre" truncated.off -o out.gsg
+py "
+import struct
+v = [(0,0,0),(1,0,0),(0,1,0),(0,0,1)]; f = [(0,1,2),(0,1,3)]
+off = b'OFF BINARY\n' + struct.pack('<3I', 4, 2, 0) + b''.join(struct.pack('<3f', *p) for p in v) + b''.join(struct.pack('<4I', 3, *t) for t in f)
+open('truncated_binary.off', 'wb').write(off[:-6])
+head = lambda enc: ('ply\nformat %s 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n' % enc).encode()
+ply = head('binary_little_endian') + b''.join(struct.pack('<3f', *p) for p in v) + b''.join(struct.pack('<B3i', 3, *t) for t in f)
+open('truncated_binary.ply', 'wb').write(ply[:-5])
+open('truncated.ply', 'wb').write(head('ascii') + b'0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0')
+stl = b'x' * 80 + struct.pack('<I', 2) + b''.join(struct.pack('<12fH', 0,0,1, *v[t[0]], *v[t[1]], *v[t[2]], 0) for t in f)
+open('truncated_binary.stl', 'wb').write(stl[:-20])
+open('truncated.stl', 'w').write('solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n')
+"
+refuse "truncated binary .off" "truncated_binary.off" out.gsg "$pre" truncated_binary.off -o out.gsg
+refuse "truncated ASCII .ply" "truncated.ply" out.gsg "$pre" truncated.ply -o out.gsg
+refuse "truncated binary .ply" "truncated_binary.ply" out.gsg "$pre" truncated_binary.ply -o out.gsg
+refuse "truncated ASCII .stl" "truncated.stl" out.gsg "$pre" truncated.stl -o out.gsg
+refuse "truncated binary .stl" "truncated_binary.stl" out.gsg "$pre" truncated_binary.stl -o out.gsg
+printf 'OFF BINARY' >header_only.off
+refuse "binary .off that ends after its header (fuzz finding)" "header_only.off" out.gsg "$pre" header_only.off -o out.gsg
+
+# Numbers.
+printf 'v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n' >nan.obj
+refuse "NaN coordinate .obj" "nan.obj" out.gsg "$pre" nan.obj -o out.gsg
+printf 'OFF\n3 1 0\n0 0 0\ninf 0 0\n0 1 0\n3 0 1 2\n' >inf.off
+refuse "Inf coordinate .off" "inf.off" out.gsg "$pre" inf.off -o out.gsg
+py "
+import struct
+head = b'ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n'
+open('nan.ply', 'wb').write(head + struct.pack('<9f', 0,0,0, 1,0,0, 0,float('nan'),0) + struct.pack('<B3i', 3, 0, 1, 2))
+open('inf.stl', 'wb').write(b'x' * 80 + struct.pack('<I', 1) + struct.pack('<12fH', 0,0,1, 0,0,0, 1,0,0, 0,0,float('-inf'), 0))
+"
+refuse "NaN coordinate binary .ply" "nan.ply" out.gsg "$pre" nan.ply -o out.gsg
+refuse "-Inf coordinate binary .stl" "inf.stl" out.gsg "$pre" inf.stl -o out.gsg
+printf 'v 0 0 0\nv 1e30 0 0\nv 0 1 0\nf 1 2 3\n' >huge.obj
+refuse "coordinate beyond 2^60" "huge.obj" out.gsg "$pre" huge.obj -o out.gsg
+printf 'v 0 0 0\nv one 0 0\nv 0 1 0\nf 1 2 3\n' >word.obj
+refuse "non-numeric coordinate" "word.obj" out.gsg "$pre" word.obj -o out.gsg
+
+# Indices and counts.
+printf "$tri"'f 1 2 9\n' >index.obj
+refuse "index out of range .obj" "index.obj" out.gsg "$pre" index.obj -o out.gsg
+printf "$tri"'f 1 2 0\n' >index0.obj
+refuse "index 0 .obj" "index0.obj" out.gsg "$pre" index0.obj -o out.gsg
+printf "$tri"'f -1 -2 -9\n' >negative.obj
+refuse "relative index out of range .obj" "negative.obj" out.gsg "$pre" negative.obj -o out.gsg
+printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n' >index.off
+refuse "index out of range .off" "index.off" out.gsg "$pre" index.off -o out.gsg
+printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n' >negative.off
+refuse "negative index .off" "negative.off" out.gsg "$pre" negative.off -o out.gsg
+printf 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n' >negative.ply
+refuse "negative index .ply" "negative.ply" out.gsg "$pre" negative.ply -o out.gsg
+printf 'OFF\n3 1000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' >counts.off
+refuse "face count larger than the file .off" "counts.off" out.gsg "$pre" counts.off -o out.gsg
+printf 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1000000000\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' >counts.ply
+refuse "face count larger than the file .ply" "counts.ply" out.gsg "$pre" counts.ply -o out.gsg
+py "
+import struct
+open('counts.stl', 'wb').write(b'x' * 80 + struct.pack('<I', 1000000) + struct.pack('<12fH', 0,0,1, 0,0,0, 1,0,0, 0,1,0, 0))
+"
+refuse "triangle count larger than the file .stl" "counts.stl" out.gsg "$pre" counts.stl -o out.gsg
+printf "$tri"'f 1 2\n' >two.obj
+refuse "face with 2 vertices" "two.obj" out.gsg "$pre" two.obj -o out.gsg
+printf "$tri"'f 1 2 3 1\n' >repeated.obj
+refuse "polygon with a repeated index" "repeated.obj" out.gsg "$pre" repeated.obj -o out.gsg
+printf 'ply\nformat ascii 2.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' >version.ply
+refuse "PLY version other than 1.0 (fuzz finding: OpenMesh hangs on a non-number)" "version.ply" out.gsg "$pre" version.ply -o out.gsg
+
+# Nothing to build.
+printf "$tri" >vertices_only.obj
+refuse "zero triangles .obj" "vertices_only.obj" out.gsg "$pre" vertices_only.obj -o out.gsg
+printf 'OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n' >no_faces.off
+refuse "zero faces .off" "no_faces.off" out.gsg "$pre" no_faces.off -o out.gsg
+printf 'solid empty\nendsolid empty\n' >no_facets.stl
+refuse "zero facets .stl" "no_facets.stl" out.gsg "$pre" no_facets.stl -o out.gsg
+printf 'v 0 0 0\nv 1 1 1\nv 2 2 2\nv 3 3 3\nf 1 2 3\nf 2 3 4\nf 1 1 2\n' >degenerate.obj
+refuse "all triangles degenerate" "degenerate.obj" out.gsg "$pre" degenerate.obj -o out.gsg
+
+# Accepted, never dropped.
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 2 5\n' >nonmanifold.obj
+accept "non-manifold edge (3 faces on one edge): kept" triangles 3 "$pre" nonmanifold.obj -o ok.gsg --no-ground
+printf 'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1.5 0.5 1\nv 1 1 1\nv 0 1 1\nf 1 2 3 4\nf 5 6 7 8 9\n' >polygons.obj
+accept "quad and pentagon: fan-triangulated" triangles 5 "$pre" polygons.obj -o ok.gsg --no-ground
+printf "$tri"'f 1 2 3\nf 1 2 2\nf 1 2 4\n' >some_degenerate.obj
+accept "one degenerate triangle of 3: dropped and counted" triangles_degenerate_removed 1 "$pre" some_degenerate.obj -o ok.gsg --no-ground
+
+# ---------------------------------------------------------------------------------------------
+heading "option"
+refuse "budget 0" "--budget" out.gsg "$pre" cube.obj -o out.gsg --budget 0
+refuse "budget negative" "--budget" out.gsg "$pre" cube.obj -o out.gsg --budget -3
+refuse "budget absurd (beyond 2^32-1)" "--budget" out.gsg "$pre" cube.obj -o out.gsg --budget 99999999999
+refuse "budget not a number" "--budget" out.gsg "$pre" cube.obj -o out.gsg --budget many
+refuse "uniform resolution out of range" "--uniform" out.gsg "$pre" cube.obj -o out.gsg --uniform 5000
+refuse "zero density" "--coarse-density" out.gsg "$pre" cube.obj -o out.gsg --coarse-density 0
+refuse "unknown up axis" "--up" out.gsg "$pre" cube.obj -o out.gsg --up x
+refuse "missing -o" "--output" out.gsg "$pre" cube.obj
+refuse "render: budget 0" "--budget" out.png "$ren" cube.obj -o out.png --budget 0
+refuse "render: size 0x0" "--size" out.png "$ren" cube.obj -o out.png --size 0x0
+refuse "render: texture limit below 64" "--max-texture-size" out.png "$ren" cube.obj -o out.png --max-texture-size 8
+refuse "render: shadow map size 0" "--shadowmap-size" out.png "$ren" cube.obj -o out.png --method shadowmap --shadowmap-size 0
+refuse "render: shadow map bias NaN" "--shadowmap-bias" out.png "$ren" cube.obj -o out.png --method shadowmap --shadowmap-bias nan
+refuse "render: light at NaN" "--light" out.png "$ren" cube.obj -o out.png --light nan,0,0
+refuse "render: camera eye at its target" "--eye" out.png "$ren" cube.obj -o out.png --eye 1,1,1 --target 1,1,1
+refuse "render: unknown method" "--method" out.png "$ren" cube.obj -o out.png --method fast
+
+heading "memory"
+refuse "mesh larger than --max-memory" "teapot.obj" out.gsg "$pre" teapot.obj -o out.gsg --max-memory 1
+refuse "grid larger than --max-memory (--uniform 1024: 2^30 cells)" "cube.obj" out.gsg "$pre" cube.obj -o out.gsg --uniform 1024 --max-memory 4096
+refuse "sub-grids larger than --max-memory" "teapot.obj" out.gsg "$pre" teapot.obj -o out.gsg --fine-density 1e6 --max-fine-res 1023 --max-memory 200
+refuse "render: mesh larger than --max-memory" "teapot.obj" out.png "$ren" teapot.obj -o out.png --size 32x32 --max-memory 1
+refuse "render: frame larger than --max-memory" "--size" out.png "$ren" cube.obj -o out.png --size 16384x16384 --max-memory 4096
+
+# ---------------------------------------------------------------------------------------------
+heading "scene JSON"
+printf '{"meshes": [{"file": "nope.obj"}]}' >missing_mesh.json
+refuse "mesh file missing" "missing_mesh.json: meshes[0]: nope.obj" out.gsg "$pre" missing_mesh.json -o out.gsg
+printf '{"meshes": [{"file": "empty.obj"}]}' >empty_mesh.json
+refuse "mesh file empty" "empty_mesh.json: meshes[0]: empty.obj" out.gsg "$pre" empty_mesh.json -o out.gsg
+printf '{"meshes": [{"file": "cube.obj", "scale": 0}]}' >scale0.json
+refuse "bad transform: zero scale" "scale0.json: meshes[0].scale" out.gsg "$pre" scale0.json -o out.gsg
+printf '{"meshes": [{"file": "cube.obj", "rotate": [0, 90]}]}' >rotate2.json
+refuse "bad transform: rotate with 2 numbers" "rotate2.json: meshes[0].rotate" out.gsg "$pre" rotate2.json -o out.gsg
+printf '{"meshes": [{"file": "cube.obj", "translate": [0, "up", 0]}]}' >translate.json
+refuse "bad transform: translate with a string" "translate.json: meshes[0].translate" out.gsg "$pre" translate.json -o out.gsg
+printf '{"meshes": [{"file": "cube.obj", "scale": 1e38}]}' >overflow.json
+refuse "bad transform: overflows float" "cube.obj" out.gsg "$pre" overflow.json -o out.gsg
+printf '{"meshes": [{"file": "cube.obj", "scael": 2}]}' >unknown_key.json
+refuse "unknown key in a mesh" "unknown_key.json: meshes[0]: unknown key 'scael'" out.gsg "$pre" unknown_key.json -o out.gsg
+printf '{"meshes": [{"file": "cube.obj"}], "lights": []}' >unknown_top.json
+refuse "unknown top-level key" "unknown_top.json: unknown key 'lights'" out.gsg "$pre" unknown_top.json -o out.gsg
+printf '{"meshes": [{"file": "cube.obj"}], "ground": {"size": 2, "colour": 1}}' >unknown_ground.json
+refuse "unknown key in ground" "unknown_ground.json: ground" out.gsg "$pre" unknown_ground.json -o out.gsg
+printf '{"meshes": [{"file": "cube.obj", "up": "x"}]}' >up.json
+refuse "up neither y nor z" "up.json: meshes[0].up" out.gsg "$pre" up.json -o out.gsg
+printf '{"meshes": []}' >no_meshes.json
+refuse "no meshes" "no_meshes.json" out.gsg "$pre" no_meshes.json -o out.gsg
+printf '{"meshes": [{"up": "z"}]}' >no_file.json
+refuse "mesh without a file" "no_file.json: meshes[0]" out.gsg "$pre" no_file.json -o out.gsg
+printf '{"meshes": [{"file": "cube.obj"}' >invalid.json
+refuse "not valid JSON" "invalid.json" out.gsg "$pre" invalid.json -o out.gsg
+: >empty.json
+refuse "empty file" "empty.json" out.gsg "$pre" empty.json -o out.gsg
+refuse "missing file" "nope.json" out.gsg "$pre" nope.json -o out.gsg
+
+# ---------------------------------------------------------------------------------------------
+heading ".gsg file"
+"$pre" teapot.obj -o good.gsg >/dev/null || fail "cannot build good.gsg"
+refuse "missing" "nope.gsg" out.png "$ren" nope.gsg -o out.png
+: >empty.gsg
+refuse "empty" "empty.gsg" out.png "$ren" empty.gsg -o out.png
+cp garbage.obj garbage.gsg
+refuse "not a .gsg" "garbage.gsg" out.png "$ren" garbage.gsg -o out.png
+head -c 100 good.gsg >truncated_header.gsg
+refuse "truncated in the header" "truncated_header.gsg" out.png "$ren" truncated_header.gsg -o out.png
+size=$(wc -c <good.gsg)
+head -c $((size - 10)) good.gsg >truncated.gsg
+refuse "truncated in the last section" "truncated.gsg" out.png "$ren" truncated.gsg -o out.png
+patch_gsg good.gsg newer.gsg version
+refuse "newer format version" "newer.gsg" out.png "$ren" newer.gsg -o out.png
+patch_gsg good.gsg flipped.gsg flip
+refuse "bad section checksum (one bit)" "flipped.gsg" out.png "$ren" flipped.gsg -o out.png
+patch_gsg good.gsg flipped_header.gsg flip-header
+refuse "bad header checksum (one bit)" "flipped_header.gsg" out.png "$ren" flipped_header.gsg -o out.png
+patch_gsg good.gsg cell_range.gsg cell-range
+refuse "cell range outside the references (valid checksums)" "cell_range.gsg" out.png "$ren" cell_range.gsg -o out.png
+patch_gsg good.gsg ref_range.gsg ref-range
+refuse "reference outside the triangles (valid checksums)" "ref_range.gsg" out.png "$ren" ref_range.gsg -o out.png
+patch_gsg good.gsg subgrid_ptr.gsg subgrid-ptr
+refuse "sub-grid index outside the sub-grids (valid checksums)" "subgrid_ptr.gsg" out.png "$ren" subgrid_ptr.gsg -o out.png
+patch_gsg good.gsg section_offset.gsg section-offset
+refuse "section offset outside the file (valid checksum)" "section_offset.gsg" out.png "$ren" section_offset.gsg -o out.png
+patch_gsg good.gsg counts.gsg count
+refuse "header count larger than the file (valid checksum)" "counts.gsg" out.png "$ren" counts.gsg -o out.png
+patch_gsg good.gsg trailing.gsg trailing
+refuse "trailing bytes" "trailing.gsg" out.png "$ren" trailing.gsg -o out.png
+
+# ---------------------------------------------------------------------------------------------
+heading "GL limits"
+refuse "scene beyond the texture capacity (--max-texture-size 64: 8,388,608 texels per array)" \
+  "cube.obj" out.png "$ren" cube.obj -o out.png --size 32x32 --method uniform --uniform-res 210 --max-texture-size 64
+mkdir -p broken_shaders && cp "$src"/shaders/* broken_shaders/
+sed '20s/$/ this is not GLSL/' "$src/shaders/traverse.glsl" >broken_shaders/traverse.glsl
+refuse "shader that fails to compile (--shader-dir)" "broken_shaders/traverse.glsl:20:" out.png \
+  "$ren" cube.obj -o out.png --size 32x32 --shader-dir broken_shaders
+refuse "shader directory missing" "no_shaders" out.png "$ren" cube.obj -o out.png --size 32x32 --shader-dir no_shaders
+
+# ---------------------------------------------------------------------------------------------
+heading "output"
+refuse "directory of -o missing" "no_dir/out.gsg" no_dir/out.gsg "$pre" cube.obj -o no_dir/out.gsg
+mkdir -p out_is_a_dir.gsg
+refuse "-o is a directory" "out_is_a_dir.gsg" out_is_a_dir.gsg/x "$pre" cube.obj -o out_is_a_dir.gsg
+refuse "render: directory of -o missing" "no_dir/out.png" no_dir/out.png "$ren" cube.obj -o no_dir/out.png --size 32x32
+mounted=""
+if [ "$(id -u)" -eq 0 ] && mkdir -p full ro && mount -t tmpfs -o size=64k tmpfs full 2>/dev/null; then
+  mounted="full"
+  refuse "disk full (64 KiB tmpfs)" "full/teapot.gsg" full/teapot.gsg "$pre" teapot.obj -o full/teapot.gsg
+  refuse "render: disk full (64 KiB tmpfs)" "full/teapot.png" full/teapot.png "$ren" teapot.obj -o full/teapot.png --size 512x512
+  if mount -t tmpfs -o size=1m,ro tmpfs ro 2>/dev/null; then
+    mounted="full ro"
+    refuse "read-only directory" "ro/out.gsg" ro/out.gsg "$pre" cube.obj -o ro/out.gsg
+    refuse "render: read-only --dump directory (refused before rendering: no PNG either)" "ro/dump" out.png "$ren" cube.obj -o out.png --size 32x32 --dump ro/dump
+  else
+    skip "read-only directory" "cannot mount a read-only tmpfs"
+  fi
+else
+  skip "disk full" "cannot mount a tmpfs (needs root and CAP_SYS_ADMIN)"
+  skip "read-only directory" "cannot mount a tmpfs (needs root and CAP_SYS_ADMIN)"
+fi
+for m in $mounted; do umount "$m"; done
+
+# ---------------------------------------------------------------------------------------------
+heading "gridshadow-check"
+refuse "dump directory missing" "no_dump" out.png "$chk" no_dump
+refuse "a file instead of a dump directory" "cube.obj" out.png "$chk" cube.obj
+"$ren" cube.obj -o dump.png --size 32x32 --dump dump >/dev/null || fail "cannot write a dump"
+cp -r dump dump_no_meta && rm dump_no_meta/meta.json
+refuse "meta.json missing" "dump_no_meta/meta.json" out.png "$chk" dump_no_meta
+cp -r dump dump_bad_meta && printf '{"light": ' >dump_bad_meta/meta.json
+refuse "meta.json not valid JSON" "dump_bad_meta/meta.json" out.png "$chk" dump_bad_meta
+cp -r dump dump_truncated && head -c 100 dump/position.npy >dump_truncated/position.npy
+refuse "truncated .npy" "dump_truncated/position.npy" out.png "$chk" dump_truncated
+cp -r dump dump_dtype && cp dump/triangle.npy dump_dtype/shadow.npy
+refuse ".npy of the wrong dtype" "dump_dtype/shadow.npy" out.png "$chk" dump_dtype
+cp -r dump dump_shape && py "
+import re
+b = open('dump/triangles.npy', 'rb').read()
+open('dump_shape/triangles.npy', 'wb').write(b.replace(b\"'shape': (\", b\"'shape': (99999999999999999, \", 1))
+"
+refuse ".npy whose shape needs more data than it holds" "dump_shape/triangles.npy" out.png "$chk" dump_shape
+cp -r dump dump_image && refuse "--image into a missing directory" "no_dir/v.png" no_dir/v.png "$chk" dump_image --image no_dir/v.png
+
+if [ "$mode" = --markdown ]; then
+  echo
+  echo "$rows rows, $passes passed, $fails failed" >&2
+else
+  echo "$passes passed, $fails failed"
+fi
+[ "$fails" -eq 0 ]
