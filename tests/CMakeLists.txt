@@ -74,3 +74,6 @@ set_tests_properties(faults PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
 add_test(NAME determinism COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_determinism.sh
   $<TARGET_FILE_DIR:gridshadow-preprocess> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/determinism_work)
 set_tests_properties(determinism PROPERTIES TIMEOUT 300)
+
+# Both make their large meshes from ../shared/data/teapot.bpt and skip (77) without it.
+set_tests_properties(faults determinism PROPERTIES SKIP_RETURN_CODE 77)

@@ -14,6 +14,12 @@ if ! command -v taskset >/dev/null; then
   echo "FAIL: taskset (util-linux) is missing"
   exit 1
 fi
+# The patches live in ../shared/data beside the checkout (CI lays a copy there); without them
+# this test cannot make its large mesh, and says so as a CTest skip (exit 77).
+if [ ! -f "$src/../shared/data/teapot.bpt" ]; then
+  echo "SKIP: $src/../shared/data/teapot.bpt not found"
+  exit 77
+fi
 "$tools/gridshadow-teapot" "$src/../shared/data/teapot.bpt" --level 40 -o teapot40.obj >/dev/null ||
   { echo "FAIL: cannot generate teapot40.obj"; exit 1; }
 
