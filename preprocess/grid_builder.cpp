@@ -7,6 +7,7 @@
 #include <map>
 #include <stdexcept>
 #include <tuple>
+#include <utility>
 
 #include <fmt/format.h>
 #include <glm/common.hpp>
@@ -26,6 +27,7 @@ constexpr uint64_t kPlannedBytesPerPair = 8 + 4 + 4 + 2 * 4;
 constexpr uint64_t kMaxReferences = 0x7FFFFFFFu;
 
 struct FineResult {
+    std::vector<uint32_t> shared;  ///< triangles spanning the coarse cell, tested once per visit
     GridLevel level;
     CellLists lists;
     AssignCounters counters;
@@ -47,18 +49,80 @@ bool share_one_point(std::span<const Triangle> tris, std::span<const uint32_t> i
     return false;
 }
 
+// A triangle spans a coarse cell when its bounding box, clipped to the cell, covers at least
+// half the cell on two axes (a floor, a wall): in a sub-grid it would fill a whole layer of fine
+// cells and stretch the sub-grid's box over the cell. The widest ones, at most half the budget,
+// go to the shared list instead.
+std::vector<uint32_t> spanning_triangles(std::span<const Triangle> tris, std::span<const uint32_t> ids,
+                                         glm::vec3 lo, glm::vec3 hi, uint32_t budget) {
+    std::vector<std::pair<float, uint32_t>> wide;  // (covered fraction of the cell's area, id)
+    for (uint32_t id : ids) {
+        const Triangle& t = tris[id];
+        float cover[3];
+        for (int a = 0; a < 3; ++a) {
+            const float tlo = std::max(std::min({t[0][a], t[1][a], t[2][a]}), lo[a]);
+            const float thi = std::min(std::max({t[0][a], t[1][a], t[2][a]}), hi[a]);
+            cover[a] = thi > tlo ? (thi - tlo) / (hi[a] - lo[a]) : 0.0f;
+        }
+        std::sort(cover, cover + 3);
+        if (cover[1] >= 0.5f) wide.emplace_back(cover[1] * cover[2], id);
+    }
+    std::stable_sort(wide.begin(), wide.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    if (wide.size() > budget / 2) wide.resize(budget / 2);
+    std::vector<uint32_t> out;
+    for (const auto& w : wide) out.push_back(w.second);
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+// The box the fine cells tile: the triangles' bounding boxes clipped to the coarse cell [lo, hi]
+// enlarged by delta (the region a whole-cell sub-grid's enlarged fine cells covered), widened by
+// 2 delta (so a segment's float clip against it cannot miss geometry near its faces, DESIGN §2
+// C2) and clipped to the cell. The fine cells, enlarged by delta, then cover every listed
+// triangle's part of the enlarged cell. The whole cell if the box degenerates.
+void tight_box(std::span<const Triangle> tris, std::span<const uint32_t> ids, glm::vec3 lo,
+               glm::vec3 hi, float delta, glm::vec3& box_lo, glm::vec3& box_hi) {
+    glm::vec3 clo(INFINITY), chi(-INFINITY);
+    for (uint32_t id : ids) {
+        const Triangle& t = tris[id];
+        glm::vec3 tlo, thi;
+        for (int a = 0; a < 3; ++a) {
+            tlo[a] = std::max(std::min({t[0][a], t[1][a], t[2][a]}), lo[a] - delta);
+            thi[a] = std::min(std::max({t[0][a], t[1][a], t[2][a]}), hi[a] + delta);
+        }
+        if (glm::any(glm::greaterThan(tlo, thi))) continue;  // only in the margin outside the cell
+        clo = glm::min(clo, tlo);
+        chi = glm::max(chi, thi);
+    }
+    box_lo = lo;
+    box_hi = hi;
+    for (int a = 0; a < 3; ++a) {
+        const float l = std::max(clo[a] - 2.0f * delta, lo[a]), h = std::min(chi[a] + 2.0f * delta, hi[a]);
+        if (!(h > l)) return;
+        box_lo[a] = l;
+        box_hi[a] = h;
+    }
+}
+
 // `coarse_bytes` is what the build already holds; each refinement step must fit in what the
 // memory limit leaves beside it (a check of the step alone, so the outcome does not depend on
 // which sub-grids other threads are building at the time).
 FineResult build_fine(const GridLevel& coarse, glm::ivec3 ci, std::span<const Triangle> tris,
-                      std::span<const uint32_t> ids, float delta, const BuildOptions& opt,
+                      std::span<const uint32_t> all_ids, float delta, const BuildOptions& opt,
                       uint64_t coarse_bytes) {
-    const glm::vec3 lo = cell_min_corner(coarse, ci);
-    const glm::vec3 hi = cell_min_corner(coarse, ci + glm::ivec3(1));
+    const glm::vec3 cell_lo = cell_min_corner(coarse, ci);
+    const glm::vec3 cell_hi = cell_min_corner(coarse, ci + glm::ivec3(1));
+    FineResult r;
+    r.shared = spanning_triangles(tris, all_ids, cell_lo, cell_hi, opt.budget);
+    std::vector<uint32_t> rest;
+    for (uint32_t id : all_ids)
+        if (!std::binary_search(r.shared.begin(), r.shared.end(), id)) rest.push_back(id);
+    const std::span<const uint32_t> ids = rest;
+    glm::vec3 lo, hi;
+    tight_box(tris, ids, cell_lo, cell_hi, delta, lo, hi);
     const glm::vec3 extent = hi - lo;
     AssignOptions serial = opt.assign;
     serial.parallel = false;  // sub-grids themselves are built in parallel
-    FineResult r;
     double scale = 1.0;
     glm::ivec3 prev_res(0);
     for (;;) {
@@ -315,6 +379,9 @@ TwoLevelGrid build_grid(const SceneGeometry& scene, const BuildOptions& opt, Bui
         rec.cell_size = f.level.cell_size;
         rec.cells_begin = static_cast<uint32_t>(grid.cells.size());
         rec.resolution_packed = pack_subgrid_resolution(f.level.resolution);
+        rec.shared_begin = static_cast<uint32_t>(grid.references.size());
+        rec.shared_count = static_cast<uint32_t>(f.shared.size());
+        grid.references.insert(grid.references.end(), f.shared.begin(), f.shared.end());
         grid.subgrids.push_back(rec);
         const std::size_t n_fine = f.lists.begin.size() - 1;
         for (std::size_t fc = 0; fc < n_fine; ++fc) {

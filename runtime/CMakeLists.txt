@@ -35,6 +35,7 @@ gridshadow_embed_files(gridshadow_runtime
     ${PROJECT_SOURCE_DIR}/shaders/intersect.glsl
     ${PROJECT_SOURCE_DIR}/shaders/offset.glsl
     ${PROJECT_SOURCE_DIR}/shaders/segments.frag
+    ${PROJECT_SOURCE_DIR}/shaders/subgrid.glsl
     ${PROJECT_SOURCE_DIR}/shaders/shade.frag
     ${PROJECT_SOURCE_DIR}/shaders/shadowmap.frag
     ${PROJECT_SOURCE_DIR}/shaders/shadowmap.vert

@@ -182,10 +182,22 @@ bool trace_shadow_ray_cpu(const GridScene& gs, const ShadowRay& ray, const Trace
                          if (visited) visited->push_back({-1, ijk, t0, t1});
                          return w.test_cell(c);
                      }
+                     if (visited) visited->push_back({-1, ijk, t0, t1, true});
                      if (!sw.use_fine) return false;
                      const SubgridRecord& sg = g.subgrids[c.begin];
+                     if (w.test_cell({sg.shared_begin, sg.shared_count})) return true;
                      const GridLevel fine = subgrid_level(sg);
                      const int s = static_cast<int>(c.begin);
+                     // Only where the segment crosses the box the fine cells tile, enlarged
+                     // by the fine margin (as traverse.glsl).
+                     const glm::vec3 flo = fine.origin, fhi = cell_min_corner(fine, fine.resolution);
+                     for (int a = 0; a < 3; ++a) {
+                         const float lo = flo[a] - g.delta, hi = fhi[a] + g.delta;
+                         const float f0 = (lo - ray.origin[a]) * w.inv[a], f1 = (hi - ray.origin[a]) * w.inv[a];
+                         t0 = std::max(t0, std::min(f0, f1));
+                         t1 = std::min(t1, std::max(f0, f1));
+                     }
+                     if (t0 > t1) return false;
                      return w.dda(fine, t0, t1, counters ? &counters->fine_steps : nullptr,
                                   [&](glm::ivec3 f, float f0, float f1) {
                                       if (visited) visited->push_back({s, f, f0, f1});

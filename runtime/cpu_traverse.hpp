@@ -40,6 +40,9 @@ struct VisitedCell {
     int subgrid = -1;        ///< -1: a coarse cell
     glm::ivec3 ijk{0};       ///< cell index within its level
     float t_enter = 0.0f, t_exit = 0.0f;
+    /// A coarse cell with a sub-grid: the fine cells visited in it follow, covering the part of
+    /// [t_enter, t_exit] inside the sub-grid's box.
+    bool split = false;
 };
 
 /// The ray-origin offset's constants (shared with offset.glsl through generated #defines):

@@ -30,18 +30,29 @@ static_assert(offsetof(CellRecord, count) == 4);
 inline constexpr uint32_t kSubgridResBits = 10;
 inline constexpr int kMaxSubgridRes = (1 << kSubgridResBits) - 1;
 
-/// Header of one fine sub-grid: two RGBA32UI texels. Floats travel as their bit patterns so the
-/// shader sees exactly the values the CPU used for the cell boxes.
+/// Header of one fine sub-grid: three RGBA32UI texels. Floats travel as their bit patterns so
+/// the shader sees exactly the values the CPU used for the cell boxes.
+///
+/// The fine cells tile a box inside the coarse cell that holds the cell's triangles (not the
+/// whole cell): a teapot in one corner of a large cell gets fine cells the size of its own
+/// detail. Triangles that span the cell (a ground plane, a wall) would stretch that box over
+/// the whole cell and sit in a whole layer of fine cells; they are listed once instead, in the
+/// shared list every ray crossing the coarse cell tests.
 struct SubgridRecord {
     glm::vec3 origin;            ///< bytes 0-11: min corner of fine cell (0,0,0), world units
     uint32_t cells_begin;        ///< bytes 12-15: index into `cells` of fine cell (0,0,0)
     glm::vec3 cell_size;         ///< bytes 16-27: fine cell extent per axis, world units
     uint32_t resolution_packed;  ///< bytes 28-31: rx | ry << 10 | rz << 20, each 1..1023
+    uint32_t shared_begin;       ///< bytes 32-35: first index into `references` of the shared list
+    uint32_t shared_count;       ///< bytes 36-39: triangles tested by every ray in the coarse cell
+    uint32_t unused[2];          ///< bytes 40-47: zero (fills the third texel)
 };
-static_assert(sizeof(SubgridRecord) == 32);
+static_assert(sizeof(SubgridRecord) == 48);
 static_assert(offsetof(SubgridRecord, cells_begin) == 12);
 static_assert(offsetof(SubgridRecord, cell_size) == 16);
 static_assert(offsetof(SubgridRecord, resolution_packed) == 28);
+static_assert(offsetof(SubgridRecord, shared_begin) == 32);
+static_assert(offsetof(SubgridRecord, shared_count) == 36);
 
 /// A regular grid: cell (i,j,k) spans [origin + ijk * cell_size, origin + (ijk+1) * cell_size].
 struct GridLevel {
@@ -61,7 +72,7 @@ struct TwoLevelGrid {
     /// #coarse cells (x fastest, then y, then z), followed by the fine cells of each sub-grid.
     std::vector<CellRecord> cells;
     std::vector<SubgridRecord> subgrids;
-    /// Global triangle ids, grouped per leaf cell.
+    /// Global triangle ids, grouped per leaf cell and per sub-grid shared list.
     std::vector<uint32_t> references;
 
     [[nodiscard]] std::size_t coarse_cell_count() const;

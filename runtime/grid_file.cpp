@@ -66,6 +66,10 @@ std::vector<std::byte> serialize_grid_scene(const GridScene& gs) {
                 w.put(s.cell_size.y);
                 w.put(s.cell_size.z);
                 w.put(s.resolution_packed);
+                w.put(s.shared_begin);
+                w.put(s.shared_count);
+                w.put(s.unused[0]);
+                w.put(s.unused[1]);
             }
         }),
         section_bytes([&](ByteWriter& w) {
@@ -122,6 +126,9 @@ GridScene parse_grid_scene(std::span<const std::byte> bytes, const std::string& 
         refuse(fmt::format("format version {} is newer than this reader (version {}); "
                            "rebuild gridshadow or re-run gridshadow-preprocess",
                            version, kGridFileVersion));
+    if (version == 1)
+        refuse("format version 1 predates shared lists and tight sub-grid boxes; rebuild it with "
+               "gridshadow-preprocess");
     if (version != kGridFileVersion) refuse(fmt::format("unknown format version {}", version));
     if (field_bytes != kHeaderFieldBytes)
         refuse(fmt::format("header field size {} (expected {})", field_bytes, kHeaderFieldBytes));
@@ -161,7 +168,7 @@ GridScene parse_grid_scene(std::span<const std::byte> bytes, const std::string& 
 
     // Sections: fixed names and order, contiguous, exactly filling the file.
     const std::array<uint64_t, 5> expected_sizes = {n_tris * 36, n_tris, n_cells * 8,
-                                                    n_subgrids * 32, n_refs * 4};
+                                                    n_subgrids * sizeof(SubgridRecord), n_refs * 4};
     if (n_tris > kMaxIndexable || n_cells > kMaxIndexable || n_subgrids > kMaxIndexable ||
         n_refs > kMaxIndexable)
         refuse("a count exceeds 2^31-1, more than the shader can index");
@@ -209,7 +216,8 @@ GridScene parse_grid_scene(std::span<const std::byte> bytes, const std::string& 
         for (SubgridRecord& sg : g.subgrids)
             (void)(s.get(sg.origin.x) && s.get(sg.origin.y) && s.get(sg.origin.z) &&
                    s.get(sg.cells_begin) && s.get(sg.cell_size.x) && s.get(sg.cell_size.y) &&
-                   s.get(sg.cell_size.z) && s.get(sg.resolution_packed));
+                   s.get(sg.cell_size.z) && s.get(sg.resolution_packed) && s.get(sg.shared_begin) &&
+                   s.get(sg.shared_count) && s.get(sg.unused[0]) && s.get(sg.unused[1]));
     }
     {
         ByteReader s = section(4);
@@ -289,6 +297,11 @@ std::string validate_grid_scene(const GridScene& gs) {
         if (!finite3(sg.origin) || !finite3(sg.cell_size) || !(sg.cell_size.x > 0.0f) ||
             !(sg.cell_size.y > 0.0f) || !(sg.cell_size.z > 0.0f))
             return fmt::format("sub-grid {} has a bad origin or cell size", s);
+        if (static_cast<uint64_t>(sg.shared_begin) + sg.shared_count > n_refs)
+            return fmt::format("sub-grid {} shared list {}..{} but there are {} references", s,
+                               sg.shared_begin, static_cast<uint64_t>(sg.shared_begin) + sg.shared_count,
+                               n_refs);
+        if (sg.unused[0] != 0 || sg.unused[1] != 0) return fmt::format("sub-grid {} has stray unused words", s);
         if (sg.cells_begin != next_cell)
             return fmt::format("sub-grid {} cells begin at {} (expected {})", s, sg.cells_begin,
                                next_cell);

@@ -10,7 +10,7 @@
 //   5 x entry    char name[16], u64 offset, u64 size, u32 crc32 of the section's bytes
 //   u32          crc32 of every byte above
 //   sections     triangles (T x 9 f32), casters (T u8), cells (C x 2 u32),
-//                subgrids (S x 8 u32, SubgridRecord field order), references (R u32)
+//                subgrids (S x 12 u32, SubgridRecord field order), references (R u32)
 //
 // Sections follow each other without gaps and the file ends at the last one, so every byte is
 // covered by a checksum: flipping any byte makes the reader refuse the file.
@@ -26,7 +26,9 @@
 
 namespace gridshadow {
 
-inline constexpr uint32_t kGridFileVersion = 1;
+/// Version 2 (2026-12): sub-grids cover a tight box and carry a shared list (SubgridRecord
+/// grew from 8 to 12 words). Version 1 files are refused with a message to rebuild them.
+inline constexpr uint32_t kGridFileVersion = 2;
 /// Largest .gsg the reader accepts (a cap with a message rather than an out-of-memory kill).
 inline constexpr std::size_t kMaxGridFileBytes = std::size_t{8} << 30;
 

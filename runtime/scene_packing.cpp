@@ -64,7 +64,8 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     for (const SubgridRecord& s : g.subgrids) {
         w.insert(w.end(), {bits(s.origin.x), bits(s.origin.y), bits(s.origin.z), s.cells_begin,
                            bits(s.cell_size.x), bits(s.cell_size.y), bits(s.cell_size.z),
-                           s.resolution_packed});
+                           s.resolution_packed, s.shared_begin, s.shared_count, s.unused[0],
+                           s.unused[1]});
     }
     p.subgrids = make_array("SUBGRIDS", TexelFormat::rgba32ui, std::move(w), limits);
     p.refs = make_array("REFS", TexelFormat::r32ui, g.references, limits);
@@ -85,6 +86,8 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     p.defines += fmt::format("#define GS_SINGLE_CELL {}\n#define GS_HAS_FINE {}\n",
                              p.variant.single_cell ? 1 : 0, p.variant.has_fine ? 1 : 0);
     p.defines += fmt::format("#define GS_GROUND_BEGIN {}\n", ground_begin);
+    // The fine margin as its exact bit pattern (a decimal literal could round differently).
+    p.defines += fmt::format("#define GS_GRID_DELTA uintBitsToFloat({}u)\n", bits(g.delta));
     p.defines += glsl_offset_defines();
     return p;
 }

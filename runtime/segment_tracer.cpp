@@ -36,7 +36,7 @@ struct SegmentTracer::Impl {
         };
         program = ShaderProgram(ProgramSources{
             "segments", load({"fullscreen.vert"}),
-            load({"version.glsl", "fetch.glsl", "intersect.glsl", "traverse.glsl", "segments.frag"}), {},
+            load({"version.glsl", "fetch.glsl", "subgrid.glsl", "intersect.glsl", "traverse.glsl", "segments.frag"}), {},
             defines});
         glGenVertexArrays(1, &vao);
     }

@@ -124,7 +124,7 @@ struct ShadowRenderer::Impl {
         };
         gbuffer = ShaderProgram(ProgramSources{"gbuffer", load({"gbuffer.vert"}), load({"gbuffer.frag"}), {}, ""});
         shade = ShaderProgram(ProgramSources{"shade", load({"fullscreen.vert"}),
-                               load({"version.glsl", "fetch.glsl", "intersect.glsl", "offset.glsl",
+                               load({"version.glsl", "fetch.glsl", "subgrid.glsl", "intersect.glsl", "offset.glsl",
                                      "traverse.glsl", "shade.frag"}),
                                {}, defines});
         if (shadowmap)

@@ -16,7 +16,7 @@ uniform usampler2DArray u_cells;
 uvec2 fetch_cell(int i) { return texelFetch(u_cells, gs_texel_coord(i, GS_CELLS_XBITS, GS_CELLS_YBITS), 0).xy; }
 #endif
 
-// Sub-grid headers: RGBA32UI, two texels per sub-grid (SubgridRecord).
+// Sub-grid headers: RGBA32UI, three texels per sub-grid (SubgridRecord).
 #if GS_SUBGRIDS_BUFFER
 uniform usamplerBuffer u_subgrids;
 uvec4 fetch_subgrid_texel(int i) { return texelFetch(u_subgrids, i); }
@@ -42,22 +42,3 @@ vec3 fetch_vertex(int t, int k) { return texelFetch(u_tris, 3 * t + k).xyz; }
 uniform sampler2DArray u_tris;
 vec3 fetch_vertex(int t, int k) { return texelFetch(u_tris, gs_texel_coord(3 * t + k, GS_TRIS_XBITS, GS_TRIS_YBITS), 0).xyz; }
 #endif
-
-struct Subgrid {
-    vec3 origin;
-    int cells_begin;
-    vec3 cell_size;
-    ivec3 res;
-};
-
-Subgrid fetch_subgrid(int s) {
-    uvec4 a = fetch_subgrid_texel(2 * s);
-    uvec4 b = fetch_subgrid_texel(2 * s + 1);
-    Subgrid g;
-    g.origin = uintBitsToFloat(a.xyz);
-    g.cells_begin = int(a.w);
-    g.cell_size = uintBitsToFloat(b.xyz);
-    uint mask = (1u << GS_SUBGRID_RES_BITS) - 1u;
-    g.res = ivec3(int(b.w & mask), int((b.w >> GS_SUBGRID_RES_BITS) & mask), int(b.w >> (2 * GS_SUBGRID_RES_BITS)));
-    return g;
-}

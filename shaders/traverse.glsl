@@ -1,5 +1,5 @@
 // traverse.glsl: the shadow ray walks the coarse grid with a 3D-DDA and, in a cell that has one,
-// the cell's fine sub-grid; every listed triangle is tested against the whole segment, so any hit
+// the cell's shared list and then its fine sub-grid's box; every listed triangle is tested against the whole segment, so any hit
 // ends the walk. Mirrored by trace_shadow_ray_cpu() in runtime/cpu_traverse.cpp.
 // DESIGN §2 C2: safe reciprocals, exit t recomputed from absolute planes (no drift), indices
 // clamped, loops bounded by nx+ny+nz+3 steps per level.
@@ -49,6 +49,19 @@ bool test_cell(uvec2 cell, WatertightRay wr, vec3 dir, float t_max, int exclude)
 bool walk_subgrid(int s, vec3 o, vec3 dir, vec3 inv, ivec3 stp, float t_begin, float t_end,
                   WatertightRay wr, float t_max, int exclude) {
     Subgrid g = fetch_subgrid(s);
+    if (test_cell(g.shared_list, wr, dir, t_max, exclude)) return true;
+    // The fine cells tile a box inside the coarse cell: walk only where the segment crosses it,
+    // enlarged by the fine margin (a segment an ulp outside a face it shares with the coarse cell
+    // still walks the boundary cells, whose lists cover that margin).
+    for (int a = 0; a < 3; ++a) {
+        precise float lo = g.origin[a] - GS_GRID_DELTA;
+        precise float hi = grid_plane(g.origin[a], g.cell_size[a], g.res[a]) + GS_GRID_DELTA;
+        precise float t0 = (lo - o[a]) * inv[a];
+        precise float t1 = (hi - o[a]) * inv[a];
+        t_begin = max(t_begin, min(t0, t1));
+        t_end = min(t_end, max(t0, t1));
+    }
+    if (t_begin > t_end) return false;
     ivec3 cell;
     vec3 t_next;
     for (int a = 0; a < 3; ++a) {

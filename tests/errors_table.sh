@@ -90,7 +90,9 @@ def fix(sections=True):
                 struct.pack_into("<I", b, TABLE + i * ENTRY + 32, zlib.crc32(b[off:off + size]))
     struct.pack_into("<I", b, HEADER_CRC, zlib.crc32(b[:HEADER_CRC]))
 if mode == "version":         # a file from a newer gridshadow (checked before any checksum)
-    struct.pack_into("<I", b, 8, 2)
+    struct.pack_into("<I", b, 8, struct.unpack_from("<I", b, 8)[0] + 1)
+elif mode == "version1":      # a file from before shared lists (format version 1)
+    struct.pack_into("<I", b, 8, 1)
 elif mode == "flip":          # one flipped bit in the references section
     off, size = entry(4); b[off + size // 2] ^= 0x10
 elif mode == "flip-header":   # one flipped bit in the header's bounds
@@ -298,6 +300,8 @@ head -c $((size - 10)) good.gsg >truncated.gsg
 refuse "truncated in the last section" "truncated.gsg" out.png "$ren" truncated.gsg -o out.png
 patch_gsg good.gsg newer.gsg version
 refuse "newer format version" "newer.gsg" out.png "$ren" newer.gsg -o out.png
+patch_gsg good.gsg old.gsg version1
+refuse "format version 1 (before shared lists)" "old.gsg" out.png "$ren" old.gsg -o out.png
 patch_gsg good.gsg flipped.gsg flip
 refuse "bad section checksum (one bit)" "flipped.gsg" out.png "$ren" flipped.gsg -o out.png
 patch_gsg good.gsg flipped_header.gsg flip-header

@@ -3,12 +3,14 @@
 #include "cpu_traverse.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <fmt/format.h>
 #include <glm/common.hpp>
 
 #include "degenerate.hpp"
 #include "grid_builder.hpp"
+#include "scene.hpp"
 #include "voxelize.hpp"
 
 namespace gridshadow::test {
@@ -19,23 +21,28 @@ glm::ivec3 unflatten(std::size_t c, glm::ivec3 res) {
             static_cast<int>(c / (static_cast<std::size_t>(res.x) * res.y))};
 }
 
+bool bbox_overlaps(const Triangle& tri, const Box3d& box) {
+    bool overlap = true;
+    for (int a = 0; a < 3; ++a)
+        overlap = overlap && std::max({tri[0][a], tri[1][a], tri[2][a]}) >= box.lo[a] &&
+                  std::min({tri[0][a], tri[1][a], tri[2][a]}) <= box.hi[a];
+    return overlap;
+}
+
+// `skip`: sorted ids the cell need not list (a sub-grid's shared list).
 void compare_cell(const SceneGeometry& scene, const TwoLevelGrid& grid, const CellRecord& cell,
-                  const Box3d& box, const std::string& where, ReferenceDiff& d) {
+                  const Box3d& box, const std::string& where, ReferenceDiff& d,
+                  const std::vector<uint32_t>& skip = {}) {
     std::vector<uint32_t> listed(grid.references.begin() + cell.begin,
                                  grid.references.begin() + cell.begin + cell.count);
     std::sort(listed.begin(), listed.end());
     for (uint32_t t = 0; t < scene.triangles.size(); ++t) {
-        if (!scene.caster[t]) continue;
+        if (!scene.caster[t] || std::binary_search(skip.begin(), skip.end(), t)) continue;
         ++d.pairs_checked;
         // A bounding box that misses the cell box proves no overlap (exact float comparisons);
         // every other pair goes to CGAL.
         const Triangle& tri = scene.triangles[t];
-        bool bbox_overlap = true;
-        for (int a = 0; a < 3; ++a)
-            bbox_overlap = bbox_overlap &&
-                           std::max({tri[0][a], tri[1][a], tri[2][a]}) >= box.lo[a] &&
-                           std::min({tri[0][a], tri[1][a], tri[2][a]}) <= box.hi[a];
-        const bool exact = bbox_overlap && exact_triangle_box_overlap(tri, box);
+        const bool exact = bbox_overlaps(tri, box) && exact_triangle_box_overlap(tri, box);
         const bool in_grid = std::binary_search(listed.begin(), listed.end(), t);
         if (exact == in_grid) continue;
         (exact ? d.missing : d.extra)++;
@@ -56,12 +63,51 @@ ReferenceDiff compare_with_exact_reference(const SceneGeometry& scene, const Two
         if (cell.count & kSubgridFlag) {
             const SubgridRecord& sg = grid.subgrids[cell.begin];
             const GridLevel fine = subgrid_level(sg);
+            std::vector<uint32_t> shared(grid.references.begin() + sg.shared_begin,
+                                         grid.references.begin() + sg.shared_begin + sg.shared_count);
+            std::sort(shared.begin(), shared.end());
+            // The shared list: only triangles that touch the coarse cell.
+            const Box3d coarse_box = enlarged_cell_box(grid.coarse, ijk, coarse_margin(grid.delta));
+            for (uint32_t t : shared) {
+                ++d.pairs_checked;
+                if (scene.caster[t] && exact_triangle_box_overlap(scene.triangles[t], coarse_box)) continue;
+                ++d.extra;
+                if (d.first_problem.empty())
+                    d.first_problem = fmt::format("coarse cell {}: shared triangle {} does not touch the cell", c, t);
+            }
+            // Every other triangle touching the cell (enlarged by delta, as whole-cell fine
+            // cells would cover it) lies, clipped to that box, inside the fine cells' box
+            // enlarged by delta; the fine cells then list it exactly where it is.
+            const Box3d cell_box = enlarged_cell_box(grid.coarse, ijk, grid.delta);
+            const glm::vec3 flo = fine.origin, fhi = cell_min_corner(fine, fine.resolution);
+            for (uint32_t t = 0; t < scene.triangles.size(); ++t) {
+                if (!scene.caster[t] || std::binary_search(shared.begin(), shared.end(), t)) continue;
+                const Triangle& tri = scene.triangles[t];
+                if (!bbox_overlaps(tri, cell_box) || !exact_triangle_box_overlap(tri, cell_box)) continue;
+                ++d.pairs_checked;
+                bool inside = true;
+                for (int a = 0; a < 3; ++a) {
+                    const double lo = std::max<double>(std::min({tri[0][a], tri[1][a], tri[2][a]}), cell_box.lo[a]);
+                    const double hi = std::min<double>(std::max({tri[0][a], tri[1][a], tri[2][a]}), cell_box.hi[a]);
+                    // The box's far plane is origin + res * size in float, a few ulps off the
+                    // cell's (so were whole-cell sub-grids'): 4 ulps of slack, far below delta.
+                    const double ulps4 = std::ldexp(std::max(std::abs(flo[a]), std::abs(fhi[a])), -21);
+                    inside = inside && lo >= double{flo[a]} - grid.delta - ulps4 &&
+                             hi <= double{fhi[a]} + grid.delta + ulps4;
+                }
+                if (inside) continue;
+                ++d.missing;
+                if (d.first_problem.empty())
+                    d.first_problem = fmt::format("coarse cell {}: triangle {} reaches outside the sub-grid's box "
+                                                  "[{}, {}, {}]..[{}, {}, {}] (shared {})", c, t, flo.x, flo.y, flo.z,
+                                                  fhi.x, fhi.y, fhi.z, shared.size());
+            }
             const std::size_t n_fine = static_cast<std::size_t>(fine.resolution.x) *
                                        fine.resolution.y * fine.resolution.z;
             for (std::size_t f = 0; f < n_fine; ++f)
                 compare_cell(scene, grid, grid.cells[sg.cells_begin + f],
                              enlarged_cell_box(fine, unflatten(f, fine.resolution), grid.delta),
-                             fmt::format("coarse cell {} fine cell {}", c, f), d);
+                             fmt::format("coarse cell {} fine cell {}", c, f), d, shared);
         } else {
             compare_cell(scene, grid, cell,
                          enlarged_cell_box(grid.coarse, ijk, coarse_margin(grid.delta)),
@@ -159,7 +205,7 @@ std::vector<ShadowRay> stress_segments(const GridScene& gs, std::size_t n, uint3
     const glm::vec3 lo = c.origin, hi = cell_min_corner(c, c.resolution);
     const glm::vec3 ext = hi - lo;
     auto point = [&](float pad) { return lo - pad * ext + (1.0f + 2.0f * pad) * ext * glm::vec3(u(rng), u(rng), u(rng)); };
-    std::uniform_int_distribution<int> kind(0, 5);
+    std::uniform_int_distribution<int> kind(0, 6);
     std::vector<ShadowRay> out;
     while (out.size() < n) {
         ShadowRay r;
@@ -194,6 +240,15 @@ std::vector<ShadowRay> stress_segments(const GridScene& gs, std::size_t n, uint3
                 r.exclude = static_cast<int>(t);
                 break;
             }
+            case 6: {  // axis-parallel along a cell edge line, an ulp off its planes either way
+                const int ax = static_cast<int>(rng() % 3);
+                for (int k = 0; k < 3; ++k) {
+                    if (k == ax) continue;
+                    const float x = cell_min_corner(c, glm::ivec3(static_cast<int>(rng() % (c.resolution[k] + 1))))[k];
+                    a[k] = b[k] = std::nextafter(x, (rng() & 1) ? INFINITY : -INFINITY);
+                }
+                break;
+            }
             default: b = a + (b - a) * 0.05f;  // short segments ending inside a cell
         }
         r.origin = a;
@@ -209,6 +264,20 @@ SceneGeometry caster_scene(std::vector<Triangle> tris) {
     s.caster.assign(tris.size(), 1);
     s.triangles = std::move(tris);
     return s;
+}
+
+const SceneGeometry& teapot_stadium() {
+    static const SceneGeometry scene = [] {
+        LoadedScene s = load_scene_input(std::string(GRIDSHADOW_SOURCE_DIR) + "/meshes/teapot.obj", {});
+        s.geometry.triangles.resize(s.geometry.triangles.size() - 2);  // the receiving ground
+        s.geometry.caster.resize(s.geometry.triangles.size());
+        GroundSpec g;
+        g.size = 20.0f;
+        g.caster = true;
+        add_ground_plane(s, g);
+        return s.geometry;
+    }();
+    return scene;
 }
 
 }  // namespace gridshadow::test

@@ -41,4 +41,8 @@ struct ReferenceDiff {
 /// A scene of casters from a triangle list.
 [[nodiscard]] SceneGeometry caster_scene(std::vector<Triangle> tris);
 
+/// meshes/teapot.obj on a caster ground 20 diagonals wide (the "teapot in a stadium": the ground
+/// spans every coarse cell, so sub-grids share it and hug the teapot).
+[[nodiscard]] const SceneGeometry& teapot_stadium();
+
 }  // namespace gridshadow::test

@@ -2,6 +2,7 @@
 // finds (so it never skips a cell that matters), and the cells it visits cover the segment.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 #include <random>
 
@@ -29,32 +30,96 @@ GridScene teapot_grid(const BuildOptions& opt) {
     return {scene.geometry, build_grid(scene.geometry, opt, report)};
 }
 
-// The visited pieces are contiguous in t and each lies in its cell's box enlarged by the level's
-// margin (checked in double at both ends: the boxes are convex).
+// The teapot far from the origin and scaled, where an ulp is a large distance.
+GridScene far_teapot_grid(const BuildOptions& opt) {
+    static const SceneGeometry scene = [] {
+        SceneGeometry s = load_scene_input(kTeapot, {}).geometry;
+        for (Triangle& t : s.triangles)
+            for (glm::vec3& v : t) v = glm::vec3(glm::dvec3(3e5, 1e5, -2e5) + 100.0 * glm::dvec3(v));
+        return s;
+    }();
+    BuildReport report;
+    return {scene, build_grid(scene, opt, report)};
+}
+
+GridScene stadium_grid(const BuildOptions& opt) {
+    BuildReport report;
+    GridScene gs{test::teapot_stadium(), build_grid(test::teapot_stadium(), opt, report)};
+    EXPECT_GT(gs.grid.subgrids.size(), 0u);
+    return gs;
+}
+
+// The coarse pieces are contiguous in t and each lies in its cell's box enlarged by the coarse
+// margin; in a coarse cell with a sub-grid the fine pieces are contiguous, each in its fine cell
+// enlarged by delta, and what they leave of the coarse piece is outside the sub-grid's box
+// (sampled points are not inside the box shrunk by delta). Checked in double (convex boxes).
 void expect_covering(const GridScene& gs, const ShadowRay& r, const std::vector<VisitedCell>& v,
                      std::size_t i) {
     const TwoLevelGrid& g = gs.grid;
-    for (std::size_t k = 0; k < v.size(); ++k) {
-        const VisitedCell& c = v[k];
+    auto point = [&](double t) {
+        glm::dvec3 p;
+        for (int a = 0; a < 3; ++a) p[a] = static_cast<double>(r.origin[a]) + t * r.dir[a];
+        return p;
+    };
+    auto expect_in_cell = [&](const VisitedCell& c, std::size_t k) {
         const GridLevel level = c.subgrid < 0 ? g.coarse : subgrid_level(g.subgrids[static_cast<std::size_t>(c.subgrid)]);
         const double margin = c.subgrid < 0 ? coarse_margin(g.delta) : g.delta;
         const glm::vec3 lo = cell_min_corner(level, c.ijk), hi = cell_min_corner(level, c.ijk + 1);
         for (float t : {c.t_enter, std::max(c.t_enter, c.t_exit)}) {
+            const glm::dvec3 p = point(t);
             for (int a = 0; a < 3; ++a) {
-                const double p = static_cast<double>(r.origin[a]) + static_cast<double>(t) * r.dir[a];
-                ASSERT_GE(p, lo[a] - margin) << "segment " << i << " piece " << k << " axis " << a;
-                ASSERT_LE(p, hi[a] + margin) << "segment " << i << " piece " << k << " axis " << a;
+                // A fine walk starts and ends on its box's faces moved out by delta, computed in
+                // float: a piece may reach that far, give or take a few ulps of the terms of
+                // o + t * d (t's rounding is relative to t, not to the position).
+                const double slack = c.subgrid < 0 ? 0.0
+                                                   : std::ldexp(std::abs(r.origin[a]) + std::abs(t * r.dir[a]), -20);
+                ASSERT_GE(p[a], lo[a] - margin - slack) << "segment " << i << " piece " << k << " axis " << a;
+                ASSERT_LE(p[a], hi[a] + margin + slack) << "segment " << i << " piece " << k << " axis " << a;
             }
         }
-        if (k > 0) {
-            ASSERT_EQ(c.t_enter, v[k - 1].t_exit) << "gap before piece " << k << " of segment " << i;
+    };
+    auto expect_outside_box = [&](const GridLevel& fine, double t0, double t1, std::size_t k) {
+        const glm::vec3 lo = fine.origin, hi = cell_min_corner(fine, fine.resolution);
+        for (double f : {0.25, 0.5, 0.75}) {
+            const glm::dvec3 p = point(t0 + f * (t1 - t0));
+            bool deep_inside = true;
+            for (int a = 0; a < 3; ++a) deep_inside = deep_inside && p[a] > lo[a] + g.delta && p[a] < hi[a] - g.delta;
+            ASSERT_FALSE(deep_inside) << "segment " << i << ": the walk skips part of sub-grid box before piece " << k
+                                      << " t " << t0 << ".." << t1 << " p " << p.x << "," << p.y << "," << p.z
+                                      << " box " << lo.x << "," << lo.y << "," << lo.z << " .. " << hi.x << "," << hi.y << "," << hi.z;
         }
+    };
+    std::size_t last_coarse = v.size();
+    for (std::size_t k = 0; k < v.size();) {
+        const VisitedCell& c = v[k];
+        ASSERT_EQ(c.subgrid, -1) << "segment " << i << " piece " << k << ": fine piece outside a split cell";
+        expect_in_cell(c, k);
+        if (last_coarse < v.size()) {
+            ASSERT_EQ(c.t_enter, v[last_coarse].t_exit) << "gap before coarse piece " << k << " of segment " << i;
+        }
+        last_coarse = k++;
+        if (!c.split) continue;
+        const int s = static_cast<int>(g.cells[cell_linear_index(g.coarse.resolution, c.ijk)].begin);
+        const GridLevel fine = subgrid_level(g.subgrids[static_cast<std::size_t>(s)]);
+        double covered = c.t_enter;
+        for (bool first = true; k < v.size() && v[k].subgrid >= 0; ++k, first = false) {
+            ASSERT_EQ(v[k].subgrid, s);
+            expect_in_cell(v[k], k);
+            if (first) {
+                if (v[k].t_enter > c.t_enter) expect_outside_box(fine, c.t_enter, v[k].t_enter, k);
+            } else {
+                ASSERT_EQ(v[k].t_enter, covered) << "gap before fine piece " << k << " of segment " << i;
+            }
+            covered = std::max(v[k].t_enter, v[k].t_exit);
+        }
+        if (covered < c.t_exit) expect_outside_box(fine, covered, c.t_exit, k);
     }
 }
 
 struct Case {
     const char* name;
     BuildOptions opt;
+    int scene = 0;  ///< 0 the teapot, 1 on a caster ground 20 diagonals wide (shared lists), 2 far away
 };
 
 std::vector<Case> cases() {
@@ -63,13 +128,14 @@ std::vector<Case> cases() {
     two32.budget = 32;
     uni.uniform_resolution = 20;
     single.uniform_resolution = 1;
-    return {{"twolevel-8", two8}, {"twolevel-32", two32}, {"uniform-20", uni}, {"one-cell", single}};
+    return {{"twolevel-8", two8},  {"twolevel-32", two32}, {"uniform-20", uni},
+            {"one-cell", single}, {"stadium-32", two32, 1}, {"far-8", two8, 2}};
 }
 
 TEST(CpuTraverse, GridWalkFindsExactlyWhatBruteForceFinds) {
     for (const Case& c : cases()) {
         SCOPED_TRACE(c.name);
-        const GridScene gs = teapot_grid(c.opt);
+        const GridScene gs = c.scene == 1 ? stadium_grid(c.opt) : c.scene == 2 ? far_teapot_grid(c.opt) : teapot_grid(c.opt);
         const auto rays = test::stress_segments(gs, 4000, 5);
         int hits = 0;
         for (std::size_t i = 0; i < rays.size(); ++i) {

@@ -253,5 +253,61 @@ TEST(GridBuilder, TeapotGridMatchesExactReference) {
     EXPECT_EQ(d.extra, 0u) << d.first_problem;
 }
 
+TEST(GridBuilder, SubgridsHugTheirTrianglesAndListSpanningOnesOnce) {
+    const SceneGeometry& scene = test::teapot_stadium();
+    const uint32_t ground0 = static_cast<uint32_t>(scene.triangles.size() - 2);
+    ASSERT_TRUE(scene.caster[ground0] && scene.caster[ground0 + 1]);
+    BuildOptions opt;
+    opt.budget = 32;
+    BuildReport report;
+    const TwoLevelGrid grid = build_grid(scene, opt, report);
+    ASSERT_GT(grid.subgrids.size(), 0u);
+    const glm::vec3 cell = grid.coarse.cell_size;
+    std::size_t with_ground = 0;
+    double smallest = 1.0;
+    for (std::size_t s = 0; s < grid.subgrids.size(); ++s) {
+        const SubgridRecord& sg = grid.subgrids[s];
+        for (uint32_t i = 0; i < sg.shared_count; ++i) {
+            const uint32_t t = grid.references[sg.shared_begin + i];
+            EXPECT_GE(t, ground0) << "sub-grid " << s << " shares teapot triangle " << t;
+        }
+        with_ground += sg.shared_count > 0;
+        const GridLevel fine = subgrid_level(sg);
+        const glm::vec3 box = cell_min_corner(fine, fine.resolution) - fine.origin;
+        smallest = std::min(smallest, static_cast<double>(box.x) * box.y * box.z / (static_cast<double>(cell.x) * cell.y * cell.z));
+        // The ground is in no fine cell of a sub-grid that shares it.
+        if (sg.shared_count == 0) continue;
+        const std::size_t n = static_cast<std::size_t>(fine.resolution.x) * fine.resolution.y * fine.resolution.z;
+        for (std::size_t f = 0; f < n; ++f) {
+            const CellRecord& c = grid.cells[sg.cells_begin + f];
+            for (uint32_t r = c.begin; r < c.begin + c.count; ++r) ASSERT_LT(grid.references[r], ground0);
+        }
+    }
+    EXPECT_EQ(with_ground, grid.subgrids.size()) << "the ground spans every coarse cell of the teapot";
+    EXPECT_LT(smallest, 0.25) << "a sub-grid's box should hug the teapot, not fill its coarse cell";
+    const auto d = test::compare_with_exact_reference(scene, grid);
+    EXPECT_EQ(d.missing, 0u) << d.first_problem;
+    EXPECT_EQ(d.extra, 0u) << d.first_problem;
+}
+
+// The reference check bites on both new parts: a sub-grid box that misses part of its triangles,
+// and a spanning triangle dropped from a shared list.
+TEST(GridBuilder, ShrunkSubgridBoxOrDroppedSharedTriangleIsCaught) {
+    const SceneGeometry& scene = test::teapot_stadium();
+    BuildOptions opt;
+    opt.budget = 32;
+    BuildReport report;
+    const TwoLevelGrid good = build_grid(scene, opt, report);
+    TwoLevelGrid shrunk = good;
+    shrunk.subgrids[0].cell_size.x *= 0.9f;
+    EXPECT_GT(test::compare_with_exact_reference(scene, shrunk).missing, 0u);
+    TwoLevelGrid dropped = good;
+    std::size_t s = 0;
+    while (s < dropped.subgrids.size() && dropped.subgrids[s].shared_count == 0) ++s;
+    ASSERT_LT(s, dropped.subgrids.size());
+    --dropped.subgrids[s].shared_count;
+    EXPECT_GT(test::compare_with_exact_reference(scene, dropped).missing, 0u);
+}
+
 }  // namespace
 }  // namespace gridshadow

@@ -53,13 +53,13 @@ void expect_exact(const CheckReport& r, double max_ambiguous = 0.02, std::size_t
 }
 
 TEST_F(Verification, EveryScenLightLimitAndMethodIsExact) {
-    for (const std::string name : {"teapot", "five_cubes", "slivers", "sheet", "touching"}) {
+    for (const std::string name : {"teapot", "five_cubes", "slivers", "sheet", "touching", "stadium"}) {
         const SceneGeometry scene = test::verification_scene(name);
         BuildReport report;
         BuildOptions opt;
         opt.budget = 16;
         const TwoLevelGrid grid = build_grid(scene, opt, report);
-        const Bounds b = caster_bounds(scene);
+        const Bounds b = test::focus_bounds(scene);
         const glm::ivec3 res = grid.coarse.resolution;
         std::vector<std::pair<std::string, Light>> lights = {
             {"default point", default_light(b)},
@@ -372,7 +372,7 @@ TEST_F(Verification, DISABLED_AccuracyTable) {
     const int size = 384;
     std::cout << "| scene | transform | texture limit | method | traced | holes | acne | facing-rule errors | ambiguous | ambiguous % |\n"
               << "| --- | --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
-    for (const std::string name : {"teapot", "five_cubes", "slivers", "sheet", "touching"}) {
+    for (const std::string name : {"teapot", "five_cubes", "slivers", "sheet", "touching", "stadium"}) {
         const SceneGeometry base = test::verification_scene(name);
         const Light l0 = default_light(caster_bounds(base));
         for (const Transform& t : transforms) {

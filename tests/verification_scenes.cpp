@@ -86,6 +86,15 @@ std::filesystem::path touching() {
     return path;
 }
 
+std::filesystem::path stadium() {
+    // The teapot on a ground that casts and reaches far beyond it: the ground spans every
+    // coarse cell, so sub-grids list it in their shared lists and hug the teapot.
+    const auto path = temp_dir() / "stadium.json";
+    std::ofstream(path) << R"({"meshes": [{"file": ")" << (kSource / "meshes/teapot.obj").string()
+                        << R"("}], "ground": {"size": 20, "caster": true}})";
+    return path;
+}
+
 }  // namespace
 
 SceneGeometry verification_scene(const std::string& name) {
@@ -95,6 +104,7 @@ SceneGeometry verification_scene(const std::string& name) {
     else if (name == "slivers") input = slivers();
     else if (name == "sheet") input = sheet();
     else if (name == "touching") input = touching();
+    else if (name == "stadium") input = stadium();
     else throw std::invalid_argument(name);
     return load_scene_input(input, {}).geometry;
 }
@@ -121,6 +131,14 @@ SceneGeometry transformed(const SceneGeometry& s, glm::dvec3 translate, double s
     return out;
 }
 
+Bounds focus_bounds(const SceneGeometry& scene) {
+    SceneGeometry objects = scene;
+    const std::size_t n = scene.triangles.size() >= 3 ? scene.triangles.size() - 2 : scene.triangles.size();
+    objects.triangles.resize(n);
+    objects.caster.resize(n);
+    return caster_bounds(objects);
+}
+
 CheckReport render_and_check(const SceneGeometry& scene, const VerifyRun& run) {
     GridScene gs{scene, {}};
     BuildOptions opt;
@@ -137,7 +155,7 @@ CheckReport render_and_check(const SceneGeometry& scene, const VerifyRun& run) {
         default: gs.grid = single_cell_grid(scene);
     }
     if (run.edit_grid) run.edit_grid(gs);
-    const Bounds casters = caster_bounds(scene);
+    const Bounds casters = focus_bounds(scene);
     RenderSettings rs;
     rs.width = rs.height = run.size;
     rs.method = run.method;

@@ -15,8 +15,13 @@ namespace gridshadow::test {
 
 /// Scene by name: "teapot", "five_cubes" (closed), "slivers" (many long thin triangles),
 /// "sheet" (open, wavy, dyadic coordinates), "touching" (two cubes sharing a face), each
-/// standing on a receiving ground plane.
+/// standing on a receiving ground plane; "stadium" (the teapot on a caster ground 20 diagonals
+/// wide: sub-grids with shared lists and tight boxes).
 [[nodiscard]] SceneGeometry verification_scene(const std::string& name);
+
+/// Bounds of the casters other than the ground (the last two triangles of every verification
+/// scene): what the camera and the default light frame, also when the ground casts.
+[[nodiscard]] Bounds focus_bounds(const SceneGeometry& scene);
 
 /// world = translate + rotate(axis (1,2,3), degrees) * scale * p, rounded to float; degenerate
 /// results are dropped.

@@ -23,6 +23,8 @@ void write_frame_dump(const std::filesystem::path& dir, const FrameImages& f, co
         write_npy(dir / "position.npy", std::span<const float>(f.position), {h, w, 3});
         write_npy(dir / "triangle.npy", std::span<const int32_t>(f.triangle), {h, w});
         write_npy(dir / "shadow.npy", std::span<const uint8_t>(f.shadow), {h, w});
+        // With --cost: cells visited and triangles tested per pixel, for heat maps and profiling.
+        if (!f.cost.empty()) write_npy(dir / "cost.npy", std::span<const uint32_t>(f.cost), {h, w, 2});
         std::vector<float> tris;
         tris.reserve(scene.triangles.size() * 9);
         for (const Triangle& t : scene.triangles)

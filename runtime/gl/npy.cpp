@@ -70,6 +70,11 @@ std::vector<std::byte> encode_npy(std::span<const std::uint8_t> data,
     return encode("|u1", data.data(), data.size(), sizeof(std::uint8_t), shape);
 }
 
+std::vector<std::byte> encode_npy(std::span<const std::uint32_t> data,
+                                  const std::vector<std::size_t>& shape) {
+    return encode("<u4", data.data(), data.size(), sizeof(std::uint32_t), shape);
+}
+
 void write_npy(const std::filesystem::path& path, std::span<const float> data,
                const std::vector<std::size_t>& shape) {
     write_file_atomically(path, encode_npy(data, shape));
@@ -81,6 +86,11 @@ void write_npy(const std::filesystem::path& path, std::span<const std::int32_t> 
 }
 
 void write_npy(const std::filesystem::path& path, std::span<const std::uint8_t> data,
+               const std::vector<std::size_t>& shape) {
+    write_file_atomically(path, encode_npy(data, shape));
+}
+
+void write_npy(const std::filesystem::path& path, std::span<const std::uint32_t> data,
                const std::vector<std::size_t>& shape) {
     write_file_atomically(path, encode_npy(data, shape));
 }

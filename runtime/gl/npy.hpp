@@ -22,6 +22,9 @@ namespace gridshadow {
 /// As above, dtype '|u1'.
 [[nodiscard]] std::vector<std::byte> encode_npy(std::span<const std::uint8_t> data,
                                                 const std::vector<std::size_t>& shape);
+/// As above, dtype '<u4'.
+[[nodiscard]] std::vector<std::byte> encode_npy(std::span<const std::uint32_t> data,
+                                                const std::vector<std::size_t>& shape);
 
 /// Writes encode_npy(data, shape) to `path` atomically (temporary file + rename). Throws
 /// std::runtime_error "path: reason" on I/O failure, leaving neither `path` nor a temporary.
@@ -32,6 +35,9 @@ void write_npy(const std::filesystem::path& path, std::span<const std::int32_t> 
                const std::vector<std::size_t>& shape);
 /// As above, dtype '|u1'.
 void write_npy(const std::filesystem::path& path, std::span<const std::uint8_t> data,
+               const std::vector<std::size_t>& shape);
+/// As above, dtype '<u4'.
+void write_npy(const std::filesystem::path& path, std::span<const std::uint32_t> data,
                const std::vector<std::size_t>& shape);
 
 }  // namespace gridshadow
