@@ -5,7 +5,7 @@
 // | array     | format   | texels per record | storage when it fits a buffer | else          |
 // |-----------|----------|-------------------|-------------------------------|---------------|
 // | cells     | RG32UI   | 1 per cell        | usamplerBuffer                | usampler2DArray |
-// | subgrids  | RGBA32UI | 2 per sub-grid    | usamplerBuffer                | usampler2DArray |
+// | subgrids  | RGBA32UI | 3 per sub-grid    | usamplerBuffer                | usampler2DArray |
 // | refs      | R32UI    | 1 per reference   | usamplerBuffer                | usampler2DArray |
 // | tris      | RGBA32F  | 3 per triangle    | samplerBuffer                 | sampler2DArray  |
 //
