@@ -1,6 +1,7 @@
 #include "scene_packing.hpp"
 
 #include "cpu_traverse.hpp"
+#include "error.hpp"
 
 #include <bit>
 #include <cstring>
@@ -41,13 +42,13 @@ int texel_components(TexelFormat f) {
 
 int64_t PackedScene::bytes() const {
     int64_t b = 0;
-    for (const PackedArray* a : {&cells, &subgrids, &refs, &tris})
+    for (const PackedArray* a : {&cells, &subgrids, &ref_tris, &tris})
         b += static_cast<int64_t>(a->words.size()) * 4;
     return b;
 }
 
 int PackedScene::pages() const {
-    return cells.layout.pages() + subgrids.layout.pages() + refs.layout.pages() + tris.layout.pages();
+    return cells.layout.pages() + subgrids.layout.pages() + ref_tris.layout.pages() + tris.layout.pages();
 }
 
 PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
@@ -68,7 +69,22 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
                            s.unused[1]});
     }
     p.subgrids = make_array("SUBGRIDS", TexelFormat::rgba32ui, std::move(w), limits);
-    p.refs = make_array("REFS", TexelFormat::r32ui, g.references, limits);
+    // The shader addresses texel 3 r + k with 32-bit signed integers.
+    constexpr std::size_t kMaxRecords = 0x7FFFFFFF / 3;
+    if (g.references.size() > kMaxRecords || gs.scene.triangles.size() > kMaxRecords)
+        throw InputError(fmt::format("{} references and {} triangles: more than the shader can address "
+                                     "(at most {} each); use a larger budget",
+                                     g.references.size(), gs.scene.triangles.size(), kMaxRecords));
+    w.clear();
+    w.reserve(g.references.size() * 12);
+    for (uint32_t id : g.references) {
+        const Triangle& t = gs.scene.triangles[id];
+        // The id rides in the first texel's w as integer bits (RGBA32F round-trips every bit
+        // pattern, DESIGN §8).
+        w.insert(w.end(), {bits(t[0].x), bits(t[0].y), bits(t[0].z), id, bits(t[1].x), bits(t[1].y),
+                           bits(t[1].z), 0u, bits(t[2].x), bits(t[2].y), bits(t[2].z), 0u});
+    }
+    p.ref_tris = make_array("REF_TRIS", TexelFormat::rgba32f, std::move(w), limits);
     w.clear();
     w.reserve(gs.scene.triangles.size() * 12);
     for (const Triangle& t : gs.scene.triangles)
@@ -79,7 +95,7 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     p.variant.has_fine = !g.subgrids.empty();
     std::size_t ground_begin = gs.scene.triangles.size();
     while (ground_begin > 0 && !gs.scene.caster[ground_begin - 1]) --ground_begin;
-    for (const PackedArray* a : {&p.cells, &p.subgrids, &p.refs, &p.tris})
+    for (const PackedArray* a : {&p.cells, &p.subgrids, &p.ref_tris, &p.tris})
         p.defines += glsl_layout_defines(a->name, a->layout);
     p.defines += fmt::format("#define GS_SUBGRID_FLAG {}u\n#define GS_SUBGRID_RES_BITS {}\n",
                              kSubgridFlag, kSubgridResBits);

@@ -18,7 +18,7 @@ enum class TexelFormat : uint8_t { r32ui, rg32ui, rgba32ui, rgba32f };
 [[nodiscard]] int texel_components(TexelFormat f);
 
 struct PackedArray {
-    std::string name;  ///< GLSL name stem: CELLS, SUBGRIDS, REFS, TRIS
+    std::string name;  ///< GLSL name stem: CELLS, SUBGRIDS, REF_TRIS, TRIS
     TexelFormat format = TexelFormat::r32ui;
     TextureLayout layout;
     /// texels * components 32-bit words (float arrays hold float bits), padded with zeros to
@@ -33,7 +33,11 @@ struct TraceVariant {
 };
 
 struct PackedScene {
-    PackedArray cells, subgrids, refs, tris;
+    /// ref_tris: per reference (each triangle a leaf cell or shared list lists), the triangle
+    /// itself, so the walk reads a cell's triangles contiguously (DESIGN §8: the reference ->
+    /// triangle indirection costs 4.8 / 22 ns per test against 3.8 / 13 ns direct). tris: every
+    /// triangle by id, for the visible triangle's normal.
+    PackedArray cells, subgrids, ref_tris, tris;
     TraceVariant variant;
     /// #define lines for the shaders (layouts, shared constants).
     std::string defines;

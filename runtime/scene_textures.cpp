@@ -22,7 +22,7 @@ GlFormat gl_format(TexelFormat f) {
     throw std::logic_error("texel format");
 }
 
-constexpr const char* kSamplers[4] = {"u_cells", "u_subgrids", "u_refs", "u_tris"};
+constexpr const char* kSamplers[4] = {"u_cells", "u_subgrids", "u_ref_tris", "u_tris"};
 
 }  // namespace
 
@@ -36,7 +36,7 @@ TextureLimits query_texture_limits() {
 }
 
 SceneTextures::SceneTextures(const PackedScene& packed) {
-    const PackedArray* arrays[4] = {&packed.cells, &packed.subgrids, &packed.refs, &packed.tris};
+    const PackedArray* arrays[4] = {&packed.cells, &packed.subgrids, &packed.ref_tris, &packed.tris};
     for (int i = 0; i < 4; ++i) {
         const PackedArray& a = *arrays[i];
         const GlFormat f = gl_format(a.format);

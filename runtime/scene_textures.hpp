@@ -6,7 +6,7 @@
 // |-----------|----------|-------------------|-------------------------------|---------------|
 // | cells     | RG32UI   | 1 per cell        | usamplerBuffer                | usampler2DArray |
 // | subgrids  | RGBA32UI | 3 per sub-grid    | usamplerBuffer                | usampler2DArray |
-// | refs      | R32UI    | 1 per reference   | usamplerBuffer                | usampler2DArray |
+// | ref_tris  | RGBA32F  | 3 per reference   | samplerBuffer                 | sampler2DArray  |
 // | tris      | RGBA32F  | 3 per triangle    | samplerBuffer                 | sampler2DArray  |
 //
 // Index -> (x, y, layer) is texel_coord() (texture_layout.hpp), mirrored by fetch.glsl.
@@ -34,7 +34,7 @@ public:
     SceneTextures& operator=(const SceneTextures&) = delete;
 
     /// Binds the four arrays to texture units first_unit .. first_unit+3 and points the program's
-    /// samplers (u_cells, u_subgrids, u_refs, u_tris) at them.
+    /// samplers (u_cells, u_subgrids, u_ref_tris, u_tris) at them.
     void bind(const ShaderProgram& program, int first_unit) const;
 
 private:

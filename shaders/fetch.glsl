@@ -25,16 +25,19 @@ uniform usampler2DArray u_subgrids;
 uvec4 fetch_subgrid_texel(int i) { return texelFetch(u_subgrids, gs_texel_coord(i, GS_SUBGRIDS_XBITS, GS_SUBGRIDS_YBITS), 0); }
 #endif
 
-// References: R32UI, global triangle ids grouped per leaf cell.
-#if GS_REFS_BUFFER
-uniform usamplerBuffer u_refs;
-int fetch_ref(int i) { return int(texelFetch(u_refs, i).x); }
+// Reference records: RGBA32F, three texels per reference (vertex k of the triangle that
+// reference r names at texel 3r + k; the triangle's id as int bits in texel 3r's w), grouped per
+// leaf cell and shared list, so a cell's triangles are contiguous.
+#if GS_REF_TRIS_BUFFER
+uniform samplerBuffer u_ref_tris;
+vec4 fetch_ref_texel(int i) { return texelFetch(u_ref_tris, i); }
 #else
-uniform usampler2DArray u_refs;
-int fetch_ref(int i) { return int(texelFetch(u_refs, gs_texel_coord(i, GS_REFS_XBITS, GS_REFS_YBITS), 0).x); }
+uniform sampler2DArray u_ref_tris;
+vec4 fetch_ref_texel(int i) { return texelFetch(u_ref_tris, gs_texel_coord(i, GS_REF_TRIS_XBITS, GS_REF_TRIS_YBITS), 0); }
 #endif
 
-// Triangles: RGBA32F, three texels per triangle (vertex k of triangle t at texel 3t + k).
+// Triangles: RGBA32F, three texels per triangle (vertex k of triangle t at texel 3t + k), by id:
+// the visible triangle's normal.
 #if GS_TRIS_BUFFER
 uniform samplerBuffer u_tris;
 vec3 fetch_vertex(int t, int k) { return texelFetch(u_tris, 3 * t + k).xyz; }

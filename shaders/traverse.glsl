@@ -34,12 +34,12 @@ bool test_cell(uvec2 cell, WatertightRay wr, vec3 dir, float t_max, int exclude)
     int begin = int(cell.x);
     int end = begin + int(cell.y);
     for (int r = begin; r < end; ++r) {
-        int id = fetch_ref(r);
-        if (id == exclude) continue;
+        vec4 v0 = fetch_ref_texel(3 * r);
+        if (floatBitsToInt(v0.w) == exclude) continue;
 #ifdef GS_COUNTERS
         ++g_tris_tested;
 #endif
-        if (intersect_watertight(wr, fetch_vertex(id, 0), fetch_vertex(id, 1), fetch_vertex(id, 2), 0.0, t_max))
+        if (intersect_watertight(wr, v0.xyz, fetch_ref_texel(3 * r + 1).xyz, fetch_ref_texel(3 * r + 2).xyz, 0.0, t_max))
             return true;
     }
     return false;

@@ -269,13 +269,13 @@ TEST_F(Verification, CatchesASamplerArrayIndexedPerPixel) {
     const SceneGeometry scene = test::verification_scene("teapot");
     VerifyRun run;
     run.size = 160;
-    run.max_texture_size = 64;  // several triangle pages
+    run.max_texture_size = 256;  // several pages of reference records, at most 8
     expect_exact(render_and_check(scene, run));
     run.shader_dir = test::shader_dir_with({{"fetch.glsl", kBroken + "fetch_sampler_array.glsl"}}, "sampler_array");
-    // One GL_TEXTURE_2D per triangle page, bound to u_tri_pages[k] (test-only).
+    // One GL_TEXTURE_2D per reference-record page, bound to u_ref_pages[k] (test-only).
     static std::vector<GLuint> pages;
     run.extra_bindings = [](const ShaderProgram& program, const PackedScene& packed) {
-        const TextureLayout& l = packed.tris.layout;
+        const TextureLayout& l = packed.ref_tris.layout;
         ASSERT_EQ(l.storage, TextureStorage::array2d);
         ASSERT_LE(l.layers, 8);
         if (pages.empty()) {
@@ -287,13 +287,13 @@ TEST_F(Verification, CatchesASamplerArrayIndexedPerPixel) {
                 glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
                 glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
                 glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, l.width(), l.height(), 0, GL_RGBA, GL_FLOAT,
-                             packed.tris.words.data() + per_page * static_cast<std::size_t>(k));
+                             packed.ref_tris.words.data() + per_page * static_cast<std::size_t>(k));
             }
         }
         for (int k = 0; k < 8; ++k) {
             glActiveTexture(static_cast<GLenum>(GL_TEXTURE12 + k));
             glBindTexture(GL_TEXTURE_2D, pages[static_cast<std::size_t>(std::min(k, l.layers - 1))]);
-            program.set(fmt::format("u_tri_pages[{}]", k), 12 + k);
+            program.set(fmt::format("u_ref_pages[{}]", k), 12 + k);
         }
         glActiveTexture(GL_TEXTURE0);
     };

@@ -41,13 +41,13 @@ uniform usampler2DArray u_subgrids;
 uvec4 fetch_subgrid_texel(int i) { return texelFetch(u_subgrids, gs_texel_coord(i, GS_SUBGRIDS_XBITS, GS_SUBGRIDS_YBITS), 0); }
 #endif
 
-// References: R32UI, global triangle ids grouped per leaf cell.
-#if GS_REFS_BUFFER
-uniform usamplerBuffer u_refs;
-int fetch_ref(int i) { return int(texelFetch(u_refs, i).x); }
+// Reference records: RGBA32F, three texels per reference, the triangle's id in texel 3r's w.
+#if GS_REF_TRIS_BUFFER
+uniform samplerBuffer u_ref_tris;
+vec4 fetch_ref_texel(int i) { return texelFetch(u_ref_tris, i); }
 #else
-uniform usampler2DArray u_refs;
-int fetch_ref(int i) { return int(texture(u_refs, gs_normalized_coord(i, GS_REFS_XBITS, GS_REFS_YBITS, textureSize(u_refs, 0).z)).x); }
+uniform sampler2DArray u_ref_tris;
+vec4 fetch_ref_texel(int i) { return texture(u_ref_tris, gs_normalized_coord(i, GS_REF_TRIS_XBITS, GS_REF_TRIS_YBITS, textureSize(u_ref_tris, 0).z)); }
 #endif
 
 // Triangles: RGBA32F, three texels per triangle (vertex k of triangle t at texel 3t + k).

@@ -1,7 +1,7 @@
-// TEST-ONLY broken variant (never shipped): fetch.glsl with the triangle pages as an ARRAY OF
-// SAMPLERS indexed per pixel, the design that split triangles across several textures. On
-// llvmpipe a non-uniform index returns wrong texels without an error (DESIGN §8): holes the check
-// must find. The test binds one 2D texture per page to u_tri_pages[k].
+// TEST-ONLY broken variant (never shipped): fetch.glsl with the walk's triangle pages (the
+// reference records) as an ARRAY OF SAMPLERS indexed per pixel, the design that split triangles
+// across several textures. On llvmpipe a non-uniform index returns wrong texels without an error
+// (DESIGN §8): holes the check must find. The test binds one 2D texture per page to u_ref_pages[k].
 //
 // fetch.glsl: integer-addressed access to the packed scene (DESIGN §5). Each array is either one
 // texture buffer or a 2D texture array whose layers are the pages; gs_texel_coord mirrors the C++
@@ -30,23 +30,24 @@ uniform usampler2DArray u_subgrids;
 uvec4 fetch_subgrid_texel(int i) { return texelFetch(u_subgrids, gs_texel_coord(i, GS_SUBGRIDS_XBITS, GS_SUBGRIDS_YBITS), 0); }
 #endif
 
-// References: R32UI, global triangle ids grouped per leaf cell.
-#if GS_REFS_BUFFER
-uniform usamplerBuffer u_refs;
-int fetch_ref(int i) { return int(texelFetch(u_refs, i).x); }
+// Reference records (the walk's triangle data) as an ARRAY OF SAMPLERS, one 2D texture per page,
+// indexed by the page each texel is on: a non-uniform index.
+#if GS_REF_TRIS_BUFFER
+uniform samplerBuffer u_ref_tris;
+vec4 fetch_ref_texel(int i) { return texelFetch(u_ref_tris, i); }
 #else
-uniform usampler2DArray u_refs;
-int fetch_ref(int i) { return int(texelFetch(u_refs, gs_texel_coord(i, GS_REFS_XBITS, GS_REFS_YBITS), 0).x); }
+uniform sampler2D u_ref_pages[8];
+vec4 fetch_ref_texel(int i) {
+    ivec3 c = gs_texel_coord(i, GS_REF_TRIS_XBITS, GS_REF_TRIS_YBITS);
+    return texelFetch(u_ref_pages[c.z], c.xy, 0);
+}
 #endif
 
-// Triangles: RGBA32F, three texels per triangle (vertex k of triangle t at texel 3t + k).
+// Triangles: RGBA32F, three texels per triangle, by id (the visible triangle's normal).
 #if GS_TRIS_BUFFER
 uniform samplerBuffer u_tris;
 vec3 fetch_vertex(int t, int k) { return texelFetch(u_tris, 3 * t + k).xyz; }
 #else
-uniform sampler2D u_tri_pages[8];
-vec3 fetch_vertex(int t, int k) {
-    ivec3 c = gs_texel_coord(3 * t + k, GS_TRIS_XBITS, GS_TRIS_YBITS);
-    return texelFetch(u_tri_pages[c.z], c.xy, 0).xyz;
-}
+uniform sampler2DArray u_tris;
+vec3 fetch_vertex(int t, int k) { return texelFetch(u_tris, gs_texel_coord(3 * t + k, GS_TRIS_XBITS, GS_TRIS_YBITS), 0).xyz; }
 #endif
