@@ -258,7 +258,7 @@ TEST_F(Verification, CatchesNormalizedFloatTexelCoordinates) {
     run.size = 160;
     run.max_texture_size = 64;  // pages: the paged path is where the coordinates are used
     expect_exact(render_and_check(scene, run));
-    run.shader_dir = test::shader_dir_with({{"fetch.glsl", kBroken + "fetch_normalized_coordinates.glsl"}}, "normalized");
+    run.shader_dir = test::shader_dir_with_patch("fetch.glsl", kBroken + "fetch_normalized_coordinates.glsl", "normalized");
     const CheckReport broken = render_and_check(scene, run);
     std::cout << "[ broken   ] " << ::testing::UnitTest::GetInstance()->current_test_info()->name() << ": "
               << describe(broken) << "\n";
@@ -271,7 +271,7 @@ TEST_F(Verification, CatchesASamplerArrayIndexedPerPixel) {
     run.size = 160;
     run.max_texture_size = 256;  // several pages of reference records, at most 8
     expect_exact(render_and_check(scene, run));
-    run.shader_dir = test::shader_dir_with({{"fetch.glsl", kBroken + "fetch_sampler_array.glsl"}}, "sampler_array");
+    run.shader_dir = test::shader_dir_with_patch("fetch.glsl", kBroken + "fetch_sampler_array.glsl", "sampler_array");
     // One GL_TEXTURE_2D per reference-record page, bound to u_ref_pages[k] (test-only).
     static std::vector<GLuint> pages;
     run.extra_bindings = [](const ShaderProgram& program, const PackedScene& packed) {

@@ -1,8 +1,11 @@
 #include "verification_scenes.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
+#include <vector>
 
 #include <fmt/format.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -184,6 +187,31 @@ std::string shader_dir_with(const std::vector<std::pair<std::string, std::string
     for (const auto& [name, path] : replacements)
         std::filesystem::copy_file(path, dir / name, std::filesystem::copy_options::overwrite_existing);
     return dir.string();
+}
+
+std::string shader_dir_with_patch(const std::string& name, const std::string& patch, const std::string& tag) {
+    std::ifstream orig_in(kSource / "shaders" / name), patch_in(patch);
+    if (!orig_in || !patch_in) throw std::runtime_error("cannot read " + name + " or " + patch);
+    std::vector<std::string> lines;
+    for (std::string l; std::getline(orig_in, l);) lines.push_back(l);
+    // (line of the original, its replacement)
+    std::vector<std::pair<std::string, std::string>> edits;
+    for (std::string l; std::getline(patch_in, l);) {
+        if (l.rfind("//- ", 0) == 0) edits.emplace_back(l.substr(4), "");
+        else if (!edits.empty()) edits.back().second += l + "\n";
+    }
+    if (edits.empty()) throw std::runtime_error(patch + ": no \"//- \" lines");
+    for (const auto& [old, replacement] : edits) {
+        const auto n = std::count(lines.begin(), lines.end(), old);
+        if (n != 1)
+            throw std::runtime_error(fmt::format("{}: the line \"{}\" occurs {} times in {} (expected once)", patch, old, n, name));
+        *std::find(lines.begin(), lines.end(), old) = replacement.substr(0, replacement.size() - 1);
+    }
+    std::string text;
+    for (const std::string& l : lines) text += l + "\n";
+    const std::string dir = shader_dir_with({}, tag);
+    std::ofstream(std::filesystem::path(dir) / name) << text;
+    return dir;
 }
 
 }  // namespace gridshadow::test

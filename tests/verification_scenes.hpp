@@ -54,4 +54,10 @@ struct VerifyRun {
 [[nodiscard]] std::string shader_dir_with(const std::vector<std::pair<std::string, std::string>>& replacements,
                                           const std::string& tag);
 
+/// As shader_dir_with, with shipped shader `name` patched by `patch`: each "//- LINE" in the
+/// patch names one line of the shader exactly (it must occur once) and the lines after it replace
+/// it. Broken variants so carry only what they break, and fail loudly if the shader changes.
+[[nodiscard]] std::string shader_dir_with_patch(const std::string& name, const std::string& patch,
+                                                const std::string& tag);
+
 }  // namespace gridshadow::test

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "cli_parse.hpp"
 #include "atomic_file.hpp"
 #include "cli_error.hpp"
 #include "error.hpp"
@@ -23,13 +24,7 @@ int main(int argc, char** argv) {
     app.add_option("--band-relative", opt.relative, "Ambiguity band relative to |p|")->capture_default_str();
     int list = 0;
     app.add_option("--list", list, "Print the first N holes, acne and facing-rule errors (x, y, triangle, position)");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        if (e.get_exit_code() == 0) return app.exit(e);
-        std::cerr << "error: " << one_line(e.what()) << " (see --help)\n";
-        return 1;
-    }
+    if (const auto status = parse_command_line(app, argc, argv)) return *status;
     try {
         if (!image.empty()) check_output_path(image);  // before the work, not after it
         const FrameDump dump = read_frame_dump(dir);

@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "cli_parse.hpp"
 #include "atomic_file.hpp"
 #include "build_stats.hpp"
 #include "cli_error.hpp"
@@ -73,13 +74,7 @@ int main(int argc, char** argv) {
     app.add_option("--max-memory", max_memory_mib,
                    "Memory limit in MiB for loading and building (default: half the physical memory)")
         ->capture_default_str();
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        if (e.get_exit_code() == 0) return app.exit(e);
-        std::cerr << "error: " << one_line(e.what()) << " (see --help)\n";
-        return 1;
-    }
+    if (const auto status = parse_command_line(app, argc, argv)) return *status;
     try {
         if (opt.budget < 1) throw InputError(fmt::format("--budget: {} is not at least 1", opt.budget));
         if (opt.uniform_resolution < 0 || opt.uniform_resolution > 1024)

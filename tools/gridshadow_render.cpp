@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_parse.hpp"
 #include "atomic_file.hpp"
 #include "cli_error.hpp"
 #include "error.hpp"
@@ -31,16 +32,6 @@
 using namespace gridshadow;
 
 namespace {
-
-glm::vec3 parse_vec3(const std::string& s, const char* option) {
-    glm::vec3 v;
-    char c1 = 0, c2 = 0;
-    std::istringstream in(s);
-    if (!(in >> v.x >> c1 >> v.y >> c2 >> v.z) || c1 != ',' || c2 != ',' || !in.eof() ||
-        !std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
-        throw InputError(fmt::format("{}: '{}' is not x,y,z", option, s));
-    return v;
-}
 
 // One line naming the shader file and line of the first error: "DIR/traverse.glsl:20:57:
 // illegal use of reserved word `this' (shade: fragment shader failed to compile; 1 more line of
@@ -125,13 +116,7 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     std::string shader_dir;
     app.add_option("--shader-dir", shader_dir, "Read the shaders from DIR instead of the embedded copies");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        if (e.get_exit_code() == 0) return app.exit(e);
-        std::cerr << "error: " << one_line(e.what()) << " (see --help)\n";
-        return 1;
-    }
+    if (const auto status = parse_command_line(app, argc, argv)) return *status;
     try {
         if (std::sscanf(size.c_str(), "%dx%d", &rs.width, &rs.height) != 2 || rs.width < 1 ||
             rs.height < 1 || rs.width > 16384 || rs.height > 16384)

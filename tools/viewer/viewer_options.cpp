@@ -9,26 +9,10 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "cli_parse.hpp"
 #include "key_bindings.hpp"
 
 namespace gridshadow::viewer {
-namespace {
-
-struct OptionError : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
-
-glm::vec3 parse_vec3(const std::string& s, const char* option) {
-    glm::vec3 v;
-    char c1 = 0, c2 = 0;
-    std::istringstream in(s);
-    if (!(in >> v.x >> c1 >> v.y >> c2 >> v.z) || c1 != ',' || c2 != ',' || !in.eof() ||
-        !std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
-        throw OptionError(fmt::format("{}: '{}' is not x,y,z", option, s));
-    return v;
-}
-
-}  // namespace
 
 std::variant<ViewerOptions, int> parse_viewer_options(int argc, char** argv) {
     ViewerOptions o;
@@ -67,59 +51,53 @@ std::variant<ViewerOptions, int> parse_viewer_options(int argc, char** argv) {
     app.add_option("--shader-dir", shader_dir, "Where R reloads the shaders from")->capture_default_str();
     app.add_flag("--continuous", o.continuous, "Redraw every frame even when nothing changed (for comparison)");
     app.footer("Keys and mouse:\n" + key_bindings_text());
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        if (e.get_exit_code() == 0) return app.exit(e);
-        std::cerr << "error: " << e.what() << " (see --help)\n";
-        return 1;
-    }
+    if (const auto status = parse_command_line(app, argc, argv)) return *status;
     try {
         o.input = input.empty() ? std::filesystem::path(GRIDSHADOW_SOURCE_DIR "/meshes/teapot.obj")
                                 : std::filesystem::path(input);
         o.shader_dir = shader_dir;
         if (std::sscanf(size.c_str(), "%dx%d", &o.width, &o.height) != 2 || o.width < 16 ||
             o.height < 16 || o.width > 16384 || o.height > 16384)
-            throw OptionError(fmt::format("--size: '{}' is not WxH within 16..16384", size));
+            throw InputError(fmt::format("--size: '{}' is not WxH within 16..16384", size));
         try {
             s.method = parse_method(method);
         } catch (const std::invalid_argument& e) {
-            throw OptionError(fmt::format("--method: {}", e.what()));
+            throw InputError(fmt::format("--method: {}", e.what()));
         }
-        if (budget && *budget < 1) throw OptionError("--budget: must be at least 1");
+        if (budget && *budget < 1) throw InputError("--budget: must be at least 1");
         o.budget = budget;
         if (budget) s.budget = *budget;
         if (s.uniform_resolution < 1 || s.uniform_resolution > 1024)
-            throw OptionError("--uniform-res: must be 1..1024");
+            throw InputError("--uniform-res: must be 1..1024");
         if (s.shadowmap_size < 16 || s.shadowmap_size > 16384)
-            throw OptionError("--shadowmap-size: must be 16..16384");
+            throw InputError("--shadowmap-size: must be 16..16384");
         if (!std::isfinite(s.shadowmap_bias) || s.shadowmap_bias < 0.0f)
-            throw OptionError("--shadowmap-bias: must be a finite number >= 0");
-        if (!light.empty() && !sun.empty()) throw OptionError("--light and --sun: give one light, not both");
+            throw InputError("--shadowmap-bias: must be a finite number >= 0");
+        if (!light.empty() && !sun.empty()) throw InputError("--light and --sun: give one light, not both");
         if (!light.empty()) o.light = Light{false, parse_vec3(light, "--light")};
         if (!sun.empty()) {
             o.light = Light{true, parse_vec3(sun, "--sun")};
-            if (o.light->value == glm::vec3(0.0f)) throw OptionError("--sun: the direction is zero");
+            if (o.light->value == glm::vec3(0.0f)) throw InputError("--sun: the direction is zero");
         }
         if (show == "image") s.display = DisplayMode::image;
         else if (show == "mask") s.display = DisplayMode::mask;
         else if (show == "cost") s.display = DisplayMode::cost;
-        else throw OptionError(fmt::format("--show: '{}' is not image, mask or cost", show));
+        else throw InputError(fmt::format("--show: '{}' is not image, mask or cost", show));
         if (channel == "cells") s.cost.channel = CostChannel::cells;
         else if (channel == "triangles") s.cost.channel = CostChannel::triangles;
-        else throw OptionError(fmt::format("--cost-channel: '{}' is not cells or triangles", channel));
+        else throw InputError(fmt::format("--cost-channel: '{}' is not cells or triangles", channel));
         s.cost.max = cost_max > 0.0f ? cost_max : (s.cost.channel == CostChannel::cells ? 64.0f : 256.0f);
         s.hud = !no_hud;
         if (!(s.render_scale >= 0.05f && s.render_scale <= 1.0f))
-            throw OptionError("--render-scale: must be within 0.05..1");
-        if (o.frames < 0) throw OptionError("--frames: must be >= 0");
-        if (!screenshot.empty() && o.frames == 0) throw OptionError("--screenshot: needs --frames N");
+            throw InputError("--render-scale: must be within 0.05..1");
+        if (o.frames < 0) throw InputError("--frames: must be >= 0");
+        if (!screenshot.empty() && o.frames == 0) throw InputError("--screenshot: needs --frames N");
         o.screenshot = screenshot;
         if (!std::isfinite(o.orbit_degrees) || !std::isfinite(o.light_degrees))
-            throw OptionError("--orbit, --light-path: must be finite");
+            throw InputError("--orbit, --light-path: must be finite");
         if (!std::filesystem::exists(o.input))
-            throw OptionError(fmt::format("{}: no such file", o.input.string()));
-    } catch (const OptionError& e) {
+            throw InputError(fmt::format("{}: no such file", o.input.string()));
+    } catch (const InputError& e) {
         std::cerr << "error: " << e.what() << "\n";
         return 1;
     }
