@@ -18,7 +18,7 @@ target_compile_definitions(gridshadow_unit_tests PRIVATE
   GRIDSHADOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GRIDSHADOW_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 include(GoogleTest)
-gtest_discover_tests(gridshadow_unit_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(gridshadow_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 add_subdirectory(gl)
 
