@@ -125,12 +125,30 @@ FineResult build_fine(const GridLevel& coarse, glm::ivec3 ci, std::span<const Tr
     serial.parallel = false;  // sub-grids themselves are built in parallel
     double scale = 1.0;
     glm::ivec3 prev_res(0);
-    for (;;) {
+    for (int unchanged = 0;;) {
+        // The fine cell size as the density rule gives it for the whole coarse cell; the box is
+        // tiled with cells of (about) that size. Sizing by the box itself would make cells finer
+        // wherever the box is smaller than the cell, for no budget's sake (more references and
+        // exact tests: +23 % references on the 1M-triangle teapot).
         const double density = opt.fine_density * scale * scale * scale;
-        const glm::ivec3 res = density_resolution(extent, static_cast<double>(ids.size()), density,
-                                                  opt.max_fine_resolution);
+        const glm::ivec3 whole = density_resolution(cell_hi - cell_lo, static_cast<double>(ids.size()),
+                                                    density, kMaxSubgridRes);
+        glm::ivec3 res;
+        for (int a = 0; a < 3; ++a) {
+            const double cells = std::ceil(static_cast<double>(extent[a]) / (cell_hi[a] - cell_lo[a]) * whole[a] - 1e-9);
+            res[a] = static_cast<int>(std::clamp(cells, 1.0, static_cast<double>(opt.max_fine_resolution)));
+        }
         scale *= opt.refine_factor;
-        if (res == prev_res) continue;  // rounding left it unchanged: grow further
+        if (res == prev_res) {  // rounding left it unchanged: grow further
+            // A box far thinner than its cell on some axis, every other axis at the cap: it
+            // can no longer change.
+            if (++unchanged > 64) {
+                r.stop = SubgridStop::resolution_cap;
+                return r;
+            }
+            continue;
+        }
+        unchanged = 0;
         const double cells = static_cast<double>(res.x) * res.y * res.z;
         if (r.steps > 0 && cells > opt.max_fine_cells_per_triangle * static_cast<double>(ids.size())) {
             r.stop = SubgridStop::memory_cap;  // keep the last resolution that fitted
