@@ -49,6 +49,14 @@ bool share_one_point(std::span<const Triangle> tris, std::span<const uint32_t> i
     return false;
 }
 
+// The triangle's bounding box clipped to [lo, hi] (empty where lo > hi on some axis).
+void clipped_bounds(const Triangle& t, glm::vec3 lo, glm::vec3 hi, glm::vec3& tlo, glm::vec3& thi) {
+    for (int a = 0; a < 3; ++a) {
+        tlo[a] = std::max(std::min({t[0][a], t[1][a], t[2][a]}), lo[a]);
+        thi[a] = std::min(std::max({t[0][a], t[1][a], t[2][a]}), hi[a]);
+    }
+}
+
 // A triangle spans a coarse cell when its bounding box, clipped to the cell, covers at least
 // half the cell on two axes (a floor, a wall): in a sub-grid it would fill a whole layer of fine
 // cells and stretch the sub-grid's box over the cell. The widest ones, at most half the budget,
@@ -57,13 +65,10 @@ std::vector<uint32_t> spanning_triangles(std::span<const Triangle> tris, std::sp
                                          glm::vec3 lo, glm::vec3 hi, uint32_t budget) {
     std::vector<std::pair<float, uint32_t>> wide;  // (covered fraction of the cell's area, id)
     for (uint32_t id : ids) {
-        const Triangle& t = tris[id];
+        glm::vec3 tlo, thi;
+        clipped_bounds(tris[id], lo, hi, tlo, thi);
         float cover[3];
-        for (int a = 0; a < 3; ++a) {
-            const float tlo = std::max(std::min({t[0][a], t[1][a], t[2][a]}), lo[a]);
-            const float thi = std::min(std::max({t[0][a], t[1][a], t[2][a]}), hi[a]);
-            cover[a] = thi > tlo ? (thi - tlo) / (hi[a] - lo[a]) : 0.0f;
-        }
+        for (int a = 0; a < 3; ++a) cover[a] = thi[a] > tlo[a] ? (thi[a] - tlo[a]) / (hi[a] - lo[a]) : 0.0f;
         std::sort(cover, cover + 3);
         if (cover[1] >= 0.5f) wide.emplace_back(cover[1] * cover[2], id);
     }
@@ -84,12 +89,8 @@ void tight_box(std::span<const Triangle> tris, std::span<const uint32_t> ids, gl
                glm::vec3 hi, float delta, glm::vec3& box_lo, glm::vec3& box_hi) {
     glm::vec3 clo(INFINITY), chi(-INFINITY);
     for (uint32_t id : ids) {
-        const Triangle& t = tris[id];
         glm::vec3 tlo, thi;
-        for (int a = 0; a < 3; ++a) {
-            tlo[a] = std::max(std::min({t[0][a], t[1][a], t[2][a]}), lo[a] - delta);
-            thi[a] = std::min(std::max({t[0][a], t[1][a], t[2][a]}), hi[a] + delta);
-        }
+        clipped_bounds(tris[id], lo - delta, hi + delta, tlo, thi);
         if (glm::any(glm::greaterThan(tlo, thi))) continue;  // only in the margin outside the cell
         clo = glm::min(clo, tlo);
         chi = glm::max(chi, thi);

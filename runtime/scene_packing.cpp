@@ -28,6 +28,12 @@ PackedArray make_array(std::string name, TexelFormat format, std::vector<uint32_
 
 uint32_t bits(float f) { return std::bit_cast<uint32_t>(f); }
 
+// Three RGBA32F texels: vertex k in texel k, `w0` in the first texel's w, zeros in the others.
+void append_triangle(std::vector<uint32_t>& w, const Triangle& t, uint32_t w0) {
+    w.insert(w.end(), {bits(t[0].x), bits(t[0].y), bits(t[0].z), w0, bits(t[1].x), bits(t[1].y),
+                       bits(t[1].z), 0u, bits(t[2].x), bits(t[2].y), bits(t[2].z), 0u});
+}
+
 }  // namespace
 
 int texel_components(TexelFormat f) {
@@ -49,6 +55,10 @@ int64_t PackedScene::bytes() const {
 
 int PackedScene::pages() const {
     return cells.layout.pages() + subgrids.layout.pages() + ref_tris.layout.pages() + tris.layout.pages();
+}
+
+std::vector<std::string> trace_shader_files(const std::string& main) {
+    return {"version.glsl", "fetch.glsl", "subgrid.glsl", "intersect.glsl", "offset.glsl", "traverse.glsl", main};
 }
 
 PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
@@ -77,18 +87,13 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
                                      g.references.size(), gs.scene.triangles.size(), kMaxRecords));
     w.clear();
     w.reserve(g.references.size() * 12);
-    for (uint32_t id : g.references) {
-        const Triangle& t = gs.scene.triangles[id];
-        // The id rides in the first texel's w as integer bits (RGBA32F round-trips every bit
-        // pattern, DESIGN §8).
-        w.insert(w.end(), {bits(t[0].x), bits(t[0].y), bits(t[0].z), id, bits(t[1].x), bits(t[1].y),
-                           bits(t[1].z), 0u, bits(t[2].x), bits(t[2].y), bits(t[2].z), 0u});
-    }
+    // The id rides in the first texel's w as integer bits (RGBA32F round-trips every bit
+    // pattern, DESIGN §8).
+    for (uint32_t id : g.references) append_triangle(w, gs.scene.triangles[id], id);
     p.ref_tris = make_array("REF_TRIS", TexelFormat::rgba32f, std::move(w), limits);
     w.clear();
     w.reserve(gs.scene.triangles.size() * 12);
-    for (const Triangle& t : gs.scene.triangles)
-        for (const glm::vec3& v : t) w.insert(w.end(), {bits(v.x), bits(v.y), bits(v.z), 0u});
+    for (const Triangle& t : gs.scene.triangles) append_triangle(w, t, 0u);
     p.tris = make_array("TRIS", TexelFormat::rgba32f, std::move(w), limits);
 
     p.variant.single_cell = g.cells.size() == 1 && g.subgrids.empty();

@@ -45,6 +45,10 @@ struct PackedScene {
     [[nodiscard]] int pages() const;
 };
 
+/// The shader files of a fragment program that traces shadow rays through a packed scene, in
+/// the order they are concatenated, ending with `main` (the stage that calls trace_shadow_ray).
+[[nodiscard]] std::vector<std::string> trace_shader_files(const std::string& main);
+
 /// Packs `gs` for textures within `limits`; throws InputError when an array cannot fit.
 [[nodiscard]] PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits);
 

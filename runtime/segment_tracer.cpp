@@ -36,8 +36,7 @@ struct SegmentTracer::Impl {
         };
         program = ShaderProgram(ProgramSources{
             "segments", load({"fullscreen.vert"}),
-            load({"version.glsl", "fetch.glsl", "subgrid.glsl", "intersect.glsl", "traverse.glsl", "segments.frag"}), {},
-            defines});
+            load(trace_shader_files("segments.frag")), {}, defines});
         glGenVertexArrays(1, &vao);
     }
     ~Impl() { glDeleteVertexArrays(1, &vao); }

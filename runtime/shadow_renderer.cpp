@@ -15,6 +15,7 @@
 #include "framebuffer.hpp"
 #include "gpu_timer.hpp"
 #include "gl_check.hpp"
+#include "scene_packing.hpp"
 #include "scene_textures.hpp"
 #include "shader_loader.hpp"
 #include "shader_program.hpp"
@@ -124,9 +125,7 @@ struct ShadowRenderer::Impl {
         };
         gbuffer = ShaderProgram(ProgramSources{"gbuffer", load({"gbuffer.vert"}), load({"gbuffer.frag"}), {}, ""});
         shade = ShaderProgram(ProgramSources{"shade", load({"fullscreen.vert"}),
-                               load({"version.glsl", "fetch.glsl", "subgrid.glsl", "intersect.glsl", "offset.glsl",
-                                     "traverse.glsl", "shade.frag"}),
-                               {}, defines});
+                               load(trace_shader_files("shade.frag")), {}, defines});
         if (shadowmap)
             depth_only = ShaderProgram(ProgramSources{"shadowmap", load({"shadowmap.vert"}), load({"shadowmap.frag"}), {}, ""});
 

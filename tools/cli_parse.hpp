@@ -3,6 +3,7 @@
 // a bad option prints one line "error: ... (see --help)" and exits 1.
 
 #include <cmath>
+#include <cstdint>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -14,6 +15,7 @@
 
 #include "cli_error.hpp"
 #include "error.hpp"
+#include "memory_limit.hpp"
 
 namespace gridshadow {
 
@@ -28,6 +30,18 @@ namespace gridshadow {
         return 1;
     }
     return std::nullopt;
+}
+
+/// --max-memory MiB into `mib` (default: half the physical memory), `help` saying what it caps.
+inline void add_max_memory_option(CLI::App& app, std::uint64_t& mib, const std::string& help) {
+    mib = default_memory_limit() / kMiB;
+    app.add_option("--max-memory", mib, help + " (default: half the physical memory)")->capture_default_str();
+}
+
+/// The --max-memory value in bytes (saturating); InputError below 1 MiB.
+[[nodiscard]] inline std::uint64_t max_memory_bytes(std::uint64_t mib) {
+    if (mib < 1) throw InputError("--max-memory: must be at least 1 (MiB)");
+    return mib > UINT64_MAX / kMiB ? UINT64_MAX : mib * kMiB;
 }
 
 /// "x,y,z" of finite numbers; otherwise InputError "OPTION: 'TEXT' is not x,y,z".

@@ -17,7 +17,6 @@
 #include "error.hpp"
 #include "grid_builder.hpp"
 #include "grid_file.hpp"
-#include "memory_limit.hpp"
 #include "scene.hpp"
 
 using namespace gridshadow;
@@ -70,10 +69,8 @@ int main(int argc, char** argv) {
                    "Sub-grid memory cap: fine cells per triangle of the split cell")
         ->capture_default_str();
     app.add_flag("--json", json, "Print the statistics as one JSON object on stdout");
-    uint64_t max_memory_mib = default_memory_limit() / kMiB;
-    app.add_option("--max-memory", max_memory_mib,
-                   "Memory limit in MiB for loading and building (default: half the physical memory)")
-        ->capture_default_str();
+    uint64_t max_memory_mib = 0;
+    add_max_memory_option(app, max_memory_mib, "Memory limit in MiB for loading and building");
     if (const auto status = parse_command_line(app, argc, argv)) return *status;
     try {
         if (opt.budget < 1) throw InputError(fmt::format("--budget: {} is not at least 1", opt.budget));
@@ -84,9 +81,7 @@ int main(int argc, char** argv) {
                                          kMaxSubgridRes));
         if (!(opt.coarse_density > 0.0) || !(opt.fine_density > 0.0))
             throw InputError("--coarse-density and --fine-density must be positive");
-        if (max_memory_mib < 1) throw InputError("--max-memory: must be at least 1 (MiB)");
-        const uint64_t max_memory =
-            max_memory_mib > UINT64_MAX / kMiB ? UINT64_MAX : max_memory_mib * kMiB;
+        const uint64_t max_memory = max_memory_bytes(max_memory_mib);
         opt.max_memory_bytes = max_memory;
         check_output_path(output);  // before the work, not after it
         const LoadedScene scene = load_scene_input(input, {parse_up_axis(up), !no_ground, max_memory});

@@ -109,11 +109,8 @@ int main(int argc, char** argv) {
     app.add_flag("--no-skip-facing-away", no_skip_facing, "Ablation: trace pixels facing away from the light");
     app.add_flag("--no-specialize", no_specialize, "Ablation: always use the general two-level shader");
     app.add_flag("--cost", rs.cost_counters, "Count cells visited and triangles tested per pixel");
-    uint64_t max_memory_mib = default_memory_limit() / kMiB;
-    app.add_option("--max-memory", max_memory_mib,
-                   "Memory limit in MiB for loading and building a mesh or scene (default: half the "
-                   "physical memory)")
-        ->capture_default_str();
+    uint64_t max_memory_mib = 0;
+    add_max_memory_option(app, max_memory_mib, "Memory limit in MiB for loading and building a mesh or scene");
     std::string shader_dir;
     app.add_option("--shader-dir", shader_dir, "Read the shaders from DIR instead of the embedded copies");
     if (const auto status = parse_command_line(app, argc, argv)) return *status;
@@ -139,8 +136,7 @@ int main(int argc, char** argv) {
         if (uniform_res < 1 || uniform_res > 1024)
             throw InputError(fmt::format("--uniform-res: {} is outside 1..1024", uniform_res));
         req.budget = budget;
-        if (max_memory_mib < 1) throw InputError("--max-memory: must be at least 1 (MiB)");
-        req.build.max_memory_bytes = max_memory_mib > UINT64_MAX / kMiB ? UINT64_MAX : max_memory_mib * kMiB;
+        req.build.max_memory_bytes = max_memory_bytes(max_memory_mib);
         req.uniform_resolution = uniform_res;
         rs.method = req.method;
         rs.clip_to_grid = !no_clip;
