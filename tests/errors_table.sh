@@ -56,6 +56,8 @@ refuse() {
   pass
   row "$input" "$(shown_command "$@")" "$msg" "$rc"
 }
+# refuse_mesh INPUT FILE: gridshadow-preprocess FILE -o out.gsg refuses, naming FILE.
+refuse_mesh() { refuse "$1" "$2" out.gsg "$pre" "$2" -o out.gsg; }
 # accept INPUT JSON_KEY VALUE CMD...: exit 0 and "JSON_KEY": VALUE in the --json statistics.
 accept() {
   input=$1 key=$2 value=$3; shift 3
@@ -119,28 +121,28 @@ tri='v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n'
 # ---------------------------------------------------------------------------------------------
 heading "mesh file"
 for ext in obj off ply stl; do
-  refuse "missing .$ext" "nope.$ext" out.gsg "$pre" "nope.$ext" -o out.gsg
+  refuse_mesh "missing .$ext" "nope.$ext"
 done
 for ext in obj off ply stl; do
   : >"empty.$ext"
-  refuse "empty .$ext" "empty.$ext" out.gsg "$pre" "empty.$ext" -o out.gsg
+  refuse_mesh "empty .$ext" "empty.$ext"
 done
 for ext in obj off ply stl; do
   printf 'this is not a mesh\n\001\002 1 2 3 garbage\n' >"garbage.$ext"
-  refuse "text garbage .$ext" "garbage.$ext" out.gsg "$pre" "garbage.$ext" -o out.gsg
+  refuse_mesh "text garbage .$ext" "garbage.$ext"
 done
 py "import random; r = random.Random(7); open('binary_garbage.stl', 'wb').write(bytes(r.randrange(256) for _ in range(3000)))"
-refuse "binary garbage .stl" "binary_garbage.stl" out.gsg "$pre" binary_garbage.stl -o out.gsg
+refuse_mesh "binary garbage .stl" "binary_garbage.stl"
 mkdir -p a_directory.obj
-refuse "a directory" "a_directory.obj" out.gsg "$pre" a_directory.obj -o out.gsg
+refuse_mesh "a directory" "a_directory.obj"
 printf "$tri"'f 1 2 3\n' >mesh.xyz
-refuse "unknown extension" "mesh.xyz" out.gsg "$pre" mesh.xyz -o out.gsg
+refuse_mesh "unknown extension" "mesh.xyz"
 
 # Truncated files: every encoding.
 printf "$tri"'f 1 2 3\nf 1 2 4\nv 1 1' >truncated.obj
-refuse "truncated .obj (inside a vertex)" "truncated.obj" out.gsg "$pre" truncated.obj -o out.gsg
+refuse_mesh "truncated .obj (inside a vertex)" "truncated.obj"
 printf 'OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1' >truncated.off
-refuse "truncated ASCII .off" "truncated.off" out.gsg "$pre" truncated.off -o out.gsg
+refuse_mesh "truncated ASCII .off" "truncated.off"
 py "
 import struct
 v = [(0,0,0),(1,0,0),(0,1,0),(0,0,1)]; f = [(0,1,2),(0,1,3)]
@@ -154,70 +156,70 @@ stl = b'x' * 80 + struct.pack('<I', 2) + b''.join(struct.pack('<12fH', 0,0,1, *v
 open('truncated_binary.stl', 'wb').write(stl[:-20])
 open('truncated.stl', 'w').write('solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n')
 "
-refuse "truncated binary .off" "truncated_binary.off" out.gsg "$pre" truncated_binary.off -o out.gsg
-refuse "truncated ASCII .ply" "truncated.ply" out.gsg "$pre" truncated.ply -o out.gsg
-refuse "truncated binary .ply" "truncated_binary.ply" out.gsg "$pre" truncated_binary.ply -o out.gsg
-refuse "truncated ASCII .stl" "truncated.stl" out.gsg "$pre" truncated.stl -o out.gsg
-refuse "truncated binary .stl" "truncated_binary.stl" out.gsg "$pre" truncated_binary.stl -o out.gsg
+refuse_mesh "truncated binary .off" "truncated_binary.off"
+refuse_mesh "truncated ASCII .ply" "truncated.ply"
+refuse_mesh "truncated binary .ply" "truncated_binary.ply"
+refuse_mesh "truncated ASCII .stl" "truncated.stl"
+refuse_mesh "truncated binary .stl" "truncated_binary.stl"
 printf 'OFF BINARY' >header_only.off
-refuse "binary .off that ends after its header (fuzz finding)" "header_only.off" out.gsg "$pre" header_only.off -o out.gsg
+refuse_mesh "binary .off that ends after its header (fuzz finding)" "header_only.off"
 
 # Numbers.
 printf 'v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n' >nan.obj
-refuse "NaN coordinate .obj" "nan.obj" out.gsg "$pre" nan.obj -o out.gsg
+refuse_mesh "NaN coordinate .obj" "nan.obj"
 printf 'OFF\n3 1 0\n0 0 0\ninf 0 0\n0 1 0\n3 0 1 2\n' >inf.off
-refuse "Inf coordinate .off" "inf.off" out.gsg "$pre" inf.off -o out.gsg
+refuse_mesh "Inf coordinate .off" "inf.off"
 py "
 import struct
 head = b'ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n'
 open('nan.ply', 'wb').write(head + struct.pack('<9f', 0,0,0, 1,0,0, 0,float('nan'),0) + struct.pack('<B3i', 3, 0, 1, 2))
 open('inf.stl', 'wb').write(b'x' * 80 + struct.pack('<I', 1) + struct.pack('<12fH', 0,0,1, 0,0,0, 1,0,0, 0,0,float('-inf'), 0))
 "
-refuse "NaN coordinate binary .ply" "nan.ply" out.gsg "$pre" nan.ply -o out.gsg
-refuse "-Inf coordinate binary .stl" "inf.stl" out.gsg "$pre" inf.stl -o out.gsg
+refuse_mesh "NaN coordinate binary .ply" "nan.ply"
+refuse_mesh "-Inf coordinate binary .stl" "inf.stl"
 printf 'v 0 0 0\nv 1e30 0 0\nv 0 1 0\nf 1 2 3\n' >huge.obj
-refuse "coordinate beyond 2^60" "huge.obj" out.gsg "$pre" huge.obj -o out.gsg
+refuse_mesh "coordinate beyond 2^60" "huge.obj"
 printf 'v 0 0 0\nv one 0 0\nv 0 1 0\nf 1 2 3\n' >word.obj
-refuse "non-numeric coordinate" "word.obj" out.gsg "$pre" word.obj -o out.gsg
+refuse_mesh "non-numeric coordinate" "word.obj"
 
 # Indices and counts.
 printf "$tri"'f 1 2 9\n' >index.obj
-refuse "index out of range .obj" "index.obj" out.gsg "$pre" index.obj -o out.gsg
+refuse_mesh "index out of range .obj" "index.obj"
 printf "$tri"'f 1 2 0\n' >index0.obj
-refuse "index 0 .obj" "index0.obj" out.gsg "$pre" index0.obj -o out.gsg
+refuse_mesh "index 0 .obj" "index0.obj"
 printf "$tri"'f -1 -2 -9\n' >negative.obj
-refuse "relative index out of range .obj" "negative.obj" out.gsg "$pre" negative.obj -o out.gsg
+refuse_mesh "relative index out of range .obj" "negative.obj"
 printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n' >index.off
-refuse "index out of range .off" "index.off" out.gsg "$pre" index.off -o out.gsg
+refuse_mesh "index out of range .off" "index.off"
 printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n' >negative.off
-refuse "negative index .off" "negative.off" out.gsg "$pre" negative.off -o out.gsg
+refuse_mesh "negative index .off" "negative.off"
 printf 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n' >negative.ply
-refuse "negative index .ply" "negative.ply" out.gsg "$pre" negative.ply -o out.gsg
+refuse_mesh "negative index .ply" "negative.ply"
 printf 'OFF\n3 1000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' >counts.off
-refuse "face count larger than the file .off" "counts.off" out.gsg "$pre" counts.off -o out.gsg
+refuse_mesh "face count larger than the file .off" "counts.off"
 printf 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1000000000\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' >counts.ply
-refuse "face count larger than the file .ply" "counts.ply" out.gsg "$pre" counts.ply -o out.gsg
+refuse_mesh "face count larger than the file .ply" "counts.ply"
 py "
 import struct
 open('counts.stl', 'wb').write(b'x' * 80 + struct.pack('<I', 1000000) + struct.pack('<12fH', 0,0,1, 0,0,0, 1,0,0, 0,1,0, 0))
 "
-refuse "triangle count larger than the file .stl" "counts.stl" out.gsg "$pre" counts.stl -o out.gsg
+refuse_mesh "triangle count larger than the file .stl" "counts.stl"
 printf "$tri"'f 1 2\n' >two.obj
-refuse "face with 2 vertices" "two.obj" out.gsg "$pre" two.obj -o out.gsg
+refuse_mesh "face with 2 vertices" "two.obj"
 printf "$tri"'f 1 2 3 1\n' >repeated.obj
-refuse "polygon with a repeated index" "repeated.obj" out.gsg "$pre" repeated.obj -o out.gsg
+refuse_mesh "polygon with a repeated index" "repeated.obj"
 printf 'ply\nformat ascii 2.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' >version.ply
-refuse "PLY version other than 1.0 (fuzz finding: OpenMesh hangs on a non-number)" "version.ply" out.gsg "$pre" version.ply -o out.gsg
+refuse_mesh "PLY version other than 1.0 (fuzz finding: OpenMesh hangs on a non-number)" "version.ply"
 
 # Nothing to build.
 printf "$tri" >vertices_only.obj
-refuse "zero triangles .obj" "vertices_only.obj" out.gsg "$pre" vertices_only.obj -o out.gsg
+refuse_mesh "zero triangles .obj" "vertices_only.obj"
 printf 'OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n' >no_faces.off
-refuse "zero faces .off" "no_faces.off" out.gsg "$pre" no_faces.off -o out.gsg
+refuse_mesh "zero faces .off" "no_faces.off"
 printf 'solid empty\nendsolid empty\n' >no_facets.stl
-refuse "zero facets .stl" "no_facets.stl" out.gsg "$pre" no_facets.stl -o out.gsg
+refuse_mesh "zero facets .stl" "no_facets.stl"
 printf 'v 0 0 0\nv 1 1 1\nv 2 2 2\nv 3 3 3\nf 1 2 3\nf 2 3 4\nf 1 1 2\n' >degenerate.obj
-refuse "all triangles degenerate" "degenerate.obj" out.gsg "$pre" degenerate.obj -o out.gsg
+refuse_mesh "all triangles degenerate" "degenerate.obj"
 
 # Accepted, never dropped.
 printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 2 5\n' >nonmanifold.obj
@@ -276,14 +278,14 @@ refuse "unknown key in ground" "unknown_ground.json: ground" out.gsg "$pre" unkn
 printf '{"meshes": [{"file": "cube.obj", "up": "x"}]}' >up.json
 refuse "up neither y nor z" "up.json: meshes[0].up" out.gsg "$pre" up.json -o out.gsg
 printf '{"meshes": []}' >no_meshes.json
-refuse "no meshes" "no_meshes.json" out.gsg "$pre" no_meshes.json -o out.gsg
+refuse_mesh "no meshes" "no_meshes.json"
 printf '{"meshes": [{"up": "z"}]}' >no_file.json
 refuse "mesh without a file" "no_file.json: meshes[0]" out.gsg "$pre" no_file.json -o out.gsg
 printf '{"meshes": [{"file": "cube.obj"}' >invalid.json
-refuse "not valid JSON" "invalid.json" out.gsg "$pre" invalid.json -o out.gsg
+refuse_mesh "not valid JSON" "invalid.json"
 : >empty.json
-refuse "empty file" "empty.json" out.gsg "$pre" empty.json -o out.gsg
-refuse "missing file" "nope.json" out.gsg "$pre" nope.json -o out.gsg
+refuse_mesh "empty file" "empty.json"
+refuse_mesh "missing file" "nope.json"
 
 # ---------------------------------------------------------------------------------------------
 heading ".gsg file"
