@@ -17,8 +17,10 @@ struct BuildOptions {
     uint32_t budget = 32;
     /// > 0: a single-level uniform grid with this many cells per axis, no sub-grids.
     int uniform_resolution = 0;
-    /// Coarse cells per triangle (Kalojanov et al. 2011: 1/16 for the top level).
-    double coarse_density = 1.0 / 16.0;
+    /// Coarse cells per triangle. Kalojanov et al. 2011 use 1/16 on GPUs; on llvmpipe a coarse
+    /// step costs about as much as a fine one and sub-grids hug their triangles, so fewer,
+    /// larger coarse cells win: 1/64 was fastest on every bench scene (docs/performance.md).
+    double coarse_density = 1.0 / 64.0;
     /// Initial fine cells per triangle of an over-budget cell; refined until the budget is met.
     double fine_density = 1.0;
     /// Non-zero components force the coarse resolution.

@@ -108,7 +108,10 @@ void expect_covering(const GridScene& gs, const ShadowRay& r, const std::vector<
             if (first) {
                 if (v[k].t_enter > c.t_enter) expect_outside_box(fine, c.t_enter, v[k].t_enter, k);
             } else {
-                ASSERT_EQ(v[k].t_enter, covered) << "gap before fine piece " << k << " of segment " << i;
+                // Overlap is harmless, a gap is not: far from the origin the point where a fine
+                // walk starts can round into a cell the segment has already left, whose exit t
+                // lies before the entry t; the walk then steps on from that exit.
+                ASSERT_LE(v[k].t_enter, covered) << "gap before fine piece " << k << " of segment " << i;
             }
             covered = std::max(v[k].t_enter, v[k].t_exit);
         }

@@ -48,9 +48,9 @@ double median(std::vector<double> v) {
     return v[v.size() / 2];
 }
 
-GridScene grid_for(const BenchScene& s, Method m, int param, double* build_s) {
+/// `opt` carries the twolevel densities; the budget or the uniform resolution is `param`.
+GridScene grid_for(const BenchScene& s, Method m, int param, double* build_s, BuildOptions opt = {}) {
     GridScene gs{s.geometry, {}};
-    BuildOptions opt;
     BuildReport report;
     const auto t0 = std::chrono::steady_clock::now();
     if (m == Method::twolevel) {
@@ -157,6 +157,9 @@ int main(int argc, char** argv) {
     app.add_option("--size", c.size, "Frame width and height")->capture_default_str();
     app.add_option("--repeat", c.repeat, "Timed frames per run (median)")->capture_default_str();
     app.add_flag("--no-embree", no_embree, "Skip the Embree anchor");
+    std::string methods_arg;
+    app.add_option("--methods", methods_arg,
+                   "Comma-separated subset of twolevel, density, uniform, brute, shadowmap, ablation, embree, scaling (default: all)");
     std::string summarize;
     app.add_option("--summarize", summarize, "Only write DIR/summary.md from DIR/results.json");
     CLI11_PARSE(app, argc, argv);
@@ -184,6 +187,19 @@ int main(int argc, char** argv) {
         const std::vector<int> uniform = quick ? std::vector<int>{16, 64} : std::vector<int>{8, 16, 32, 64, 128, 256};
         const std::vector<int> maps = quick ? std::vector<int>{1024} : std::vector<int>{1024, 2048, 4096, 8192};
         const std::vector<float> biases = quick ? std::vector<float>{0.002f} : std::vector<float>{0.0005f, 0.002f, 0.008f};
+        const auto wanted = [&](const std::string& what) {
+            if (methods_arg.empty()) return true;
+            std::stringstream ss(methods_arg);
+            for (std::string m; std::getline(ss, m, ',');)
+                if (m == what) return true;
+            return false;
+        };
+        // Coarse/fine densities around the defaults, at budget 32: each varied with the other kept.
+        const BuildOptions defaults;
+        std::vector<std::pair<double, double>> densities;
+        for (double cd : quick ? std::vector<double>{1.0 / 16.0} : std::vector<double>{1.0 / 256.0, 1.0 / 16.0, 1.0 / 4.0})
+            if (cd != defaults.coarse_density) densities.emplace_back(cd, defaults.fine_density);
+        for (double fd : quick ? std::vector<double>{} : std::vector<double>{0.25, 4.0}) densities.emplace_back(defaults.coarse_density, fd);
         std::filesystem::create_directories(out_dir);
         auto ctx = create_context({});
         std::vector<RunRow> rows, ablation;
@@ -193,16 +209,29 @@ int main(int argc, char** argv) {
             std::cerr << fmt::format("{}: {} triangles\n", name, s.geometry.triangles.size());
             FrameImages reference_frame;
             double build_s = 0;
+            const bool need_reference = wanted("embree") && !no_embree;
             for (int b : budgets) {
+                if (!wanted("twolevel") && !(b == 32 && need_reference)) continue;
                 const GridScene gs = grid_for(s, Method::twolevel, b, &build_s);
                 rows.push_back(measure(s, gs, settings_for(s, Method::twolevel, c.size), c, "twolevel", std::to_string(b),
                                        build_s, b == 32 ? &reference_frame : nullptr));
             }
+            for (const auto& [cd, fd] : densities) {
+                if (!wanted("density")) break;
+                BuildOptions opt;
+                opt.coarse_density = cd;
+                opt.fine_density = fd;
+                const GridScene gs = grid_for(s, Method::twolevel, 32, &build_s, opt);
+                // "32 c=1/64 f=1": budget, coarse cells per triangle (as 1/k), fine cells per triangle.
+                const std::string param = fmt::format("32 c=1/{:g} f={:g}", 1.0 / cd, fd);
+                rows.push_back(measure(s, gs, settings_for(s, Method::twolevel, c.size), c, "twolevel", param, build_s));
+            }
             for (int u : uniform) {
+                if (!wanted("uniform")) break;
                 const GridScene gs = grid_for(s, Method::uniform, u, &build_s);
                 rows.push_back(measure(s, gs, settings_for(s, Method::uniform, c.size), c, "uniform", std::to_string(u), build_s));
             }
-            if (s.geometry.triangles.size() <= 10000) {  // brute force only where it finishes
+            if (wanted("brute") && s.geometry.triangles.size() <= 10000) {  // brute force only where it finishes
                 const GridScene gs = grid_for(s, Method::brute, 0, &build_s);
                 Config bc = c;
                 bc.repeat = 1;
@@ -210,6 +239,7 @@ int main(int argc, char** argv) {
             }
             for (int m : maps)
                 for (float bias : biases) {
+                    if (!wanted("shadowmap")) break;
                     const GridScene gs = grid_for(s, Method::shadowmap, 0, &build_s);
                     RenderSettings rs = settings_for(s, Method::shadowmap, c.size);
                     rs.shadowmap_size = m;
@@ -218,7 +248,7 @@ int main(int argc, char** argv) {
                 }
             // Ablation: each skip switched off in turn, twolevel at budget 32.
             const GridScene gs32 = grid_for(s, Method::twolevel, 32, &build_s);
-            for (int k = 0; k < 5; ++k) {
+            for (int k = 0; k < 5 && wanted("ablation"); ++k) {
                 RenderSettings rs = settings_for(s, Method::twolevel, c.size);
                 const char* what[] = {"all skips on", "no clip", "no empty-cell skip", "no facing-away skip", "no specialized variant"};
                 if (k == 1) rs.clip_to_grid = false;
@@ -229,7 +259,7 @@ int main(int argc, char** argv) {
                 ac.check = false;
                 ablation.push_back(measure(s, gs32, rs, ac, "twolevel", what[k], build_s));
             }
-            if (!no_embree) {
+            if (need_reference) {
                 const RenderSettings rs = settings_for(s, Method::twolevel, c.size);
                 const auto rays = frame_rays(reference_frame, s.geometry, rs);
                 const EmbreeResult e = embree_trace(s.geometry, rays, 3);
@@ -255,7 +285,8 @@ int main(int argc, char** argv) {
         // Preprocess scaling: 1k .. 4M triangles.
         nlohmann::json scaling = nlohmann::json::array();
         std::vector<int> levels = quick ? std::vector<int>{4, 8, 16} : std::vector<int>{4, 8, 16, 32, 64, 125, 250};
-        if (!std::filesystem::exists(src + "/../shared/data/teapot.bpt")) {
+        if (!wanted("scaling")) levels.clear();
+        if (!levels.empty() && !std::filesystem::exists(src + "/../shared/data/teapot.bpt")) {
             std::cerr << "../shared/data/teapot.bpt not found beside the source tree: preprocess scaling skipped\n";
             levels.clear();
         }
@@ -320,8 +351,8 @@ set y2label 'GPU bytes'
 set logscale x 2
 set ytics nomirror
 set y2tics
-plot for [s in 'teapot five_cubes teapot_100k teapot_1m stadium'] '< grep "^'.s.',twolevel," {0}/results.csv' using 3:7 with linespoints title s.' ms', \
-     for [s in 'teapot five_cubes teapot_100k teapot_1m stadium'] '< grep "^'.s.',twolevel," {0}/results.csv' using 3:6 axes x1y2 with linespoints dt 2 title s.' bytes'
+plot for [s in 'teapot five_cubes teapot_100k teapot_1m stadium'] '< grep "^'.s.',twolevel,[0-9]*," {0}/results.csv' using 3:7 with linespoints title s.' ms', \
+     for [s in 'teapot five_cubes teapot_100k teapot_1m stadium'] '< grep "^'.s.',twolevel,[0-9]*," {0}/results.csv' using 3:6 axes x1y2 with linespoints dt 2 title s.' bytes'
 unset y2tics
 unset y2label
 set output '{0}/scaling.png'
