@@ -1,6 +1,8 @@
 // traverse.glsl: the shadow ray walks the coarse grid with a 3D-DDA and, in a cell that has one,
 // the cell's shared list and then its fine sub-grid's box; every listed triangle is tested
-// against the whole segment, so any hit ends the walk. Mirrored by trace_shadow_ray_cpu() in runtime/cpu_traverse.cpp.
+// against the whole segment, so any hit ends the walk. Mirrored by trace_shadow_ray_cpu() in
+// runtime/cpu_traverse.cpp: the same cells and triangles in the same order, the same float
+// expressions (the loops are arranged differently, for llvmpipe's SIMD execution).
 // DESIGN §2 C2: safe reciprocals, exit t recomputed from absolute planes (no drift), indices
 // clamped, loops bounded by nx+ny+nz+3 steps per level.
 //
@@ -44,55 +46,6 @@ bool test_cell(uvec2 cell, WatertightRay wr, vec3 dir, float t_max, int exclude)
     }
     return false;
 }
-
-#if GS_HAS_FINE
-bool walk_subgrid(int s, vec3 o, vec3 dir, vec3 inv, ivec3 stp, float t_begin, float t_end,
-                  WatertightRay wr, float t_max, int exclude) {
-    Subgrid g = fetch_subgrid(s);
-    if (test_cell(g.shared_list, wr, dir, t_max, exclude)) return true;
-    // The fine cells tile a box inside the coarse cell: walk only where the segment crosses it,
-    // enlarged by the fine margin (a segment an ulp outside a face it shares with the coarse cell
-    // still walks the boundary cells, whose lists cover that margin).
-    for (int a = 0; a < 3; ++a) {
-        precise float lo = g.origin[a] - GS_GRID_DELTA;
-        precise float hi = grid_plane(g.origin[a], g.cell_size[a], g.res[a]) + GS_GRID_DELTA;
-        precise float t0 = (lo - o[a]) * inv[a];
-        precise float t1 = (hi - o[a]) * inv[a];
-        t_begin = max(t_begin, min(t0, t1));
-        t_end = min(t_end, max(t0, t1));
-    }
-    if (t_begin > t_end) return false;
-    ivec3 cell;
-    vec3 t_next;
-    for (int a = 0; a < 3; ++a) {
-        precise float scaled = t_begin * dir[a];
-        precise float p = o[a] + scaled;
-        precise float rel = (p - g.origin[a]) / g.cell_size[a];
-        // Clamped as a float: int() of a float outside int's range is undefined.
-        cell[a] = int(clamp(floor(rel), 0.0, float(g.res[a] - 1)));
-    }
-    for (int a = 0; a < 3; ++a) {
-        precise float tn = (grid_plane(g.origin[a], g.cell_size[a], cell[a] + (stp[a] > 0 ? 1 : 0)) - o[a]) * inv[a];
-        t_next[a] = stp[a] == 0 ? gs_inf() : tn;
-    }
-    int max_steps = g.res.x + g.res.y + g.res.z + 3;
-    for (int i = 0; i < max_steps; ++i) {
-#ifdef GS_COUNTERS
-        ++g_cells_visited;
-#endif
-        float t_exit = min(min(t_next.x, t_next.y), min(t_next.z, t_end));
-        int idx = g.cells_begin + cell.x + g.res.x * (cell.y + g.res.y * cell.z);
-        if (test_cell(fetch_cell(idx), wr, dir, t_max, exclude)) return true;
-        if (t_exit >= t_end) break;
-        int a = t_next.x <= t_next.y ? (t_next.x <= t_next.z ? 0 : 2) : (t_next.y <= t_next.z ? 1 : 2);
-        cell[a] += stp[a];
-        if (cell[a] < 0 || cell[a] >= g.res[a]) break;
-        precise float tn = (grid_plane(g.origin[a], g.cell_size[a], cell[a] + (stp[a] > 0 ? 1 : 0)) - o[a]) * inv[a];
-        t_next[a] = tn;
-    }
-    return false;
-}
-#endif
 
 /// True if a caster other than `exclude` blocks o + t * dir for t in (0, t_max).
 bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
@@ -141,13 +94,64 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
 #endif
         float t_exit = min(min(t_next.x, t_next.y), min(t_next.z, t_end));
         uvec2 c = fetch_cell(cell.x + u_grid_res.x * (cell.y + u_grid_res.y * cell.z));
-        if ((c.y & GS_SUBGRID_FLAG) != 0u) {
 #if GS_HAS_FINE
-            if (walk_subgrid(int(c.x), o, dir, inv, stp, t, t_exit, wr, t_max, exclude)) return true;
-#endif
-        } else if (test_cell(c, wr, dir, t_max, exclude)) {
-            return true;
+        // llvmpipe runs every branch for all 8 lanes and every loop body at least once, so the
+        // triangle loop has one call site: a leaf's list is one pass of the loop below, a split
+        // cell's shared list its first pass and each fine cell the next ones.
+        uvec2 list = c;
+        bool walking = false;
+        Subgrid g = Subgrid(vec3(0.0), 0, vec3(1.0), ivec3(1), uvec2(0u));
+        ivec3 f_cell = ivec3(0);
+        vec3 f_next = vec3(0.0);
+        float f_end = t_exit;
+        if ((c.y & GS_SUBGRID_FLAG) != 0u) {
+            g = fetch_subgrid(int(c.x));
+            list = g.shared_list;
+            // The fine cells tile a box inside the coarse cell: walk only where the segment
+            // crosses it, enlarged by the fine margin (a segment an ulp outside a face it shares
+            // with the coarse cell still walks the boundary cells, whose lists cover that margin).
+            float f_begin = t;
+            for (int a = 0; a < 3; ++a) {
+                precise float lo = g.origin[a] - GS_GRID_DELTA;
+                precise float hi = grid_plane(g.origin[a], g.cell_size[a], g.res[a]) + GS_GRID_DELTA;
+                precise float t0 = (lo - o[a]) * inv[a];
+                precise float t1 = (hi - o[a]) * inv[a];
+                f_begin = max(f_begin, min(t0, t1));
+                f_end = min(f_end, max(t0, t1));
+            }
+            walking = f_begin <= f_end;
+            for (int a = 0; a < 3; ++a) {
+                precise float scaled = f_begin * dir[a];
+                precise float p = o[a] + scaled;
+                precise float rel = (p - g.origin[a]) / g.cell_size[a];
+                f_cell[a] = int(clamp(floor(rel), 0.0, float(g.res[a] - 1)));
+            }
+            for (int a = 0; a < 3; ++a) {
+                precise float tn = (grid_plane(g.origin[a], g.cell_size[a], f_cell[a] + (stp[a] > 0 ? 1 : 0)) - o[a]) * inv[a];
+                f_next[a] = stp[a] == 0 ? gs_inf() : tn;
+            }
         }
+        int f_steps = walking ? g.res.x + g.res.y + g.res.z + 3 : 0;
+        for (int pass = 0;; ++pass) {
+            if (test_cell(list, wr, dir, t_max, exclude)) return true;
+            if (pass >= f_steps) break;
+            if (pass > 0) {
+                float f_exit = min(min(f_next.x, f_next.y), min(f_next.z, f_end));
+                if (f_exit >= f_end) break;
+                int a = f_next.x <= f_next.y ? (f_next.x <= f_next.z ? 0 : 2) : (f_next.y <= f_next.z ? 1 : 2);
+                f_cell[a] += stp[a];
+                if (f_cell[a] < 0 || f_cell[a] >= g.res[a]) break;
+                precise float tn = (grid_plane(g.origin[a], g.cell_size[a], f_cell[a] + (stp[a] > 0 ? 1 : 0)) - o[a]) * inv[a];
+                f_next[a] = tn;
+            }
+#ifdef GS_COUNTERS
+            ++g_cells_visited;
+#endif
+            list = fetch_cell(g.cells_begin + f_cell.x + g.res.x * (f_cell.y + g.res.y * f_cell.z));
+        }
+#else
+        if (test_cell(c, wr, dir, t_max, exclude)) return true;
+#endif
         if (t_exit >= t_end) break;
         int a = t_next.x <= t_next.y ? (t_next.x <= t_next.z ? 0 : 2) : (t_next.y <= t_next.z ? 1 : 2);
         cell[a] += stp[a];
