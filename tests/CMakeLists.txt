@@ -49,6 +49,11 @@ if(TARGET gridshadow-bench)
   add_test(NAME bench_smoke COMMAND gridshadow-bench --quick --scenes teapot --out ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke)
   set_tests_properties(bench_smoke PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache" TIMEOUT 300)
 endif()
+# The frame-time breakdown's shader cuts must still find the lines they replace.
+add_test(NAME breakdown_smoke COMMAND sh -c
+  "sh '${PROJECT_SOURCE_DIR}/tools/bench/breakdown.sh' '$<TARGET_FILE:gridshadow-render>' '${PROJECT_SOURCE_DIR}/meshes/teapot.obj' 1 --size 96x96 > breakdown.txt && grep -q '^full [0-9.]* ms' breakdown.txt && grep -q '^nofine [0-9.]* ms' breakdown.txt"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(breakdown_smoke PROPERTIES TIMEOUT 300)
 if(TARGET gridshadow-microbench)
   add_test(NAME microbench_smoke COMMAND gridshadow-microbench --benchmark_min_time=0.01)
 endif()
