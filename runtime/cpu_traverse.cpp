@@ -160,6 +160,7 @@ bool trace_shadow_ray_cpu(const GridScene& gs, const ShadowRay& ray, const Trace
     // A scene that is one cell: a plain loop, no walk.
     if (g.cells.size() == 1 && g.subgrids.empty()) {
         if (visited) visited->push_back({-1, glm::ivec3(0), 0.0f, ray.t_max});
+        if (counters) ++counters->coarse_steps;  // the one cell, as the shader counts it
         return w.test_cell(g.cells[0]);
     }
     // The walk must start where the segment enters the grid; clipping also stops it where the

@@ -29,6 +29,8 @@ struct TraceSwitches {
     bool use_fine = true;       ///< walk sub-grids (false only valid when there are none)
 };
 
+/// What a walk did, counted as traverse.glsl counts it under GS_COUNTERS: cells visited
+/// (coarse_steps + fine_steps) and triangles tested (the excluded one not counted).
 struct TraceCounters {
     int coarse_steps = 0;
     int fine_steps = 0;

@@ -26,11 +26,15 @@ struct SegmentTracer::Impl {
     GpuTimer timer;
     GLuint vao = 0;
     double ms = 0.0;
+    bool counters = false;
+    std::vector<glm::uvec2> last_counters;
 
-    Impl(const GridScene& gs, const TextureLimits& limits, const std::optional<std::filesystem::path>& dir)
-        : packed(pack_scene(gs, limits)), textures(packed), coarse(gs.grid.coarse) {
-        const std::string defines =
-            packed.defines + "#define GS_CLIP 1\n#define GS_SKIP_EMPTY 1\n#define GS_METHOD_SHADOWMAP 0\n";
+    Impl(const GridScene& gs, const TextureLimits& limits, const std::optional<std::filesystem::path>& dir,
+         bool with_counters)
+        : packed(pack_scene(gs, limits)), textures(packed), coarse(gs.grid.coarse), counters(with_counters) {
+        const std::string defines = packed.defines +
+                                    "#define GS_CLIP 1\n#define GS_SKIP_EMPTY 1\n#define GS_METHOD_SHADOWMAP 0\n" +
+                                    (counters ? "#define GS_COUNTERS 1\n" : "");
         auto load = [&](std::vector<std::string> names) {
             return load_shader_sources(shaders::embedded_file, names, dir);
         };
@@ -43,12 +47,14 @@ struct SegmentTracer::Impl {
 };
 
 SegmentTracer::SegmentTracer(const GridScene& gs, const TextureLimits& limits,
-                             const std::optional<std::filesystem::path>& shader_dir)
-    : impl_(std::make_unique<Impl>(gs, limits, shader_dir)) {}
+                             const std::optional<std::filesystem::path>& shader_dir, bool counters)
+    : impl_(std::make_unique<Impl>(gs, limits, shader_dir, counters)) {}
 
 SegmentTracer::~SegmentTracer() = default;
 
 double SegmentTracer::last_ms() const { return impl_->ms; }
+
+const std::vector<glm::uvec2>& SegmentTracer::last_counters() const { return impl_->last_counters; }
 
 std::vector<uint8_t> SegmentTracer::trace(const std::vector<ShadowRay>& rays) {
     Impl& m = *impl_;
@@ -76,7 +82,7 @@ std::vector<uint8_t> SegmentTracer::trace(const std::vector<ShadowRay>& rays) {
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, 2 * columns, rows, 0, GL_RGBA, GL_FLOAT, texels.data());
-    Framebuffer out(columns, rows, {GL_R8UI}, false);
+    Framebuffer out(columns, rows, m.counters ? std::vector<GLenum>{GL_R8UI, GL_RG32UI} : std::vector<GLenum>{GL_R8UI}, false);
     out.bind();
     m.program.use();
     m.program.set("u_segments", 0);
@@ -93,13 +99,17 @@ std::vector<uint8_t> SegmentTracer::trace(const std::vector<ShadowRay>& rays) {
     m.ms = m.timer.elapsed_ms();
     // read_color returns row 0 = top; segments were laid out with row 0 = bottom (gl_FragCoord).
     const std::vector<uint8_t> top_first = out.read_color<uint8_t>(0);
+    const std::vector<uint32_t> cost = m.counters ? out.read_color<uint32_t>(1) : std::vector<uint32_t>{};
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glDeleteTextures(1, &input);
     gl_check("tracing segments");
     std::vector<uint8_t> result(rays.size());
+    m.last_counters.assign(m.counters ? rays.size() : 0, glm::uvec2(0));
     for (std::size_t i = 0; i < rays.size(); ++i) {
         const std::size_t row = i / columns, col = i % columns;
-        result[i] = top_first[(static_cast<std::size_t>(rows) - 1 - row) * columns + col];
+        const std::size_t px = (static_cast<std::size_t>(rows) - 1 - row) * columns + col;
+        result[i] = top_first[px];
+        if (m.counters) m.last_counters[i] = glm::uvec2(cost[2 * px], cost[2 * px + 1]);
     }
     return result;
 }

@@ -7,6 +7,8 @@
 #include <optional>
 #include <vector>
 
+#include <glm/glm.hpp>
+
 #include "cpu_traverse.hpp"
 #include "grid.hpp"
 #include "texture_layout.hpp"
@@ -18,7 +20,8 @@ public:
     /// Needs a current GL context. `shader_dir`: read shaders from there instead of the
     /// embedded copies.
     SegmentTracer(const GridScene& gs, const TextureLimits& limits,
-                  const std::optional<std::filesystem::path>& shader_dir = std::nullopt);
+                  const std::optional<std::filesystem::path>& shader_dir = std::nullopt,
+                  bool counters = false);
     ~SegmentTracer();
     SegmentTracer(const SegmentTracer&) = delete;
     SegmentTracer& operator=(const SegmentTracer&) = delete;
@@ -27,6 +30,9 @@ public:
     [[nodiscard]] std::vector<uint8_t> trace(const std::vector<ShadowRay>& rays);
     /// GPU milliseconds of the last trace() (timer query).
     [[nodiscard]] double last_ms() const;
+    /// With `counters`: per segment of the last trace(), (cells visited, triangles tested) as
+    /// the shader counted them (GS_COUNTERS), in input order; empty otherwise.
+    [[nodiscard]] const std::vector<glm::uvec2>& last_counters() const;
 
 private:
     struct Impl;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <memory>
 
 #include "gl_context.hpp"
@@ -12,6 +13,7 @@
 #include "scene_textures.hpp"
 #include "segment_tracer.hpp"
 #include "shadow_renderer.hpp"
+#include "verification_scenes.hpp"
 
 namespace gridshadow {
 namespace {
@@ -85,6 +87,43 @@ TEST_F(Render, GpuTraversalEqualsCpuMirrorOnSegments) {
         EXPECT_EQ(differ, 0u);
         EXPECT_GT(blocked, rays.size() / 20);
     }
+}
+
+// The same cells and triangles, not only the same answers: the shader's loops are arranged for
+// llvmpipe's SIMD execution, the CPU mirror's are nested, and both must do the same work.
+std::size_t counter_mismatches(const PreparedScene& p, const std::vector<ShadowRay>& rays,
+                               const std::optional<std::filesystem::path>& shader_dir) {
+    SegmentTracer gpu(p.gs, query_texture_limits(), shader_dir, true);
+    (void)gpu.trace(rays);
+    const auto& got = gpu.last_counters();
+    EXPECT_EQ(got.size(), rays.size());
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < rays.size() && i < got.size(); ++i) {
+        TraceCounters c;
+        (void)trace_shadow_ray_cpu(p.gs, rays[i], {}, &c);
+        const glm::uvec2 want(static_cast<uint32_t>(c.coarse_steps + c.fine_steps), static_cast<uint32_t>(c.triangle_tests));
+        differ += got[i] != want;
+    }
+    return differ;
+}
+
+TEST_F(Render, GpuCountersEqualCpuMirror) {
+    for (const auto& [method, budget] : {std::pair{Method::twolevel, 8u}, std::pair{Method::twolevel, 32u},
+                                         std::pair{Method::uniform, 0u}, std::pair{Method::brute, 0u}}) {
+        SCOPED_TRACE(::testing::Message() << method_name(method) << " budget " << budget);
+        const PreparedScene p = prepared(kTeapot, method, budget ? std::optional<uint32_t>(budget) : std::nullopt);
+        const auto rays = test::stress_segments(p.gs, method == Method::brute ? 2000 : 20000, 23);
+        EXPECT_EQ(counter_mismatches(p, rays, std::nullopt), 0u);
+    }
+    // A fine walk that runs past the segment gives the same answers and must still be caught.
+    const PreparedScene p = prepared(kTeapot, Method::twolevel, 8u);
+    const auto rays = test::stress_segments(p.gs, 20000, 23);
+    const std::string broken = test::shader_dir_with_patch(
+        "traverse.glsl", std::string(GRIDSHADOW_SOURCE_DIR) + "/tests/broken/traverse_fine_walk_past_segment.glsl",
+        "fine_walk_past_segment");
+    const std::size_t differ = counter_mismatches(p, rays, broken);
+    std::cout << "[ broken   ] fine walk past the segment: " << differ << " of " << rays.size() << " segments' counters differ\n";
+    EXPECT_GT(differ, rays.size() / 100);
 }
 
 TEST_F(Render, ExactMethodsAndTextureLimitsAgreePixelForPixel) {
