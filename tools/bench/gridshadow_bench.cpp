@@ -149,17 +149,21 @@ nlohmann::json row_json(const RunRow& r) {
 int main(int argc, char** argv) {
     CLI::App app{"Benchmarks gridshadow against every alternative, side by side in one run."};
     bool quick = false, no_embree = false;
-    std::string out_dir = "bench-results", scenes_arg;
+    std::string out_dir = "bench-results";
+    std::vector<std::string> scenes_arg;
     Config c;
     app.add_flag("--quick", quick, "Seconds-long smoke run (small frames, few parameters)");
     app.add_option("--out", out_dir, "Directory for CSV, JSON and plots")->capture_default_str();
-    app.add_option("--scenes", scenes_arg, "Comma-separated scenes (default: all of the mode)");
+    app.add_option("--scenes", scenes_arg, "Comma-separated scenes (default: all of the mode)")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"teapot", "five_cubes", "teapot_100k", "teapot_1m", "stadium"}));
     app.add_option("--size", c.size, "Frame width and height")->capture_default_str();
     app.add_option("--repeat", c.repeat, "Timed frames per run (median)")->capture_default_str();
     app.add_flag("--no-embree", no_embree, "Skip the Embree anchor");
-    std::string methods_arg;
-    app.add_option("--methods", methods_arg,
-                   "Comma-separated subset of twolevel, density, uniform, brute, shadowmap, ablation, embree, scaling (default: all)");
+    std::vector<std::string> methods;
+    app.add_option("--methods", methods, "Comma-separated subset (default: all)")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"twolevel", "density", "uniform", "brute", "shadowmap", "ablation", "embree", "scaling"}));
     std::string summarize;
     app.add_option("--summarize", summarize, "Only write DIR/summary.md from DIR/results.json");
     CLI11_PARSE(app, argc, argv);
@@ -178,21 +182,13 @@ int main(int argc, char** argv) {
         }
         std::vector<std::string> scenes = quick ? std::vector<std::string>{"teapot", "stadium"}
                                                 : std::vector<std::string>{"teapot", "five_cubes", "teapot_100k", "teapot_1m", "stadium"};
-        if (!scenes_arg.empty()) {
-            scenes.clear();
-            std::stringstream ss(scenes_arg);
-            for (std::string s; std::getline(ss, s, ',');) scenes.push_back(s);
-        }
+        if (!scenes_arg.empty()) scenes = scenes_arg;
         const std::vector<int> budgets = quick ? std::vector<int>{8, 32} : std::vector<int>{4, 8, 16, 32, 64, 128};
         const std::vector<int> uniform = quick ? std::vector<int>{16, 64} : std::vector<int>{8, 16, 32, 64, 128, 256};
         const std::vector<int> maps = quick ? std::vector<int>{1024} : std::vector<int>{1024, 2048, 4096, 8192};
         const std::vector<float> biases = quick ? std::vector<float>{0.002f} : std::vector<float>{0.0005f, 0.002f, 0.008f};
         const auto wanted = [&](const std::string& what) {
-            if (methods_arg.empty()) return true;
-            std::stringstream ss(methods_arg);
-            for (std::string m; std::getline(ss, m, ',');)
-                if (m == what) return true;
-            return false;
+            return methods.empty() || std::find(methods.begin(), methods.end(), what) != methods.end();
         };
         // Coarse/fine densities around the defaults, at budget 32: each varied with the other kept.
         const BuildOptions defaults;
@@ -246,8 +242,10 @@ int main(int argc, char** argv) {
                     rs.shadowmap_bias = bias;
                     rows.push_back(measure(s, gs, rs, c, "shadowmap", fmt::format("{}/{}", m, bias), 0.0));
                 }
+            if (!wanted("ablation") && !need_reference) continue;
             // Ablation: each skip switched off in turn, twolevel at budget 32.
-            const GridScene gs32 = grid_for(s, Method::twolevel, 32, &build_s);
+            double build32_s = 0;
+            const GridScene gs32 = grid_for(s, Method::twolevel, 32, &build32_s);
             for (int k = 0; k < 5 && wanted("ablation"); ++k) {
                 RenderSettings rs = settings_for(s, Method::twolevel, c.size);
                 const char* what[] = {"all skips on", "no clip", "no empty-cell skip", "no facing-away skip", "no specialized variant"};
@@ -257,7 +255,7 @@ int main(int argc, char** argv) {
                 if (k == 4) rs.specialize_variant = false;
                 Config ac = c;
                 ac.check = false;
-                ablation.push_back(measure(s, gs32, rs, ac, "twolevel", what[k], build_s));
+                ablation.push_back(measure(s, gs32, rs, ac, "twolevel", what[k], build32_s));
             }
             if (need_reference) {
                 const RenderSettings rs = settings_for(s, Method::twolevel, c.size);
@@ -272,8 +270,7 @@ int main(int argc, char** argv) {
                 }
                 std::size_t differ = 0;
                 for (std::size_t i = 0; i < rays.size(); ++i) differ += ours[i] != e.blocked[i];
-                double our_build = 0;
-                (void)grid_for(s, Method::twolevel, 32, &our_build);
+                const double our_build = build32_s;
                 const double ours_rps = rays.size() / (median(ms) * 1e-3), embree_rps = rays.size() / e.trace_seconds;
                 embree_rows.push_back({{"scene", name}, {"rays", rays.size()}, {"gridshadow_rays_per_s", ours_rps},
                                        {"embree_rays_per_s", embree_rps}, {"ratio", ours_rps / embree_rps},
