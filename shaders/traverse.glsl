@@ -29,6 +29,40 @@ float grid_plane(float origin, float size, int k) {
     return p;
 }
 
+// One level of the walk (the coarse grid or a sub-grid) as the DDA sees it.
+struct Level {
+    vec3 origin;
+    vec3 cell_size;
+    ivec3 res;
+};
+
+// t where the ray leaves cell index k of axis a through the plane it moves towards.
+float exit_t(Level l, int a, int k, vec3 o, vec3 inv, ivec3 stp) {
+    precise float t = (grid_plane(l.origin[a], l.cell_size[a], k + (stp[a] > 0 ? 1 : 0)) - o[a]) * inv[a];
+    return t;
+}
+
+// The cell holding o + t * dir, clamped into the level as a float (int() of a float outside
+// int's range is undefined), and its exit t per axis.
+void locate(Level l, vec3 o, vec3 dir, vec3 inv, ivec3 stp, float t, out ivec3 cell, out vec3 t_next) {
+    for (int a = 0; a < 3; ++a) {
+        precise float scaled = t * dir[a];
+        precise float p = o[a] + scaled;
+        precise float rel = (p - l.origin[a]) / l.cell_size[a];
+        cell[a] = int(clamp(floor(rel), 0.0, float(l.res[a] - 1)));
+    }
+    for (int a = 0; a < 3; ++a) t_next[a] = stp[a] == 0 ? gs_inf() : exit_t(l, a, cell[a], o, inv, stp);
+}
+
+// One DDA step to the neighbour through the nearest exit plane; false when that leaves the level.
+bool step_cell(Level l, vec3 o, vec3 inv, ivec3 stp, inout ivec3 cell, inout vec3 t_next) {
+    int a = t_next.x <= t_next.y ? (t_next.x <= t_next.z ? 0 : 2) : (t_next.y <= t_next.z ? 1 : 2);
+    cell[a] += stp[a];
+    if (cell[a] < 0 || cell[a] >= l.res[a]) return false;
+    t_next[a] = exit_t(l, a, cell[a], o, inv, stp);
+    return true;
+}
+
 bool test_cell(uvec2 cell, WatertightRay wr, vec3 dir, float t_max, int exclude) {
 #if GS_SKIP_EMPTY
     if (cell.y == 0u) return false;
@@ -74,18 +108,10 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
     if (t_enter > t_box_exit) return false;
     t_end = t_box_exit;
 #endif
+    Level coarse = Level(u_grid_origin, u_grid_cell_size, u_grid_res);
     ivec3 cell;
     vec3 t_next;
-    for (int a = 0; a < 3; ++a) {
-        precise float scaled = t_enter * dir[a];
-        precise float p = o[a] + scaled;
-        precise float rel = (p - u_grid_origin[a]) / u_grid_cell_size[a];
-        cell[a] = int(clamp(floor(rel), 0.0, float(u_grid_res[a] - 1)));
-    }
-    for (int a = 0; a < 3; ++a) {
-        precise float tn = (grid_plane(u_grid_origin[a], u_grid_cell_size[a], cell[a] + (stp[a] > 0 ? 1 : 0)) - o[a]) * inv[a];
-        t_next[a] = stp[a] == 0 ? gs_inf() : tn;
-    }
+    locate(coarse, o, dir, inv, stp, t_enter, cell, t_next);
     float t = t_enter;
     int max_steps = u_grid_res.x + u_grid_res.y + u_grid_res.z + 3;
     for (int i = 0; i < max_steps; ++i) {
@@ -120,17 +146,9 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
                 f_end = min(f_end, max(t0, t1));
             }
             walking = f_begin <= f_end;
-            for (int a = 0; a < 3; ++a) {
-                precise float scaled = f_begin * dir[a];
-                precise float p = o[a] + scaled;
-                precise float rel = (p - g.origin[a]) / g.cell_size[a];
-                f_cell[a] = int(clamp(floor(rel), 0.0, float(g.res[a] - 1)));
-            }
-            for (int a = 0; a < 3; ++a) {
-                precise float tn = (grid_plane(g.origin[a], g.cell_size[a], f_cell[a] + (stp[a] > 0 ? 1 : 0)) - o[a]) * inv[a];
-                f_next[a] = stp[a] == 0 ? gs_inf() : tn;
-            }
+            locate(Level(g.origin, g.cell_size, g.res), o, dir, inv, stp, f_begin, f_cell, f_next);
         }
+        Level fine = Level(g.origin, g.cell_size, g.res);
         int f_steps = walking ? g.res.x + g.res.y + g.res.z + 3 : 0;
         for (int pass = 0;; ++pass) {
             if (test_cell(list, wr, dir, t_max, exclude)) return true;
@@ -138,11 +156,7 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
             if (pass > 0) {
                 float f_exit = min(min(f_next.x, f_next.y), min(f_next.z, f_end));
                 if (f_exit >= f_end) break;
-                int a = f_next.x <= f_next.y ? (f_next.x <= f_next.z ? 0 : 2) : (f_next.y <= f_next.z ? 1 : 2);
-                f_cell[a] += stp[a];
-                if (f_cell[a] < 0 || f_cell[a] >= g.res[a]) break;
-                precise float tn = (grid_plane(g.origin[a], g.cell_size[a], f_cell[a] + (stp[a] > 0 ? 1 : 0)) - o[a]) * inv[a];
-                f_next[a] = tn;
+                if (!step_cell(fine, o, inv, stp, f_cell, f_next)) break;
             }
 #ifdef GS_COUNTERS
             ++g_cells_visited;
@@ -153,12 +167,8 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
         if (test_cell(c, wr, dir, t_max, exclude)) return true;
 #endif
         if (t_exit >= t_end) break;
-        int a = t_next.x <= t_next.y ? (t_next.x <= t_next.z ? 0 : 2) : (t_next.y <= t_next.z ? 1 : 2);
-        cell[a] += stp[a];
-        if (cell[a] < 0 || cell[a] >= u_grid_res[a]) break;
+        if (!step_cell(coarse, o, inv, stp, cell, t_next)) break;
         t = t_exit;
-        precise float tn = (grid_plane(u_grid_origin[a], u_grid_cell_size[a], cell[a] + (stp[a] > 0 ? 1 : 0)) - o[a]) * inv[a];
-        t_next[a] = tn;
     }
     return false;
 #endif
