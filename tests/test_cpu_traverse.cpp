@@ -1,5 +1,6 @@
 // The CPU mirror of the shader traversal: the grid walk finds exactly what testing every caster
 // finds (so it never skips a cell that matters), and the cells it visits cover the segment.
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -168,6 +169,38 @@ TEST(CpuTraverse, SkipSwitchesDoNotChangeAnswers) {
             ASSERT_EQ(trace_shadow_ray_cpu(gs, rays[i], sw), ref) << "segment " << i << " mask " << mask;
         }
     }
+}
+
+// The coverage check bites: a fine walk that skips one cell of the segment leaves a gap.
+TEST(CpuTraverse, CoverageCheckCatchesASkippedFineCell) {
+    BuildOptions opt;
+    opt.budget = 8;
+    const GridScene gs = teapot_grid(opt);
+    const auto rays = test::stress_segments(gs, 4000, 5);
+    int caught = 0, tried = 0;
+    for (std::size_t i = 0; i < rays.size() && tried < 20; ++i) {
+        std::vector<VisitedCell> v;
+        if (trace_shadow_ray_cpu(gs, rays[i], {}, nullptr, &v)) continue;
+        // The second of three fine pieces in a row that each advance t: dropping it opens a gap.
+        std::size_t k = 1;
+        while (k + 1 < v.size() && !(v[k - 1].subgrid >= 0 && v[k].subgrid == v[k - 1].subgrid &&
+                                     v[k + 1].subgrid == v[k].subgrid && v[k - 1].t_exit > v[k - 1].t_enter &&
+                                     v[k].t_exit > v[k].t_enter))
+            ++k;
+        if (k + 1 >= v.size()) continue;
+        v.erase(v.begin() + static_cast<std::ptrdiff_t>(k));
+        ++tried;
+        ::testing::TestPartResultArray failures;
+        {
+            ::testing::ScopedFakeTestPartResultReporter reporter(
+                ::testing::ScopedFakeTestPartResultReporter::INTERCEPT_ONLY_CURRENT_THREAD, &failures);
+            expect_covering(gs, rays[i], v, i);
+        }
+        for (int f = 0; f < failures.size(); ++f)
+            caught += std::string(failures.GetTestPartResult(f).message()).find("gap before fine piece") != std::string::npos;
+    }
+    EXPECT_EQ(tried, 20);
+    EXPECT_EQ(caught, tried);
 }
 
 // The walk is what makes it correct: a walk that stops one cell early must be caught.
