@@ -4,6 +4,7 @@
 
 #include <bit>
 #include <optional>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -17,6 +18,22 @@
 #include "shader_program.hpp"
 
 namespace gridshadow {
+
+namespace {
+// llvmpipe shades 8 pixels at once: a 4x2 half of a 4x4 block. Segments come in frame order
+// (neighbours on screen are neighbours in the list), so 16 consecutive segments fill one 4x4
+// block and every SIMD group holds rays from neighbouring pixels, as in the frame pass; a plain
+// row-major layout would pair each ray with one a whole texture row later. segments.frag's
+// segment_index() is the inverse.
+constexpr int kBlock = 4;
+
+glm::ivec2 segment_pixel(std::size_t i, int columns) {
+    const std::size_t per_block = kBlock * kBlock, blocks_per_row = static_cast<std::size_t>(columns / kBlock);
+    const std::size_t block = i / per_block, j = i % per_block;
+    return {static_cast<int>((block % blocks_per_row) * kBlock + j % kBlock),
+            static_cast<int>((block / blocks_per_row) * kBlock + j / kBlock)};
+}
+}  // namespace
 
 struct SegmentTracer::Impl {
     PackedScene packed;
@@ -34,6 +51,7 @@ struct SegmentTracer::Impl {
         : packed(pack_scene(gs, limits)), textures(packed), coarse(gs.grid.coarse), counters(with_counters) {
         const std::string defines = packed.defines +
                                     "#define GS_CLIP 1\n#define GS_SKIP_EMPTY 1\n#define GS_METHOD_SHADOWMAP 0\n" +
+                                    fmt::format("#define GS_SEGMENT_BLOCK {}\n", kBlock) +
                                     (counters ? "#define GS_COUNTERS 1\n" : "");
         auto load = [&](std::vector<std::string> names) {
             return load_shader_sources(shaders::embedded_file, names, dir);
@@ -60,8 +78,15 @@ std::vector<uint8_t> SegmentTracer::trace(const std::vector<ShadowRay>& rays) {
     Impl& m = *impl_;
     if (rays.empty()) return {};
     const int columns = 1024;
-    const int rows = static_cast<int>((rays.size() + columns - 1) / columns);
-    std::vector<float> texels(static_cast<std::size_t>(rows) * columns * 8, 0.0f);
+    const std::size_t per_row_of_blocks = static_cast<std::size_t>(columns) * kBlock;
+    const int rows = static_cast<int>((rays.size() + per_row_of_blocks - 1) / per_row_of_blocks) * kBlock;
+    GLint max_texels = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &max_texels);
+    if (2 * rays.size() > static_cast<std::size_t>(max_texels))
+        throw std::runtime_error(fmt::format("tracing segments: {} segments exceed the texture buffer limit of {} texels",
+                                             rays.size(), max_texels));
+    // Segment i: texels 2i (origin, exclude id as int bits) and 2i + 1 (direction, t_max).
+    std::vector<float> texels(rays.size() * 8);
     for (std::size_t i = 0; i < rays.size(); ++i) {
         const ShadowRay& r = rays[i];
         float* t = &texels[i * 8];
@@ -74,14 +99,15 @@ std::vector<uint8_t> SegmentTracer::trace(const std::vector<ShadowRay>& rays) {
         t[6] = r.dir.z;
         t[7] = r.t_max;
     }
-    GLuint input = 0;
+    // A texture buffer: the cheapest fetch on llvmpipe (DESIGN §8), so the pass times the walk.
+    GLuint buffer = 0, input = 0;
+    glGenBuffers(1, &buffer);
+    glBindBuffer(GL_TEXTURE_BUFFER, buffer);
+    glBufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(texels.size() * sizeof(float)), texels.data(), GL_STATIC_DRAW);
     glGenTextures(1, &input);
     glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, input);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, 2 * columns, rows, 0, GL_RGBA, GL_FLOAT, texels.data());
+    glBindTexture(GL_TEXTURE_BUFFER, input);
+    glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, buffer);
     Framebuffer out(columns, rows, m.counters ? std::vector<GLenum>{GL_R8UI, GL_RG32UI} : std::vector<GLenum>{GL_R8UI}, false);
     out.bind();
     m.program.use();
@@ -102,12 +128,13 @@ std::vector<uint8_t> SegmentTracer::trace(const std::vector<ShadowRay>& rays) {
     const std::vector<uint32_t> cost = m.counters ? out.read_color<uint32_t>(1) : std::vector<uint32_t>{};
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glDeleteTextures(1, &input);
+    glDeleteBuffers(1, &buffer);
     gl_check("tracing segments");
     std::vector<uint8_t> result(rays.size());
     m.last_counters.assign(m.counters ? rays.size() : 0, glm::uvec2(0));
     for (std::size_t i = 0; i < rays.size(); ++i) {
-        const std::size_t row = i / columns, col = i % columns;
-        const std::size_t px = (static_cast<std::size_t>(rows) - 1 - row) * columns + col;
+        const glm::ivec2 p = segment_pixel(i, columns);
+        const std::size_t px = (static_cast<std::size_t>(rows) - 1 - p.y) * columns + p.x;
         result[i] = top_first[px];
         if (m.counters) m.last_counters[i] = glm::uvec2(cost[2 * px], cost[2 * px + 1]);
     }

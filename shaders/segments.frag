@@ -1,7 +1,9 @@
-// segments.frag: traces arbitrary segments for tests and benchmarks. Pixel i (row-major) reads
-// segment i as two RGBA32F texels (origin.xyz, exclude id as float bits in w; dir.xyz, t_max)
-// and writes 1 if blocked, 0 if not (and, with GS_COUNTERS, what the walk did).
-uniform sampler2D u_segments;  // width 2 * columns, one segment per pixel pair
+// segments.frag: traces arbitrary segments for tests and benchmarks. Segment i is texels 2i
+// (origin.xyz, exclude id as int bits in w) and 2i + 1 (dir.xyz, t_max) of u_segments; its
+// answer goes to the pixel that segment_pixel() in runtime/segment_tracer.cpp gives it (runs of
+// 16 in 4x4 blocks, so one SIMD group holds neighbouring rays): 1 if blocked, 0 if not (and,
+// with GS_COUNTERS, what the walk did).
+uniform samplerBuffer u_segments;
 uniform int u_columns;
 uniform int u_count;
 layout(location = 0) out uint o_blocked;
@@ -10,11 +12,12 @@ layout(location = 1) out uvec2 o_cost;  // cells visited, triangles tested
 #endif
 void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
-    int i = px.y * u_columns + px.x;
+    int block = (px.y / GS_SEGMENT_BLOCK) * (u_columns / GS_SEGMENT_BLOCK) + px.x / GS_SEGMENT_BLOCK;
+    int i = block * GS_SEGMENT_BLOCK * GS_SEGMENT_BLOCK + (px.y % GS_SEGMENT_BLOCK) * GS_SEGMENT_BLOCK + px.x % GS_SEGMENT_BLOCK;
     o_blocked = 255u;
     if (i < u_count) {
-        vec4 a = texelFetch(u_segments, ivec2(2 * px.x, px.y), 0);
-        vec4 b = texelFetch(u_segments, ivec2(2 * px.x + 1, px.y), 0);
+        vec4 a = texelFetch(u_segments, 2 * i);
+        vec4 b = texelFetch(u_segments, 2 * i + 1);
         o_blocked = trace_shadow_ray(a.xyz, b.xyz, b.w, floatBitsToInt(a.w)) ? 1u : 0u;
     }
 #ifdef GS_COUNTERS

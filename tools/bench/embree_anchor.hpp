@@ -3,6 +3,7 @@
 // time on the same triangles (benchmark-only dependency).
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "cpu_traverse.hpp"
@@ -10,14 +11,25 @@
 
 namespace gridshadow::bench {
 
-struct EmbreeResult {
-    double build_seconds = 0.0;
-    double trace_seconds = 0.0;
-    std::vector<uint8_t> blocked;  ///< per ray
-};
+/// Embree's BVH over a scene's casters. Own-triangle exclusion uses a per-ray filter on the
+/// primitive id, like the shader's exclusion by triangle id.
+class EmbreeAnchor {
+public:
+    explicit EmbreeAnchor(const SceneGeometry& scene);
+    ~EmbreeAnchor();
+    EmbreeAnchor(const EmbreeAnchor&) = delete;
+    EmbreeAnchor& operator=(const EmbreeAnchor&) = delete;
 
-/// Builds Embree's BVH over the casters and traces `rays` (all threads), `repeat` times; the
-/// fastest trace is reported. Own-triangle exclusion uses a per-ray filter on the geometry id.
-[[nodiscard]] EmbreeResult embree_trace(const SceneGeometry& scene, const std::vector<ShadowRay>& rays, int repeat);
+    /// Seconds the BVH build (scene commit included) took.
+    [[nodiscard]] double build_seconds() const;
+    /// Traces `rays` with rtcOccluded1 on all threads (TBB); 1 per blocked ray, in input order.
+    [[nodiscard]] std::vector<uint8_t> trace(const std::vector<ShadowRay>& rays);
+    /// Wall-clock seconds of the last trace().
+    [[nodiscard]] double last_seconds() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace gridshadow::bench

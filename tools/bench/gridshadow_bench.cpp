@@ -6,8 +6,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -28,10 +30,13 @@ using namespace gridshadow::bench;
 
 namespace {
 
+constexpr int kEmbreeRounds = 7;  // timed traces per side in the Embree comparison (median)
+
 struct Config {
     int size = 1024;
     int repeat = 5;
     bool check = true;
+    std::optional<std::filesystem::path> shader_dir;  // shader variants for A/B experiments
 };
 
 struct RunRow {
@@ -66,9 +71,10 @@ GridScene grid_for(const BenchScene& s, Method m, int param, double* build_s, Bu
     return gs;
 }
 
-RenderSettings settings_for(const BenchScene& s, Method m, int size) {
+RenderSettings settings_for(const BenchScene& s, Method m, const Config& c) {
     RenderSettings rs;
-    rs.width = rs.height = size;
+    rs.width = rs.height = c.size;
+    rs.shader_dir = c.shader_dir;
     rs.method = m;
     rs.camera = frame_camera(s.focus, 1.0f);
     rs.light = default_light(s.focus);
@@ -164,6 +170,9 @@ int main(int argc, char** argv) {
     app.add_option("--methods", methods, "Comma-separated subset (default: all)")
         ->delimiter(',')
         ->check(CLI::IsMember({"twolevel", "density", "uniform", "brute", "shadowmap", "ablation", "embree", "scaling"}));
+    std::string shader_dir;
+    app.add_option("--shader-dir", shader_dir, "Read the shaders from DIR instead of the embedded copies (A/B experiments)")
+        ->check(CLI::ExistingDirectory);
     std::string summarize;
     app.add_option("--summarize", summarize, "Only write DIR/summary.md from DIR/results.json");
     CLI11_PARSE(app, argc, argv);
@@ -176,6 +185,7 @@ int main(int argc, char** argv) {
             return 0;
         }
         const std::string src = GRIDSHADOW_SOURCE_DIR;
+        if (!shader_dir.empty()) c.shader_dir = shader_dir;
         if (quick) {
             c.size = std::min(c.size, 128);
             c.repeat = std::min(c.repeat, 2);
@@ -209,7 +219,7 @@ int main(int argc, char** argv) {
             for (int b : budgets) {
                 if (!wanted("twolevel") && !(b == 32 && need_reference)) continue;
                 const GridScene gs = grid_for(s, Method::twolevel, b, &build_s);
-                rows.push_back(measure(s, gs, settings_for(s, Method::twolevel, c.size), c, "twolevel", std::to_string(b),
+                rows.push_back(measure(s, gs, settings_for(s, Method::twolevel, c), c, "twolevel", std::to_string(b),
                                        build_s, b == 32 ? &reference_frame : nullptr));
             }
             for (const auto& [cd, fd] : densities) {
@@ -220,24 +230,24 @@ int main(int argc, char** argv) {
                 const GridScene gs = grid_for(s, Method::twolevel, 32, &build_s, opt);
                 // "32 c=1/64 f=1": budget, coarse cells per triangle (as 1/k), fine cells per triangle.
                 const std::string param = fmt::format("32 c=1/{:g} f={:g}", 1.0 / cd, fd);
-                rows.push_back(measure(s, gs, settings_for(s, Method::twolevel, c.size), c, "twolevel", param, build_s));
+                rows.push_back(measure(s, gs, settings_for(s, Method::twolevel, c), c, "twolevel", param, build_s));
             }
             for (int u : uniform) {
                 if (!wanted("uniform")) break;
                 const GridScene gs = grid_for(s, Method::uniform, u, &build_s);
-                rows.push_back(measure(s, gs, settings_for(s, Method::uniform, c.size), c, "uniform", std::to_string(u), build_s));
+                rows.push_back(measure(s, gs, settings_for(s, Method::uniform, c), c, "uniform", std::to_string(u), build_s));
             }
             if (wanted("brute") && s.geometry.triangles.size() <= 10000) {  // brute force only where it finishes
                 const GridScene gs = grid_for(s, Method::brute, 0, &build_s);
                 Config bc = c;
                 bc.repeat = 1;
-                rows.push_back(measure(s, gs, settings_for(s, Method::brute, c.size), bc, "brute", "", build_s));
+                rows.push_back(measure(s, gs, settings_for(s, Method::brute, c), bc, "brute", "", build_s));
             }
             for (int m : maps)
                 for (float bias : biases) {
                     if (!wanted("shadowmap")) break;
                     const GridScene gs = grid_for(s, Method::shadowmap, 0, &build_s);
-                    RenderSettings rs = settings_for(s, Method::shadowmap, c.size);
+                    RenderSettings rs = settings_for(s, Method::shadowmap, c);
                     rs.shadowmap_size = m;
                     rs.shadowmap_bias = bias;
                     rows.push_back(measure(s, gs, rs, c, "shadowmap", fmt::format("{}/{}", m, bias), 0.0));
@@ -247,7 +257,7 @@ int main(int argc, char** argv) {
             double build32_s = 0;
             const GridScene gs32 = grid_for(s, Method::twolevel, 32, &build32_s);
             for (int k = 0; k < 5 && wanted("ablation"); ++k) {
-                RenderSettings rs = settings_for(s, Method::twolevel, c.size);
+                RenderSettings rs = settings_for(s, Method::twolevel, c);
                 const char* what[] = {"all skips on", "no clip", "no empty-cell skip", "no facing-away skip", "no specialized variant"};
                 if (k == 1) rs.clip_to_grid = false;
                 if (k == 2) rs.skip_empty_cells = false;
@@ -258,24 +268,29 @@ int main(int argc, char** argv) {
                 ablation.push_back(measure(s, gs32, rs, ac, "twolevel", what[k], build32_s));
             }
             if (need_reference) {
-                const RenderSettings rs = settings_for(s, Method::twolevel, c.size);
+                const RenderSettings rs = settings_for(s, Method::twolevel, c);
                 const auto rays = frame_rays(reference_frame, s.geometry, rs);
-                const EmbreeResult e = embree_trace(s.geometry, rays, 3);
-                SegmentTracer gpu(gs32, query_texture_limits());
-                std::vector<double> ms;
-                std::vector<uint8_t> ours;
-                for (int i = 0; i < 4; ++i) {
+                EmbreeAnchor embree(s.geometry);
+                SegmentTracer gpu(gs32, query_texture_limits(), c.shader_dir);
+                // Interleaved after one warm-up trace each, so both see the same machine load;
+                // the same statistic (median) on both sides.
+                std::vector<double> ours_ms, embree_ms;
+                std::vector<uint8_t> ours, theirs;
+                for (int i = 0; i <= kEmbreeRounds; ++i) {
                     ours = gpu.trace(rays);
-                    if (i) ms.push_back(gpu.last_ms());
+                    theirs = embree.trace(rays);
+                    if (i == 0) continue;
+                    ours_ms.push_back(gpu.last_ms());
+                    embree_ms.push_back(embree.last_seconds() * 1e3);
                 }
                 std::size_t differ = 0;
-                for (std::size_t i = 0; i < rays.size(); ++i) differ += ours[i] != e.blocked[i];
+                for (std::size_t i = 0; i < rays.size(); ++i) differ += ours[i] != theirs[i];
                 const double our_build = build32_s;
-                const double ours_rps = rays.size() / (median(ms) * 1e-3), embree_rps = rays.size() / e.trace_seconds;
+                const double ours_rps = rays.size() / (median(ours_ms) * 1e-3), embree_rps = rays.size() / (median(embree_ms) * 1e-3);
                 embree_rows.push_back({{"scene", name}, {"rays", rays.size()}, {"gridshadow_rays_per_s", ours_rps},
                                        {"embree_rays_per_s", embree_rps}, {"ratio", ours_rps / embree_rps},
                                        {"answers_differ", differ}, {"gridshadow_build_s", our_build},
-                                       {"embree_build_s", e.build_seconds}, {"build_ratio", our_build / e.build_seconds}});
+                                       {"embree_build_s", embree.build_seconds()}, {"build_ratio", our_build / embree.build_seconds()}});
                 std::cerr << embree_rows.back().dump() << "\n";
             }
         }
