@@ -123,7 +123,7 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
 #if GS_HAS_FINE
         // llvmpipe runs every branch for all 8 lanes and every loop body at least once, so the
         // triangle loop has one call site: a leaf's list is one pass of the loop below, a split
-        // cell's shared list its first pass and each fine cell the next ones.
+        // cell's shared list its first pass and each fine cell with triangles the next ones.
         uvec2 list = c;
         bool walking = false;
         Subgrid g = Subgrid(vec3(0.0), 0, vec3(1.0), ivec3(1), uvec2(0u));
@@ -149,19 +149,34 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
             locate(Level(g.origin, g.cell_size, g.res), o, dir, inv, stp, f_begin, f_cell, f_next);
         }
         Level fine = Level(g.origin, g.cell_size, g.res);
-        int f_steps = walking ? g.res.x + g.res.y + g.res.z + 3 : 0;
-        for (int pass = 0;; ++pass) {
+        // Fine cells this coarse cell may still enter (each pass but the last uses one up, so the
+        // loop is bounded); the first is located, the others stepped to.
+        int f_left = walking ? g.res.x + g.res.y + g.res.z + 3 : 0;
+        bool f_located = true;
+        for (;;) {
             if (test_cell(list, wr, dir, t_max, exclude)) return true;
-            if (pass >= f_steps) break;
-            if (pass > 0) {
-                float f_exit = min(min(f_next.x, f_next.y), min(f_next.z, f_end));
-                if (f_exit >= f_end) break;
-                if (!step_cell(fine, o, inv, stp, f_cell, f_next)) break;
-            }
+            // The next fine cell with triangles; an empty one costs a step and a record fetch.
+            bool more = false;
+            while (f_left > 0) {
+                if (!f_located) {
+                    float f_exit = min(min(f_next.x, f_next.y), min(f_next.z, f_end));
+                    if (f_exit >= f_end) break;
+                    if (!step_cell(fine, o, inv, stp, f_cell, f_next)) break;
+                }
+                f_located = false;
+                --f_left;
 #ifdef GS_COUNTERS
-            ++g_cells_visited;
+                ++g_cells_visited;
 #endif
-            list = fetch_cell(g.cells_begin + f_cell.x + g.res.x * (f_cell.y + g.res.y * f_cell.z));
+                list = fetch_cell(g.cells_begin + f_cell.x + g.res.x * (f_cell.y + g.res.y * f_cell.z));
+#if GS_SKIP_EMPTY
+                if (list.y != 0u) { more = true; break; }
+#else
+                more = true;
+                break;
+#endif
+            }
+            if (!more) break;
         }
 #else
         if (test_cell(c, wr, dir, t_max, exclude)) return true;

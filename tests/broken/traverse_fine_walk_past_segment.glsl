@@ -2,4 +2,4 @@
 // not stop where the segment leaves the coarse cell and walks on to the sub-grid's edge. Every
 // answer is still right (triangles are tested on the whole segment); only the work counters
 // can tell, which is what GpuCountersEqualCpuMirror must catch.
-//-                 if (f_exit >= f_end) break;
+//-                     if (f_exit >= f_end) break;
