@@ -166,6 +166,8 @@ int main(int argc, char** argv) {
     app.add_option("--size", c.size, "Frame width and height")->capture_default_str();
     app.add_option("--repeat", c.repeat, "Timed frames per run (median)")->capture_default_str();
     app.add_flag("--no-embree", no_embree, "Skip the Embree anchor");
+    bool no_check = false;
+    app.add_flag("--no-check", no_check, "Timing only: skip the error check against the exact reference (shader experiments)");
     std::vector<std::string> methods;
     app.add_option("--methods", methods, "Comma-separated subset (default: all)")
         ->delimiter(',')
@@ -186,6 +188,7 @@ int main(int argc, char** argv) {
         }
         const std::string src = GRIDSHADOW_SOURCE_DIR;
         if (!shader_dir.empty()) c.shader_dir = shader_dir;
+        c.check = !no_check;
         if (quick) {
             c.size = std::min(c.size, 128);
             c.repeat = std::min(c.repeat, 2);
@@ -285,11 +288,20 @@ int main(int argc, char** argv) {
                 }
                 std::size_t differ = 0;
                 for (std::size_t i = 0; i < rays.size(); ++i) differ += ours[i] != theirs[i];
+                // The work behind the figure: one more trace with the shader's counters compiled in.
+                SegmentTracer counting(gs32, query_texture_limits(), c.shader_dir, true);
+                (void)counting.trace(rays);
+                double cells = 0, tests = 0;
+                for (const glm::uvec2& k : counting.last_counters()) {
+                    cells += k.x;
+                    tests += k.y;
+                }
                 const double our_build = build32_s;
                 const double ours_rps = rays.size() / (median(ours_ms) * 1e-3), embree_rps = rays.size() / (median(embree_ms) * 1e-3);
                 embree_rows.push_back({{"scene", name}, {"rays", rays.size()}, {"gridshadow_rays_per_s", ours_rps},
                                        {"embree_rays_per_s", embree_rps}, {"ratio", ours_rps / embree_rps},
-                                       {"answers_differ", differ}, {"gridshadow_build_s", our_build},
+                                       {"answers_differ", differ}, {"cells_per_ray", cells / rays.size()},
+                                       {"tests_per_ray", tests / rays.size()}, {"gridshadow_build_s", our_build},
                                        {"embree_build_s", embree.build_seconds()}, {"build_ratio", our_build / embree.build_seconds()}});
                 std::cerr << embree_rows.back().dump() << "\n";
             }
