@@ -120,6 +120,22 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
 #endif
         float t_exit = min(min(t_next.x, t_next.y), min(t_next.z, t_end));
         uvec2 c = fetch_cell(cell.x + u_grid_res.x * (cell.y + u_grid_res.y * cell.z));
+#if GS_SKIP_EMPTY && !GS_HAS_FINE
+        // Without sub-grids the triangle loop is the whole body: empty cells are passed in a loop
+        // of their own, a DDA step and a record fetch each (llvmpipe runs a loop body at least
+        // once, so an empty cell would otherwise cost a masked triangle fetch and test).
+        while (c.y == 0u) {
+            if (t_exit >= t_end || i + 1 >= max_steps) return false;
+            if (!step_cell(coarse, o, inv, stp, cell, t_next)) return false;
+            ++i;
+            t = t_exit;
+            t_exit = min(min(t_next.x, t_next.y), min(t_next.z, t_end));
+#ifdef GS_COUNTERS
+            ++g_cells_visited;
+#endif
+            c = fetch_cell(cell.x + u_grid_res.x * (cell.y + u_grid_res.y * cell.z));
+        }
+#endif
 #if GS_HAS_FINE
         // llvmpipe runs every branch for all 8 lanes and every loop body at least once, so the
         // triangle loop has one call site: a leaf's list is one pass of the loop below, a split
