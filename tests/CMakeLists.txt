@@ -48,6 +48,11 @@ add_subdirectory(viewer)
 if(TARGET gridshadow-bench)
   add_test(NAME bench_smoke COMMAND gridshadow-bench --quick --scenes teapot --out ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke)
   set_tests_properties(bench_smoke PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache" TIMEOUT 300)
+  # The segment-pass breakdown (breakdown.sh driving gridshadow-bench) still parses its timings.
+  add_test(NAME breakdown_segments_smoke COMMAND sh -c
+    "sh '${PROJECT_SOURCE_DIR}/tools/bench/breakdown.sh' '$<TARGET_FILE:gridshadow-bench>' teapot 1 --size 96 --repeat 1 > breakdown_segments.txt && grep -q '^full [0-9.]* ms' breakdown_segments.txt && grep -q '^walk [0-9.]* ms' breakdown_segments.txt"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(breakdown_segments_smoke PROPERTIES TIMEOUT 300)
 endif()
 # The frame-time breakdown's shader cuts must still find the lines they replace.
 add_test(NAME breakdown_smoke COMMAND sh -c

@@ -15,6 +15,10 @@
 #
 # usage: tools/bench/breakdown.sh RENDER INPUT ROUNDS [gridshadow-render options...]
 # e.g.   tools/bench/breakdown.sh build/tools/gridshadow-render meshes/teapot.obj 5 --method twolevel --budget 32
+# With gridshadow-bench in place of RENDER, INPUT is a bench scene and the times are its GPU
+# segment pass on the Embree comparison's rays (budget 32), where `fixed` is reading the segment
+# and writing the answer; extra options go to gridshadow-bench:
+#        tools/bench/breakdown.sh build/tools/bench/gridshadow-bench teapot_1m 3
 set -eu
 render=$1 input=$2 rounds=$3
 shift 3
@@ -42,8 +46,19 @@ mkdir -p "$work/full" && cp "$src"/* "$work/full/"
 export MESA_SHADER_CACHE_DIR="$work/cache"
 for r in $(seq "$rounds"); do
     for v in fixed skipped walk nofine full; do
-        ms=$("$render" "$input" -o "$work/x.png" --repeat 5 --json --shader-dir "$work/$v" "$@" |
-             grep -o '"frame_ms": *[0-9.]*' | grep -o '[0-9.]*$')
+        case $(basename "$render") in
+        gridshadow-bench*)
+            line=$("$render" --scenes "$input" --methods embree --no-check --out "$work/bench" --shader-dir "$work/$v" "$@" 2>&1 >/dev/null |
+                   grep '"gridshadow_rays_per_s"' | tail -n 1)
+            rays=$(echo "$line" | grep -o '"rays": *[0-9]*' | grep -o '[0-9]*$' || true)
+            rps=$(echo "$line" | grep -o '"gridshadow_rays_per_s": *[-0-9.eE+]*' | sed 's/.*: *//' || true)
+            [ -n "$rays" ] && [ -n "$rps" ] || { echo "error: $render gave no segment-pass timing ($v)" >&2; exit 1; }
+            ms=$(awk -v n="$rays" -v r="$rps" 'BEGIN { printf "%.3f", n / r * 1000 }') ;;
+        *)
+            ms=$("$render" "$input" -o "$work/x.png" --repeat 5 --json --shader-dir "$work/$v" "$@" |
+                 grep -o '"frame_ms": *[0-9.]*' | grep -o '[0-9.]*$') ;;
+        esac
+        [ -n "$ms" ] || { echo "error: $render gave no timing ($v)" >&2; exit 1; }
         echo "$v $ms" >> "$work/times"
     done
 done
