@@ -2,6 +2,7 @@
 
 #include <glad/gl.h>
 
+#include <algorithm>
 #include <bit>
 #include <optional>
 #include <stdexcept>
@@ -23,8 +24,8 @@ namespace {
 // llvmpipe shades 8 pixels at once: a 4x2 half of a 4x4 block. Segments come in frame order
 // (neighbours on screen are neighbours in the list), so 16 consecutive segments fill one 4x4
 // block and every SIMD group holds rays from neighbouring pixels, as in the frame pass; a plain
-// row-major layout would pair each ray with one a whole texture row later. segments.frag's
-// segment_index() is the inverse.
+// row-major layout would pair each ray with one a whole texture row later. segment_index() in
+// segments.frag is the inverse.
 constexpr int kBlock = 4;
 
 glm::ivec2 segment_pixel(std::size_t i, int columns) {
@@ -80,11 +81,15 @@ std::vector<uint8_t> SegmentTracer::trace(const std::vector<ShadowRay>& rays) {
     const int columns = 1024;
     const std::size_t per_row_of_blocks = static_cast<std::size_t>(columns) * kBlock;
     const int rows = static_cast<int>((rays.size() + per_row_of_blocks - 1) / per_row_of_blocks) * kBlock;
-    GLint max_texels = 0;
+    GLint max_texels = 0, max_size = 0;
     glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &max_texels);
-    if (2 * rays.size() > static_cast<std::size_t>(max_texels))
-        throw std::runtime_error(fmt::format("tracing segments: {} segments exceed the texture buffer limit of {} texels",
-                                             rays.size(), max_texels));
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+    const std::size_t one_pass = std::min(static_cast<std::size_t>(max_texels) / 2,
+                                          static_cast<std::size_t>(max_size / kBlock) * per_row_of_blocks);
+    if (rays.size() > one_pass)
+        throw std::runtime_error(fmt::format("tracing segments: {} segments exceed the {} one pass can hold "
+                                             "(texture buffer {} texels, targets {} rows)",
+                                             rays.size(), one_pass, max_texels, max_size));
     // Segment i: texels 2i (origin, exclude id as int bits) and 2i + 1 (direction, t_max).
     std::vector<float> texels(rays.size() * 8);
     for (std::size_t i = 0; i < rays.size(); ++i) {

@@ -10,10 +10,14 @@ layout(location = 0) out uint o_blocked;
 #ifdef GS_COUNTERS
 layout(location = 1) out uvec2 o_cost;  // cells visited, triangles tested
 #endif
-void main() {
-    ivec2 px = ivec2(gl_FragCoord.xy);
+// The segment whose answer pixel px holds: the inverse of segment_pixel() in segment_tracer.cpp.
+int segment_index(ivec2 px) {
     int block = (px.y / GS_SEGMENT_BLOCK) * (u_columns / GS_SEGMENT_BLOCK) + px.x / GS_SEGMENT_BLOCK;
-    int i = block * GS_SEGMENT_BLOCK * GS_SEGMENT_BLOCK + (px.y % GS_SEGMENT_BLOCK) * GS_SEGMENT_BLOCK + px.x % GS_SEGMENT_BLOCK;
+    return block * GS_SEGMENT_BLOCK * GS_SEGMENT_BLOCK + (px.y % GS_SEGMENT_BLOCK) * GS_SEGMENT_BLOCK + px.x % GS_SEGMENT_BLOCK;
+}
+
+void main() {
+    int i = segment_index(ivec2(gl_FragCoord.xy));
     o_blocked = 255u;
     if (i < u_count) {
         vec4 a = texelFetch(u_segments, 2 * i);
