@@ -13,6 +13,8 @@ std::string summarize_results(const nlohmann::json& r) {
     md += fmt::format("Machine: {} (`LP_NUM_THREADS={}`), frames {}x{}, median of {} after a warm-up.\n\n",
                       r["machine"]["renderer"].get<std::string>(), r["machine"]["lp_num_threads"].get<std::string>(),
                       r["size"].get<int>(), r["size"].get<int>(), r["repeat"].get<int>());
+    if (!r.value("checked", true))
+        md += "**Errors not checked** (`--no-check`): the holes, acne and mismatched columns below were not measured.\n\n";
     std::map<std::string, std::vector<nlohmann::json>> by_scene;
     std::vector<std::string> order;
     for (const auto& run : r["runs"]) {

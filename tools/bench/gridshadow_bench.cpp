@@ -344,6 +344,7 @@ int main(int argc, char** argv) {
         all["machine"] = {{"renderer", ctx->description()}, {"lp_num_threads", std::getenv("LP_NUM_THREADS") ? std::getenv("LP_NUM_THREADS") : ""}};
         all["size"] = c.size;
         all["repeat"] = c.repeat;
+        all["checked"] = c.check;  // false: --no-check, the error columns were not measured
         all["runs"] = nlohmann::json::array();
         for (const RunRow& r : rows) all["runs"].push_back(row_json(r));
         all["ablation"] = nlohmann::json::array();
