@@ -54,6 +54,9 @@ void locate(Level l, vec3 o, vec3 dir, vec3 inv, ivec3 stp, float t, out ivec3 c
     for (int a = 0; a < 3; ++a) t_next[a] = stp[a] == 0 ? gs_inf() : exit_t(l, a, cell[a], o, inv, stp);
 }
 
+// Linear index of a cell in a level of resolution res (x fastest), as cell_linear_index().
+int cell_index(ivec3 cell, ivec3 res) { return cell.x + res.x * (cell.y + res.y * cell.z); }
+
 // One DDA step to the neighbour through the nearest exit plane; false when that leaves the level.
 bool step_cell(Level l, vec3 o, vec3 inv, ivec3 stp, inout ivec3 cell, inout vec3 t_next) {
     int a = t_next.x <= t_next.y ? (t_next.x <= t_next.z ? 0 : 2) : (t_next.y <= t_next.z ? 1 : 2);
@@ -119,7 +122,7 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
         ++g_cells_visited;
 #endif
         float t_exit = min(min(t_next.x, t_next.y), min(t_next.z, t_end));
-        uvec2 c = fetch_cell(cell.x + u_grid_res.x * (cell.y + u_grid_res.y * cell.z));
+        uvec2 c = fetch_cell(cell_index(cell, u_grid_res));
 #if GS_SKIP_EMPTY && !GS_HAS_FINE
         // Without sub-grids the triangle loop is the whole body: empty cells are passed in a loop
         // of their own, a DDA step and a record fetch each (llvmpipe runs a loop body at least
@@ -133,7 +136,7 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
 #ifdef GS_COUNTERS
             ++g_cells_visited;
 #endif
-            c = fetch_cell(cell.x + u_grid_res.x * (cell.y + u_grid_res.y * cell.z));
+            c = fetch_cell(cell_index(cell, u_grid_res));
         }
 #endif
 #if GS_HAS_FINE
@@ -184,7 +187,7 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
 #ifdef GS_COUNTERS
                 ++g_cells_visited;
 #endif
-                list = fetch_cell(g.cells_begin + f_cell.x + g.res.x * (f_cell.y + g.res.y * f_cell.z));
+                list = fetch_cell(g.cells_begin + cell_index(f_cell, g.res));
 #if GS_SKIP_EMPTY
                 if (list.y != 0u) { more = true; break; }
 #else
