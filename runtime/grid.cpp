@@ -1,5 +1,7 @@
 #include "grid.hpp"
 
+#include <glm/vector_relational.hpp>
+
 namespace gridshadow {
 
 std::size_t TwoLevelGrid::coarse_cell_count() const {
@@ -16,6 +18,14 @@ glm::vec3 cell_min_corner(const GridLevel& level, glm::ivec3 ijk) {
         r[a] = level.origin[a] + scaled;
     }
     return r;
+}
+
+bool geometry_beyond_grid(const GridScene& gs) {
+    const glm::vec3 lo = gs.grid.coarse.origin, hi = cell_min_corner(gs.grid.coarse, gs.grid.coarse.resolution);
+    for (const Triangle& t : gs.scene.triangles)
+        for (const glm::vec3& v : t)
+            if (glm::any(glm::lessThan(v, lo)) || glm::any(glm::greaterThan(v, hi))) return true;
+    return false;
 }
 
 uint32_t pack_subgrid_resolution(glm::ivec3 res) {

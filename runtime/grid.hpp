@@ -106,6 +106,11 @@ struct GridScene {
 /// Min corner of cell `ijk`: the one float expression the shader also evaluates (`precise`).
 [[nodiscard]] glm::vec3 cell_min_corner(const GridLevel& level, glm::ivec3 ijk);
 
+/// Whether some triangle (caster or receiver) has a vertex outside the coarse grid box. Only
+/// then can a shadow ray from a surface point miss the box, so only then does a pass that sorts
+/// out such rays before tracing have anything to skip.
+[[nodiscard]] bool geometry_beyond_grid(const GridScene& gs);
+
 [[nodiscard]] uint32_t pack_subgrid_resolution(glm::ivec3 res);
 [[nodiscard]] glm::ivec3 unpack_subgrid_resolution(uint32_t packed);
 

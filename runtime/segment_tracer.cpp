@@ -39,17 +39,20 @@ glm::ivec2 segment_pixel(std::size_t i, int columns) {
 struct SegmentTracer::Impl {
     PackedScene packed;
     SceneTextures textures;
-    ShaderProgram program;
+    ShaderProgram classify, program;
     GridLevel coarse;
     GpuTimer timer;
     GLuint vao = 0;
     double ms = 0.0;
     bool counters = false;
+    bool prepass = false;
     std::vector<glm::uvec2> last_counters;
 
     Impl(const GridScene& gs, const TextureLimits& limits, const std::optional<std::filesystem::path>& dir,
-         bool with_counters)
+         bool with_counters, Prepass pre)
         : packed(pack_scene(gs, limits)), textures(packed), coarse(gs.grid.coarse), counters(with_counters) {
+        prepass = pre == Prepass::always ||
+                  (pre == Prepass::automatic && !packed.variant.single_cell && geometry_beyond_grid(gs));
         const std::string defines = packed.defines +
                                     "#define GS_CLIP 1\n#define GS_SKIP_EMPTY 1\n#define GS_METHOD_SHADOWMAP 0\n" +
                                     fmt::format("#define GS_SEGMENT_BLOCK {}\n", kBlock) +
@@ -57,6 +60,10 @@ struct SegmentTracer::Impl {
         auto load = [&](std::vector<std::string> names) {
             return load_shader_sources(shaders::embedded_file, names, dir);
         };
+        if (prepass)
+            classify = ShaderProgram(ProgramSources{"segments (pre-pass)", load({"fullscreen.vert"}),
+                                                    load(trace_shader_files("segments.frag")), {},
+                                                    defines + "#define GS_CLASSIFY_PASS 1\n"});
         program = ShaderProgram(ProgramSources{
             "segments", load({"fullscreen.vert"}),
             load(trace_shader_files("segments.frag")), {}, defines});
@@ -66,12 +73,15 @@ struct SegmentTracer::Impl {
 };
 
 SegmentTracer::SegmentTracer(const GridScene& gs, const TextureLimits& limits,
-                             const std::optional<std::filesystem::path>& shader_dir, bool counters)
-    : impl_(std::make_unique<Impl>(gs, limits, shader_dir, counters)) {}
+                             const std::optional<std::filesystem::path>& shader_dir, bool counters,
+                             Prepass prepass)
+    : impl_(std::make_unique<Impl>(gs, limits, shader_dir, counters, prepass)) {}
 
 SegmentTracer::~SegmentTracer() = default;
 
 double SegmentTracer::last_ms() const { return impl_->ms; }
+
+bool SegmentTracer::uses_prepass() const { return impl_->prepass; }
 
 const std::vector<glm::uvec2>& SegmentTracer::last_counters() const { return impl_->last_counters; }
 
@@ -113,19 +123,38 @@ std::vector<uint8_t> SegmentTracer::trace(const std::vector<ShadowRay>& rays) {
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_BUFFER, input);
     glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, buffer);
-    Framebuffer out(columns, rows, m.counters ? std::vector<GLenum>{GL_R8UI, GL_RG32UI} : std::vector<GLenum>{GL_R8UI}, false);
+    Framebuffer out(columns, rows, m.counters ? std::vector<GLenum>{GL_R8UI, GL_RG32UI} : std::vector<GLenum>{GL_R8UI},
+                    false, m.prepass);
     out.bind();
-    m.program.use();
-    m.program.set("u_segments", 0);
-    m.program.set("u_columns", columns);
-    m.program.set("u_count", static_cast<int>(rays.size()));
-    m.program.set("u_grid_origin", m.coarse.origin);
-    m.program.set("u_grid_cell_size", m.coarse.cell_size);
-    m.program.set("u_grid_res", m.coarse.resolution);
-    m.textures.bind(m.program, 4);
+    for (const ShaderProgram* p : {&m.classify, &m.program}) {
+        if (p == &m.classify && !m.prepass) continue;
+        p->use();
+        p->set("u_segments", 0);
+        p->set("u_columns", columns);
+        p->set("u_count", static_cast<int>(rays.size()));
+        p->set("u_grid_origin", m.coarse.origin);
+        p->set("u_grid_cell_size", m.coarse.cell_size);
+        p->set("u_grid_res", m.coarse.resolution);
+        m.textures.bind(*p, 4);
+    }
     glBindVertexArray(m.vao);
-    m.timer.begin();
+    m.timer.begin();  // before the stencil clear: see GpuTimer
+    if (m.prepass) {
+        // Pass 1 answers the segments that need no walk and clears their stencil; pass 2 traces
+        // the rest, and llvmpipe skips every group of 8 whose early stencil test fails.
+        out.clear_stencil(1);
+        glEnable(GL_STENCIL_TEST);
+        glStencilMask(0xFF);
+        glStencilFunc(GL_ALWAYS, 0, 0xFF);
+        glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+        m.classify.use();
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        glStencilFunc(GL_EQUAL, 1, 0xFF);
+        glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+    }
+    m.program.use();
     glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDisable(GL_STENCIL_TEST);
     m.timer.end();
     m.ms = m.timer.elapsed_ms();
     // read_color returns row 0 = top; segments were laid out with row 0 = bottom (gl_FragCoord).

@@ -94,7 +94,8 @@ struct ShadowRenderer::Impl {
     const SceneGeometry& scene;
     PackedScene packed;
     std::unique_ptr<SceneTextures> textures;
-    ShaderProgram gbuffer, shade, depth_only;
+    ShaderProgram gbuffer, shade, classify, depth_only;
+    bool prepass = false;
     GLuint vao = 0, vbo = 0, empty_vao = 0;
     // G-buffer: triangle id (R32I, -1 = none), world position; shading: colour, shadow code,
     // optional cost; shadow map: depth only.
@@ -126,6 +127,11 @@ struct ShadowRenderer::Impl {
         gbuffer = ShaderProgram(ProgramSources{"gbuffer", load({"gbuffer.vert"}), load({"gbuffer.frag"}), {}, ""});
         shade = ShaderProgram(ProgramSources{"shade", load({"fullscreen.vert"}),
                                load(trace_shader_files("shade.frag")), {}, defines});
+        prepass = s.prepass && !shadowmap;
+        if (prepass)
+            classify = ShaderProgram(ProgramSources{"shade (pre-pass)", load({"fullscreen.vert"}),
+                                                    load(trace_shader_files("shade.frag")), {},
+                                                    defines + "#define GS_CLASSIFY_PASS 1\n"});
         if (shadowmap)
             depth_only = ShaderProgram(ProgramSources{"shadowmap", load({"shadowmap.vert"}), load({"shadowmap.frag"}), {}, ""});
 
@@ -155,7 +161,7 @@ struct ShadowRenderer::Impl {
         gbuffer_fbo.emplace(s.width, s.height, std::vector<GLenum>{GL_R32I, GL_RGBA32F}, true);
         std::vector<GLenum> shade_formats{GL_RGBA8, GL_R8UI};
         if (s.cost_counters) shade_formats.push_back(GL_RG32UI);
-        shade_fbo.emplace(s.width, s.height, shade_formats, false);
+        shade_fbo.emplace(s.width, s.height, shade_formats, false, prepass);
         if (shadowmap) {
             map_fbo.emplace(s.shadowmap_size, s.shadowmap_size, std::vector<GLenum>{}, true);
             light_clip = light_clip_from_world(s.light, scene);
@@ -202,31 +208,52 @@ struct ShadowRenderer::Impl {
 
         shade_fbo->bind();
         glDisable(GL_DEPTH_TEST);
-        shade.use();
         glActiveTexture(GL_TEXTURE0);
         glBindTexture(GL_TEXTURE_2D, gbuffer_fbo->color_texture(0));
-        shade.set("u_gbuffer_triangle", 0);
         glActiveTexture(GL_TEXTURE1);
         glBindTexture(GL_TEXTURE_2D, gbuffer_fbo->color_texture(1));
-        shade.set("u_gbuffer_position", 1);
         if (s.method == Method::shadowmap) {
             glActiveTexture(GL_TEXTURE2);
             glBindTexture(GL_TEXTURE_2D, map_fbo->depth_texture());
             glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-            shade.set("u_shadow_map", 2);
-            shade.set("u_light_clip_from_world", light_clip);
-            shade.set("u_shadow_bias", s.shadowmap_bias);
         }
-        textures->bind(shade, kSceneTextureUnit);
-        if (s.extra_bindings) s.extra_bindings(shade, packed);
-        shade.set("u_grid_origin", packed_grid.origin);
-        shade.set("u_grid_cell_size", packed_grid.cell_size);
-        shade.set("u_grid_res", packed_grid.resolution);
-        shade.set("u_eye", s.camera.eye);
-        shade.set("u_offset_scale", offset_scale_);
-        shade.set("u_light", glm::vec4(s.light.value, s.light.directional ? 0.0f : 1.0f));
+        for (const ShaderProgram* p : {&classify, &shade}) {
+            if (p == &classify && !prepass) continue;
+            p->use();
+            p->set("u_gbuffer_triangle", 0);
+            p->set("u_gbuffer_position", 1);
+            if (s.method == Method::shadowmap) {
+                p->set("u_shadow_map", 2);
+                p->set("u_light_clip_from_world", light_clip);
+                p->set("u_shadow_bias", s.shadowmap_bias);
+            }
+            textures->bind(*p, kSceneTextureUnit);
+            if (s.extra_bindings) s.extra_bindings(*p, packed);
+            p->set("u_grid_origin", packed_grid.origin);
+            p->set("u_grid_cell_size", packed_grid.cell_size);
+            p->set("u_grid_res", packed_grid.resolution);
+            p->set("u_eye", s.camera.eye);
+            p->set("u_offset_scale", offset_scale_);
+            p->set("u_light", glm::vec4(s.light.value, s.light.directional ? 0.0f : 1.0f));
+        }
         glBindVertexArray(empty_vao);
+        if (prepass) {
+            // The pre-pass answers the pixels that need no walk and clears their stencil; llvmpipe
+            // then skips every group of 8 pixels whose early stencil test fails, which no branch
+            // inside the tracing shader can do (it runs every branch, masked).
+            shade_fbo->clear_stencil(1);
+            glEnable(GL_STENCIL_TEST);
+            glStencilMask(0xFF);
+            glStencilFunc(GL_ALWAYS, 0, 0xFF);
+            glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+            classify.use();
+            glDrawArrays(GL_TRIANGLES, 0, 3);
+            glStencilFunc(GL_EQUAL, 1, 0xFF);
+            glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+        }
+        shade.use();
         glDrawArrays(GL_TRIANGLES, 0, 3);
+        glDisable(GL_STENCIL_TEST);
         timer.end();
         glBindFramebuffer(GL_FRAMEBUFFER, 0);
         gl_check("rendering a frame");

@@ -41,6 +41,9 @@ struct RenderSettings {
     bool skip_empty_cells = true;    ///< empty cells fetch no references
     bool skip_facing_away = true;    ///< pixels facing away from the light trace no ray
     bool specialize_variant = true;  ///< no fine-level code without sub-grids, plain loop for one cell
+    /// A pre-pass answers the pixels that need no walk (no geometry, facing away, a ray that
+    /// misses the grid box) and the tracing pass runs only on the rest (stencil test).
+    bool prepass = true;
     bool cost_counters = false;      ///< per-pixel cells visited / triangles tested
     /// Read shaders from here instead of the embedded copies (viewer reload).
     std::optional<std::filesystem::path> shader_dir;

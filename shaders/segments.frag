@@ -22,7 +22,14 @@ void main() {
     if (i < u_count) {
         vec4 a = texelFetch(u_segments, 2 * i);
         vec4 b = texelFetch(u_segments, 2 * i + 1);
+#ifdef GS_CLASSIFY_PASS
+        // The first of two passes: answers the segments that need no walk and leaves the
+        // others (stencil 1) to the tracing pass.
+        if (shadow_ray_enters_grid(a.xyz, b.xyz, b.w)) discard;
+        o_blocked = 0u;
+#else
         o_blocked = trace_shadow_ray(a.xyz, b.xyz, b.w, floatBitsToInt(a.w)) ? 1u : 0u;
+#endif
     }
 #ifdef GS_COUNTERS
     o_cost = uvec2(uint(g_cells_visited), uint(g_tris_tested));

@@ -1,6 +1,9 @@
 // shade.frag (the #version line and the generated defines come first): one shadow decision per
 // visible pixel, then Lambert + ambient. Outputs the colour and the shadow code that --dump reads
 // back: 0 lit, 1 shadowed, 2 facing away from the light (not traced), 255 no geometry.
+// With GS_CLASSIFY_PASS it is the pre-pass: it answers every pixel that needs no walk (no
+// geometry, facing away, a ray that misses the grid box) and discards the others, which keep
+// stencil 1 for the tracing pass (shadow_renderer.cpp).
 
 uniform isampler2D u_gbuffer_triangle;
 uniform sampler2D u_gbuffer_position;
@@ -61,7 +64,12 @@ void main() {
         vec3 o = offset_ray_origin(p, n, u_offset_scale);
         vec3 dir = point ? u_light.xyz - o : u_light.xyz;
         float t_max = point ? 1.0 : 3.0e38;
+#ifdef GS_CLASSIFY_PASS
+        if (shadow_ray_enters_grid(o, dir, t_max)) discard;
+        bool blocked = false;
+#else
         bool blocked = trace_shadow_ray(o, dir, t_max, id);
+#endif
         shadow = cos_theta <= 0.0 ? 2u : (blocked ? 1u : 0u);
 #endif
     }

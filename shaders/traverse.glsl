@@ -84,6 +84,35 @@ bool test_cell(uvec2 cell, WatertightRay wr, vec3 dir, float t_max, int exclude)
     return false;
 }
 
+vec3 safe_inv3(vec3 d) { return vec3(safe_inv(d.x), safe_inv(d.y), safe_inv(d.z)); }
+
+// The part [t_enter, t_box_exit] of o + t * dir, t in [0, t_max], inside the grid box (empty
+// when t_enter > t_box_exit); inv = safe_inv3(dir).
+void grid_box_span(vec3 o, vec3 inv, float t_max, out float t_enter, out float t_box_exit) {
+    t_enter = 0.0;
+    t_box_exit = t_max;
+    for (int a = 0; a < 3; ++a) {
+        precise float t0 = (u_grid_origin[a] - o[a]) * inv[a];
+        precise float t1 = (grid_plane(u_grid_origin[a], u_grid_cell_size[a], u_grid_res[a]) - o[a]) * inv[a];
+        t_enter = max(t_enter, min(t0, t1));
+        t_box_exit = min(t_box_exit, max(t0, t1));
+    }
+}
+
+/// False only where trace_shadow_ray(o, dir, t_max, ...) is false without walking a cell: with
+/// GS_CLIP, a segment that misses the grid box (the same expressions decide both). A pass
+/// leaves such rays out of the tracing pass with the stencil test: llvmpipe then skips whole
+/// groups of them, which a branch in the tracing shader cannot (it runs every branch masked).
+bool shadow_ray_enters_grid(vec3 o, vec3 dir, float t_max) {
+#if GS_CLIP && !GS_SINGLE_CELL
+    float t_enter, t_box_exit;
+    grid_box_span(o, safe_inv3(dir), t_max, t_enter, t_box_exit);
+    return t_enter <= t_box_exit;
+#else
+    return true;
+#endif
+}
+
 /// True if a caster other than `exclude` blocks o + t * dir for t in (0, t_max).
 bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
     WatertightRay wr = make_watertight_ray(o, dir);
@@ -93,20 +122,14 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
 #endif
     return test_cell(fetch_cell(0), wr, dir, t_max, exclude);
 #else
-    vec3 inv = vec3(safe_inv(dir.x), safe_inv(dir.y), safe_inv(dir.z));
+    vec3 inv = safe_inv3(dir);
     ivec3 stp = ivec3(dir.x > 0.0 ? 1 : (dir.x < 0.0 ? -1 : 0), dir.y > 0.0 ? 1 : (dir.y < 0.0 ? -1 : 0),
                       dir.z > 0.0 ? 1 : (dir.z < 0.0 ? -1 : 0));
     // The walk must start where the segment enters the grid; with GS_CLIP it also stops where
     // the segment leaves it, and a segment that misses the grid box costs nothing.
-    float t_enter = 0.0;
+    float t_enter, t_box_exit;
+    grid_box_span(o, inv, t_max, t_enter, t_box_exit);
     float t_end = t_max;
-    float t_box_exit = t_max;
-    for (int a = 0; a < 3; ++a) {
-        precise float t0 = (u_grid_origin[a] - o[a]) * inv[a];
-        precise float t1 = (grid_plane(u_grid_origin[a], u_grid_cell_size[a], u_grid_res[a]) - o[a]) * inv[a];
-        t_enter = max(t_enter, min(t0, t1));
-        t_box_exit = min(t_box_exit, max(t0, t1));
-    }
 #if GS_CLIP
     if (t_enter > t_box_exit) return false;
     t_end = t_box_exit;

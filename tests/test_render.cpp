@@ -74,19 +74,42 @@ TEST_F(Render, GpuTraversalEqualsCpuMirrorOnSegments) {
                                           << (c.budget ? *c.budget : 0) << " max " << c.max_texture_size);
         const PreparedScene p = prepared(kTeapot, c.method, c.budget);
         const auto rays = test::stress_segments(p.gs, c.method == Method::brute ? 3000 : 20000, 17);
-        SegmentTracer gpu(p.gs, limits(c.max_texture_size));
-        const std::vector<uint8_t> got = gpu.trace(rays);
-        ASSERT_EQ(got.size(), rays.size());
-        std::size_t blocked = 0, differ = 0;
-        for (std::size_t i = 0; i < rays.size(); ++i) {
-            const bool cpu = trace_shadow_ray_cpu(p.gs, rays[i]);
-            blocked += cpu;
-            if (got[i] != (cpu ? 1 : 0) && differ++ < 5)
-                ADD_FAILURE() << "segment " << i << ": gpu " << int(got[i]) << " cpu " << cpu;
+        // With and without the pre-pass that answers the segments missing the grid box.
+        for (const SegmentTracer::Prepass pre : {SegmentTracer::Prepass::always, SegmentTracer::Prepass::never}) {
+            SCOPED_TRACE(pre == SegmentTracer::Prepass::always ? "pre-pass" : "one pass");
+            SegmentTracer gpu(p.gs, limits(c.max_texture_size), std::nullopt, false, pre);
+            const std::vector<uint8_t> got = gpu.trace(rays);
+            ASSERT_EQ(got.size(), rays.size());
+            std::size_t blocked = 0, differ = 0;
+            for (std::size_t i = 0; i < rays.size(); ++i) {
+                const bool cpu = trace_shadow_ray_cpu(p.gs, rays[i]);
+                blocked += cpu;
+                if (got[i] != (cpu ? 1 : 0) && differ++ < 5)
+                    ADD_FAILURE() << "segment " << i << ": gpu " << int(got[i]) << " cpu " << cpu;
+            }
+            EXPECT_EQ(differ, 0u);
+            EXPECT_GT(blocked, rays.size() / 20);
         }
-        EXPECT_EQ(differ, 0u);
-        EXPECT_GT(blocked, rays.size() / 20);
     }
+}
+
+// The pre-pass may leave out only segments the walk would not enter: one that also drops the
+// segments crossing the grid box from outside must be caught by the mirror comparison.
+TEST_F(Render, PrepassThatDropsSegmentsFromOutsideIsCaught) {
+    const PreparedScene p = prepared(kTeapot, Method::twolevel, 32u);
+    ASSERT_TRUE(geometry_beyond_grid(p.gs));  // the ground reaches beyond the casters' box
+    const auto rays = test::stress_segments(p.gs, 20000, 29);
+    const std::string broken = test::shader_dir_with_patch(
+        "traverse.glsl", std::string(GRIDSHADOW_SOURCE_DIR) + "/tests/broken/traverse_prepass_origin_only.glsl",
+        "prepass_origin_only");
+    SegmentTracer gpu(p.gs, query_texture_limits(), broken);
+    ASSERT_TRUE(gpu.uses_prepass());
+    const std::vector<uint8_t> got = gpu.trace(rays);
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) differ += got[i] != (trace_shadow_ray_cpu(p.gs, rays[i]) ? 1 : 0);
+    std::cout << "[ broken   ] pre-pass keeps only segments starting in the box: " << differ << " of "
+              << rays.size() << " answers differ\n";
+    EXPECT_GT(differ, rays.size() / 100);
 }
 
 // The same cells and triangles, not only the same answers: the shader's loops are arranged for
@@ -150,7 +173,8 @@ TEST_F(Render, SkipSwitchesDoNotChangeTheShadow) {
     for (auto tweak : {+[](RenderSettings& s) { s.clip_to_grid = false; },
                        +[](RenderSettings& s) { s.skip_empty_cells = false; },
                        +[](RenderSettings& s) { s.skip_facing_away = false; },
-                       +[](RenderSettings& s) { s.specialize_variant = false; }}) {
+                       +[](RenderSettings& s) { s.specialize_variant = false; },
+                       +[](RenderSettings& s) { s.prepass = false; }}) {
         EXPECT_EQ(render(p, Method::twolevel, 128, 0, {}, false, tweak).shadow, ref.shadow);
     }
     // The unspecialised shader walks a one-cell grid as a grid: still the same answer.

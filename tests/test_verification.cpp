@@ -252,6 +252,21 @@ TEST_F(Verification, CatchesAFixedAbsoluteEpsilonAtALargeOffset) {
     EXPECT_GT(broken.acne, 0u) << describe(broken);
 }
 
+// The frame's pre-pass answers the pixels whose ray misses the grid box; one that also answers
+// the ground pixels whose ray crosses the box from outside punches holes into the shadow.
+TEST_F(Verification, CatchesAPrepassThatDropsRaysFromOutsideTheGrid) {
+    const SceneGeometry scene = test::verification_scene("teapot");
+    VerifyRun run;
+    run.size = 160;
+    expect_exact(render_and_check(scene, run));
+    run.shader_dir = test::shader_dir_with_patch("traverse.glsl", kBroken + "traverse_prepass_origin_only.glsl",
+                                                 "prepass_origin_only");
+    const CheckReport broken = render_and_check(scene, run);
+    std::cout << "[ broken   ] " << ::testing::UnitTest::GetInstance()->current_test_info()->name() << ": "
+              << describe(broken) << "\n";
+    EXPECT_GT(broken.holes, 0u) << describe(broken);
+}
+
 TEST_F(Verification, CatchesNormalizedFloatTexelCoordinates) {
     const SceneGeometry scene = test::verification_scene("teapot");
     VerifyRun run;

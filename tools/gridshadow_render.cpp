@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
     std::optional<uint32_t> budget;
     int uniform_res = 32, max_texture_size = 0, repeat = 1;
     RenderSettings rs;
-    bool json = false, no_clip = false, no_skip_empty = false, no_skip_facing = false, no_specialize = false;
+    bool json = false, no_clip = false, no_skip_empty = false, no_skip_facing = false, no_specialize = false, no_prepass = false;
     app.add_option("INPUT", input, ".gsg, mesh (.obj .off .ply .stl) or scene (.json)")->required();
     app.add_option("-o,--output", output, "Output PNG")->required();
     app.add_option("--size", size, "WxH")->capture_default_str();
@@ -108,6 +108,8 @@ int main(int argc, char** argv) {
     app.add_flag("--no-skip-empty", no_skip_empty, "Ablation: fetch reference ranges of empty cells");
     app.add_flag("--no-skip-facing-away", no_skip_facing, "Ablation: trace pixels facing away from the light");
     app.add_flag("--no-specialize", no_specialize, "Ablation: always use the general two-level shader");
+    app.add_flag("--no-prepass", no_prepass,
+                 "Ablation: trace in one pass (no pre-pass answering the pixels that need no walk)");
     app.add_flag("--cost", rs.cost_counters, "Count cells visited and triangles tested per pixel");
     uint64_t max_memory_mib = 0;
     add_max_memory_option(app, max_memory_mib, "Memory limit in MiB for loading and building a mesh or scene");
@@ -143,6 +145,7 @@ int main(int argc, char** argv) {
         rs.skip_empty_cells = !no_skip_empty;
         rs.skip_facing_away = !no_skip_facing;
         rs.specialize_variant = !no_specialize;
+        rs.prepass = !no_prepass;
         if (!shader_dir.empty()) rs.shader_dir = shader_dir;
         Backend be;
         try {

@@ -128,7 +128,7 @@ std::vector<T> flip_rows(const std::vector<T>& bottom_up, std::size_t row_values
 }  // namespace
 
 Framebuffer::Framebuffer(int width, int height, const std::vector<GLenum>& color_formats,
-                         bool with_depth)
+                         bool with_depth, bool with_stencil)
     : width_(width), height_(height), formats_(color_formats) {
     if (width <= 0 || height <= 0)
         throw std::invalid_argument(fmt::format("framebuffer size {}x{} must be positive", width,
@@ -175,9 +175,19 @@ Framebuffer::Framebuffer(int width, int height, const std::vector<GLenum>& color
         glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(i),
                                GL_TEXTURE_2D, colors_.back(), 0);
     }
-    if (with_depth) {
+    if (with_depth && with_stencil) {
+        depth_ = make_texture(GL_DEPTH32F_STENCIL8, GL_DEPTH_STENCIL, GL_FLOAT_32_UNSIGNED_INT_24_8_REV);
+        glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_TEXTURE_2D, depth_, 0);
+        stencil_in_depth_ = true;
+    } else if (with_depth) {
         depth_ = make_texture(GL_DEPTH_COMPONENT32F, GL_DEPTH_COMPONENT, GL_FLOAT);
         glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, depth_, 0);
+    } else if (with_stencil) {
+        glGenRenderbuffers(1, &stencil_);
+        glBindRenderbuffer(GL_RENDERBUFFER, stencil_);
+        glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, width, height);
+        glBindRenderbuffer(GL_RENDERBUFFER, 0);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, stencil_);
     }
     std::vector<GLenum> draw_buffers;
     for (std::size_t i = 0; i < colors_.size(); ++i)
@@ -212,7 +222,9 @@ Framebuffer::Framebuffer(Framebuffer&& other) noexcept
       framebuffer_(std::exchange(other.framebuffer_, 0)),
       colors_(std::move(other.colors_)),
       formats_(std::move(other.formats_)),
-      depth_(std::exchange(other.depth_, 0)) {
+      depth_(std::exchange(other.depth_, 0)),
+      stencil_(std::exchange(other.stencil_, 0)),
+      stencil_in_depth_(std::exchange(other.stencil_in_depth_, false)) {
     other.colors_.clear();
     other.formats_.clear();
 }
@@ -226,6 +238,8 @@ Framebuffer& Framebuffer::operator=(Framebuffer&& other) noexcept {
         colors_ = std::move(other.colors_);
         formats_ = std::move(other.formats_);
         depth_ = std::exchange(other.depth_, 0);
+        stencil_ = std::exchange(other.stencil_, 0);
+        stencil_in_depth_ = std::exchange(other.stencil_in_depth_, false);
         other.colors_.clear();
         other.formats_.clear();
     }
@@ -237,9 +251,12 @@ Framebuffer::~Framebuffer() { release(); }
 void Framebuffer::release() noexcept {
     if (!colors_.empty()) glDeleteTextures(static_cast<GLsizei>(colors_.size()), colors_.data());
     if (depth_ != 0) glDeleteTextures(1, &depth_);
+    if (stencil_ != 0) glDeleteRenderbuffers(1, &stencil_);
     if (framebuffer_ != 0) glDeleteFramebuffers(1, &framebuffer_);
     colors_.clear();
     depth_ = 0;
+    stencil_ = 0;
+    stencil_in_depth_ = false;
     framebuffer_ = 0;
 }
 
@@ -279,6 +296,13 @@ void Framebuffer::clear() const {
         const GLfloat one = 1.0f;
         glClearBufferfv(GL_DEPTH, 0, &one);
     }
+    if (has_stencil()) clear_stencil(0);
+}
+
+void Framebuffer::clear_stencil(int value) const {
+    if (!has_stencil()) throw std::logic_error("framebuffer has no stencil attachment");
+    bind();
+    glClearBufferiv(GL_STENCIL, 0, &value);
 }
 
 void Framebuffer::clear_color(std::size_t index, const glm::vec4& value) const {

@@ -18,12 +18,17 @@ namespace gridshadow {
 /// GL_RG32F, GL_RGBA32F, GL_R8UI, GL_RG8UI, GL_RGBA8UI, GL_R16UI, GL_RG16UI, GL_RGBA16UI, GL_R32UI,
 /// GL_RG32UI, GL_RGBA32UI, GL_R8I, GL_RG8I, GL_RGBA8I, GL_R16I, GL_RG16I, GL_RGBA16I, GL_R32I,
 /// GL_RG32I, GL_RGBA32I.
+///
+/// With `with_stencil`, an 8-bit stencil buffer too (depth and stencil share one
+/// GL_DEPTH32F_STENCIL8 texture, or a GL_DEPTH24_STENCIL8 renderbuffer without depth): passes
+/// use it to leave pixels out of a later, expensive pass (llvmpipe skips a group of pixels whose
+/// early stencil test fails before running the fragment shader).
 class Framebuffer {
 public:
     /// `width` x `height` pixels. Throws std::invalid_argument for an unsupported format or
     /// size, std::runtime_error if GL reports the framebuffer incomplete.
     Framebuffer(int width, int height, const std::vector<GLenum>& color_formats,
-                bool with_depth = true);
+                bool with_depth = true, bool with_stencil = false);
     Framebuffer(Framebuffer&& other) noexcept;
     Framebuffer& operator=(Framebuffer&& other) noexcept;
     Framebuffer(const Framebuffer&) = delete;
@@ -36,6 +41,9 @@ public:
 
     /// Clears every color attachment to zero and depth to 1 (binds the framebuffer).
     void clear() const;
+    /// Clears the stencil buffer to `value` (binds the framebuffer). Throws std::logic_error
+    /// without one.
+    void clear_stencil(int value) const;
     /// Clears color attachment `index` of a float/normalized format (binds the framebuffer).
     void clear_color(std::size_t index, const glm::vec4& value) const;
     /// Clears color attachment `index` of an unsigned integer format (binds the framebuffer).
@@ -67,6 +75,7 @@ public:
     [[nodiscard]] int components(std::size_t index) const;
     /// The depth texture, or 0 without depth.
     [[nodiscard]] GLuint depth_texture() const { return depth_; }
+    [[nodiscard]] bool has_stencil() const { return depth_ != 0 ? stencil_in_depth_ : stencil_ != 0; }
 
 private:
     void release() noexcept;
@@ -77,6 +86,8 @@ private:
     std::vector<GLuint> colors_;
     std::vector<GLenum> formats_;
     GLuint depth_ = 0;
+    GLuint stencil_ = 0;  // the stencil renderbuffer of a framebuffer without depth
+    bool stencil_in_depth_ = false;
 };
 
 extern template std::vector<std::uint8_t> Framebuffer::read_color<std::uint8_t>(std::size_t) const;

@@ -6,6 +6,11 @@ namespace gridshadow {
 /// GPU time of the GL commands between begin() and end(), via a GL_TIME_ELAPSED query (core
 /// since 3.3). Only one GL_TIME_ELAPSED query may be active at a time, so timers do not nest.
 /// Move-only; requires a current context.
+///
+/// Call begin() before the first command of the work, clears included: llvmpipe starts the
+/// query per tile in a scene that already holds commands, so the result then covers only each
+/// thread's last tile (measured: 0.07 ms for a 37 ms pass of two draws after a stencil clear;
+/// with begin() first the query matches the wall clock within 1 ms).
 class GpuTimer {
 public:
     GpuTimer();

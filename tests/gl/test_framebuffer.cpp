@@ -140,6 +140,28 @@ TEST(Framebuffer, RejectsMismatchedReadTypesAndFormats) {
     EXPECT_THROW((void)Framebuffer(2, 2, {GL_R8}, false).read_depth(), std::logic_error);
 }
 
+// The stencil buffer the pre-passes mark pixels in, with or without a depth buffer beside it.
+TEST(Framebuffer, StencilClearsPerScissorAndReadsBack) {
+    test::osmesa_context();
+    for (const bool depth : {false, true}) {
+        SCOPED_TRACE(depth ? "depth + stencil" : "stencil only");
+        const Framebuffer framebuffer(4, 4, {GL_R8UI}, depth, true);
+        ASSERT_TRUE(framebuffer.has_stencil());
+        framebuffer.clear_color(0, glm::uvec4(7u));
+        framebuffer.clear_stencil(0);
+        glEnable(GL_SCISSOR_TEST);
+        glScissor(0, 0, 2, 4);  // the left half gets stencil 1
+        framebuffer.clear_stencil(1);
+        glDisable(GL_SCISSOR_TEST);
+        std::vector<GLubyte> stencil(16);
+        glReadPixels(0, 0, 4, 4, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, stencil.data());
+        for (int i = 0; i < 16; ++i) EXPECT_EQ(stencil[static_cast<std::size_t>(i)], i % 4 < 2 ? 1 : 0) << i;
+    }
+    const Framebuffer plain(2, 2, {GL_R8}, true);
+    EXPECT_FALSE(plain.has_stencil());
+    EXPECT_THROW(plain.clear_stencil(1), std::logic_error);
+}
+
 TEST(GpuTimer, MeasuresNonNegativeMilliseconds) {
     test::osmesa_context();
     const Framebuffer framebuffer(width, height, {GL_R32I, GL_R8UI, GL_RGBA8});

@@ -259,13 +259,15 @@ int main(int argc, char** argv) {
             // Ablation: each skip switched off in turn, twolevel at budget 32.
             double build32_s = 0;
             const GridScene gs32 = grid_for(s, Method::twolevel, 32, &build32_s);
-            for (int k = 0; k < 5 && wanted("ablation"); ++k) {
+            for (int k = 0; k < 6 && wanted("ablation"); ++k) {
                 RenderSettings rs = settings_for(s, Method::twolevel, c);
-                const char* what[] = {"all skips on", "no clip", "no empty-cell skip", "no facing-away skip", "no specialized variant"};
+                const char* what[] = {"all skips on", "no clip", "no empty-cell skip", "no facing-away skip",
+                                      "no specialized variant", "no pre-pass"};
                 if (k == 1) rs.clip_to_grid = false;
                 if (k == 2) rs.skip_empty_cells = false;
                 if (k == 3) rs.skip_facing_away = false;
                 if (k == 4) rs.specialize_variant = false;
+                if (k == 5) rs.prepass = false;
                 Config ac = c;
                 ac.check = false;
                 ablation.push_back(measure(s, gs32, rs, ac, "twolevel", what[k], build32_s));
@@ -275,19 +277,26 @@ int main(int argc, char** argv) {
                 const auto rays = frame_rays(reference_frame, s.geometry, rs);
                 EmbreeAnchor embree(s.geometry);
                 SegmentTracer gpu(gs32, query_texture_limits(), c.shader_dir);
-                // Interleaved after one warm-up trace each, so both see the same machine load;
-                // the same statistic (median) on both sides.
-                std::vector<double> ours_ms, embree_ms;
-                std::vector<uint8_t> ours, theirs;
+                // Where the pre-pass runs, the same tracer without it is the ablation of the figure.
+                std::optional<SegmentTracer> one_pass;
+                if (gpu.uses_prepass())
+                    one_pass.emplace(gs32, query_texture_limits(), c.shader_dir, false, SegmentTracer::Prepass::never);
+                // Interleaved after one warm-up trace each, so all see the same machine load;
+                // the same statistic (median) on every side.
+                std::vector<double> ours_ms, one_pass_ms, embree_ms;
+                std::vector<uint8_t> ours, theirs, ours_one_pass;
                 for (int i = 0; i <= kEmbreeRounds; ++i) {
                     ours = gpu.trace(rays);
+                    if (one_pass) ours_one_pass = one_pass->trace(rays);
                     theirs = embree.trace(rays);
                     if (i == 0) continue;
                     ours_ms.push_back(gpu.last_ms());
+                    if (one_pass) one_pass_ms.push_back(one_pass->last_ms());
                     embree_ms.push_back(embree.last_seconds() * 1e3);
                 }
                 std::size_t differ = 0;
-                for (std::size_t i = 0; i < rays.size(); ++i) differ += ours[i] != theirs[i];
+                for (std::size_t i = 0; i < rays.size(); ++i)
+                    differ += ours[i] != theirs[i] || (one_pass && ours_one_pass[i] != theirs[i]);
                 // The work behind the figure: one more trace with the shader's counters compiled in.
                 SegmentTracer counting(gs32, query_texture_limits(), c.shader_dir, true);
                 (void)counting.trace(rays);
@@ -302,7 +311,9 @@ int main(int argc, char** argv) {
                                        {"embree_rays_per_s", embree_rps}, {"ratio", ours_rps / embree_rps},
                                        {"answers_differ", differ}, {"cells_per_ray", cells / rays.size()},
                                        {"tests_per_ray", tests / rays.size()}, {"gridshadow_build_s", our_build},
-                                       {"embree_build_s", embree.build_seconds()}, {"build_ratio", our_build / embree.build_seconds()}});
+                                       {"embree_build_s", embree.build_seconds()}, {"build_ratio", our_build / embree.build_seconds()},
+                                       {"prepass", gpu.uses_prepass()},
+                                       {"one_pass_rays_per_s", one_pass ? rays.size() / (median(one_pass_ms) * 1e-3) : ours_rps}});
                 std::cerr << embree_rows.back().dump() << "\n";
             }
         }
