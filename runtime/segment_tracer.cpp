@@ -47,6 +47,9 @@ struct SegmentTracer::Impl {
     bool counters = false;
     bool prepass = false;
     std::vector<glm::uvec2> last_counters;
+    // Kept from one trace() to the next of the same size: a new target's first writes would
+    // page-fault its memory in inside the timed passes.
+    std::optional<Framebuffer> out;
 
     Impl(const GridScene& gs, const TextureLimits& limits, const std::optional<std::filesystem::path>& dir,
          bool with_counters, Prepass pre)
@@ -123,8 +126,10 @@ std::vector<uint8_t> SegmentTracer::trace(const std::vector<ShadowRay>& rays) {
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_BUFFER, input);
     glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, buffer);
-    Framebuffer out(columns, rows, m.counters ? std::vector<GLenum>{GL_R8UI, GL_RG32UI} : std::vector<GLenum>{GL_R8UI},
-                    false, m.prepass);
+    if (!m.out || m.out->width() != columns || m.out->height() != rows)
+        m.out.emplace(columns, rows, m.counters ? std::vector<GLenum>{GL_R8UI, GL_RG32UI} : std::vector<GLenum>{GL_R8UI},
+                      false, m.prepass);
+    const Framebuffer& out = *m.out;
     out.bind();
     for (const ShaderProgram* p : {&m.classify, &m.program}) {
         if (p == &m.classify && !m.prepass) continue;
