@@ -54,8 +54,7 @@ struct SegmentTracer::Impl {
     Impl(const GridScene& gs, const TextureLimits& limits, const std::optional<std::filesystem::path>& dir,
          bool with_counters, Prepass pre)
         : packed(pack_scene(gs, limits)), textures(packed), coarse(gs.grid.coarse), counters(with_counters) {
-        prepass = pre == Prepass::always ||
-                  (pre == Prepass::automatic && !packed.variant.single_cell && geometry_beyond_grid(gs));
+        prepass = use_prepass(pre, gs, packed.variant.single_cell);
         const std::string defines = packed.defines +
                                     "#define GS_CLIP 1\n#define GS_SKIP_EMPTY 1\n#define GS_METHOD_SHADOWMAP 0\n" +
                                     fmt::format("#define GS_SEGMENT_BLOCK {}\n", kBlock) +

@@ -11,20 +11,16 @@
 
 #include "cpu_traverse.hpp"
 #include "grid.hpp"
+#include "prepass.hpp"
 #include "texture_layout.hpp"
 
 namespace gridshadow {
 
 class SegmentTracer {
 public:
-    /// The pre-pass answers the segments that miss the grid box, so that the tracing pass (with
-    /// the stencil test) runs only on the others. `automatic`: where it can pay, i.e. the scene
-    /// has a walk to clip (not a single cell) and geometry beyond the grid box
-    /// (geometry_beyond_grid: segments from surface points there can miss the box).
-    enum class Prepass { automatic, always, never };
-
     /// Needs a current GL context. `shader_dir`: read shaders from there instead of the
-    /// embedded copies.
+    /// embedded copies. `prepass` (prepass.hpp): answer the segments that miss the grid box in a
+    /// pass of their own.
     SegmentTracer(const GridScene& gs, const TextureLimits& limits,
                   const std::optional<std::filesystem::path>& shader_dir = std::nullopt,
                   bool counters = false, Prepass prepass = Prepass::automatic);

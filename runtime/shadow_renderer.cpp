@@ -127,7 +127,7 @@ struct ShadowRenderer::Impl {
         gbuffer = ShaderProgram(ProgramSources{"gbuffer", load({"gbuffer.vert"}), load({"gbuffer.frag"}), {}, ""});
         shade = ShaderProgram(ProgramSources{"shade", load({"fullscreen.vert"}),
                                load(trace_shader_files("shade.frag")), {}, defines});
-        prepass = s.prepass && !shadowmap;
+        prepass = !shadowmap && use_prepass(s.prepass, gs, packed.variant.single_cell && s.specialize_variant);
         if (prepass)
             classify = ShaderProgram(ProgramSources{"shade (pre-pass)", load({"fullscreen.vert"}),
                                                     load(trace_shader_files("shade.frag")), {},

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "grid.hpp"
+#include "prepass.hpp"
 #include "scene_packing.hpp"
 #include "view.hpp"
 
@@ -43,7 +44,7 @@ struct RenderSettings {
     bool specialize_variant = true;  ///< no fine-level code without sub-grids, plain loop for one cell
     /// A pre-pass answers the pixels that need no walk (no geometry, facing away, a ray that
     /// misses the grid box) and the tracing pass runs only on the rest (stencil test).
-    bool prepass = true;
+    Prepass prepass = Prepass::automatic;
     bool cost_counters = false;      ///< per-pixel cells visited / triangles tested
     /// Read shaders from here instead of the embedded copies (viewer reload).
     std::optional<std::filesystem::path> shader_dir;

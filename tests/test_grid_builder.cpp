@@ -116,6 +116,23 @@ TEST(GridBuilder, SceneWithinBudgetIsOneCell) {
     EXPECT_EQ(grid.cells[0].count, 2u);
 }
 
+// The pre-pass's rule: only geometry outside the grid box (a receiver) lets a surface ray miss it.
+TEST(GridBuilder, GeometryBeyondGridIsTheReceiversOutsideTheCastersBox) {
+    GridScene gs;
+    gs.scene = test::caster_scene(
+        {Triangle{glm::vec3(0), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)},
+         Triangle{glm::vec3(0, 0, 1), glm::vec3(1, 0, 1), glm::vec3(0, 1, 2)}});
+    BuildReport report;
+    gs.grid = build_grid(gs.scene, BuildOptions{}, report);
+    EXPECT_FALSE(geometry_beyond_grid(gs));  // every vertex is a caster's, inside the padded box
+    gs.scene.triangles.push_back(Triangle{glm::vec3(0.5f, 0.5f, 0.5f), glm::vec3(0.6f, 0.5f, 0.5f), glm::vec3(0.5f, 0.6f, 0.5f)});
+    gs.scene.caster.push_back(0);
+    EXPECT_FALSE(geometry_beyond_grid(gs));  // a receiver inside the box
+    gs.scene.triangles.push_back(Triangle{glm::vec3(0.5f, 0.5f, 0.5f), glm::vec3(0.6f, 0.5f, 0.5f), glm::vec3(0.5f, 0.5f, 2.5f)});
+    gs.scene.caster.push_back(0);
+    EXPECT_TRUE(geometry_beyond_grid(gs));  // one vertex above the box
+}
+
 TEST(GridBuilder, NoSubgridsUnlessACellIsOverBudget) {
     std::mt19937 rng(3);
     const auto scene = test::caster_scene(test::random_triangles(rng, 300, glm::vec3(0), glm::vec3(10), 0.3f));

@@ -75,8 +75,8 @@ TEST_F(Render, GpuTraversalEqualsCpuMirrorOnSegments) {
         const PreparedScene p = prepared(kTeapot, c.method, c.budget);
         const auto rays = test::stress_segments(p.gs, c.method == Method::brute ? 3000 : 20000, 17);
         // With and without the pre-pass that answers the segments missing the grid box.
-        for (const SegmentTracer::Prepass pre : {SegmentTracer::Prepass::always, SegmentTracer::Prepass::never}) {
-            SCOPED_TRACE(pre == SegmentTracer::Prepass::always ? "pre-pass" : "one pass");
+        for (const Prepass pre : {Prepass::always, Prepass::never}) {
+            SCOPED_TRACE(pre == Prepass::always ? "pre-pass" : "one pass");
             SegmentTracer gpu(p.gs, limits(c.max_texture_size), std::nullopt, false, pre);
             const std::vector<uint8_t> got = gpu.trace(rays);
             ASSERT_EQ(got.size(), rays.size());
@@ -174,7 +174,7 @@ TEST_F(Render, SkipSwitchesDoNotChangeTheShadow) {
                        +[](RenderSettings& s) { s.skip_empty_cells = false; },
                        +[](RenderSettings& s) { s.skip_facing_away = false; },
                        +[](RenderSettings& s) { s.specialize_variant = false; },
-                       +[](RenderSettings& s) { s.prepass = false; }}) {
+                       +[](RenderSettings& s) { s.prepass = Prepass::never; }}) {
         EXPECT_EQ(render(p, Method::twolevel, 128, 0, {}, false, tweak).shadow, ref.shadow);
     }
     // The unspecialised shader walks a one-cell grid as a grid: still the same answer.

@@ -145,7 +145,7 @@ int main(int argc, char** argv) {
         rs.skip_empty_cells = !no_skip_empty;
         rs.skip_facing_away = !no_skip_facing;
         rs.specialize_variant = !no_specialize;
-        rs.prepass = !no_prepass;
+        if (no_prepass) rs.prepass = Prepass::never;
         if (!shader_dir.empty()) rs.shader_dir = shader_dir;
         Backend be;
         try {

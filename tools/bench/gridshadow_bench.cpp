@@ -267,7 +267,7 @@ int main(int argc, char** argv) {
                 if (k == 2) rs.skip_empty_cells = false;
                 if (k == 3) rs.skip_facing_away = false;
                 if (k == 4) rs.specialize_variant = false;
-                if (k == 5) rs.prepass = false;
+                if (k == 5) rs.prepass = Prepass::never;
                 Config ac = c;
                 ac.check = false;
                 ablation.push_back(measure(s, gs32, rs, ac, "twolevel", what[k], build32_s));
@@ -280,7 +280,7 @@ int main(int argc, char** argv) {
                 // Where the pre-pass runs, the same tracer without it is the ablation of the figure.
                 std::optional<SegmentTracer> one_pass;
                 if (gpu.uses_prepass())
-                    one_pass.emplace(gs32, query_texture_limits(), c.shader_dir, false, SegmentTracer::Prepass::never);
+                    one_pass.emplace(gs32, query_texture_limits(), c.shader_dir, false, Prepass::never);
                 // Interleaved after one warm-up trace each, so all see the same machine load;
                 // the same statistic (median) on every side.
                 std::vector<double> ours_ms, one_pass_ms, embree_ms;

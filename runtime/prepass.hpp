@@ -1,0 +1,25 @@
+#pragma once
+// The pre-pass (DESIGN §3 "skip what the scene does not need", measured in docs/performance.md):
+// a cheap full-screen pass answers the pixels or segments that need no walk and clears their
+// stencil, so the tracing pass runs only on the rest. llvmpipe skips a group of 8 pixels whose
+// early stencil test fails before shading it; no branch inside the tracing shader can (it runs
+// every branch, masked). The pre-pass itself costs about a plain full-screen pass and more, so it
+// runs only where rays can miss the grid box.
+
+#include "grid.hpp"
+
+namespace gridshadow {
+
+enum class Prepass {
+    automatic,  ///< where it can pay: a walk to clip (not one cell) and geometry beyond the grid box
+    always,
+    never,
+};
+
+/// Whether `p` asks for the pre-pass on `gs`; `single_cell`: the packed variant has no walk.
+[[nodiscard]] inline bool use_prepass(Prepass p, const GridScene& gs, bool single_cell) {
+    if (p != Prepass::automatic) return p == Prepass::always;
+    return !single_cell && geometry_beyond_grid(gs);
+}
+
+}  // namespace gridshadow
