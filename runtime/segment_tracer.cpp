@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <chrono>
 #include <optional>
 #include <stdexcept>
 
@@ -12,7 +13,6 @@
 #include "embedded_shaders.hpp"
 #include "framebuffer.hpp"
 #include "gl_check.hpp"
-#include "gpu_timer.hpp"
 #include "scene_packing.hpp"
 #include "scene_textures.hpp"
 #include "shader_loader.hpp"
@@ -41,7 +41,6 @@ struct SegmentTracer::Impl {
     SceneTextures textures;
     ShaderProgram classify, program;
     GridLevel coarse;
-    GpuTimer timer;
     GLuint vao = 0;
     double ms = 0.0;
     bool counters = false;
@@ -142,7 +141,12 @@ std::vector<uint8_t> SegmentTracer::trace(const std::vector<ShadowRay>& rays) {
         m.textures.bind(*p, 4);
     }
     glBindVertexArray(m.vao);
-    m.timer.begin();  // before the stencil clear: see GpuTimer
+    // Wall time between two glFinish calls, as Embree's traces are timed: llvmpipe's timer query
+    // undercounts passes whose shader is trivial or that share a scene with earlier commands
+    // (it restarts per tile: 0.01 ms measured for a 1.5 ms pass), and on llvmpipe the GPU is the
+    // CPU, so the wall clock is its time.
+    glFinish();
+    const auto start = std::chrono::steady_clock::now();
     if (m.prepass) {
         // Pass 1 answers the segments that need no walk and clears their stencil; pass 2 traces
         // the rest, and llvmpipe skips every group of 8 whose early stencil test fails.
@@ -159,8 +163,8 @@ std::vector<uint8_t> SegmentTracer::trace(const std::vector<ShadowRay>& rays) {
     m.program.use();
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glDisable(GL_STENCIL_TEST);
-    m.timer.end();
-    m.ms = m.timer.elapsed_ms();
+    glFinish();
+    m.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     // read_color returns row 0 = top; segments were laid out with row 0 = bottom (gl_FragCoord).
     const std::vector<uint8_t> top_first = out.read_color<uint8_t>(0);
     const std::vector<uint32_t> cost = m.counters ? out.read_color<uint32_t>(1) : std::vector<uint32_t>{};

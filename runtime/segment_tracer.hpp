@@ -32,7 +32,8 @@ public:
     [[nodiscard]] std::vector<uint8_t> trace(const std::vector<ShadowRay>& rays);
     /// Whether trace() runs the pre-pass.
     [[nodiscard]] bool uses_prepass() const;
-    /// GPU milliseconds of the last trace() (timer query), both passes.
+    /// Milliseconds of the last trace()'s passes (wall clock between glFinish calls, which on
+    /// llvmpipe is the GPU's time: see segment_tracer.cpp).
     [[nodiscard]] double last_ms() const;
     /// With `counters`: per segment of the last trace(), (cells visited, triangles tested) as
     /// the shader counted them (GS_COUNTERS), in input order; empty otherwise.

@@ -7,10 +7,12 @@ namespace gridshadow {
 /// since 3.3). Only one GL_TIME_ELAPSED query may be active at a time, so timers do not nest.
 /// Move-only; requires a current context.
 ///
-/// Call begin() before the first command of the work, clears included: llvmpipe starts the
-/// query per tile in a scene that already holds commands, so the result then covers only each
-/// thread's last tile (measured: 0.07 ms for a 37 ms pass of two draws after a stencil clear;
-/// with begin() first the query matches the wall clock within 1 ms).
+/// Call begin() before the first command of the work, clears included: llvmpipe restarts the
+/// query on every tile of a scene that already holds commands, so the result then covers only
+/// each thread's last tile (measured: 0.07 ms for a 37 ms pass of two draws after a stencil
+/// clear). A frame timed from its first command reads ~2 ms under the wall clock (the G-buffer
+/// pass's binning); a lone pass with a trivial shader can still read near 0, which is why the
+/// segment tracer times with the wall clock.
 class GpuTimer {
 public:
     GpuTimer();
