@@ -98,14 +98,25 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
 
     p.variant.single_cell = g.cells.size() == 1 && g.subgrids.empty();
     p.variant.has_fine = !g.subgrids.empty();
+    // The extra loop runs at least once per coarse step (llvmpipe), so with sub-grids it pays
+    // only where rays cross runs of empty coarse cells. Measured on the Embree comparison's rays
+    // (budget 32): teapot_100k (68 % of its coarse cells empty) 0.34 -> 0.41 and teapot_1m (85 %)
+    // 0.27 -> 0.33 of Embree's rate; the 6k teapot (24 %) 0.47 -> 0.46 and the stadium (0 %,
+    // its ground is in every cell) 0.33 -> 0.32.
+    std::size_t empty_coarse = 0;
+    for (std::size_t i = 0; i < g.coarse_cell_count(); ++i) empty_coarse += g.cells[i].count == 0;
+    p.variant.skip_empty_coarse =
+        !p.variant.has_fine ||
+        static_cast<double>(empty_coarse) >= kSkipEmptyCoarseFraction * static_cast<double>(g.coarse_cell_count());
     std::size_t ground_begin = gs.scene.triangles.size();
     while (ground_begin > 0 && !gs.scene.caster[ground_begin - 1]) --ground_begin;
     for (const PackedArray* a : {&p.cells, &p.subgrids, &p.ref_tris, &p.tris})
         p.defines += glsl_layout_defines(a->name, a->layout);
     p.defines += fmt::format("#define GS_SUBGRID_FLAG {}u\n#define GS_SUBGRID_RES_BITS {}\n",
                              kSubgridFlag, kSubgridResBits);
-    p.defines += fmt::format("#define GS_SINGLE_CELL {}\n#define GS_HAS_FINE {}\n",
-                             p.variant.single_cell ? 1 : 0, p.variant.has_fine ? 1 : 0);
+    p.defines += fmt::format("#define GS_SINGLE_CELL {}\n#define GS_HAS_FINE {}\n#define GS_SKIP_EMPTY_COARSE {}\n",
+                             p.variant.single_cell ? 1 : 0, p.variant.has_fine ? 1 : 0,
+                             p.variant.skip_empty_coarse ? 1 : 0);
     p.defines += fmt::format("#define GS_GROUND_BEGIN {}\n", ground_begin);
     // The fine margin as its exact bit pattern (a decimal literal could round differently).
     p.defines += fmt::format("#define GS_GRID_DELTA uintBitsToFloat({}u)\n", bits(g.delta));

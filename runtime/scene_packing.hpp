@@ -26,10 +26,16 @@ struct PackedArray {
     std::vector<uint32_t> words;
 };
 
+/// Share of empty coarse cells from which a grid with sub-grids passes them in a loop of their own.
+inline constexpr double kSkipEmptyCoarseFraction = 0.5;
+
 /// Shader variants a packed scene asks for.
 struct TraceVariant {
     bool single_cell = false;  ///< the whole scene is one cell: a plain loop, no DDA
     bool has_fine = false;     ///< the grid has sub-grids
+    /// Empty coarse cells are passed in a loop of their own: always without sub-grids, with them
+    /// where at least kSkipEmptyCoarseFraction of the coarse cells are empty (scene_packing.cpp).
+    bool skip_empty_coarse = false;
 };
 
 struct PackedScene {

@@ -7,7 +7,8 @@
 // clamped, loops bounded by nx+ny+nz+3 steps per level.
 //
 // Variants (generated defines): GS_SINGLE_CELL (the scene is one cell: a plain loop),
-// GS_HAS_FINE (the grid has sub-grids), GS_CLIP (clip to the grid box), GS_SKIP_EMPTY.
+// GS_HAS_FINE (the grid has sub-grids), GS_CLIP (clip to the grid box), GS_SKIP_EMPTY,
+// GS_SKIP_EMPTY_COARSE (empty coarse cells in a loop of their own).
 
 uniform vec3 u_grid_origin;
 uniform vec3 u_grid_cell_size;
@@ -146,10 +147,12 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
 #endif
         float t_exit = min(min(t_next.x, t_next.y), min(t_next.z, t_end));
         uvec2 c = fetch_cell(cell_index(cell, u_grid_res));
-#if GS_SKIP_EMPTY && !GS_HAS_FINE
-        // Without sub-grids the triangle loop is the whole body: empty cells are passed in a loop
-        // of their own, a DDA step and a record fetch each (llvmpipe runs a loop body at least
-        // once, so an empty cell would otherwise cost a masked triangle fetch and test).
+#if GS_SKIP_EMPTY && GS_SKIP_EMPTY_COARSE
+        // Empty cells are passed in a loop of their own, a DDA step and a record fetch each
+        // (llvmpipe runs a loop body at least once, so an empty cell would otherwise cost a
+        // masked pass of the whole body). Always without sub-grids; with them only where most
+        // coarse cells are empty (TraceVariant::skip_empty_coarse), as the loop's own masked
+        // pass costs every coarse step.
         while (c.y == 0u) {
             if (t_exit >= t_end || i + 1 >= max_steps) return false;
             if (!step_cell(coarse, o, inv, stp, cell, t_next)) return false;

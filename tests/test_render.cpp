@@ -138,6 +138,26 @@ TEST_F(Render, GpuCountersEqualCpuMirror) {
         const auto rays = test::stress_segments(p.gs, method == Method::brute ? 2000 : 20000, 23);
         EXPECT_EQ(counter_mismatches(p, rays, std::nullopt), 0u);
     }
+    // A coarse grid mostly empty (dense coarse cells around the teapot) with sub-grids: the
+    // variant that passes empty coarse cells in a loop of their own does the same work and
+    // gives the same answers.
+    {
+        GridRequest r;
+        r.method = Method::twolevel;
+        r.budget = 8u;
+        r.build.coarse_density = 1.0;
+        const PreparedScene dense = prepare_scene(kTeapot, r);
+        const PackedScene packed = pack_scene(dense.gs, query_texture_limits());
+        ASSERT_TRUE(packed.variant.has_fine);
+        ASSERT_TRUE(packed.variant.skip_empty_coarse);
+        const auto rays = test::stress_segments(dense.gs, 20000, 31);
+        EXPECT_EQ(counter_mismatches(dense, rays, std::nullopt), 0u);
+        SegmentTracer gpu(dense.gs, query_texture_limits());
+        const std::vector<uint8_t> got = gpu.trace(rays);
+        std::size_t differ = 0;
+        for (std::size_t i = 0; i < rays.size(); ++i) differ += got[i] != (trace_shadow_ray_cpu(dense.gs, rays[i]) ? 1 : 0);
+        EXPECT_EQ(differ, 0u);
+    }
     // A fine walk that runs past the segment gives the same answers and must still be caught.
     const PreparedScene p = prepared(kTeapot, Method::twolevel, 8u);
     const auto rays = test::stress_segments(p.gs, 20000, 23);
