@@ -3,7 +3,7 @@
 # cut short at successive points of the walk (the cuts are edits of traverse.glsl that fail
 # loudly if the line they replace has changed) and times them interleaved, median of ROUNDS:
 #   fixed   the ray is never traced: the compiler removes the tracing code (G-buffer, shading,
-#           the visible triangle's fetches)
+#           the visible triangle's fetches, and the pre-pass where it runs: prepass.hpp)
 #   skipped every ray returns at the start of trace_shadow_ray on a uniform test: llvmpipe
 #           still runs every branch of the code after it once per 8 pixels (masked)
 #   walk    both levels walked, headers and cell records fetched, no triangle fetched or tested
@@ -17,7 +17,7 @@
 # e.g.   tools/bench/breakdown.sh build/tools/gridshadow-render meshes/teapot.obj 5 --method twolevel --budget 32
 # With gridshadow-bench in place of RENDER, INPUT is a bench scene and the times are its GPU
 # segment pass on the Embree comparison's rays (budget 32), where `fixed` is reading the segment
-# and writing the answer; extra options go to gridshadow-bench:
+# and writing the answer (twice where the pre-pass runs); extra options go to gridshadow-bench:
 #        tools/bench/breakdown.sh build/tools/bench/gridshadow-bench teapot_1m 3
 set -eu
 render=$1 input=$2 rounds=$3
