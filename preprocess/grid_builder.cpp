@@ -362,7 +362,19 @@ TwoLevelGrid build_grid(const SceneGeometry& scene, const BuildOptions& opt, Bui
         if (opt.progress) opt.progress(0.1 + 0.9 * static_cast<double>(++done) / split.size());
     });
 
-    // Assemble in coarse-cell order; each leaf's references are contiguous.
+    // Assemble in coarse-cell order; each leaf's references are contiguous. Sized first: growing
+    // a vector of millions of references by doubling copies it over and over.
+    std::size_t total_refs = 0, total_cells = n_coarse;
+    for (std::size_t c = 0, next = 0; c < n_coarse; ++c) {
+        if (next < split.size() && split[next] == c) { ++next; continue; }
+        total_refs += coarse.count(c);
+    }
+    for (const FineResult& f : fine) {
+        total_refs += f.shared.size() + f.lists.ids.size();
+        total_cells += f.lists.begin.size() - 1;
+    }
+    grid.references.reserve(total_refs);
+    grid.cells.reserve(total_cells);
     grid.cells.resize(n_coarse);
     std::size_t next_split = 0;
     std::vector<OverBudgetCell> over;

@@ -31,6 +31,7 @@ using namespace gridshadow::bench;
 namespace {
 
 constexpr int kEmbreeRounds = 7;  // timed traces per side in the Embree comparison (median)
+constexpr int kBuildRounds = 3;   // grid and BVH builds per side in the build comparison (median)
 
 struct Config {
     int size = 1024;
@@ -275,7 +276,20 @@ int main(int argc, char** argv) {
             if (need_reference) {
                 const RenderSettings rs = settings_for(s, Method::twolevel, c);
                 const auto rays = frame_rays(reference_frame, s.geometry, rs);
-                EmbreeAnchor embree(s.geometry);
+                // Builds interleaved too (ours, Embree's, ...), median of kBuildRounds each: one
+                // build of either side alone moved by 2x between runs.
+                std::vector<double> our_builds{build32_s}, embree_builds;
+                std::optional<EmbreeAnchor> embree_built;
+                for (int i = 0; i < kBuildRounds; ++i) {
+                    if (i > 0) {
+                        double b = 0;
+                        (void)grid_for(s, Method::twolevel, 32, &b);
+                        our_builds.push_back(b);
+                    }
+                    embree_built.emplace(s.geometry);
+                    embree_builds.push_back(embree_built->build_seconds());
+                }
+                EmbreeAnchor& embree = *embree_built;
                 SegmentTracer gpu(gs32, query_texture_limits(), c.shader_dir);
                 // Where the pre-pass runs, the same tracer without it is the ablation of the figure.
                 std::optional<SegmentTracer> one_pass;
@@ -305,13 +319,13 @@ int main(int argc, char** argv) {
                     cells += k.x;
                     tests += k.y;
                 }
-                const double our_build = build32_s;
+                const double our_build = median(our_builds), embree_build = median(embree_builds);
                 const double ours_rps = rays.size() / (median(ours_ms) * 1e-3), embree_rps = rays.size() / (median(embree_ms) * 1e-3);
                 embree_rows.push_back({{"scene", name}, {"rays", rays.size()}, {"gridshadow_rays_per_s", ours_rps},
                                        {"embree_rays_per_s", embree_rps}, {"ratio", ours_rps / embree_rps},
                                        {"answers_differ", differ}, {"cells_per_ray", cells / rays.size()},
                                        {"tests_per_ray", tests / rays.size()}, {"gridshadow_build_s", our_build},
-                                       {"embree_build_s", embree.build_seconds()}, {"build_ratio", our_build / embree.build_seconds()},
+                                       {"embree_build_s", embree_build}, {"build_ratio", our_build / embree_build},
                                        {"prepass", gpu.uses_prepass()},
                                        {"one_pass_rays_per_s", one_pass ? rays.size() / (median(one_pass_ms) * 1e-3) : ours_rps}});
                 std::cerr << embree_rows.back().dump() << "\n";
