@@ -19,6 +19,7 @@ add_subdirectory(gl)
 # gridshadow_runtime: texture packing upload, the shadow renderer, camera and light. GL, GLM and
 # fmt only; the shaders are embedded so the tools run from any directory (DESIGN §6).
 add_library(gridshadow_runtime STATIC
+  prepass.cpp
   scene_textures.cpp
   segment_tracer.cpp
   shadow_renderer.cpp

@@ -10,6 +10,9 @@
 
 namespace gridshadow {
 
+class Framebuffer;
+class ShaderProgram;
+
 enum class Prepass {
     automatic,  ///< where it can pay: a walk to clip (not one cell) and geometry beyond the grid box
     always,
@@ -21,5 +24,14 @@ enum class Prepass {
     if (p != Prepass::automatic) return p == Prepass::always;
     return !single_cell && geometry_beyond_grid(gs);
 }
+
+/// Draws `prepass` over the whole of `target` (bound, with a stencil buffer; a VAO for the
+/// full-screen triangle bound): every fragment it keeps answers its pixel and clears the pixel's
+/// stencil, every one it discards leaves stencil 1. Returns with the stencil test on, passing
+/// only stencil-1 pixels, so the next draw (the tracing pass) covers just those; call
+/// end_prepass() after it.
+void draw_prepass(const Framebuffer& target, const ShaderProgram& prepass);
+/// Switches the stencil test off again.
+void end_prepass();
 
 }  // namespace gridshadow

@@ -143,26 +143,15 @@ std::vector<uint8_t> SegmentTracer::trace(const std::vector<ShadowRay>& rays) {
     glBindVertexArray(m.vao);
     // Wall time between two glFinish calls, as Embree's traces are timed: llvmpipe's timer query
     // undercounts passes whose shader is trivial or that share a scene with earlier commands
-    // (it restarts per tile: 0.01 ms measured for a 1.5 ms pass), and on llvmpipe the GPU is the
+    // (it restarts per tile: 0.01 ms measured for a 2.4 ms pass), and on llvmpipe the GPU is the
     // CPU, so the wall clock is its time.
     glFinish();
     const auto start = std::chrono::steady_clock::now();
-    if (m.prepass) {
-        // Pass 1 answers the segments that need no walk and clears their stencil; pass 2 traces
-        // the rest, and llvmpipe skips every group of 8 whose early stencil test fails.
-        out.clear_stencil(1);
-        glEnable(GL_STENCIL_TEST);
-        glStencilMask(0xFF);
-        glStencilFunc(GL_ALWAYS, 0, 0xFF);
-        glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
-        m.classify.use();
-        glDrawArrays(GL_TRIANGLES, 0, 3);
-        glStencilFunc(GL_EQUAL, 1, 0xFF);
-        glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
-    }
+    // The pre-pass answers the segments that need no walk; the tracing pass traces the rest.
+    if (m.prepass) draw_prepass(out, m.classify);
     m.program.use();
     glDrawArrays(GL_TRIANGLES, 0, 3);
-    glDisable(GL_STENCIL_TEST);
+    if (m.prepass) end_prepass();
     glFinish();
     m.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     // read_color returns row 0 = top; segments were laid out with row 0 = bottom (gl_FragCoord).

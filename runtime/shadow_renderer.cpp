@@ -237,23 +237,11 @@ struct ShadowRenderer::Impl {
             p->set("u_light", glm::vec4(s.light.value, s.light.directional ? 0.0f : 1.0f));
         }
         glBindVertexArray(empty_vao);
-        if (prepass) {
-            // The pre-pass answers the pixels that need no walk and clears their stencil; llvmpipe
-            // then skips every group of 8 pixels whose early stencil test fails, which no branch
-            // inside the tracing shader can do (it runs every branch, masked).
-            shade_fbo->clear_stencil(1);
-            glEnable(GL_STENCIL_TEST);
-            glStencilMask(0xFF);
-            glStencilFunc(GL_ALWAYS, 0, 0xFF);
-            glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
-            classify.use();
-            glDrawArrays(GL_TRIANGLES, 0, 3);
-            glStencilFunc(GL_EQUAL, 1, 0xFF);
-            glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
-        }
+        // The pre-pass answers the pixels that need no walk; the tracing pass shades the rest.
+        if (prepass) draw_prepass(*shade_fbo, classify);
         shade.use();
         glDrawArrays(GL_TRIANGLES, 0, 3);
-        glDisable(GL_STENCIL_TEST);
+        if (prepass) end_prepass();
         timer.end();
         glBindFramebuffer(GL_FRAMEBUFFER, 0);
         gl_check("rendering a frame");

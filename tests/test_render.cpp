@@ -157,6 +157,14 @@ TEST_F(Render, GpuCountersEqualCpuMirror) {
         std::size_t differ = 0;
         for (std::size_t i = 0; i < rays.size(); ++i) differ += got[i] != (trace_shadow_ray_cpu(dense.gs, rays[i]) ? 1 : 0);
         EXPECT_EQ(differ, 0u);
+        // The loop's own walk is checked too: one that runs past the segment must be caught.
+        const std::string past = test::shader_dir_with_patch(
+            "traverse.glsl", std::string(GRIDSHADOW_SOURCE_DIR) + "/tests/broken/traverse_coarse_skip_past_segment.glsl",
+            "coarse_skip_past_segment");
+        const std::size_t broken = counter_mismatches(dense, rays, past);
+        std::cout << "[ broken   ] coarse skip loop past the segment: " << broken << " of " << rays.size()
+                  << " segments' counters differ\n";
+        EXPECT_GT(broken, rays.size() / 100);
     }
     // A fine walk that runs past the segment gives the same answers and must still be caught.
     const PreparedScene p = prepared(kTeapot, Method::twolevel, 8u);

@@ -75,7 +75,7 @@ public:
     [[nodiscard]] int components(std::size_t index) const;
     /// The depth texture, or 0 without depth.
     [[nodiscard]] GLuint depth_texture() const { return depth_; }
-    [[nodiscard]] bool has_stencil() const { return depth_ != 0 ? stencil_in_depth_ : stencil_ != 0; }
+    [[nodiscard]] bool has_stencil() const { return stencil_in_depth_ || stencil_ != 0; }
 
 private:
     void release() noexcept;

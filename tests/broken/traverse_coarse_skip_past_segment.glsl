@@ -1,0 +1,6 @@
+// Broken variant (patch of traverse.glsl, see test::shader_dir_with_patch): the coarse loop over
+// empty cells does not stop where the segment ends and walks on to the grid's edge. Every answer
+// is still right (triangles are tested on the whole segment); only the work counters can tell,
+// which is what GpuCountersEqualCpuMirror must catch on a grid that uses the loop.
+//-             if (t_exit >= t_end || i + 1 >= max_steps) return false;
+            if (i + 1 >= max_steps) return false;
