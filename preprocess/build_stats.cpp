@@ -75,7 +75,8 @@ nlohmann::json build_stats_json(const LoadedScene& scene, const TwoLevelGrid& gr
         {"cgal_tests", all.exact_tests},
         {"cgal_accepted", all.exact_accepted},
         {"cgal_fraction", all.candidates ? static_cast<double>(all.exact_tests) / all.candidates : 0.0},
-        {"refinement_steps", report.refinement_steps}};
+        {"refinement_steps", report.refinement_steps},
+        {"probed_steps", report.probed_steps}};
     j["build_seconds"] = report.seconds;
     return j;
 }

@@ -33,6 +33,7 @@ struct FineResult {
     AssignCounters counters;
     SubgridStop stop = SubgridStop::budget_met;
     std::size_t steps = 0;
+    std::size_t probed_steps = 0;
 };
 
 // True if one vertex position is shared by every triangle in `ids`: no subdivision can ever
@@ -126,6 +127,15 @@ FineResult build_fine(const GridLevel& coarse, glm::ivec3 ci, std::span<const Tr
     serial.parallel = false;  // sub-grids themselves are built in parallel
     double scale = 1.0;
     glm::ivec3 prev_res(0);
+    CandidateRanges ranges;
+    // The level's lists are built once, when the refinement stops there; the steps before decide
+    // from the probe alone.
+    auto finish = [&](SubgridStop stop) {
+        r.stop = stop;
+        r.counters = AssignCounters{};
+        r.lists = assign_triangles(r.level, delta, tris, ids, ranges, serial, r.counters);
+        return std::move(r);
+    };
     for (int unchanged = 0;;) {
         // The fine cell size as the density rule gives it for the whole coarse cell; the box is
         // tiled with cells of (about) that size. Sizing by the box itself would make cells finer
@@ -143,49 +153,53 @@ FineResult build_fine(const GridLevel& coarse, glm::ivec3 ci, std::span<const Tr
         if (res == prev_res) {  // rounding left it unchanged: grow further
             // A box far thinner than its cell on some axis, every other axis at the cap: it
             // can no longer change.
-            if (++unchanged > 64) {
-                r.stop = SubgridStop::resolution_cap;
-                return r;
-            }
+            if (++unchanged > 64) return finish(SubgridStop::resolution_cap);
             continue;
         }
         unchanged = 0;
         const double cells = static_cast<double>(res.x) * res.y * res.z;
-        if (r.steps > 0 && cells > opt.max_fine_cells_per_triangle * static_cast<double>(ids.size())) {
-            r.stop = SubgridStop::memory_cap;  // keep the last resolution that fitted
-            return r;
-        }
+        if (r.steps > 0 && cells > opt.max_fine_cells_per_triangle * static_cast<double>(ids.size()))
+            return finish(SubgridStop::memory_cap);  // keep the last resolution that fitted
         prev_res = res;
         r.level.origin = lo;
         r.level.resolution = res;
         for (int a = 0; a < 3; ++a) r.level.cell_size[a] = extent[a] / static_cast<float>(res[a]);
-        const uint64_t step_candidates = count_candidate_pairs(r.level, delta, tris, ids);
+        ranges = candidate_ranges(r.level, delta, tris, ids, false);
         check_memory_limit(
             "building a sub-grid",
-            coarse_bytes + static_cast<uint64_t>(cells) * kPlannedBytesPerCell +
-                step_candidates * kPlannedBytesPerPair,
+            coarse_bytes + ids.size() * kCandidateRangeBytes +
+                static_cast<uint64_t>(cells) * kPlannedBytesPerCell + ranges.pairs * kPlannedBytesPerPair,
             opt.max_memory_bytes,
             fmt::format(" ({}x{}x{} fine cells, {} candidate triangle-cell pairs)", res.x, res.y,
-                        res.z, step_candidates));
-        r.counters = AssignCounters{};
-        r.lists = assign_triangles(r.level, delta, tris, ids, serial, r.counters);
+                        res.z, ranges.pairs));
         ++r.steps;
+        // Only a cell with more candidates than the budget can list more than the budget: the
+        // exact lists of those cells alone decide whether to refine (the steps that get refined
+        // away cost ~40 % of the exact tests on the 1M-triangle teapot when assigned in full).
+        const std::vector<uint32_t> candidates = candidates_per_cell(r.level, ranges);
+        std::vector<uint8_t> full(candidates.size(), 0);
+        bool any_full = false;
+        for (std::size_t c = 0; c < candidates.size(); ++c) {
+            full[c] = candidates[c] > opt.budget;
+            any_full = any_full || full[c] != 0;
+        }
+        if (!any_full) return finish(SubgridStop::budget_met);
+        AssignCounters probe_counters;
+        const CellLists probe =
+            opt.probe_refinement
+                ? assign_triangles(r.level, delta, tris, ids, ranges, serial, probe_counters, full)
+                : assign_triangles(r.level, delta, tris, ids, ranges, serial, probe_counters);
         bool over = false, all_singular = true;
-        for (std::size_t c = 0; c + 1 < r.lists.begin.size(); ++c) {
-            if (r.lists.count(c) <= opt.budget) continue;
+        for (std::size_t c = 0; c + 1 < probe.begin.size(); ++c) {
+            if (probe.count(c) <= opt.budget) continue;
             over = true;
             all_singular = all_singular &&
-                           share_one_point(tris, {r.lists.ids.data() + r.lists.begin[c], r.lists.count(c)});
+                           share_one_point(tris, {probe.ids.data() + probe.begin[c], probe.count(c)});
         }
-        if (!over) return r;
-        if (all_singular) {
-            r.stop = SubgridStop::point_singular;
-            return r;
-        }
-        if (res == glm::ivec3(opt.max_fine_resolution)) {
-            r.stop = SubgridStop::resolution_cap;
-            return r;
-        }
+        if (!over) return finish(SubgridStop::budget_met);
+        if (all_singular) return finish(SubgridStop::point_singular);
+        if (res == glm::ivec3(opt.max_fine_resolution)) return finish(SubgridStop::resolution_cap);
+        r.probed_steps += opt.probe_refinement;
     }
 }
 
@@ -320,16 +334,19 @@ TwoLevelGrid build_grid(const SceneGeometry& scene, const BuildOptions& opt, Bui
     // Plan the memory before allocating any of it.
     const std::size_t n_coarse = grid.coarse_cell_count();
     const uint64_t scene_bytes = tris.size() * (sizeof(Triangle) + 1);
-    const uint64_t candidates =
-        count_candidate_pairs(grid.coarse, coarse_margin(delta), tris, casters);
+    CandidateRanges ranges =
+        candidate_ranges(grid.coarse, coarse_margin(delta), tris, casters, opt.assign.parallel);
+    const uint64_t candidates = ranges.pairs;
     check_memory_limit("building the grid",
-                       scene_bytes + n_coarse * kPlannedBytesPerCell + candidates * kPlannedBytesPerPair,
+                       scene_bytes + casters.size() * kCandidateRangeBytes +
+                           n_coarse * kPlannedBytesPerCell + candidates * kPlannedBytesPerPair,
                        opt.max_memory_bytes,
                        fmt::format(" ({}x{}x{} coarse cells, {} candidate triangle-cell pairs)", res.x,
                                    res.y, res.z, candidates));
 
     const CellLists coarse = assign_triangles(grid.coarse, coarse_margin(delta), tris, casters,
-                                              opt.assign, report.coarse_counters);
+                                              ranges, opt.assign, report.coarse_counters);
+    ranges = CandidateRanges{};
     const uint64_t coarse_bytes = scene_bytes + n_coarse * kPlannedBytesPerCell +
                                   coarse.ids.size() * kPlannedBytesPerPair;
     const uint64_t fine_allowance =
@@ -401,6 +418,7 @@ TwoLevelGrid build_grid(const SceneGeometry& scene, const BuildOptions& opt, Bui
         const FineResult& f = fine[s];
         report.fine_counters += f.counters;
         report.refinement_steps += f.steps;
+        report.probed_steps += f.probed_steps;
         report.subgrid_stops.push_back(f.stop);
         report.subgrids_at_cap +=
             f.stop == SubgridStop::resolution_cap || f.stop == SubgridStop::memory_cap;

@@ -34,6 +34,11 @@ struct BuildOptions {
     /// Linear growth of a sub-grid's resolution per refinement step.
     double refine_factor = 1.5;
     AssignOptions assign;
+    /// true: a refinement step that gets refined away is decided from the exact lists of its
+    /// fullest cells alone (those with more candidates than the budget), and only the step the
+    /// refinement stops at is assigned in full. false: every step is assigned in full (the
+    /// reference the tests compare the probe against: the same grid, built slower).
+    bool probe_refinement = true;
     /// Memory the build may plan for, bytes: the scene, the coarse cells and every candidate
     /// triangle-cell pair are counted before anything is allocated, the sub-grids as they are
     /// built; beyond it build_grid throws MemoryLimitError.
@@ -73,6 +78,8 @@ struct BuildReport {
     /// Sub-grids stopped early because every over-budget voxel's triangles share one point.
     std::size_t subgrids_point_singular = 0;
     std::size_t refinement_steps = 0;
+    /// Of those, the steps decided by the probe of their fullest cells without a full assignment.
+    std::size_t probed_steps = 0;
     std::size_t over_budget_voxels = 0;
     /// The worst few over-budget voxels, most triangles first.
     std::vector<OverBudgetCell> worst;

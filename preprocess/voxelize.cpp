@@ -53,6 +53,7 @@ void axis_range(const GridLevel& l, int a, float delta, double tlo, double thi, 
 // the rounding error, misses the box. Only a sure miss rejects; anything close goes to CGAL.
 struct PlaneFilter {
     double a[3], n[3], n_abs[3];
+    PlaneFilter() = default;
     explicit PlaneFilter(const Triangle& t) {
         double e1[3], e2[3];
         for (int i = 0; i < 3; ++i) {
@@ -86,35 +87,48 @@ struct Pair {
     uint32_t tri;
 };
 
-// The cells [first, last] per axis whose enlarged boxes the triangle's bounding box overlaps;
-// false if none.
-bool cell_range(const GridLevel& l, float delta, const Triangle& t, double tlo[3], double thi[3],
-                int first[3], int last[3]) {
+void bounds(const Triangle& t, double tlo[3], double thi[3]) {
     for (int a = 0; a < 3; ++a) {
         tlo[a] = std::min({t[0][a], t[1][a], t[2][a]});
         thi[a] = std::max({t[0][a], t[1][a], t[2][a]});
     }
-    for (int a = 0; a < 3; ++a) {
-        axis_range(l, a, delta, tlo[a], thi[a], first[a], last[a]);
-        if (first[a] > last[a]) return false;
-    }
-    return true;
 }
 
-void assign_one(const GridLevel& l, float delta, const Triangle& t, uint32_t id,
-                const AssignOptions& opt, std::vector<Pair>& out, AssignCounters& c) {
+CellRange cell_range(const GridLevel& l, float delta, const Triangle& t) {
     double tlo[3], thi[3];
-    int first[3], last[3];
-    if (!cell_range(l, delta, t, tlo, thi, first, last)) return;
-    bool have_cgal = false;
+    bounds(t, tlo, thi);
+    CellRange r{};
+    for (int a = 0; a < 3; ++a) {
+        axis_range(l, a, delta, tlo[a], thi[a], r.first[a], r.last[a]);
+        if (r.first[a] > r.last[a]) return CellRange{{1, 0, 0}, {0, 0, 0}};
+    }
+    return r;
+}
+
+// The exact test of one triangle against the candidate cells of its range (those `only` marks,
+// where given). The cell boxes are enlarged_cell_box's, built per axis as the loops advance.
+void assign_one(const GridLevel& l, float delta, const Triangle& t, uint32_t id, const CellRange& r,
+                const AssignOptions& opt, std::span<const uint8_t> only, std::vector<Pair>& out,
+                AssignCounters& c) {
+    if (r.first[0] > r.last[0]) return;
+    double tlo[3], thi[3];
+    bounds(t, tlo, thi);
+    bool have_cgal = false, have_plane = false;
     Kernel::Triangle_3 ct;
-    const PlaneFilter plane(t);
-    for (int k = first[2]; k <= last[2]; ++k)
-        for (int j = first[1]; j <= last[1]; ++j)
-            for (int i = first[0]; i <= last[0]; ++i) {
-                ++c.candidates;
-                const Box3d b = enlarged_cell_box(l, {i, j, k}, delta);
+    PlaneFilter plane;
+    Box3d b;
+    for (int k = r.first[2]; k <= r.last[2]; ++k) {
+        b.lo[2] = axis_lo(l, 2, k, delta);
+        b.hi[2] = axis_hi(l, 2, k, delta);
+        for (int j = r.first[1]; j <= r.last[1]; ++j) {
+            b.lo[1] = axis_lo(l, 1, j, delta);
+            b.hi[1] = axis_hi(l, 1, j, delta);
+            for (int i = r.first[0]; i <= r.last[0]; ++i) {
                 const auto cell = static_cast<uint32_t>(cell_linear_index(l.resolution, {i, j, k}));
+                if (!only.empty() && only[cell] == 0) continue;
+                ++c.candidates;
+                b.lo[0] = axis_lo(l, 0, i, delta);
+                b.hi[0] = axis_hi(l, 0, i, delta);
                 bool inside = opt.prefilter_inside;
                 for (int a = 0; a < 3 && inside; ++a) inside = tlo[a] >= b.lo[a] && thi[a] <= b.hi[a];
                 if (inside) {
@@ -135,9 +149,15 @@ void assign_one(const GridLevel& l, float delta, const Triangle& t, uint32_t id,
                         continue;
                     }
                 }
-                if (opt.prefilter_plane && plane.surely_misses(b)) {
-                    ++c.rejected_plane;
-                    continue;
+                if (opt.prefilter_plane) {
+                    if (!have_plane) {
+                        plane = PlaneFilter(t);
+                        have_plane = true;
+                    }
+                    if (plane.surely_misses(b)) {
+                        ++c.rejected_plane;
+                        continue;
+                    }
                 }
                 if (!have_cgal) {
                     ct = to_cgal(t);
@@ -150,6 +170,23 @@ void assign_one(const GridLevel& l, float delta, const Triangle& t, uint32_t id,
                     out.push_back({cell, id});
                 }
             }
+        }
+    }
+}
+
+// Runs body(b) for every block of kBlock triangles, in parallel where allowed.
+constexpr std::size_t kBlock = 4096;
+template <class Body>
+void for_blocks(std::size_t n, bool parallel, Body&& body) {
+    const std::size_t n_blocks = (n + kBlock - 1) / kBlock;
+    if (parallel && n_blocks > 1) {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_blocks),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
+                              for (std::size_t b = r.begin(); b != r.end(); ++b) body(b);
+                          });
+    } else {
+        for (std::size_t b = 0; b < n_blocks; ++b) body(b);
+    }
 }
 
 }  // namespace
@@ -176,43 +213,59 @@ bool exact_triangle_box_overlap(const Triangle& t, const Box3d& b) {
                               CGAL::Bbox_3(b.lo[0], b.lo[1], b.lo[2], b.hi[0], b.hi[1], b.hi[2]));
 }
 
-uint64_t count_candidate_pairs(const GridLevel& level, float delta, std::span<const Triangle> tris,
-                               std::span<const uint32_t> ids) {
-    uint64_t total = 0;
-    for (uint32_t id : ids) {
-        double tlo[3], thi[3];
-        int first[3], last[3];
-        if (!cell_range(level, delta, tris[id], tlo, thi, first, last)) continue;
-        total += static_cast<uint64_t>(last[0] - first[0] + 1) *
-                 static_cast<uint64_t>(last[1] - first[1] + 1) *
-                 static_cast<uint64_t>(last[2] - first[2] + 1);
+uint64_t CellRange::cells() const {
+    if (first[0] > last[0]) return 0;
+    return static_cast<uint64_t>(last[0] - first[0] + 1) * static_cast<uint64_t>(last[1] - first[1] + 1) *
+           static_cast<uint64_t>(last[2] - first[2] + 1);
+}
+
+CandidateRanges candidate_ranges(const GridLevel& level, float delta, std::span<const Triangle> tris,
+                                 std::span<const uint32_t> ids, bool parallel) {
+    CandidateRanges out;
+    out.of.resize(ids.size());
+    for_blocks(ids.size(), parallel, [&](std::size_t b) {
+        const std::size_t end = std::min(ids.size(), (b + 1) * kBlock);
+        for (std::size_t i = b * kBlock; i < end; ++i) out.of[i] = cell_range(level, delta, tris[ids[i]]);
+    });
+    for (const CellRange& r : out.of) out.pairs += r.cells();
+    return out;
+}
+
+std::vector<uint32_t> candidates_per_cell(const GridLevel& level, const CandidateRanges& ranges) {
+    std::vector<uint32_t> count(static_cast<std::size_t>(level.resolution.x) * level.resolution.y *
+                                level.resolution.z);
+    for (const CellRange& r : ranges.of) {
+        if (r.first[0] > r.last[0]) continue;
+        for (int k = r.first[2]; k <= r.last[2]; ++k)
+            for (int j = r.first[1]; j <= r.last[1]; ++j) {
+                const std::size_t row = cell_linear_index(level.resolution, {0, j, k});
+                for (int i = r.first[0]; i <= r.last[0]; ++i) ++count[row + static_cast<std::size_t>(i)];
+            }
     }
-    return total;
+    return count;
 }
 
 CellLists assign_triangles(const GridLevel& level, float delta, std::span<const Triangle> tris,
-                           std::span<const uint32_t> ids, const AssignOptions& opt,
-                           AssignCounters& counters) {
+                           std::span<const uint32_t> ids, const CandidateRanges& ranges,
+                           const AssignOptions& opt, AssignCounters& counters,
+                           std::span<const uint8_t> only) {
     const std::size_t n_cells = static_cast<std::size_t>(level.resolution.x) *
                                 level.resolution.y * level.resolution.z;
     // Fixed-size blocks, concatenated in order: the result does not depend on scheduling.
-    constexpr std::size_t kBlock = 4096;
     const std::size_t n_blocks = (ids.size() + kBlock - 1) / kBlock;
     std::vector<std::vector<Pair>> pairs(n_blocks);
     std::vector<AssignCounters> block_counters(n_blocks);
-    auto run_block = [&](std::size_t b) {
+    for_blocks(ids.size(), opt.parallel, [&](std::size_t b) {
         const std::size_t end = std::min(ids.size(), (b + 1) * kBlock);
+        if (only.empty()) {  // the candidates bound the pairs: no regrowth while filling
+            uint64_t bound = 0;
+            for (std::size_t i = b * kBlock; i < end; ++i) bound += ranges.of[i].cells();
+            pairs[b].reserve(bound);
+        }
         for (std::size_t i = b * kBlock; i < end; ++i)
-            assign_one(level, delta, tris[ids[i]], ids[i], opt, pairs[b], block_counters[b]);
-    };
-    if (opt.parallel && n_blocks > 1) {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_blocks),
-                          [&](const tbb::blocked_range<std::size_t>& r) {
-                              for (std::size_t b = r.begin(); b != r.end(); ++b) run_block(b);
-                          });
-    } else {
-        for (std::size_t b = 0; b < n_blocks; ++b) run_block(b);
-    }
+            assign_one(level, delta, tris[ids[i]], ids[i], ranges.of[i], opt, only, pairs[b],
+                       block_counters[b]);
+    });
     CellLists lists;
     lists.begin.assign(n_cells + 1, 0);
     std::size_t total = 0;

@@ -53,16 +53,39 @@ struct AssignOptions {
     bool parallel = true;
 };
 
-/// The (triangle, cell) pairs whose bounding boxes overlap, as assign_triangles counts them in
-/// `candidates`, without testing any: an upper bound on the pairs it lists, for planning memory.
-[[nodiscard]] uint64_t count_candidate_pairs(const GridLevel& level, float delta,
-                                             std::span<const Triangle> tris,
-                                             std::span<const uint32_t> ids);
+/// The cells [first, last] per axis whose enlarged boxes a triangle's bounding box overlaps: its
+/// candidate cells. Empty when first[0] > last[0].
+struct CellRange {
+    int32_t first[3], last[3];
+    [[nodiscard]] uint64_t cells() const;
+};
 
-/// Assigns triangles `ids` (indices into `tris`) to the cells of `level`.
+/// Per triangle of `ids`, its candidate cells in one level: found once per level and shared by
+/// the memory plan, a refinement step's probe of its fullest cells and the assignment.
+struct CandidateRanges {
+    std::vector<CellRange> of;  ///< parallel to ids
+    uint64_t pairs = 0;         ///< candidate (triangle, cell) pairs: a bound on those listed
+};
+
+/// Bytes CandidateRanges holds per triangle, for memory plans.
+constexpr uint64_t kCandidateRangeBytes = sizeof(CellRange);
+
+[[nodiscard]] CandidateRanges candidate_ranges(const GridLevel& level, float delta,
+                                               std::span<const Triangle> tris,
+                                               std::span<const uint32_t> ids, bool parallel);
+
+/// Candidate triangles per cell of `level`: a bound on how many each cell can list.
+[[nodiscard]] std::vector<uint32_t> candidates_per_cell(const GridLevel& level,
+                                                        const CandidateRanges& ranges);
+
+/// Assigns triangles `ids` (indices into `tris`; `ranges` from candidate_ranges over the same
+/// level and ids) to the cells of `level`. Where `only` is given (one flag per cell), only the
+/// cells it flags are tested and filled; the others stay empty.
 [[nodiscard]] CellLists assign_triangles(const GridLevel& level, float delta,
                                          std::span<const Triangle> tris,
-                                         std::span<const uint32_t> ids, const AssignOptions& opt,
-                                         AssignCounters& counters);
+                                         std::span<const uint32_t> ids,
+                                         const CandidateRanges& ranges, const AssignOptions& opt,
+                                         AssignCounters& counters,
+                                         std::span<const uint8_t> only = {});
 
 }  // namespace gridshadow

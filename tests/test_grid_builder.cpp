@@ -4,6 +4,7 @@
 
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "grid_builder.hpp"
@@ -258,6 +259,58 @@ TEST(GridBuilder, DeterministicAcrossRunsAndThreadCounts) {
     }
     EXPECT_EQ(serialize_grid_scene(a), serialize_grid_scene(b));
     EXPECT_EQ(serialize_grid_scene(a), c_bytes);
+}
+
+// A refinement step that gets refined away is decided from its fullest cells' exact lists alone.
+// Assigning every step in full must give the same bytes and the same report, however the
+// refinement stops; each case must take the probe's shortcut, or the comparison shows nothing.
+TEST(GridBuilder, ProbedRefinementBuildsTheGridOfFullAssignment) {
+    std::vector<Triangle> fan;
+    const glm::vec3 hub(0.25f, 0.5f, 0.75f);
+    for (int i = 0; i < 100; ++i) {
+        const float a = 0.0628f * static_cast<float>(i), b = a + 0.05f;
+        fan.push_back({hub, hub + glm::vec3(std::cos(a), std::sin(a), 0.3f),
+                       hub + glm::vec3(std::cos(b), std::sin(b), -0.2f)});
+    }
+    struct Case {
+        const char* name;
+        SceneGeometry scene;
+        BuildOptions opt;
+        SubgridStop stop;  ///< a way of stopping the case must show
+        bool probes = true;  ///< whether some step must be refined past (the fan stops at once)
+    };
+    std::vector<Case> cases(4);
+    cases[0] = {"teapot budget 8", teapot().geometry, {}, SubgridStop::point_singular};
+    cases[0].opt.budget = 8;
+    cases[1] = {"fan budget 4", test::caster_scene(fan), {}, SubgridStop::point_singular};
+    cases[1].opt.budget = 4;
+    cases[1].opt.max_fine_resolution = 16;
+    cases[1].probes = false;
+    cases[2] = {"teapot memory cap", teapot().geometry, {}, SubgridStop::memory_cap};
+    cases[2].opt.budget = 4;
+    cases[2].opt.max_fine_cells_per_triangle = 4.0;
+    cases[3] = {"teapot resolution cap", teapot().geometry, {}, SubgridStop::resolution_cap};
+    cases[3].opt.budget = 8;
+    cases[3].opt.max_fine_resolution = 6;
+    for (const Case& c : cases) {
+        BuildReport probed, full;
+        BuildOptions reference = c.opt;
+        reference.probe_refinement = false;
+        const TwoLevelGrid a = build_grid(c.scene, c.opt, probed);
+        const TwoLevelGrid b = build_grid(c.scene, reference, full);
+        EXPECT_EQ(serialize_grid_scene({c.scene, a}), serialize_grid_scene({c.scene, b})) << c.name;
+        EXPECT_EQ(probed.subgrid_stops, full.subgrid_stops) << c.name;
+        EXPECT_EQ(probed.refinement_steps, full.refinement_steps) << c.name;
+        EXPECT_EQ(probed.fine_counters.candidates, full.fine_counters.candidates) << c.name;
+        EXPECT_EQ(probed.fine_counters.exact_tests, full.fine_counters.exact_tests) << c.name;
+        EXPECT_EQ(probed.fine_counters.exact_accepted, full.fine_counters.exact_accepted) << c.name;
+        EXPECT_EQ(probed.over_budget_voxels, full.over_budget_voxels) << c.name;
+        EXPECT_EQ(probed.probed_steps > 0, c.probes) << c.name;
+        EXPECT_EQ(full.probed_steps, 0u) << c.name;
+        EXPECT_NE(std::find(probed.subgrid_stops.begin(), probed.subgrid_stops.end(), c.stop),
+                  probed.subgrid_stops.end())
+            << c.name;
+    }
 }
 
 TEST(GridBuilder, TeapotGridMatchesExactReference) {
