@@ -78,6 +78,9 @@ nlohmann::json build_stats_json(const LoadedScene& scene, const TwoLevelGrid& gr
         {"refinement_steps", report.refinement_steps},
         {"probed_steps", report.probed_steps}};
     j["build_seconds"] = report.seconds;
+    j["build_phase_seconds"] = {{"coarse", report.coarse_seconds},
+                                {"subgrids", report.subgrid_seconds},
+                                {"assembly", report.assembly_seconds}};
     return j;
 }
 

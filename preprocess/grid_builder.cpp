@@ -173,31 +173,54 @@ FineResult build_fine(const GridLevel& coarse, glm::ivec3 ci, std::span<const Tr
             fmt::format(" ({}x{}x{} fine cells, {} candidate triangle-cell pairs)", res.x, res.y,
                         res.z, ranges.pairs));
         ++r.steps;
-        // Only a cell with more candidates than the budget can list more than the budget: the
-        // exact lists of those cells alone decide whether to refine (the steps that get refined
-        // away cost ~40 % of the exact tests on the 1M-triangle teapot when assigned in full).
-        const std::vector<uint32_t> candidates = candidates_per_cell(r.level, ranges);
-        std::vector<uint8_t> full(candidates.size(), 0);
-        bool any_full = false;
-        for (std::size_t c = 0; c < candidates.size(); ++c) {
-            full[c] = candidates[c] > opt.budget;
-            any_full = any_full || full[c] != 0;
-        }
-        if (!any_full) return finish(SubgridStop::budget_met);
-        AssignCounters probe_counters;
-        const CellLists probe =
-            opt.probe_refinement
-                ? assign_triangles(r.level, delta, tris, ids, ranges, serial, probe_counters, full)
-                : assign_triangles(r.level, delta, tris, ids, ranges, serial, probe_counters);
-        bool over = false, all_singular = true;
-        for (std::size_t c = 0; c + 1 < probe.begin.size(); ++c) {
-            if (probe.count(c) <= opt.budget) continue;
-            over = true;
-            all_singular = all_singular &&
-                           share_one_point(tris, {probe.ids.data() + probe.begin[c], probe.count(c)});
+        bool over = false, refine = false;  // a cell over the budget; one not all through a point
+        if (opt.probe_refinement) {
+            // Only a cell with more candidates than the budget can list more than the budget.
+            // One such cell whose exact list is over the budget, its triangles not all through
+            // one point, decides that the step is refined away; fullest first, the first one
+            // usually does. Assigning every step in full spent ~40 % of the build's exact tests
+            // on the 1M-triangle teapot.
+            const std::vector<uint32_t> candidates = candidates_per_cell(r.level, ranges);
+            std::vector<uint32_t> full;
+            for (std::size_t c = 0; c < candidates.size(); ++c)
+                if (candidates[c] > opt.budget) full.push_back(static_cast<uint32_t>(c));
+            std::stable_sort(full.begin(), full.end(),
+                             [&](uint32_t a, uint32_t b) { return candidates[a] > candidates[b]; });
+            std::vector<int32_t> slot(candidates.size(), -1);
+            for (std::size_t h = 0; h < full.size(); ++h) slot[full[h]] = static_cast<int32_t>(h);
+            std::vector<std::vector<uint32_t>> members(full.size());
+            for (std::size_t i = 0; i < ids.size() && !full.empty(); ++i) {
+                const CellRange& cr = ranges.of[i];
+                if (cr.first[0] > cr.last[0]) continue;
+                for (int k = cr.first[2]; k <= cr.last[2]; ++k)
+                    for (int j = cr.first[1]; j <= cr.last[1]; ++j)
+                        for (int x = cr.first[0]; x <= cr.last[0]; ++x) {
+                            const int32_t h = slot[cell_linear_index(res, {x, j, k})];
+                            if (h >= 0) members[static_cast<std::size_t>(h)].push_back(ids[i]);
+                        }
+            }
+            AssignCounters probe_counters;
+            for (std::size_t h = 0; h < full.size() && !refine; ++h) {
+                const uint32_t c = full[h];
+                const glm::ivec3 ijk(static_cast<int>(c % res.x), static_cast<int>((c / res.x) % res.y),
+                                     static_cast<int>(c / (static_cast<std::size_t>(res.x) * res.y)));
+                const std::vector<uint32_t> list =
+                    cell_list(r.level, delta, tris, members[h], ijk, serial, probe_counters);
+                if (list.size() <= opt.budget) continue;
+                over = true;
+                refine = !share_one_point(tris, list);
+            }
+        } else {  // the reference: every cell's exact list
+            AssignCounters all_counters;
+            const CellLists all = assign_triangles(r.level, delta, tris, ids, ranges, serial, all_counters);
+            for (std::size_t c = 0; c + 1 < all.begin.size(); ++c) {
+                if (all.count(c) <= opt.budget) continue;
+                over = true;
+                refine = refine || !share_one_point(tris, {all.ids.data() + all.begin[c], all.count(c)});
+            }
         }
         if (!over) return finish(SubgridStop::budget_met);
-        if (all_singular) return finish(SubgridStop::point_singular);
+        if (!refine) return finish(SubgridStop::point_singular);
         if (res == glm::ivec3(opt.max_fine_resolution)) return finish(SubgridStop::resolution_cap);
         r.probed_steps += opt.probe_refinement;
     }
@@ -353,6 +376,8 @@ TwoLevelGrid build_grid(const SceneGeometry& scene, const BuildOptions& opt, Bui
         opt.max_memory_bytes > coarse_bytes ? opt.max_memory_bytes - coarse_bytes : 0;
     std::atomic<uint64_t> fine_bytes{0};
     if (opt.progress) opt.progress(0.1);
+    const auto t_coarse = std::chrono::steady_clock::now();
+    report.coarse_seconds = std::chrono::duration<double>(t_coarse - t0).count();
 
     std::vector<std::size_t> split;  // coarse cells that get a sub-grid
     if (opt.uniform_resolution <= 0)
@@ -379,6 +404,8 @@ TwoLevelGrid build_grid(const SceneGeometry& scene, const BuildOptions& opt, Bui
         if (opt.progress) opt.progress(0.1 + 0.9 * static_cast<double>(++done) / split.size());
     });
 
+    const auto t_fine = std::chrono::steady_clock::now();
+    report.subgrid_seconds = std::chrono::duration<double>(t_fine - t_coarse).count();
     // Assemble in coarse-cell order; each leaf's references are contiguous. Sized first: growing
     // a vector of millions of references by doubling copies it over and over.
     std::size_t total_refs = 0, total_cells = n_coarse;
@@ -461,7 +488,9 @@ TwoLevelGrid build_grid(const SceneGeometry& scene, const BuildOptions& opt, Bui
                      [](const OverBudgetCell& a, const OverBudgetCell& b) { return a.triangles > b.triangles; });
     if (over.size() > 8) over.resize(8);
     report.worst = std::move(over);
-    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto t_end = std::chrono::steady_clock::now();
+    report.assembly_seconds = std::chrono::duration<double>(t_end - t_fine).count();
+    report.seconds = std::chrono::duration<double>(t_end - t0).count();
     return grid;
 }
 

@@ -73,6 +73,9 @@ struct BuildReport {
     std::vector<SubgridStop> subgrid_stops;
     AssignCounters coarse_counters, fine_counters;
     double seconds = 0.0;
+    /// Where `seconds` went: the coarse level (bounds, plan, assignment), the sub-grids (in
+    /// parallel), and the serial assembly of cells and references.
+    double coarse_seconds = 0.0, subgrid_seconds = 0.0, assembly_seconds = 0.0;
     /// Sub-grids refined up to the resolution or memory cap, still holding an over-budget voxel.
     std::size_t subgrids_at_cap = 0;
     /// Sub-grids stopped early because every over-budget voxel's triangles share one point.

@@ -105,17 +105,68 @@ CellRange cell_range(const GridLevel& l, float delta, const Triangle& t) {
     return r;
 }
 
-// The exact test of one triangle against the candidate cells of its range (those `only` marks,
-// where given). The cell boxes are enlarged_cell_box's, built per axis as the loops advance.
+// One triangle against cell boxes: the pre-filters in order, then CGAL. The plane and the CGAL
+// triangle are built on first need (most triangles are decided by containment alone).
+class PairTester {
+public:
+    PairTester(const Triangle& t, const AssignOptions& opt) : t_(t), opt_(opt) { bounds(t, tlo_, thi_); }
+
+    bool overlaps(const Box3d& b, AssignCounters& c) {
+        ++c.candidates;
+        bool inside = opt_.prefilter_inside;
+        for (int a = 0; a < 3 && inside; ++a) inside = tlo_[a] >= b.lo[a] && thi_[a] <= b.hi[a];
+        if (inside) {
+            ++c.accepted_inside;
+            return true;
+        }
+        if (opt_.prefilter_vertex) {
+            bool vertex_in = false;
+            for (const glm::vec3& v : t_) {
+                bool in = true;
+                for (int a = 0; a < 3 && in; ++a) in = v[a] >= b.lo[a] && v[a] <= b.hi[a];
+                vertex_in = vertex_in || in;
+            }
+            if (vertex_in) {
+                ++c.accepted_vertex;
+                return true;
+            }
+        }
+        if (opt_.prefilter_plane) {
+            if (!have_plane_) {
+                plane_ = PlaneFilter(t_);
+                have_plane_ = true;
+            }
+            if (plane_.surely_misses(b)) {
+                ++c.rejected_plane;
+                return false;
+            }
+        }
+        if (!have_cgal_) {
+            ct_ = to_cgal(t_);
+            have_cgal_ = true;
+        }
+        ++c.exact_tests;
+        const CGAL::Bbox_3 cb(b.lo[0], b.lo[1], b.lo[2], b.hi[0], b.hi[1], b.hi[2]);
+        const bool hit = CGAL::do_intersect(ct_, cb);
+        c.exact_accepted += hit;
+        return hit;
+    }
+
+private:
+    const Triangle& t_;
+    const AssignOptions& opt_;
+    double tlo_[3], thi_[3];
+    bool have_plane_ = false, have_cgal_ = false;
+    PlaneFilter plane_;
+    Kernel::Triangle_3 ct_;
+};
+
+// The exact test of one triangle against the candidate cells of its range. The cell boxes are enlarged_cell_box's, built per axis as the loops advance.
 void assign_one(const GridLevel& l, float delta, const Triangle& t, uint32_t id, const CellRange& r,
-                const AssignOptions& opt, std::span<const uint8_t> only, std::vector<Pair>& out,
+                const AssignOptions& opt, std::vector<Pair>& out,
                 AssignCounters& c) {
     if (r.first[0] > r.last[0]) return;
-    double tlo[3], thi[3];
-    bounds(t, tlo, thi);
-    bool have_cgal = false, have_plane = false;
-    Kernel::Triangle_3 ct;
-    PlaneFilter plane;
+    PairTester tester(t, opt);
     Box3d b;
     for (int k = r.first[2]; k <= r.last[2]; ++k) {
         b.lo[2] = axis_lo(l, 2, k, delta);
@@ -125,50 +176,9 @@ void assign_one(const GridLevel& l, float delta, const Triangle& t, uint32_t id,
             b.hi[1] = axis_hi(l, 1, j, delta);
             for (int i = r.first[0]; i <= r.last[0]; ++i) {
                 const auto cell = static_cast<uint32_t>(cell_linear_index(l.resolution, {i, j, k}));
-                if (!only.empty() && only[cell] == 0) continue;
-                ++c.candidates;
                 b.lo[0] = axis_lo(l, 0, i, delta);
                 b.hi[0] = axis_hi(l, 0, i, delta);
-                bool inside = opt.prefilter_inside;
-                for (int a = 0; a < 3 && inside; ++a) inside = tlo[a] >= b.lo[a] && thi[a] <= b.hi[a];
-                if (inside) {
-                    ++c.accepted_inside;
-                    out.push_back({cell, id});
-                    continue;
-                }
-                if (opt.prefilter_vertex) {
-                    bool vertex_in = false;
-                    for (const glm::vec3& v : t) {
-                        bool in = true;
-                        for (int a = 0; a < 3 && in; ++a) in = v[a] >= b.lo[a] && v[a] <= b.hi[a];
-                        vertex_in = vertex_in || in;
-                    }
-                    if (vertex_in) {
-                        ++c.accepted_vertex;
-                        out.push_back({cell, id});
-                        continue;
-                    }
-                }
-                if (opt.prefilter_plane) {
-                    if (!have_plane) {
-                        plane = PlaneFilter(t);
-                        have_plane = true;
-                    }
-                    if (plane.surely_misses(b)) {
-                        ++c.rejected_plane;
-                        continue;
-                    }
-                }
-                if (!have_cgal) {
-                    ct = to_cgal(t);
-                    have_cgal = true;
-                }
-                ++c.exact_tests;
-                const CGAL::Bbox_3 cb(b.lo[0], b.lo[1], b.lo[2], b.hi[0], b.hi[1], b.hi[2]);
-                if (CGAL::do_intersect(ct, cb)) {
-                    ++c.exact_accepted;
-                    out.push_back({cell, id});
-                }
+                if (tester.overlaps(b, c)) out.push_back({cell, id});
             }
         }
     }
@@ -245,10 +255,19 @@ std::vector<uint32_t> candidates_per_cell(const GridLevel& level, const Candidat
     return count;
 }
 
+std::vector<uint32_t> cell_list(const GridLevel& level, float delta, std::span<const Triangle> tris,
+                                std::span<const uint32_t> ids, glm::ivec3 cell,
+                                const AssignOptions& opt, AssignCounters& counters) {
+    const Box3d b = enlarged_cell_box(level, cell, delta);
+    std::vector<uint32_t> out;
+    for (uint32_t id : ids)
+        if (PairTester(tris[id], opt).overlaps(b, counters)) out.push_back(id);
+    return out;
+}
+
 CellLists assign_triangles(const GridLevel& level, float delta, std::span<const Triangle> tris,
                            std::span<const uint32_t> ids, const CandidateRanges& ranges,
-                           const AssignOptions& opt, AssignCounters& counters,
-                           std::span<const uint8_t> only) {
+                           const AssignOptions& opt, AssignCounters& counters) {
     const std::size_t n_cells = static_cast<std::size_t>(level.resolution.x) *
                                 level.resolution.y * level.resolution.z;
     // Fixed-size blocks, concatenated in order: the result does not depend on scheduling.
@@ -257,13 +276,11 @@ CellLists assign_triangles(const GridLevel& level, float delta, std::span<const 
     std::vector<AssignCounters> block_counters(n_blocks);
     for_blocks(ids.size(), opt.parallel, [&](std::size_t b) {
         const std::size_t end = std::min(ids.size(), (b + 1) * kBlock);
-        if (only.empty()) {  // the candidates bound the pairs: no regrowth while filling
-            uint64_t bound = 0;
-            for (std::size_t i = b * kBlock; i < end; ++i) bound += ranges.of[i].cells();
-            pairs[b].reserve(bound);
-        }
+        uint64_t bound = 0;  // the candidates bound the pairs: no regrowth while filling
+        for (std::size_t i = b * kBlock; i < end; ++i) bound += ranges.of[i].cells();
+        pairs[b].reserve(bound);
         for (std::size_t i = b * kBlock; i < end; ++i)
-            assign_one(level, delta, tris[ids[i]], ids[i], ranges.of[i], opt, only, pairs[b],
+            assign_one(level, delta, tris[ids[i]], ids[i], ranges.of[i], opt, pairs[b],
                        block_counters[b]);
     });
     CellLists lists;

@@ -78,14 +78,19 @@ constexpr uint64_t kCandidateRangeBytes = sizeof(CellRange);
 [[nodiscard]] std::vector<uint32_t> candidates_per_cell(const GridLevel& level,
                                                         const CandidateRanges& ranges);
 
+/// The triangles of `ids` that cell `cell` of `level` lists, by the same tests as
+/// assign_triangles, in the order of `ids`.
+[[nodiscard]] std::vector<uint32_t> cell_list(const GridLevel& level, float delta,
+                                              std::span<const Triangle> tris,
+                                              std::span<const uint32_t> ids, glm::ivec3 cell,
+                                              const AssignOptions& opt, AssignCounters& counters);
+
 /// Assigns triangles `ids` (indices into `tris`; `ranges` from candidate_ranges over the same
-/// level and ids) to the cells of `level`. Where `only` is given (one flag per cell), only the
-/// cells it flags are tested and filled; the others stay empty.
+/// level and ids) to the cells of `level`.
 [[nodiscard]] CellLists assign_triangles(const GridLevel& level, float delta,
                                          std::span<const Triangle> tris,
                                          std::span<const uint32_t> ids,
                                          const CandidateRanges& ranges, const AssignOptions& opt,
-                                         AssignCounters& counters,
-                                         std::span<const uint8_t> only = {});
+                                         AssignCounters& counters);
 
 }  // namespace gridshadow
