@@ -32,19 +32,20 @@ double axis_hi(const GridLevel& l, int a, int i, float delta) {
 }
 
 // The exact range of cells [first, last] on axis a whose enlarged extent overlaps [tlo, thi].
-// Starts from a float estimate, then corrects it with exact comparisons; empty if first > last.
-void axis_range(const GridLevel& l, int a, float delta, double tlo, double thi, int& first,
-                int& last) {
+// Starts from an estimate, then corrects it with exact comparisons; empty if first > last. The
+// estimate subtracts and adds delta, so the corrections usually confirm it at once.
+void axis_range(const GridLevel& l, int a, float delta, double inv, double tlo, double thi,
+                int& first, int& last) {
     const int res = l.resolution[a];
-    const double inv = 1.0 / static_cast<double>(l.cell_size[a]);
+    const double origin = l.origin[a], d = delta;
     auto estimate = [&](double x) {
-        const double f = std::floor((x - static_cast<double>(l.origin[a])) * inv);
+        const double f = std::floor((x - origin) * inv);
         return static_cast<int>(std::clamp(f, 0.0, static_cast<double>(res - 1)));
     };
-    first = estimate(tlo);
+    first = estimate(tlo - d);
     while (first > 0 && axis_hi(l, a, first - 1, delta) >= tlo) --first;
     while (first < res && axis_hi(l, a, first, delta) < tlo) ++first;
-    last = estimate(thi);
+    last = estimate(thi + d);
     while (last < res - 1 && axis_lo(l, a, last + 1, delta) <= thi) ++last;
     while (last >= 0 && axis_lo(l, a, last, delta) > thi) --last;
 }
@@ -78,7 +79,7 @@ struct PlaneFilter {
         }
         // Every rounding in n, c, h, s and r is at most ~16 units of 2^-53 relative to `mag`;
         // 2^-45 is 256 units, and the absolute term covers underflow.
-        return std::abs(s) - r > std::ldexp(mag, -45) + 1e-290;
+        return std::abs(s) - r > mag * 0x1p-45 + 1e-290;  // ldexp(mag, -45), without the libm call
     }
 };
 
@@ -94,12 +95,12 @@ void bounds(const Triangle& t, double tlo[3], double thi[3]) {
     }
 }
 
-CellRange cell_range(const GridLevel& l, float delta, const Triangle& t) {
+CellRange cell_range(const GridLevel& l, float delta, const double inv[3], const Triangle& t) {
     double tlo[3], thi[3];
     bounds(t, tlo, thi);
     CellRange r{};
     for (int a = 0; a < 3; ++a) {
-        axis_range(l, a, delta, tlo[a], thi[a], r.first[a], r.last[a]);
+        axis_range(l, a, delta, inv[a], tlo[a], thi[a], r.first[a], r.last[a]);
         if (r.first[a] > r.last[a]) return CellRange{{1, 0, 0}, {0, 0, 0}};
     }
     return r;
@@ -233,9 +234,11 @@ CandidateRanges candidate_ranges(const GridLevel& level, float delta, std::span<
                                  std::span<const uint32_t> ids, bool parallel) {
     CandidateRanges out;
     out.of.resize(ids.size());
+    double inv[3];
+    for (int a = 0; a < 3; ++a) inv[a] = 1.0 / static_cast<double>(level.cell_size[a]);
     for_blocks(ids.size(), parallel, [&](std::size_t b) {
         const std::size_t end = std::min(ids.size(), (b + 1) * kBlock);
-        for (std::size_t i = b * kBlock; i < end; ++i) out.of[i] = cell_range(level, delta, tris[ids[i]]);
+        for (std::size_t i = b * kBlock; i < end; ++i) out.of[i] = cell_range(level, delta, inv, tris[ids[i]]);
     });
     for (const CellRange& r : out.of) out.pairs += r.cells();
     return out;
