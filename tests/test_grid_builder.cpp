@@ -28,6 +28,17 @@ bool box_contains(const OverBudgetCell& o, glm::vec3 p) {
     return glm::all(glm::lessThanEqual(o.box_min, p)) && glm::all(glm::lessThanEqual(p, o.box_max));
 }
 
+// 100 triangles through one point: no subdivision separates them.
+std::vector<Triangle> fan_through(glm::vec3 hub) {
+    std::vector<Triangle> fan;
+    for (int i = 0; i < 100; ++i) {
+        const float a = 0.0628f * static_cast<float>(i), b = a + 0.05f;
+        fan.push_back({hub, hub + glm::vec3(std::cos(a), std::sin(a), 0.3f),
+                       hub + glm::vec3(std::cos(b), std::sin(b), -0.2f)});
+    }
+    return fan;
+}
+
 class TeapotBudget : public ::testing::TestWithParam<uint32_t> {};
 
 TEST_P(TeapotBudget, EveryVoxelWithinBudgetExceptAtTheResolutionCap) {
@@ -163,13 +174,8 @@ TEST(GridBuilder, UniformGridHasNoSubgridsAndReportsOverBudget) {
 }
 
 TEST(GridBuilder, TrianglesThroughOnePointTerminateAndAreReported) {
-    std::vector<Triangle> fan;
     const glm::vec3 hub(0.25f, 0.5f, 0.75f);
-    for (int i = 0; i < 100; ++i) {
-        const float a = 0.0628f * static_cast<float>(i), b = a + 0.05f;
-        fan.push_back({hub, hub + glm::vec3(std::cos(a), std::sin(a), 0.3f),
-                       hub + glm::vec3(std::cos(b), std::sin(b), -0.2f)});
-    }
+    const std::vector<Triangle> fan = fan_through(hub);
     BuildOptions opt;
     opt.budget = 4;
     opt.max_fine_resolution = 16;
@@ -265,13 +271,6 @@ TEST(GridBuilder, DeterministicAcrossRunsAndThreadCounts) {
 // Assigning every step in full must give the same bytes and the same report, however the
 // refinement stops; each case must take the probe's shortcut, or the comparison shows nothing.
 TEST(GridBuilder, ProbedRefinementBuildsTheGridOfFullAssignment) {
-    std::vector<Triangle> fan;
-    const glm::vec3 hub(0.25f, 0.5f, 0.75f);
-    for (int i = 0; i < 100; ++i) {
-        const float a = 0.0628f * static_cast<float>(i), b = a + 0.05f;
-        fan.push_back({hub, hub + glm::vec3(std::cos(a), std::sin(a), 0.3f),
-                       hub + glm::vec3(std::cos(b), std::sin(b), -0.2f)});
-    }
     struct Case {
         const char* name;
         SceneGeometry scene;
@@ -282,7 +281,8 @@ TEST(GridBuilder, ProbedRefinementBuildsTheGridOfFullAssignment) {
     std::vector<Case> cases(4);
     cases[0] = {"teapot budget 8", teapot().geometry, {}, SubgridStop::point_singular};
     cases[0].opt.budget = 8;
-    cases[1] = {"fan budget 4", test::caster_scene(fan), {}, SubgridStop::point_singular};
+    cases[1] = {"fan budget 4", test::caster_scene(fan_through(glm::vec3(0.25f, 0.5f, 0.75f))), {},
+                SubgridStop::point_singular};
     cases[1].opt.budget = 4;
     cases[1].opt.max_fine_resolution = 16;
     cases[1].probes = false;
