@@ -28,7 +28,8 @@ ren="$tools/gridshadow-render"
 "$pre" "$src/meshes/teapot.obj" -o "$work/teapot.gsg" --json >"$work/stats.json"
 check "preprocess exits 0" [ $? -eq 0 ]
 for key in triangles_in triangles_degenerate_removed triangles budget coarse_resolution subgrids \
-           voxels tris_per_voxel voxels_over_budget references bytes build_seconds; do
+           voxels tris_per_voxel voxels_over_budget references bytes build_seconds \
+           refinement_steps probed_steps build_phase_seconds; do
   check "json has $key" grep -q "\"$key\":" "$work/stats.json"
 done
 check "json min/mean/max" grep -q '"mean":' "$work/stats.json"
