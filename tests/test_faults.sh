@@ -5,11 +5,12 @@
 # Full disk and read-only directories are covered by errors_table.sh.
 #
 # Usage: test_faults.sh TOOLS_DIR SOURCE_DIR WORK_DIR
-# GRIDSHADOW_FAULT_LEVEL: teapot patch level of the large mesh (default 140: 1.25 M triangles,
-# big enough that the build reports progress and the write takes a while; 200 gives 2.56 M).
+# GRIDSHADOW_FAULT_LEVEL: teapot patch level of the large mesh (default 200: 2.56 M triangles,
+# big enough that the build reports progress, which it does after 1 s, with a margin on a fast
+# machine: 1.25 M triangles built in 0.65-0.9 s once refinement steps were probed).
 set -u
 tools=$(cd "$1" && pwd) src=$(cd "$2" && pwd) work=$3
-level=${GRIDSHADOW_FAULT_LEVEL:-140}
+level=${GRIDSHADOW_FAULT_LEVEL:-200}
 pre="$tools/gridshadow-preprocess"
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
 fails=0 passes=0
