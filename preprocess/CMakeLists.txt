@@ -12,6 +12,7 @@ add_library(gridshadow_preprocess STATIC
   mesh_loader.cpp
   memory_limit.cpp
   mesh_scan.cpp
+  refinement_step.cpp
   scene.cpp
   voxelize.cpp
 )

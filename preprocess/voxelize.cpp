@@ -162,10 +162,10 @@ private:
     Kernel::Triangle_3 ct_;
 };
 
-// The exact test of one triangle against the candidate cells of its range. The cell boxes are enlarged_cell_box's, built per axis as the loops advance.
+// The exact test of one triangle against the candidate cells of its range. The cell boxes are
+// enlarged_cell_box's, built per axis as the loops advance.
 void assign_one(const GridLevel& l, float delta, const Triangle& t, uint32_t id, const CellRange& r,
-                const AssignOptions& opt, std::vector<Pair>& out,
-                AssignCounters& c) {
+                const AssignOptions& opt, std::vector<Pair>& out, AssignCounters& c) {
     if (r.first[0] > r.last[0]) return;
     PairTester tester(t, opt);
     Box3d b;

@@ -6,6 +6,7 @@ add_executable(gridshadow_unit_tests
   test_grid_builder.cpp
   test_grid_file.cpp
   test_mesh_loader.cpp
+  test_refinement_step.cpp
   test_scene.cpp
   test_texture_layout.cpp
   test_voxelize.cpp
