@@ -97,9 +97,10 @@ struct ShadowRenderer::Impl {
     ShaderProgram gbuffer, shade, classify, depth_only;
     bool prepass = false;
     GLuint vao = 0, vbo = 0, empty_vao = 0;
-    // G-buffer: triangle id (R32I, -1 = none), world position; shading: colour, shadow code,
-    // optional cost; shadow map: depth only.
+    // G-buffer: triangle id (R32I, -1 = none) and depth; shading: colour, shadow code, the
+    // visible point (recorded on request), optional cost; shadow map: depth only.
     std::optional<Framebuffer> gbuffer_fbo, shade_fbo, map_fbo;
+    bool positions_recorded = false;
     GpuTimer timer;
     glm::mat4 light_clip{1.0f};
     GLsizei vertex_count = 0;
@@ -158,8 +159,8 @@ struct ShadowRenderer::Impl {
         glGenVertexArrays(1, &empty_vao);
         glBindVertexArray(0);
 
-        gbuffer_fbo.emplace(s.width, s.height, std::vector<GLenum>{GL_R32I, GL_RGBA32F}, true);
-        std::vector<GLenum> shade_formats{GL_RGBA8, GL_R8UI};
+        gbuffer_fbo.emplace(s.width, s.height, std::vector<GLenum>{GL_R32I}, true);
+        std::vector<GLenum> shade_formats{GL_RGBA8, GL_R8UI, GL_RGBA32F};
         if (s.cost_counters) shade_formats.push_back(GL_RG32UI);
         shade_fbo.emplace(s.width, s.height, shade_formats, false, prepass);
         if (shadowmap) {
@@ -175,7 +176,7 @@ struct ShadowRenderer::Impl {
         glDeleteVertexArrays(1, &empty_vao);
     }
 
-    double render() {
+    double render(bool record_positions) {
         const RenderSettings& s = settings;
         timer.begin();
         if (s.method == Method::shadowmap) {
@@ -196,8 +197,9 @@ struct ShadowRenderer::Impl {
                 }
             }
         }
-        gbuffer_fbo->clear();
+        // Only what is read where nothing is drawn: ids (-1 = no geometry) and depth.
         gbuffer_fbo->clear_color(0, glm::ivec4(-1));
+        gbuffer_fbo->clear_depth(1.0f);
         glEnable(GL_DEPTH_TEST);
         glDepthFunc(GL_LESS);
         gbuffer.use();
@@ -207,21 +209,23 @@ struct ShadowRenderer::Impl {
         glDrawArrays(GL_TRIANGLES, 0, vertex_count);
 
         shade_fbo->bind();
+        std::vector<bool> outputs(shade_fbo->color_count(), true);
+        outputs[2] = record_positions;
+        shade_fbo->set_draw_buffers(outputs);
+        positions_recorded = record_positions;
         glDisable(GL_DEPTH_TEST);
         glActiveTexture(GL_TEXTURE0);
         glBindTexture(GL_TEXTURE_2D, gbuffer_fbo->color_texture(0));
-        glActiveTexture(GL_TEXTURE1);
-        glBindTexture(GL_TEXTURE_2D, gbuffer_fbo->color_texture(1));
         if (s.method == Method::shadowmap) {
             glActiveTexture(GL_TEXTURE2);
             glBindTexture(GL_TEXTURE_2D, map_fbo->depth_texture());
             glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
         }
+        const PixelRays rays = s.camera.pixel_rays(s.width, s.height);
         for (const ShaderProgram* p : {&classify, &shade}) {
             if (p == &classify && !prepass) continue;
             p->use();
             p->set("u_gbuffer_triangle", 0);
-            p->set("u_gbuffer_position", 1);
             if (s.method == Method::shadowmap) {
                 p->set("u_shadow_map", 2);
                 p->set("u_light_clip_from_world", light_clip);
@@ -233,6 +237,9 @@ struct ShadowRenderer::Impl {
             p->set("u_grid_cell_size", packed_grid.cell_size);
             p->set("u_grid_res", packed_grid.resolution);
             p->set("u_eye", s.camera.eye);
+            p->set("u_ray_corner", rays.corner);
+            p->set("u_ray_dx", rays.dx);
+            p->set("u_ray_dy", rays.dy);
             p->set("u_offset_scale", offset_scale_);
             p->set("u_light", glm::vec4(s.light.value, s.light.directional ? 0.0f : 1.0f));
         }
@@ -254,7 +261,7 @@ ShadowRenderer::ShadowRenderer(const GridScene& gs, const TextureLimits& limits,
 
 ShadowRenderer::~ShadowRenderer() = default;
 
-double ShadowRenderer::render() { return impl_->render(); }
+double ShadowRenderer::render(bool record_positions) { return impl_->render(record_positions); }
 
 FrameImages ShadowRenderer::read_back(bool positions) const {
     const Impl& m = *impl_;
@@ -266,13 +273,15 @@ FrameImages ShadowRenderer::read_back(bool positions) const {
     f.shadow = m.shade_fbo->read_color<uint8_t>(1);
     f.triangle = m.gbuffer_fbo->read_color<int32_t>(0);
     if (positions) {
-        const auto p4 = m.gbuffer_fbo->read_color<float>(1);
+        if (!m.positions_recorded)
+            throw std::logic_error("ShadowRenderer::read_back: the last frame recorded no positions (render(true))");
+        const auto p4 = m.shade_fbo->read_color<float>(2);
         f.position.resize(f.triangle.size() * 3);
         for (std::size_t i = 0; i < f.triangle.size(); ++i)
             for (std::size_t k = 0; k < 3; ++k)
                 f.position[3 * i + k] = f.triangle[i] < 0 ? NAN : p4[4 * i + k];
     }
-    if (m.settings.cost_counters) f.cost = m.shade_fbo->read_color<uint32_t>(2);
+    if (m.settings.cost_counters) f.cost = m.shade_fbo->read_color<uint32_t>(3);
     return f;
 }
 
@@ -289,7 +298,7 @@ const RenderSettings& ShadowRenderer::settings() const { return impl_->settings;
 unsigned ShadowRenderer::color_texture() const { return impl_->shade_fbo->color_texture(0); }
 unsigned ShadowRenderer::shadow_texture() const { return impl_->shade_fbo->color_texture(1); }
 unsigned ShadowRenderer::cost_texture() const {
-    return impl_->settings.cost_counters ? impl_->shade_fbo->color_texture(2) : 0u;
+    return impl_->settings.cost_counters ? impl_->shade_fbo->color_texture(3) : 0u;
 }
 
 int ShadowRenderer::texture_pages() const {

@@ -1,6 +1,7 @@
 #pragma once
 // The offscreen shadow renderer: a G-buffer pass (which triangle is visible where), an optional
-// shadow-map pass, and a full-screen shading pass that traces one shadow ray per visible pixel.
+// shadow-map pass, and a full-screen shading pass that finds each pixel's visible point on its
+// view ray and traces one shadow ray from it.
 
 #include <cstdint>
 #include <filesystem>
@@ -71,9 +72,12 @@ public:
     ShadowRenderer(const ShadowRenderer&) = delete;
     ShadowRenderer& operator=(const ShadowRenderer&) = delete;
 
-    /// Renders one frame; returns its GPU time in milliseconds (timer query).
-    double render();
-    /// The last frame's images. `positions` also reads the world positions (for --dump).
+    /// Renders one frame; returns its GPU time in milliseconds (timer query). With
+    /// `record_positions` the frame also stores each pixel's visible point (what it traced
+    /// from) for read_back(true); frames that are only shown or timed skip that store.
+    double render(bool record_positions = false);
+    /// The last frame's images. `positions` also reads the world positions (for --dump): the
+    /// frame must have been rendered with record_positions, else std::logic_error.
     [[nodiscard]] FrameImages read_back(bool positions) const;
 
     /// Camera and light can change between frames without rebuilding anything.

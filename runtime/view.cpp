@@ -18,6 +18,21 @@ glm::mat4 Camera::clip_from_world(float aspect, float scene_radius) const {
            glm::lookAt(eye, target, up);
 }
 
+PixelRays Camera::pixel_rays(int width, int height) const {
+    // glm::lookAt's basis and glm::perspective's half-extents: window x in [0, width] maps to
+    // -tan(fov/2) * aspect ... +tan(fov/2) * aspect along `right`.
+    const glm::vec3 forward = glm::normalize(target - eye);
+    const glm::vec3 right = glm::normalize(glm::cross(forward, up));
+    const glm::vec3 true_up = glm::cross(right, forward);
+    const float half_y = std::tan(glm::radians(fov_y_degrees) * 0.5f);
+    const float half_x = half_y * static_cast<float>(width) / static_cast<float>(height);
+    PixelRays r;
+    r.dx = right * (2.0f * half_x / static_cast<float>(width));
+    r.dy = true_up * (2.0f * half_y / static_cast<float>(height));
+    r.corner = forward - right * half_x - true_up * half_y;
+    return r;
+}
+
 Camera frame_camera(const Bounds& focus, float aspect) {
     Camera c;
     const float radius = std::max(0.5f * focus.diagonal(), 1e-6f);

@@ -6,6 +6,12 @@
 
 namespace gridshadow {
 
+/// The view rays of a frame: the ray through window coordinates (x, y) (gl_FragCoord: pixel
+/// centres at half-integers) leaves the eye along corner + x * dx + y * dy (not normalized).
+struct PixelRays {
+    glm::vec3 corner{0.0f}, dx{0.0f}, dy{0.0f};
+};
+
 struct Camera {
     glm::vec3 eye{3.0f, -5.0f, 3.0f};
     glm::vec3 target{0.0f};
@@ -14,6 +20,8 @@ struct Camera {
     /// Clip-space transform for an image of aspect width / height; near and far enclose
     /// everything within `scene_radius` of `target`.
     [[nodiscard]] glm::mat4 clip_from_world(float aspect, float scene_radius) const;
+    /// The rays of a `width` x `height` frame, the same projection as clip_from_world.
+    [[nodiscard]] PixelRays pixel_rays(int width, int height) const;
 };
 
 struct Light {

@@ -1,10 +1,9 @@
 #version 400 core
-// gbuffer.frag: what is visible where. The shadow pass then traces one ray per pixel instead of
-// one per rasterized fragment (no work on hidden surfaces).
-in vec3 v_world;
+// gbuffer.frag: which triangle is visible where. The shadow pass then traces one ray per pixel
+// instead of one per rasterized fragment (no work on hidden surfaces), and finds the visible
+// point itself on the pixel's view ray (shade.frag): a position attachment would cost its
+// clear, its writes and a fetch per pass (docs/performance.md).
 layout(location = 0) out int o_triangle;
-layout(location = 1) out vec4 o_position;
 void main() {
     o_triangle = gl_PrimitiveID;
-    o_position = vec4(v_world, 1.0);
 }

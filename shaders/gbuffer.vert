@@ -3,8 +3,6 @@
 // triangle id (DESIGN §2 C4).
 layout(location = 0) in vec3 a_position;
 uniform mat4 u_clip_from_world;
-out vec3 v_world;
 void main() {
-    v_world = a_position;
     gl_Position = u_clip_from_world * vec4(a_position, 1.0);
 }

@@ -6,8 +6,10 @@
 // stencil 1 for the tracing pass (shadow_renderer.cpp).
 
 uniform isampler2D u_gbuffer_triangle;
-uniform sampler2D u_gbuffer_position;
 uniform vec3 u_eye;
+// The view ray through gl_FragCoord.xy leaves u_eye along u_ray_corner + x u_ray_dx + y u_ray_dy
+// (Camera::pixel_rays, the G-buffer's projection).
+uniform vec3 u_ray_corner, u_ray_dx, u_ray_dy;
 uniform vec4 u_light;  // w = 1: point light at xyz; w = 0: direction towards the light
 uniform float u_offset_scale;  // the scene's extent, for offset_ray_origin
 
@@ -19,8 +21,11 @@ uniform float u_shadow_bias;
 
 layout(location = 0) out vec4 o_color;
 layout(location = 1) out uint o_shadow;
+// The visible point, stored only in frames that record positions (its draw buffer is off in the
+// others): what --dump and the checks read, the very point this pass traced from.
+layout(location = 2) out vec4 o_position;
 #ifdef GS_COUNTERS
-layout(location = 2) out uvec2 o_cost;
+layout(location = 3) out uvec2 o_cost;
 #endif
 
 const vec3 kBackground = vec3(0.16, 0.18, 0.22);
@@ -38,9 +43,14 @@ void main() {
         o_shadow = 255u;
         return;
     }
-    vec3 p = texelFetch(u_gbuffer_position, px, 0).xyz;
     vec3 v0 = fetch_vertex(id, 0), v1 = fetch_vertex(id, 1), v2 = fetch_vertex(id, 2);
     vec3 n = normalize(cross(v1 - v0, v2 - v0));
+    // Where the pixel's view ray meets the triangle's plane: as close to the triangle as an
+    // interpolated position, and kept within its box where the plane is seen edge-on (the
+    // division is then ill-conditioned). precise: every pass computes the same point.
+    precise vec3 d = u_ray_corner + gl_FragCoord.x * u_ray_dx + gl_FragCoord.y * u_ray_dy;
+    precise vec3 p = clamp(u_eye + (dot(v0 - u_eye, n) / dot(d, n)) * d, min(v0, min(v1, v2)), max(v0, max(v1, v2)));
+    o_position = vec4(p, 1.0);
     if (dot(n, u_eye - p) < 0.0) n = -n;  // the side the camera sees
     bool point = u_light.w != 0.0;
     vec3 to_light = point ? u_light.xyz - p : u_light.xyz;

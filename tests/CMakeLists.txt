@@ -24,7 +24,7 @@ gtest_discover_tests(gridshadow_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABEL
 add_subdirectory(gl)
 
 # OSMesa image tests of the runtime (CPU-only, llvmpipe).
-add_executable(gridshadow_render_tests test_render.cpp grid_reference.cpp verification_scenes.cpp)
+add_executable(gridshadow_render_tests test_render.cpp test_view.cpp grid_reference.cpp verification_scenes.cpp)
 target_link_libraries(gridshadow_render_tests PRIVATE gridshadow_tools GTest::gtest_main gridshadow_warnings)
 target_compile_definitions(gridshadow_render_tests PRIVATE GRIDSHADOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(gridshadow_render_tests DISCOVERY_TIMEOUT 60

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cpu_traverse.hpp"
 #include "gl_context.hpp"
 #include "grid_reference.hpp"
 #include "render_inputs.hpp"
@@ -20,6 +21,7 @@ namespace {
 
 const std::string kTeapot = std::string(GRIDSHADOW_SOURCE_DIR) + "/meshes/teapot.obj";
 const std::string kFiveCubes = std::string(GRIDSHADOW_SOURCE_DIR) + "/meshes/five_cubes.json";
+const std::string kBroken = std::string(GRIDSHADOW_SOURCE_DIR) + "/tests/broken/";
 
 class Render : public ::testing::Test {
 protected:
@@ -53,7 +55,7 @@ FrameImages render(const PreparedScene& p, Method method, int size, int max_text
     const TextureLimits l = max_texture_size ? query_texture_limits().capped(max_texture_size)
                                              : query_texture_limits();
     ShadowRenderer r(p.gs, l, rs);
-    (void)r.render();
+    (void)r.render(positions);
     return r.read_back(positions);
 }
 
@@ -280,6 +282,73 @@ TEST_F(Render, DumpValuesComeFromTheGpu) {
     // Row 0 is the top: the camera looks down on the ground, so the bottom rows hit geometry
     // and the top row of this framing shows sky at its corners.
     EXPECT_GE(f.triangle[static_cast<std::size_t>(63 * 64 + 32)], 0);
+}
+
+// Positions are not a G-buffer attachment: the shading pass finds each visible point on its
+// pixel's view ray, and stores it only in frames rendered to be read back. Such a frame must be
+// the frame that is timed (same answers), and each point must be where its pixel looks: on
+// its triangle, projecting onto the pixel's centre.
+struct PositionAudit {
+    std::size_t geometry = 0, inside = 0;
+    double worst_px = 0.0;
+};
+
+/// Where the recorded points of a `rs` frame lie: how far each projects from its pixel's centre
+/// and how many are on their triangles.
+PositionAudit audit_positions(const PreparedScene& p, const RenderSettings& rs, const FrameImages& f) {
+    const glm::mat4 clip = rs.camera.clip_from_world(static_cast<float>(rs.width) / rs.height, 10.0f);
+    PositionAudit a;
+    for (int row = 0; row < rs.height; ++row)
+        for (int x = 0; x < rs.width; ++x) {
+            const std::size_t i = static_cast<std::size_t>(row) * rs.width + x;
+            if (f.triangle[i] < 0) continue;
+            ++a.geometry;
+            const glm::dvec3 q(f.position[3 * i], f.position[3 * i + 1], f.position[3 * i + 2]);
+            const glm::vec4 c = clip * glm::vec4(glm::vec3(q), 1.0f);
+            const glm::dvec2 window = (glm::dvec2(c.x, c.y) / static_cast<double>(c.w) * 0.5 + 0.5) *
+                                      glm::dvec2(rs.width, rs.height);
+            const glm::dvec2 centre(x + 0.5, rs.height - 1 - row + 0.5);  // row 0 is the top
+            a.worst_px = std::max(a.worst_px, glm::length(window - centre));
+            // Barycentric coordinates of q in its triangle, in double.
+            const Triangle& t = p.gs.scene.triangles[static_cast<std::size_t>(f.triangle[i])];
+            const glm::dvec3 v0(t[0]), e1 = glm::dvec3(t[1]) - v0, e2 = glm::dvec3(t[2]) - v0, w = q - v0;
+            const glm::dvec3 n = glm::cross(e1, e2);
+            const double area2 = glm::dot(n, n);
+            const double b1 = glm::dot(glm::cross(w, e2), n) / area2, b2 = glm::dot(glm::cross(e1, w), n) / area2;
+            const double off_plane = std::abs(glm::dot(w, n)) / std::sqrt(area2);
+            a.inside += b1 >= -1e-3 && b2 >= -1e-3 && b1 + b2 <= 1.0 + 1e-3 && off_plane <= 1e-5 * offset_scale(p.gs.scene);
+        }
+    return a;
+}
+
+TEST_F(Render, RecordedPositionsAreThePixelsVisiblePoints) {
+    const PreparedScene p = prepared(kTeapot, Method::twolevel);
+    RenderSettings rs;
+    rs.width = 200;
+    rs.height = 120;  // not square: a swapped aspect would show
+    rs.camera = frame_camera(p.casters, static_cast<float>(rs.width) / rs.height);
+    rs.light = default_light(p.casters);
+    ShadowRenderer r(p.gs, query_texture_limits(), rs);
+    (void)r.render();
+    EXPECT_THROW((void)r.read_back(true), std::logic_error);
+    const FrameImages shown = r.read_back(false);
+    (void)r.render(true);
+    const FrameImages f = r.read_back(true);
+    EXPECT_EQ(f.shadow, shown.shadow);
+    EXPECT_EQ(f.rgba, shown.rgba);
+
+    const PositionAudit a = audit_positions(p, rs, f);
+    EXPECT_GT(a.geometry, 10000u);
+    EXPECT_LT(a.worst_px, 0.01) << "a visible point off its pixel's centre";
+    EXPECT_GE(static_cast<double>(a.inside), 0.999 * static_cast<double>(a.geometry)) << "points off their triangles";
+
+    // The audit bites: rays through the pixels' corners put points half a pixel off.
+    rs.shader_dir = test::shader_dir_with_patch("shade.frag", kBroken + "shade_pixel_ray_corner.glsl", "ray_corner");
+    ShadowRenderer broken(p.gs, query_texture_limits(), rs);
+    (void)broken.render(true);
+    const PositionAudit b = audit_positions(p, rs, broken.read_back(true));
+    EXPECT_GT(b.worst_px, 0.5);
+    EXPECT_LT(static_cast<double>(b.inside), 0.999 * static_cast<double>(b.geometry));
 }
 
 }  // namespace

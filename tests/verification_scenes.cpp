@@ -169,7 +169,7 @@ CheckReport render_and_check(const SceneGeometry& scene, const VerifyRun& run) {
     TextureLimits limits = query_texture_limits();
     if (run.max_texture_size) limits = limits.capped(run.max_texture_size);
     ShadowRenderer renderer(gs, limits, rs);
-    (void)renderer.render();
+    (void)renderer.render(true);
     FrameDump dump;
     dump.frame = renderer.read_back(true);
     dump.scene = scene;

@@ -209,6 +209,9 @@ int main(int argc, char** argv) {
         std::vector<double> sorted = ms;
         std::sort(sorted.begin(), sorted.end());
         const double median = sorted[sorted.size() / 2];
+        // The dumped frame is one more of the same: same shaders, same view, its visible points
+        // recorded (the timed frames skip that store).
+        if (!dump.empty()) (void)renderer.render(true);
         const FrameImages frame = renderer.read_back(!dump.empty());
         std::size_t lit = 0, shadowed = 0, facing = 0;
         for (uint8_t s : frame.shadow) {

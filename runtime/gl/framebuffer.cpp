@@ -270,7 +270,7 @@ int Framebuffer::components(std::size_t index) const {
 }
 
 void Framebuffer::clear() const {
-    bind();
+    enable_all_draw_buffers();
     for (std::size_t i = 0; i < colors_.size(); ++i) {
         const auto buffer = static_cast<GLint>(i);
         switch (format_info(formats_[i]).kind) {
@@ -299,6 +299,28 @@ void Framebuffer::clear() const {
     if (has_stencil()) clear_stencil(0);
 }
 
+void Framebuffer::clear_depth(float value) const {
+    if (depth_ == 0) throw std::logic_error("framebuffer has no depth attachment");
+    bind();
+    glClearBufferfv(GL_DEPTH, 0, &value);
+}
+
+void Framebuffer::enable_all_draw_buffers() const {
+    bind();
+    if (!colors_.empty()) set_draw_buffers(std::vector<bool>(colors_.size(), true));
+}
+
+void Framebuffer::set_draw_buffers(const std::vector<bool>& enabled) const {
+    if (enabled.size() != colors_.size())
+        throw std::invalid_argument(fmt::format("set_draw_buffers: {} entries for {} color attachments",
+                                                enabled.size(), colors_.size()));
+    std::vector<GLenum> buffers;
+    for (std::size_t i = 0; i < enabled.size(); ++i)
+        buffers.push_back(enabled[i] ? GL_COLOR_ATTACHMENT0 + static_cast<GLenum>(i) : GL_NONE);
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+    glDrawBuffers(static_cast<GLsizei>(buffers.size()), buffers.data());
+}
+
 void Framebuffer::clear_stencil(int value) const {
     if (!has_stencil()) throw std::logic_error("framebuffer has no stencil attachment");
     bind();
@@ -309,21 +331,21 @@ void Framebuffer::clear_color(std::size_t index, const glm::vec4& value) const {
     const Kind kind = format_info(formats_.at(index)).kind;
     if (kind != Kind::unorm && kind != Kind::floating)
         throw std::invalid_argument("clear_color(vec4) needs a float or normalized attachment");
-    bind();
+    enable_all_draw_buffers();
     glClearBufferfv(GL_COLOR, static_cast<GLint>(index), &value.x);
 }
 
 void Framebuffer::clear_color(std::size_t index, const glm::uvec4& value) const {
     if (format_info(formats_.at(index)).kind != Kind::unsigned_int)
         throw std::invalid_argument("clear_color(uvec4) needs an unsigned integer attachment");
-    bind();
+    enable_all_draw_buffers();
     glClearBufferuiv(GL_COLOR, static_cast<GLint>(index), &value.x);
 }
 
 void Framebuffer::clear_color(std::size_t index, const glm::ivec4& value) const {
     if (format_info(formats_.at(index)).kind != Kind::signed_int)
         throw std::invalid_argument("clear_color(ivec4) needs a signed integer attachment");
-    bind();
+    enable_all_draw_buffers();
     glClearBufferiv(GL_COLOR, static_cast<GLint>(index), &value.x);
 }
 

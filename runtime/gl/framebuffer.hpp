@@ -41,6 +41,15 @@ public:
 
     /// Clears every color attachment to zero and depth to 1 (binds the framebuffer).
     void clear() const;
+    /// Clears the depth buffer alone to `value` (binds the framebuffer): a pass that writes every
+    /// pixel it reads back needs no colour clear, which on llvmpipe costs a pass of its own.
+    /// Throws std::logic_error without depth.
+    void clear_depth(float value) const;
+    /// Draws to the attachments whose entry is true and discards the fragment outputs of the
+    /// others (GL_NONE draw buffers: nothing is stored for them) until the next clear, which
+    /// enables them all again (GL indexes colour clears by draw buffer); one entry per
+    /// attachment, else std::invalid_argument. bind() does not reset it.
+    void set_draw_buffers(const std::vector<bool>& enabled) const;
     /// Clears the stencil buffer to `value` (binds the framebuffer). Throws std::logic_error
     /// without one.
     void clear_stencil(int value) const;
@@ -79,6 +88,7 @@ public:
 
 private:
     void release() noexcept;
+    void enable_all_draw_buffers() const;
 
     int width_ = 0;
     int height_ = 0;

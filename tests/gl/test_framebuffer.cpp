@@ -140,6 +140,34 @@ TEST(Framebuffer, RejectsMismatchedReadTypesAndFormats) {
     EXPECT_THROW((void)Framebuffer(2, 2, {GL_R8}, false).read_depth(), std::logic_error);
 }
 
+// What the renderer relies on to record positions only in the frames it reads them back from: an
+// output whose draw buffer is off leaves its attachment untouched, and on again it is written.
+TEST(Framebuffer, DisabledDrawBuffersKeepTheirContents) {
+    test::osmesa_context();
+    const Framebuffer framebuffer(width, height, {GL_R32I, GL_R8UI, GL_RGBA8});
+    const ShaderProgram program = triangle_id_program();
+    framebuffer.clear();
+    framebuffer.clear_color(0, glm::ivec4(-1));
+    framebuffer.clear_color(1, glm::uvec4(5u));
+    EXPECT_THROW(framebuffer.set_draw_buffers({true, false}), std::invalid_argument);
+    framebuffer.set_draw_buffers({true, false, true});
+    program.set("u_tag", 200u);
+    draw_two_triangles();
+    const std::vector<std::int32_t> ids = framebuffer.read_color<std::int32_t>(0);
+    const std::vector<std::uint8_t> tags = framebuffer.read_color<std::uint8_t>(1);
+    EXPECT_EQ(ids[0], 0);            // top-left: triangle #0 was drawn
+    EXPECT_EQ(tags[0], 5u);          // ... but its tag output was discarded
+    framebuffer.clear_color(0, glm::ivec4(-2));  // a clear enables every draw buffer again ...
+    EXPECT_EQ(framebuffer.read_color<std::int32_t>(0)[0], -2);
+    EXPECT_EQ(framebuffer.read_color<std::uint8_t>(1)[0], 5u);
+    framebuffer.set_draw_buffers({false, true, false});  // ... and set_draw_buffers turns them off
+    framebuffer.clear_depth(1.0f);
+    draw_two_triangles();
+    EXPECT_EQ(framebuffer.read_color<std::uint8_t>(1)[0], 207u);
+    EXPECT_EQ(framebuffer.read_color<std::int32_t>(0)[0], -2);
+    EXPECT_THROW(Framebuffer(2, 2, {GL_R8}, false).clear_depth(1.0f), std::logic_error);
+}
+
 // The stencil buffer the pre-passes mark pixels in, with or without a depth buffer beside it.
 TEST(Framebuffer, StencilClearsPerScissorAndReadsBack) {
     test::osmesa_context();

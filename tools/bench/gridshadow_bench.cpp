@@ -97,6 +97,7 @@ RunRow measure(const BenchScene& s, const GridScene& gs, RenderSettings rs, cons
     row.frame_ms = median(ms);
     row.gpu_bytes = r.texture_bytes();
     FrameDump dump;
+    (void)r.render(true);  // the timed frames once more, with their visible points recorded
     dump.frame = r.read_back(true);
     for (uint8_t v : dump.frame.shadow) row.traced += v <= 1;
     row.rays_per_s = row.traced / (row.frame_ms * 1e-3);
