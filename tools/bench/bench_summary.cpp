@@ -65,6 +65,15 @@ std::string summarize_results(const nlohmann::json& r) {
     }
     md += "### Targets\n\n| scene | fastest exact | speed-up over brute | speed-up over best uniform at <= memory | "
           "shadow map error at about equal frame time |\n| --- | --- | ---: | ---: | --- |\n" + targets + "\n";
+    md += "### twolevel against the best uniform grid at <= memory, side by side (both renderers alive, frames alternating)\n\n"
+          "| scene | twolevel | uniform | twolevel ms | uniform ms | speed-up | twolevel bytes | uniform bytes | same shadow |\n"
+          "| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | --- |\n";
+    for (const auto& v : r.value("versus_uniform", nlohmann::json::array()))
+        md += fmt::format("| {} | {} | {}³ | {:.1f} | {:.1f} | {:.2f}x | {} | {} | {} |\n", v["scene"].get<std::string>(),
+                          v["twolevel"].get<std::string>(), v["uniform"].get<std::string>(), v["twolevel_ms"].get<double>(),
+                          v["uniform_ms"].get<double>(), v["ratio"].get<double>(), v["twolevel_bytes"].get<int64_t>(),
+                          v["uniform_bytes"].get<int64_t>(), v["same_shadow"].get<bool>() ? "yes" : "**no**");
+    md += "\n";
     md += "### Ablation (twolevel, budget 32): frame ms with one skip switched off\n\n| scene | switch | frame ms |\n| --- | --- | ---: |\n";
     for (const auto& a : r["ablation"])
         md += fmt::format("| {} | {} | {:.1f} |\n", a["scene"].get<std::string>(), a["param"].get<std::string>(), a["frame_ms"].get<double>());

@@ -32,6 +32,7 @@ namespace {
 
 constexpr int kEmbreeRounds = 7;  // timed traces per side in the Embree comparison (median)
 constexpr int kBuildRounds = 3;   // grid and BVH builds per side in the build comparison (median)
+constexpr int kVersusFrames = 15; // frames per side in the twolevel-uniform head-to-head (median)
 
 struct Config {
     int size = 1024;
@@ -47,6 +48,14 @@ struct RunRow {
     int64_t gpu_bytes = 0;
     std::size_t traced = 0, holes = 0, acne = 0, facing_wrong = 0, ambiguous = 0;
     double mismatched_pct = 0;
+};
+
+/// A swept grid, to be built again for the head-to-head: its row, method and parameters.
+struct Candidate {
+    std::size_t row = 0;
+    Method method = Method::twolevel;
+    int param = 0;
+    BuildOptions opt;
 };
 
 double median(std::vector<double> v) {
@@ -114,6 +123,42 @@ RunRow measure(const BenchScene& s, const GridScene& gs, RenderSettings rs, cons
     }
     if (keep) *keep = std::move(dump.frame);
     return row;
+}
+
+// The target "twolevel >= 2x the best uniform grid at <= memory", measured side by side: the
+// fastest twolevel row of the sweep against the fastest uniform row that needs no more GPU
+// memory, both renderers alive, frames alternating (one row of the sweep alone moves by +-20 %
+// with the machine's load). Null where no uniform grid fits.
+nlohmann::json versus_uniform(const BenchScene& s, const std::vector<RunRow>& rows, const std::vector<Candidate>& swept,
+                              const Config& c) {
+    const Candidate* two = nullptr;
+    const Candidate* uni = nullptr;
+    for (const Candidate& k : swept)
+        if (k.method == Method::twolevel && (!two || rows[k.row].frame_ms < rows[two->row].frame_ms)) two = &k;
+    if (!two) return nullptr;
+    for (const Candidate& k : swept)
+        if (k.method == Method::uniform && rows[k.row].gpu_bytes <= rows[two->row].gpu_bytes &&
+            (!uni || rows[k.row].frame_ms < rows[uni->row].frame_ms))
+            uni = &k;
+    if (!uni) return nullptr;
+    double unused = 0;
+    const GridScene g_two = grid_for(s, two->method, two->param, &unused, two->opt);
+    const GridScene g_uni = grid_for(s, uni->method, uni->param, &unused, uni->opt);
+    ShadowRenderer r_two(g_two, query_texture_limits(), settings_for(s, Method::twolevel, c));
+    ShadowRenderer r_uni(g_uni, query_texture_limits(), settings_for(s, Method::uniform, c));
+    (void)r_two.render();
+    (void)r_uni.render();
+    std::vector<double> ms_two, ms_uni;
+    for (int i = 0; i < kVersusFrames; ++i) {
+        ms_two.push_back(r_two.render());
+        ms_uni.push_back(r_uni.render());
+    }
+    // Exact methods agree pixel for pixel; a difference would make the race meaningless.
+    const bool same = r_two.read_back(false).shadow == r_uni.read_back(false).shadow;
+    const double t = median(ms_two), u = median(ms_uni);
+    return {{"scene", s.name}, {"twolevel", rows[two->row].param}, {"uniform", rows[uni->row].param},
+            {"twolevel_ms", t}, {"uniform_ms", u}, {"ratio", u / t}, {"twolevel_bytes", rows[two->row].gpu_bytes},
+            {"uniform_bytes", rows[uni->row].gpu_bytes}, {"same_shadow", same}, {"frames", kVersusFrames}};
 }
 
 // The shadow rays of a frame, exactly as the shader builds them (CPU mirror of shade.frag).
@@ -214,11 +259,12 @@ int main(int argc, char** argv) {
         std::filesystem::create_directories(out_dir);
         auto ctx = create_context({});
         std::vector<RunRow> rows, ablation;
-        nlohmann::json embree_rows = nlohmann::json::array();
+        nlohmann::json embree_rows = nlohmann::json::array(), versus_rows = nlohmann::json::array();
         for (const std::string& name : scenes) {
             const BenchScene s = make_bench_scene(name, src);
             std::cerr << fmt::format("{}: {} triangles\n", name, s.geometry.triangles.size());
             FrameImages reference_frame;
+            std::vector<Candidate> swept;  // twolevel and uniform rows, for the head-to-head
             double build_s = 0;
             const bool need_reference = wanted("embree") && !no_embree;
             for (int b : budgets) {
@@ -226,6 +272,7 @@ int main(int argc, char** argv) {
                 const GridScene gs = grid_for(s, Method::twolevel, b, &build_s);
                 rows.push_back(measure(s, gs, settings_for(s, Method::twolevel, c), c, "twolevel", std::to_string(b),
                                        build_s, b == 32 ? &reference_frame : nullptr));
+                if (wanted("twolevel")) swept.push_back({rows.size() - 1, Method::twolevel, b, {}});
             }
             for (const auto& [cd, fd] : densities) {
                 if (!wanted("density")) break;
@@ -236,11 +283,17 @@ int main(int argc, char** argv) {
                 // "32 c=1/64 f=1": budget, coarse cells per triangle (as 1/k), fine cells per triangle.
                 const std::string param = fmt::format("32 c=1/{:g} f={:g}", 1.0 / cd, fd);
                 rows.push_back(measure(s, gs, settings_for(s, Method::twolevel, c), c, "twolevel", param, build_s));
+                swept.push_back({rows.size() - 1, Method::twolevel, 32, opt});
             }
             for (int u : uniform) {
                 if (!wanted("uniform")) break;
                 const GridScene gs = grid_for(s, Method::uniform, u, &build_s);
                 rows.push_back(measure(s, gs, settings_for(s, Method::uniform, c), c, "uniform", std::to_string(u), build_s));
+                swept.push_back({rows.size() - 1, Method::uniform, u, {}});
+            }
+            if (nlohmann::json v = versus_uniform(s, rows, swept, c); !v.is_null()) {
+                std::cerr << v.dump() << "\n";
+                versus_rows.push_back(std::move(v));
             }
             if (wanted("brute") && s.geometry.triangles.size() <= 10000) {  // brute force only where it finishes
                 const GridScene gs = grid_for(s, Method::brute, 0, &build_s);
@@ -376,6 +429,7 @@ int main(int argc, char** argv) {
         all["ablation"] = nlohmann::json::array();
         for (const RunRow& r : ablation) all["ablation"].push_back(row_json(r));
         all["embree"] = embree_rows;
+        all["versus_uniform"] = versus_rows;
         all["preprocess_scaling"] = {{"points", scaling}, {"loglog_slope", slope}};
         std::ofstream(out_dir + "/results.json") << all.dump(2) << "\n";
         std::ofstream(out_dir + "/summary.md") << summarize_results(all);
