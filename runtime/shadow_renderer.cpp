@@ -25,6 +25,10 @@ namespace {
 
 constexpr int kSceneTextureUnit = 4;  // units 0..3: G-buffer and shadow map
 
+// The shading pass's outputs, one attachment of shade_fbo each, in this order; shade.frag's
+// output locations are these (generated GS_OUT_* defines).
+enum ShadeOutput : std::size_t { kOutColor, kOutShadow, kOutPosition, kOutCost };
+
 glm::mat4 light_clip_from_world(const Light& light, const SceneGeometry& scene) {
     // Fitted to the casters: only they are in the map, and a tight depth range keeps the bias
     // meaningful. Receivers beyond the far plane still compare against it (see shade.frag).
@@ -122,6 +126,9 @@ struct ShadowRenderer::Impl {
                                s.clip_to_grid ? 1 : 0, s.skip_empty_cells ? 1 : 0, shadowmap ? 1 : 0);
         if (!s.skip_facing_away) defines += "#define GS_TRACE_FACING_AWAY 1\n";
         if (s.cost_counters) defines += "#define GS_COUNTERS 1\n";
+        defines += fmt::format("#define GS_OUT_COLOR {}\n#define GS_OUT_SHADOW {}\n#define GS_OUT_POSITION {}\n#define GS_OUT_COST {}\n",
+                               static_cast<int>(kOutColor), static_cast<int>(kOutShadow), static_cast<int>(kOutPosition),
+                               static_cast<int>(kOutCost));
         auto load = [&](std::vector<std::string> names) {
             return load_shader_sources(shaders::embedded_file, names, s.shader_dir);
         };
@@ -160,8 +167,11 @@ struct ShadowRenderer::Impl {
         glBindVertexArray(0);
 
         gbuffer_fbo.emplace(s.width, s.height, std::vector<GLenum>{GL_R32I}, true);
-        std::vector<GLenum> shade_formats{GL_RGBA8, GL_R8UI, GL_RGBA32F};
-        if (s.cost_counters) shade_formats.push_back(GL_RG32UI);
+        std::vector<GLenum> shade_formats(kOutCost);
+        shade_formats[kOutColor] = GL_RGBA8;
+        shade_formats[kOutShadow] = GL_R8UI;
+        shade_formats[kOutPosition] = GL_RGBA32F;
+        if (s.cost_counters) shade_formats.push_back(GL_RG32UI);  // kOutCost
         shade_fbo.emplace(s.width, s.height, shade_formats, false, prepass);
         if (shadowmap) {
             map_fbo.emplace(s.shadowmap_size, s.shadowmap_size, std::vector<GLenum>{}, true);
@@ -210,7 +220,7 @@ struct ShadowRenderer::Impl {
 
         shade_fbo->bind();
         std::vector<bool> outputs(shade_fbo->color_count(), true);
-        outputs[2] = record_positions;
+        outputs[kOutPosition] = record_positions;
         shade_fbo->set_draw_buffers(outputs);
         positions_recorded = record_positions;
         glDisable(GL_DEPTH_TEST);
@@ -269,19 +279,19 @@ FrameImages ShadowRenderer::read_back(bool positions) const {
     f.width = m.settings.width;
     f.height = m.settings.height;
     // Integers come back through their integer attachments (DESIGN §8), never recomputed.
-    f.rgba = m.shade_fbo->read_color<uint8_t>(0);
-    f.shadow = m.shade_fbo->read_color<uint8_t>(1);
+    f.rgba = m.shade_fbo->read_color<uint8_t>(kOutColor);
+    f.shadow = m.shade_fbo->read_color<uint8_t>(kOutShadow);
     f.triangle = m.gbuffer_fbo->read_color<int32_t>(0);
     if (positions) {
         if (!m.positions_recorded)
             throw std::logic_error("ShadowRenderer::read_back: the last frame recorded no positions (render(true))");
-        const auto p4 = m.shade_fbo->read_color<float>(2);
+        const auto p4 = m.shade_fbo->read_color<float>(kOutPosition);
         f.position.resize(f.triangle.size() * 3);
         for (std::size_t i = 0; i < f.triangle.size(); ++i)
             for (std::size_t k = 0; k < 3; ++k)
                 f.position[3 * i + k] = f.triangle[i] < 0 ? NAN : p4[4 * i + k];
     }
-    if (m.settings.cost_counters) f.cost = m.shade_fbo->read_color<uint32_t>(3);
+    if (m.settings.cost_counters) f.cost = m.shade_fbo->read_color<uint32_t>(kOutCost);
     return f;
 }
 
@@ -295,10 +305,10 @@ void ShadowRenderer::set_view(const Camera& camera, const Light& light) {
 
 const RenderSettings& ShadowRenderer::settings() const { return impl_->settings; }
 
-unsigned ShadowRenderer::color_texture() const { return impl_->shade_fbo->color_texture(0); }
-unsigned ShadowRenderer::shadow_texture() const { return impl_->shade_fbo->color_texture(1); }
+unsigned ShadowRenderer::color_texture() const { return impl_->shade_fbo->color_texture(kOutColor); }
+unsigned ShadowRenderer::shadow_texture() const { return impl_->shade_fbo->color_texture(kOutShadow); }
 unsigned ShadowRenderer::cost_texture() const {
-    return impl_->settings.cost_counters ? impl_->shade_fbo->color_texture(3) : 0u;
+    return impl_->settings.cost_counters ? impl_->shade_fbo->color_texture(kOutCost) : 0u;
 }
 
 int ShadowRenderer::texture_pages() const {

@@ -19,13 +19,14 @@ uniform mat4 u_light_clip_from_world;
 uniform float u_shadow_bias;
 #endif
 
-layout(location = 0) out vec4 o_color;
-layout(location = 1) out uint o_shadow;
+// Output locations GS_OUT_*: generated from shadow_renderer.cpp's ShadeOutput (its attachments).
+layout(location = GS_OUT_COLOR) out vec4 o_color;
+layout(location = GS_OUT_SHADOW) out uint o_shadow;
 // The visible point, stored only in frames that record positions (its draw buffer is off in the
 // others): what --dump and the checks read, the very point this pass traced from.
-layout(location = 2) out vec4 o_position;
+layout(location = GS_OUT_POSITION) out vec4 o_position;
 #ifdef GS_COUNTERS
-layout(location = 3) out uvec2 o_cost;
+layout(location = GS_OUT_COST) out uvec2 o_cost;
 #endif
 
 const vec3 kBackground = vec3(0.16, 0.18, 0.22);
