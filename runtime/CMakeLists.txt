@@ -9,6 +9,7 @@ add_library(gridshadow_format STATIC
   texture_layout.cpp
   cpu_traverse.cpp
   scene_packing.cpp
+  triangle_plane.cpp
 )
 target_include_directories(gridshadow_format PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gridshadow_format PUBLIC glm::glm fmt::fmt PRIVATE gridshadow_warnings)

@@ -1,5 +1,7 @@
 #include "scene_packing.hpp"
 
+#include "triangle_plane.hpp"
+
 #include "cpu_traverse.hpp"
 #include "error.hpp"
 
@@ -92,8 +94,11 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     for (uint32_t id : g.references) append_triangle(w, gs.scene.triangles[id], id);
     p.ref_tris = make_array("REF_TRIS", TexelFormat::rgba32f, std::move(w), limits);
     w.clear();
-    w.reserve(gs.scene.triangles.size() * 12);
-    for (const Triangle& t : gs.scene.triangles) append_triangle(w, t, 0u);
+    w.reserve(gs.scene.triangles.size() * 4);
+    for (const Triangle& t : gs.scene.triangles) {
+        const glm::vec4 plane = triangle_plane(t);
+        w.insert(w.end(), {bits(plane.x), bits(plane.y), bits(plane.z), bits(plane.w)});
+    }
     p.tris = make_array("TRIS", TexelFormat::rgba32f, std::move(w), limits);
 
     p.variant.single_cell = g.cells.size() == 1 && g.subgrids.empty();

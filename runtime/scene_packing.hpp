@@ -42,7 +42,7 @@ struct PackedScene {
     /// ref_tris: per reference (each triangle a leaf cell or shared list lists), the triangle
     /// itself, so the walk reads a cell's triangles contiguously (DESIGN §8: the reference ->
     /// triangle indirection costs 4.8 / 22 ns per test against 3.8 / 13 ns direct). tris: every
-    /// triangle by id, for the visible triangle's normal.
+    /// triangle's plane by id (triangle_plane(): one texel), for the visible point and normal.
     PackedArray cells, subgrids, ref_tris, tris;
     TraceVariant variant;
     /// #define lines for the shaders (layouts, shared constants).

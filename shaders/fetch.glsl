@@ -36,12 +36,12 @@ uniform sampler2DArray u_ref_tris;
 vec4 fetch_ref_texel(int i) { return texelFetch(u_ref_tris, gs_texel_coord(i, GS_REF_TRIS_XBITS, GS_REF_TRIS_YBITS), 0); }
 #endif
 
-// Triangles: RGBA32F, three texels per triangle (vertex k of triangle t at texel 3t + k), by id:
-// the visible triangle's normal.
+// Triangle planes: RGBA32F, one texel per triangle by id (triangle_plane() in
+// runtime/triangle_plane.hpp: unit normal, offset): the visible triangle's normal and plane.
 #if GS_TRIS_BUFFER
 uniform samplerBuffer u_tris;
-vec3 fetch_vertex(int t, int k) { return texelFetch(u_tris, 3 * t + k).xyz; }
+vec4 fetch_plane(int t) { return texelFetch(u_tris, t); }
 #else
 uniform sampler2DArray u_tris;
-vec3 fetch_vertex(int t, int k) { return texelFetch(u_tris, gs_texel_coord(3 * t + k, GS_TRIS_XBITS, GS_TRIS_YBITS), 0).xyz; }
+vec4 fetch_plane(int t) { return texelFetch(u_tris, gs_texel_coord(t, GS_TRIS_XBITS, GS_TRIS_YBITS), 0); }
 #endif

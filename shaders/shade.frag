@@ -44,13 +44,13 @@ void main() {
         o_shadow = 255u;
         return;
     }
-    vec3 v0 = fetch_vertex(id, 0), v1 = fetch_vertex(id, 1), v2 = fetch_vertex(id, 2);
-    vec3 n = normalize(cross(v1 - v0, v2 - v0));
-    // Where the pixel's view ray meets the triangle's plane: as close to the triangle as an
-    // interpolated position, and kept within its box where the plane is seen edge-on (the
-    // division is then ill-conditioned). precise: every pass computes the same point.
+    // The visible point: where the pixel's view ray meets the triangle's plane (one texel: the
+    // plane, not three vertices), as close to the triangle as an interpolated position.
+    // precise: every pass computes the same point.
+    vec4 plane = fetch_plane(id);
+    vec3 n = plane.xyz;
     precise vec3 d = u_ray_corner + gl_FragCoord.x * u_ray_dx + gl_FragCoord.y * u_ray_dy;
-    precise vec3 p = clamp(u_eye + (dot(v0 - u_eye, n) / dot(d, n)) * d, min(v0, min(v1, v2)), max(v0, max(v1, v2)));
+    precise vec3 p = u_eye + ((plane.w - dot(n, u_eye)) / dot(d, n)) * d;
     o_position = vec4(p, 1.0);
     if (dot(n, u_eye - p) < 0.0) n = -n;  // the side the camera sees
     bool point = u_light.w != 0.0;

@@ -9,6 +9,7 @@ add_executable(gridshadow_unit_tests
   test_refinement_step.cpp
   test_scene.cpp
   test_texture_layout.cpp
+  test_triangle_plane.cpp
   test_voxelize.cpp
   broken_overlap.cpp
   grid_reference.cpp

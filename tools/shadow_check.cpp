@@ -9,6 +9,7 @@
 
 #include "cpu_traverse.hpp"
 #include "exact_shadow.hpp"
+#include "triangle_plane.hpp"
 
 namespace gridshadow {
 namespace {
@@ -85,7 +86,7 @@ CheckReport check_dump(const FrameDump& d, const CheckOptions& opt) {
         const glm::dvec3 t1 = glm::normalize(glm::cross(n, helper)), t2 = glm::cross(n, t1);
         const glm::dvec3 up = p + eps * n;
         // The tracer's own origin, as the shader computes it (the CPU mirror's expressions).
-        const glm::vec3 pf(p), nf = glm::normalize(glm::cross(tri[1] - tri[0], tri[2] - tri[0]));
+        const glm::vec3 pf(p), nf(triangle_plane(tri));
         const glm::vec3 o = offset_ray_origin(pf, glm::dot(nf, glm::vec3(eye) - pf) < 0.0f ? -nf : nf,
                                               static_cast<float>(scale));
         // The answer for the surface point is the answer just above it, on the light's side:

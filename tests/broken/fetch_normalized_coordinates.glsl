@@ -23,5 +23,5 @@ ivec3 gs_texel_coord(int i, int xbits, int ybits) {
 uvec2 fetch_cell(int i) { return texture(u_cells, gs_normalized_coord(i, GS_CELLS_XBITS, GS_CELLS_YBITS, textureSize(u_cells, 0).z)).xy; }
 //- vec4 fetch_ref_texel(int i) { return texelFetch(u_ref_tris, gs_texel_coord(i, GS_REF_TRIS_XBITS, GS_REF_TRIS_YBITS), 0); }
 vec4 fetch_ref_texel(int i) { return texture(u_ref_tris, gs_normalized_coord(i, GS_REF_TRIS_XBITS, GS_REF_TRIS_YBITS, textureSize(u_ref_tris, 0).z)); }
-//- vec3 fetch_vertex(int t, int k) { return texelFetch(u_tris, gs_texel_coord(3 * t + k, GS_TRIS_XBITS, GS_TRIS_YBITS), 0).xyz; }
-vec3 fetch_vertex(int t, int k) { return texture(u_tris, gs_normalized_coord(3 * t + k, GS_TRIS_XBITS, GS_TRIS_YBITS, textureSize(u_tris, 0).z)).xyz; }
+//- vec4 fetch_plane(int t) { return texelFetch(u_tris, gs_texel_coord(t, GS_TRIS_XBITS, GS_TRIS_YBITS), 0); }
+vec4 fetch_plane(int t) { return texture(u_tris, gs_normalized_coord(t, GS_TRIS_XBITS, GS_TRIS_YBITS, textureSize(u_tris, 0).z)); }

@@ -24,6 +24,7 @@
 #include "scene_textures.hpp"
 #include "segment_tracer.hpp"
 #include "shadow_check.hpp"
+#include "triangle_plane.hpp"
 
 using namespace gridshadow;
 using namespace gridshadow::bench;
@@ -169,7 +170,7 @@ std::vector<ShadowRay> frame_rays(const FrameImages& f, const SceneGeometry& sce
         if (f.shadow[i] > 1) continue;
         const glm::vec3 p(f.position[3 * i], f.position[3 * i + 1], f.position[3 * i + 2]);
         const Triangle& t = scene.triangles[static_cast<std::size_t>(f.triangle[i])];
-        glm::vec3 n = glm::normalize(glm::cross(t[1] - t[0], t[2] - t[0]));
+        glm::vec3 n(triangle_plane(t));
         if (glm::dot(n, rs.camera.eye - p) < 0.0f) n = -n;
         ShadowRay r;
         r.origin = offset_ray_origin(p, n, scale);
