@@ -1,5 +1,7 @@
 #include "cpu_traverse.hpp"
 
+#include "triangle_plane.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -7,6 +9,7 @@
 #include <limits>
 
 #include <glm/common.hpp>
+#include <glm/geometric.hpp>
 
 namespace gridshadow {
 namespace {
@@ -106,6 +109,18 @@ std::string glsl_offset_defines() {
     return "#define GS_OFFSET_ULPS " + std::to_string(kOffsetUlps) + ".0\n" +
            "#define GS_OFFSET_NEAR_ORIGIN " + std::to_string(1.0 / kOffsetNearOrigin) + "\n" +
            "#define GS_OFFSET_ORIGIN_ZONE " + std::to_string(1.0 / kOffsetOriginZone) + "\n";
+}
+
+ShadowRay visible_point_ray(const Triangle& t, int id, glm::vec3 p, glm::vec3 eye, glm::vec3 light,
+                            bool directional, float scale) {
+    glm::vec3 n(triangle_plane(t));
+    if (glm::dot(n, eye - p) < 0.0f) n = -n;
+    ShadowRay r;
+    r.origin = offset_ray_origin(p, n, scale);
+    r.dir = directional ? light : light - r.origin;
+    r.t_max = directional ? 3.0e38f : 1.0f;
+    r.exclude = id;
+    return r;
 }
 
 float offset_scale(const SceneGeometry& scene) {

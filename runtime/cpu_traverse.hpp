@@ -66,6 +66,13 @@ inline constexpr float kOffsetOriginZone = 1.0f / 32.0f;
 /// point, or of the scene's extent near the origin, suffice and keep contact shadows 8x tighter.
 [[nodiscard]] glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 n, float scale);
 
+/// The shadow ray shade.frag traces from visible point `p` of triangle `id` (`t`) seen from `eye`:
+/// the triangle's plane normal (triangle_plane) turned towards the eye, the origin offset along it,
+/// towards the point light at `light` (t_max 1) or along the direction `light` (`directional`).
+/// The one CPU mirror of those expressions: the bench's Embree rays, gridshadow-check's origin.
+[[nodiscard]] ShadowRay visible_point_ray(const Triangle& t, int id, glm::vec3 p, glm::vec3 eye, glm::vec3 light,
+                                          bool directional, float scale);
+
 /// The `scale` offset_ray_origin wants for a scene: its bounding-box diagonal (1 if empty).
 [[nodiscard]] float offset_scale(const SceneGeometry& scene);
 

@@ -1,9 +1,8 @@
 #include "scene_packing.hpp"
 
-#include "triangle_plane.hpp"
-
 #include "cpu_traverse.hpp"
 #include "error.hpp"
+#include "triangle_plane.hpp"
 
 #include <bit>
 #include <cstring>

@@ -9,7 +9,6 @@
 
 #include "cpu_traverse.hpp"
 #include "exact_shadow.hpp"
-#include "triangle_plane.hpp"
 
 namespace gridshadow {
 namespace {
@@ -86,9 +85,8 @@ CheckReport check_dump(const FrameDump& d, const CheckOptions& opt) {
         const glm::dvec3 t1 = glm::normalize(glm::cross(n, helper)), t2 = glm::cross(n, t1);
         const glm::dvec3 up = p + eps * n;
         // The tracer's own origin, as the shader computes it (the CPU mirror's expressions).
-        const glm::vec3 pf(p), nf(triangle_plane(tri));
-        const glm::vec3 o = offset_ray_origin(pf, glm::dot(nf, glm::vec3(eye) - pf) < 0.0f ? -nf : nf,
-                                              static_cast<float>(scale));
+        const glm::vec3 o = visible_point_ray(tri, t, glm::vec3(p), glm::vec3(eye), d.light.value, d.light.directional,
+                                              static_cast<float>(scale)).origin;
         // The answer for the surface point is the answer just above it, on the light's side:
         // p itself may sit an ulp below its triangle, where a neighbour legitimately blocks.
         const bool answer = ref.blocked(p + 0.25 * eps * n, t);

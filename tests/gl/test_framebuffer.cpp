@@ -157,9 +157,12 @@ TEST(Framebuffer, DisabledDrawBuffersKeepTheirContents) {
     const std::vector<std::uint8_t> tags = framebuffer.read_color<std::uint8_t>(1);
     EXPECT_EQ(ids[0], 0);            // top-left: triangle #0 was drawn
     EXPECT_EQ(tags[0], 5u);          // ... but its tag output was discarded
-    framebuffer.clear_color(0, glm::ivec4(-2));  // a clear enables every draw buffer again ...
+    // A clear of the attachment whose draw buffer is off still clears it (GL indexes colour
+    // clears by draw buffer, so the clear enables them all again) ...
+    framebuffer.clear_color(1, glm::uvec4(9u));
+    EXPECT_EQ(framebuffer.read_color<std::uint8_t>(1)[0], 9u);
+    framebuffer.clear_color(0, glm::ivec4(-2));
     EXPECT_EQ(framebuffer.read_color<std::int32_t>(0)[0], -2);
-    EXPECT_EQ(framebuffer.read_color<std::uint8_t>(1)[0], 5u);
     framebuffer.set_draw_buffers({false, true, false});  // ... and set_draw_buffers turns them off
     framebuffer.clear_depth(1.0f);
     draw_two_triangles();

@@ -24,7 +24,6 @@
 #include "scene_textures.hpp"
 #include "segment_tracer.hpp"
 #include "shadow_check.hpp"
-#include "triangle_plane.hpp"
 
 using namespace gridshadow;
 using namespace gridshadow::bench;
@@ -169,15 +168,8 @@ std::vector<ShadowRay> frame_rays(const FrameImages& f, const SceneGeometry& sce
     for (std::size_t i = 0; i < f.shadow.size(); ++i) {
         if (f.shadow[i] > 1) continue;
         const glm::vec3 p(f.position[3 * i], f.position[3 * i + 1], f.position[3 * i + 2]);
-        const Triangle& t = scene.triangles[static_cast<std::size_t>(f.triangle[i])];
-        glm::vec3 n(triangle_plane(t));
-        if (glm::dot(n, rs.camera.eye - p) < 0.0f) n = -n;
-        ShadowRay r;
-        r.origin = offset_ray_origin(p, n, scale);
-        r.dir = rs.light.directional ? rs.light.value : rs.light.value - r.origin;
-        r.t_max = rs.light.directional ? 3.0e38f : 1.0f;
-        r.exclude = f.triangle[i];
-        rays.push_back(r);
+        rays.push_back(visible_point_ray(scene.triangles[static_cast<std::size_t>(f.triangle[i])], f.triangle[i], p,
+                                         rs.camera.eye, rs.light.value, rs.light.directional, scale));
     }
     return rays;
 }
