@@ -80,7 +80,8 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
                            s.unused[1]});
     }
     p.subgrids = make_array("SUBGRIDS", TexelFormat::rgba32ui, std::move(w), limits);
-    // The shader addresses texel 3 r + k with 32-bit signed integers.
+    // The shader addresses reference texel 3 r + k with 32-bit signed integers; triangle ids
+    // (R32I in the G-buffer, int bits in those texels) are held to the same bound.
     constexpr std::size_t kMaxRecords = 0x7FFFFFFF / 3;
     if (g.references.size() > kMaxRecords || gs.scene.triangles.size() > kMaxRecords)
         throw InputError(fmt::format("{} references and {} triangles: more than the shader can address "
