@@ -8,6 +8,7 @@ add_library(gridshadow_format STATIC
   grid_stats.cpp
   texture_layout.cpp
   cpu_traverse.cpp
+  empty_reach.cpp
   scene_packing.cpp
   triangle_plane.cpp
 )

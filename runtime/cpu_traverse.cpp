@@ -1,5 +1,7 @@
 #include "cpu_traverse.hpp"
 
+#include "empty_reach.hpp"
+
 #include "triangle_plane.hpp"
 
 #include <algorithm>
@@ -48,7 +50,19 @@ struct Walk {
         return false;
     }
 
-    // 3D-DDA over `level` for t in [t_begin, t_end]; `leaf(ijk, t0, t1)` returns true on a hit.
+    // How far the walk jumps from cell `i` of g.cells (traverse.glsl's jump_radius).
+    int jump_radius(std::size_t i) const {
+        return sw.skip_empty && sw.jump_empty ? empty_jump_radius(gs.grid, i) : 0;
+    }
+
+    float exit_plane_t(const GridLevel& level, int a, int k) const {
+        return (plane(level, a, k + (step[a] > 0 ? 1 : 0)) - ray.origin[a]) * inv[a];
+    }
+
+    // 3D-DDA over `level` for t in [t_begin, t_end]. `leaf(ijk, t0, t1)` returns -1 on a hit,
+    // else the radius r of the cube of empty cells around ijk the walk may jump over (0: one
+    // step). The jump is traverse.glsl's advance(): leave the cube (clamped to the level)
+    // through its first exit plane, the other axes' cells located there and kept in the cube.
     template <class Leaf>
     bool dda(const GridLevel& level, float t_begin, float t_end, int* steps, Leaf&& leaf) {
         const glm::ivec3 res = level.resolution;
@@ -64,23 +78,46 @@ struct Walk {
             cell[a] = static_cast<int>(
                 std::fmin(std::fmax(std::floor(rel), 0.0f), static_cast<float>(res[a] - 1)));
         }
-        for (int a = 0; a < 3; ++a) {
-            // Exit t from the absolute plane, never by accumulating deltas (no drift).
-            t_next[a] = step[a] == 0 ? kInf
-                                     : (plane(level, a, cell[a] + (step[a] > 0 ? 1 : 0)) - ray.origin[a]) * inv[a];
-        }
+        // Exit t from the absolute plane, never by accumulating deltas (no drift).
+        for (int a = 0; a < 3; ++a) t_next[a] = step[a] == 0 ? kInf : exit_plane_t(level, a, cell[a]);
         float t = t_begin;
+        const glm::vec3 inv_size = 1.0f / level.cell_size;  // where a jump lands, as advance()
         const int max_steps = res.x + res.y + res.z + 3;
         for (int i = 0; i < max_steps; ++i) {
             if (steps) ++*steps;
             const float t_exit = std::min({t_next.x, t_next.y, t_next.z, t_end});
-            if (leaf(cell, t, t_exit)) return true;
-            if (t_exit >= t_end) break;
-            const int a = t_next.x <= t_next.y ? (t_next.x <= t_next.z ? 0 : 2) : (t_next.y <= t_next.z ? 1 : 2);
-            cell[a] += step[a];
+            const int r = leaf(cell, t, t_exit);
+            if (r < 0) return true;
+            // The cube's far cell per axis, and where the ray leaves it (r = 0: t_next itself).
+            glm::ivec3 far = cell;
+            glm::vec3 t_far = t_next;
+            if (r > 0)
+                for (int a = 0; a < 3; ++a) {
+                    if (step[a] == 0) continue;
+                    far[a] = std::clamp(cell[a] + step[a] * r, 0, res[a] - 1);
+                    t_far[a] = exit_plane_t(level, a, far[a]);
+                }
+            const int a = t_far.x <= t_far.y ? (t_far.x <= t_far.z ? 0 : 2) : (t_far.y <= t_far.z ? 1 : 2);
+            const float t_leave = t_far[a];
+            if (r > 0 && visited && !visited->empty()) {
+                visited->back().jump = r;
+                visited->back().t_exit = std::min(t_leave, t_end);
+            }
+            if (std::min(t_leave, t_end) >= t_end) break;
+            if (r > 0)
+                for (int b = 0; b < 3; ++b) {
+                    if (b == a || step[b] == 0) continue;
+                    const float scaled = t_leave * ray.dir[b];
+                    const float p = ray.origin[b] + scaled;
+                    const float rel = (p - level.origin[b]) * inv_size[b];
+                    const auto lo = static_cast<float>(std::min(cell[b], far[b])), hi = static_cast<float>(std::max(cell[b], far[b]));
+                    cell[b] = static_cast<int>(std::fmin(std::fmax(std::floor(rel), lo), hi));
+                    t_next[b] = exit_plane_t(level, b, cell[b]);
+                }
+            cell[a] = far[a] + step[a];
             if (cell[a] < 0 || cell[a] >= res[a]) break;
-            t = t_exit;
-            t_next[a] = (plane(level, a, cell[a] + (step[a] > 0 ? 1 : 0)) - ray.origin[a]) * inv[a];
+            t = t_leave;
+            t_next[a] = exit_plane_t(level, a, cell[a]);
         }
         return false;
     }
@@ -193,15 +230,16 @@ bool trace_shadow_ray_cpu(const GridScene& gs, const ShadowRay& ray, const Trace
     }
     return w.dda(g.coarse, t_enter, t_exit, counters ? &counters->coarse_steps : nullptr,
                  [&](glm::ivec3 ijk, float t0, float t1) {
-                     const CellRecord& c = g.cells[cell_linear_index(g.coarse.resolution, ijk)];
+                     const std::size_t ci = cell_linear_index(g.coarse.resolution, ijk);
+                     const CellRecord& c = g.cells[ci];
                      if (!(c.count & kSubgridFlag)) {
                          if (visited) visited->push_back({-1, ijk, t0, t1});
-                         return w.test_cell(c);
+                         return w.test_cell(c) ? -1 : w.jump_radius(ci);
                      }
                      if (visited) visited->push_back({-1, ijk, t0, t1, true});
-                     if (!sw.use_fine) return false;
+                     if (!sw.use_fine) return 0;
                      const SubgridRecord& sg = g.subgrids[c.begin];
-                     if (w.test_cell({sg.shared_begin, sg.shared_count})) return true;
+                     if (w.test_cell({sg.shared_begin, sg.shared_count})) return -1;
                      const GridLevel fine = subgrid_level(sg);
                      const int s = static_cast<int>(c.begin);
                      // Only where the segment crosses the box the fine cells tile, enlarged
@@ -213,13 +251,14 @@ bool trace_shadow_ray_cpu(const GridScene& gs, const ShadowRay& ray, const Trace
                          t0 = std::max(t0, std::min(f0, f1));
                          t1 = std::min(t1, std::max(f0, f1));
                      }
-                     if (t0 > t1) return false;
-                     return w.dda(fine, t0, t1, counters ? &counters->fine_steps : nullptr,
-                                  [&](glm::ivec3 f, float f0, float f1) {
-                                      if (visited) visited->push_back({s, f, f0, f1});
-                                      return w.test_cell(g.cells[sg.cells_begin +
-                                                                 cell_linear_index(fine.resolution, f)]);
-                                  });
+                     if (t0 > t1) return 0;
+                     const bool hit = w.dda(fine, t0, t1, counters ? &counters->fine_steps : nullptr,
+                                            [&](glm::ivec3 f, float f0, float f1) {
+                                                if (visited) visited->push_back({s, f, f0, f1});
+                                                const std::size_t fi = sg.cells_begin + cell_linear_index(fine.resolution, f);
+                                                return w.test_cell(g.cells[fi]) ? -1 : w.jump_radius(fi);
+                                            });
+                     return hit ? -1 : 0;
                  });
 }
 

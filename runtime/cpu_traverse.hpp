@@ -26,6 +26,8 @@ struct ShadowRay {
 struct TraceSwitches {
     bool clip_to_grid = true;   ///< stop the walk where the ray leaves the grid box
     bool skip_empty = true;     ///< don't fetch the reference range of an empty cell
+    /// Jump through empty space where the grid carries its empty cells' reach (skip_empty too).
+    bool jump_empty = true;
     bool use_fine = true;       ///< walk sub-grids (false only valid when there are none)
 };
 
@@ -45,6 +47,10 @@ struct VisitedCell {
     /// A coarse cell with a sub-grid: the fine cells visited in it follow, covering the part of
     /// [t_enter, t_exit] inside the sub-grid's box.
     bool split = false;
+    /// An empty cell the walk jumped from: every cell within this many cells of ijk (the
+    /// chessboard distance, within the level) is empty, and [t_enter, t_exit] runs to where the
+    /// ray leaves that cube (empty_reach.hpp). 0: an ordinary step to the next cell.
+    int jump = 0;
 };
 
 /// The ray-origin offset's constants (shared with offset.glsl through generated #defines):

@@ -74,6 +74,10 @@ struct TwoLevelGrid {
     std::vector<SubgridRecord> subgrids;
     /// Global triangle ids, grouped per leaf cell and per sub-grid shared list.
     std::vector<uint32_t> references;
+    /// Derived from `cells`, never stored in a file: per cell, how far the walk may jump through
+    /// empty space (empty_reach.hpp). Filled in by build_grid and the .gsg reader where jumps
+    /// pay (empty_reach_where_it_pays); empty otherwise, and the walk steps cell by cell.
+    std::vector<uint8_t> empty_reach;
 
     [[nodiscard]] std::size_t coarse_cell_count() const;
 };

@@ -1,5 +1,7 @@
 #include "grid_file.hpp"
 
+#include "empty_reach.hpp"
+
 #include <array>
 #include <cmath>
 
@@ -229,6 +231,7 @@ GridScene parse_grid_scene(std::span<const std::byte> bytes, const std::string& 
     if (casters != n_casters)
         refuse(fmt::format("header says {} casters but the flags have {}", n_casters, casters));
     if (const std::string why = validate_grid_scene(gs); !why.empty()) refuse(why);
+    gs.grid.empty_reach = empty_reach_where_it_pays(gs.grid);
     return gs;
 }
 

@@ -67,8 +67,12 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     PackedScene p;
     std::vector<uint32_t> w;
     w.reserve(g.cells.size() * 2);
-    for (const CellRecord& c : g.cells) {
-        w.push_back(c.begin);
+    for (std::size_t i = 0; i < g.cells.size(); ++i) {
+        const CellRecord& c = g.cells[i];
+        // An empty cell's reference range is never read: it carries the cell's reach instead
+        // (traverse.glsl's jump_radius), 0 where the grid has none.
+        const bool has_reach = c.count == 0 && i < g.empty_reach.size();
+        w.push_back(c.count != 0 ? c.begin : has_reach ? g.empty_reach[i] : 0u);
         w.push_back(c.count);
     }
     p.cells = make_array("CELLS", TexelFormat::rg32ui, std::move(w), limits);
@@ -102,6 +106,7 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     p.tris = make_array("TRIS", TexelFormat::rgba32f, std::move(w), limits);
 
     p.variant.single_cell = g.cells.size() == 1 && g.subgrids.empty();
+    p.variant.jump_empty = !g.empty_reach.empty() && !p.variant.single_cell;
     p.variant.has_fine = !g.subgrids.empty();
     // The extra loop runs at least once per coarse step (llvmpipe), so with sub-grids it pays
     // only where rays cross runs of empty coarse cells. Measured on the Embree comparison's rays
@@ -119,9 +124,10 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
         p.defines += glsl_layout_defines(a->name, a->layout);
     p.defines += fmt::format("#define GS_SUBGRID_FLAG {}u\n#define GS_SUBGRID_RES_BITS {}\n",
                              kSubgridFlag, kSubgridResBits);
-    p.defines += fmt::format("#define GS_SINGLE_CELL {}\n#define GS_HAS_FINE {}\n#define GS_SKIP_EMPTY_COARSE {}\n",
+    p.defines += fmt::format("#define GS_SINGLE_CELL {}\n#define GS_HAS_FINE {}\n#define GS_SKIP_EMPTY_COARSE {}\n"
+                             "#define GS_JUMP_EMPTY {}\n",
                              p.variant.single_cell ? 1 : 0, p.variant.has_fine ? 1 : 0,
-                             p.variant.skip_empty_coarse ? 1 : 0);
+                             p.variant.skip_empty_coarse ? 1 : 0, p.variant.jump_empty ? 1 : 0);
     p.defines += fmt::format("#define GS_GROUND_BEGIN {}\n", ground_begin);
     // The fine margin as its exact bit pattern (a decimal literal could round differently).
     p.defines += fmt::format("#define GS_GRID_DELTA uintBitsToFloat({}u)\n", bits(g.delta));

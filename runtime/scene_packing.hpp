@@ -36,6 +36,8 @@ struct TraceVariant {
     /// Empty coarse cells are passed in a loop of their own: always without sub-grids, with them
     /// where at least kSkipEmptyCoarseFraction of the coarse cells are empty (scene_packing.cpp).
     bool skip_empty_coarse = false;
+    /// The walk jumps through empty space (the grid carries empty_reach: where it pays).
+    bool jump_empty = false;
 };
 
 struct PackedScene {

@@ -125,6 +125,7 @@ struct ShadowRenderer::Impl {
         defines += fmt::format("#define GS_CLIP {}\n#define GS_SKIP_EMPTY {}\n#define GS_METHOD_SHADOWMAP {}\n",
                                s.clip_to_grid ? 1 : 0, s.skip_empty_cells ? 1 : 0, shadowmap ? 1 : 0);
         if (!s.skip_facing_away) defines += "#define GS_TRACE_FACING_AWAY 1\n";
+        if (!s.jump_empty_space) defines += "#undef GS_JUMP_EMPTY\n#define GS_JUMP_EMPTY 0\n";
         if (s.cost_counters) defines += "#define GS_COUNTERS 1\n";
         defines += fmt::format("#define GS_OUT_COLOR {}\n#define GS_OUT_SHADOW {}\n#define GS_OUT_POSITION {}\n#define GS_OUT_COST {}\n",
                                static_cast<int>(kOutColor), static_cast<int>(kOutShadow), static_cast<int>(kOutPosition),

@@ -41,6 +41,7 @@ struct RenderSettings {
     // "Skip what the scene does not need"; each can be switched off for the ablation.
     bool clip_to_grid = true;        ///< rays stop where they leave the grid box
     bool skip_empty_cells = true;    ///< empty cells fetch no references
+    bool jump_empty_space = true;    ///< jump through empty space where the grid's variant does
     bool skip_facing_away = true;    ///< pixels facing away from the light trace no ray
     bool specialize_variant = true;  ///< no fine-level code without sub-grids, plain loop for one cell
     /// A pre-pass answers the pixels that need no walk (no geometry, facing away, a ray that

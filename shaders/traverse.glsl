@@ -8,7 +8,8 @@
 //
 // Variants (generated defines): GS_SINGLE_CELL (the scene is one cell: a plain loop),
 // GS_HAS_FINE (the grid has sub-grids), GS_CLIP (clip to the grid box), GS_SKIP_EMPTY,
-// GS_SKIP_EMPTY_COARSE (empty coarse cells in a loop of their own).
+// GS_SKIP_EMPTY_COARSE (empty coarse cells in a loop of their own), GS_JUMP_EMPTY (jumps
+// through empty space, where the grid carries each empty cell's reach).
 
 uniform vec3 u_grid_origin;
 uniform vec3 u_grid_cell_size;
@@ -35,7 +36,12 @@ struct Level {
     vec3 origin;
     vec3 cell_size;
     ivec3 res;
+    vec3 inv_cell_size;  // 1 / cell_size: where a jump lands (advance)
 };
+
+Level make_level(vec3 origin, vec3 cell_size, ivec3 res) {
+    return Level(origin, cell_size, res, vec3(1.0) / cell_size);
+}
 
 // t where the ray leaves cell index k of axis a through the plane it moves towards.
 float exit_t(Level l, int a, int k, vec3 o, vec3 inv, ivec3 stp) {
@@ -58,13 +64,55 @@ void locate(Level l, vec3 o, vec3 dir, vec3 inv, ivec3 stp, float t, out ivec3 c
 // Linear index of a cell in a level of resolution res (x fastest), as cell_linear_index().
 int cell_index(ivec3 cell, ivec3 res) { return cell.x + res.x * (cell.y + res.y * cell.z); }
 
-// One DDA step to the neighbour through the nearest exit plane; false when that leaves the level.
-bool step_cell(Level l, vec3 o, vec3 inv, ivec3 stp, inout ivec3 cell, inout vec3 t_next) {
+// How far the walk may jump from a cell it found no hit in: an empty cell's record holds its
+// chessboard distance d to the nearest cell that is not empty (empty_reach.hpp, written by the
+// packer where the reference range would be), so the cube of radius d - 1 around it is empty.
+int jump_radius(uvec2 cell) {
+#if GS_SKIP_EMPTY
+    return cell.y == 0u ? max(int(cell.x) - 1, 0) : 0;
+#else
+    return 0;
+#endif
+}
+
+// The DDA's move out of `cell`: with r = 0 one step to the neighbour through the nearest exit
+// plane; with r > 0 out of the cube of radius r around it (clamped to the level) through the
+// cube's first exit plane, the other axes' cells located where the ray leaves and kept inside
+// the cube. False when the segment ends first (t_end) or the move leaves the level; t_leave is
+// where the ray leaves. Mirrored by Walk::dda in cpu_traverse.cpp.
+bool advance(Level l, vec3 o, vec3 dir, vec3 inv, ivec3 stp, int r, float t_end, inout ivec3 cell,
+             inout vec3 t_next, out float t_leave) {
+#if GS_JUMP_EMPTY
+    // Without branches on r (llvmpipe runs both sides of a branch anyway): with r = 0 the far
+    // cell is the cell itself, its exit t is t_next's, and the clamp keeps the other axes'
+    // cells, so this is the plain step below, bit for bit.
+    ivec3 far_cell = clamp(cell + stp * r, ivec3(0), l.res - 1);
+    vec3 t_far;
+    for (int k = 0; k < 3; ++k) t_far[k] = stp[k] == 0 ? gs_inf() : exit_t(l, k, far_cell[k], o, inv, stp);
+    int a = t_far.x <= t_far.y ? (t_far.x <= t_far.z ? 0 : 2) : (t_far.y <= t_far.z ? 1 : 2);
+    t_leave = t_far[a];
+    if (min(t_leave, t_end) >= t_end) return false;
+    ivec3 next;
+    for (int k = 0; k < 3; ++k) {
+        precise float scaled = t_leave * dir[k];
+        precise float p = o[k] + scaled;
+        precise float rel = (p - l.origin[k]) * l.inv_cell_size[k];
+        next[k] = int(clamp(floor(rel), float(min(cell[k], far_cell[k])), float(max(cell[k], far_cell[k]))));
+    }
+    next[a] = far_cell[a] + stp[a];
+    if (next[a] < 0 || next[a] >= l.res[a]) return false;
+    cell = next;
+    for (int k = 0; k < 3; ++k) t_next[k] = stp[k] == 0 ? gs_inf() : exit_t(l, k, cell[k], o, inv, stp);
+    return true;
+#else
     int a = t_next.x <= t_next.y ? (t_next.x <= t_next.z ? 0 : 2) : (t_next.y <= t_next.z ? 1 : 2);
+    t_leave = t_next[a];
+    if (min(t_leave, t_end) >= t_end) return false;
     cell[a] += stp[a];
     if (cell[a] < 0 || cell[a] >= l.res[a]) return false;
     t_next[a] = exit_t(l, a, cell[a], o, inv, stp);
     return true;
+#endif
 }
 
 bool test_cell(uvec2 cell, WatertightRay wr, vec3 dir, float t_max, int exclude) {
@@ -135,7 +183,7 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
     if (t_enter > t_box_exit) return false;
     t_end = t_box_exit;
 #endif
-    Level coarse = Level(u_grid_origin, u_grid_cell_size, u_grid_res);
+    Level coarse = make_level(u_grid_origin, u_grid_cell_size, u_grid_res);
     ivec3 cell;
     vec3 t_next;
     locate(coarse, o, dir, inv, stp, t_enter, cell, t_next);
@@ -154,10 +202,11 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
         // coarse cells are empty (TraceVariant::skip_empty_coarse), as the loop's own masked
         // pass costs every coarse step.
         while (c.y == 0u) {
-            if (t_exit >= t_end || i + 1 >= max_steps) return false;
-            if (!step_cell(coarse, o, inv, stp, cell, t_next)) return false;
+            float t_leave;
+            if (i + 1 >= max_steps) return false;
+            if (!advance(coarse, o, dir, inv, stp, jump_radius(c), t_end, cell, t_next, t_leave)) return false;
             ++i;
-            t = t_exit;
+            t = t_leave;
             t_exit = min(min(t_next.x, t_next.y), min(t_next.z, t_end));
 #ifdef GS_COUNTERS
             ++g_cells_visited;
@@ -191,9 +240,9 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
                 f_end = min(f_end, max(t0, t1));
             }
             walking = f_begin <= f_end;
-            locate(Level(g.origin, g.cell_size, g.res), o, dir, inv, stp, f_begin, f_cell, f_next);
+            locate(make_level(g.origin, g.cell_size, g.res), o, dir, inv, stp, f_begin, f_cell, f_next);
         }
-        Level fine = Level(g.origin, g.cell_size, g.res);
+        Level fine = make_level(g.origin, g.cell_size, g.res);
         // Fine cells this coarse cell may still enter (each pass but the last uses one up, so the
         // loop is bounded); the first is located, the others stepped to.
         int f_left = walking ? g.res.x + g.res.y + g.res.z + 3 : 0;
@@ -204,9 +253,9 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
             bool more = false;
             while (f_left > 0) {
                 if (!f_located) {
-                    float f_exit = min(min(f_next.x, f_next.y), min(f_next.z, f_end));
-                    if (f_exit >= f_end) break;
-                    if (!step_cell(fine, o, inv, stp, f_cell, f_next)) break;
+                    // `list` is the record of the fine cell the walk is in.
+                    float f_leave;
+                    if (!advance(fine, o, dir, inv, stp, jump_radius(list), f_end, f_cell, f_next, f_leave)) break;
                 }
                 f_located = false;
                 --f_left;
@@ -226,9 +275,9 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
 #else
         if (test_cell(c, wr, dir, t_max, exclude)) return true;
 #endif
-        if (t_exit >= t_end) break;
-        if (!step_cell(coarse, o, inv, stp, cell, t_next)) break;
-        t = t_exit;
+        float t_leave;
+        if (!advance(coarse, o, dir, inv, stp, jump_radius(c), t_end, cell, t_next, t_leave)) break;
+        t = t_leave;
     }
     return false;
 #endif

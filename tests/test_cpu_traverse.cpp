@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <limits>
 #include <random>
 
 #include "cpu_traverse.hpp"
+#include "empty_reach.hpp"
 #include "grid_builder.hpp"
 #include "grid_reference.hpp"
 #include "scene.hpp"
@@ -53,7 +55,9 @@ GridScene stadium_grid(const BuildOptions& opt) {
 // The coarse pieces are contiguous in t and each lies in its cell's box enlarged by the coarse
 // margin; in a coarse cell with a sub-grid the fine pieces are contiguous, each in its fine cell
 // enlarged by delta, and what they leave of the coarse piece is outside the sub-grid's box
-// (sampled points are not inside the box shrunk by delta). Checked in double (convex boxes).
+// (sampled points are not inside the box shrunk by delta). A piece the walk jumped from lies in
+// the cube of cells it jumped over instead, and every cell of that cube must be empty. Checked
+// in double (convex boxes).
 void expect_covering(const GridScene& gs, const ShadowRay& r, const std::vector<VisitedCell>& v,
                      std::size_t i) {
     const TwoLevelGrid& g = gs.grid;
@@ -65,7 +69,15 @@ void expect_covering(const GridScene& gs, const ShadowRay& r, const std::vector<
     auto expect_in_cell = [&](const VisitedCell& c, std::size_t k) {
         const GridLevel level = c.subgrid < 0 ? g.coarse : subgrid_level(g.subgrids[static_cast<std::size_t>(c.subgrid)]);
         const double margin = c.subgrid < 0 ? coarse_margin(g.delta) : g.delta;
-        const glm::vec3 lo = cell_min_corner(level, c.ijk), hi = cell_min_corner(level, c.ijk + 1);
+        const glm::ivec3 first = glm::max(c.ijk - c.jump, glm::ivec3(0));
+        const glm::ivec3 last = glm::min(c.ijk + c.jump, level.resolution - 1);
+        const std::size_t base = c.subgrid < 0 ? 0 : g.subgrids[static_cast<std::size_t>(c.subgrid)].cells_begin;
+        for (int z = first.z; c.jump > 0 && z <= last.z; ++z)
+            for (int y = first.y; y <= last.y; ++y)
+                for (int x = first.x; x <= last.x; ++x)
+                    ASSERT_EQ(g.cells[base + cell_linear_index(level.resolution, {x, y, z})].count, 0u)
+                        << "segment " << i << " piece " << k << " jumped over a cell that is not empty";
+        const glm::vec3 lo = cell_min_corner(level, first), hi = cell_min_corner(level, last + 1);
         for (float t : {c.t_enter, std::max(c.t_enter, c.t_exit)}) {
             const glm::dvec3 p = point(t);
             for (int a = 0; a < 3; ++a) {
@@ -124,6 +136,7 @@ struct Case {
     const char* name;
     BuildOptions opt;
     int scene = 0;  ///< 0 the teapot, 1 on a caster ground 20 diagonals wide (shared lists), 2 far away
+    bool jumps = false;  ///< jumps through empty space forced on, where the rule leaves them off
 };
 
 std::vector<Case> cases() {
@@ -132,16 +145,26 @@ std::vector<Case> cases() {
     two32.budget = 32;
     uni.uniform_resolution = 20;
     single.uniform_resolution = 1;
-    return {{"twolevel-8", two8},  {"twolevel-32", two32}, {"uniform-20", uni},
-            {"one-cell", single}, {"stadium-32", two32, 1}, {"far-8", two8, 2}};
+    BuildOptions dense8 = two8;  // mostly empty coarse cells: coarse jumps too
+    dense8.coarse_density = 1.0;
+    return {{"twolevel-8", two8},        {"twolevel-32", two32},          {"uniform-20", uni},
+            {"one-cell", single},        {"stadium-32", two32, 1},        {"far-8", two8, 2},
+            {"jumps-8", two8, 0, true},  {"jumps-dense-8", dense8, 0, true}, {"jumps-uniform-20", uni, 0, true},
+            {"jumps-stadium-32", two32, 1, true}, {"jumps-far-8", two8, 2, true}};
+}
+
+GridScene case_grid(const Case& c) {
+    GridScene gs = c.scene == 1 ? stadium_grid(c.opt) : c.scene == 2 ? far_teapot_grid(c.opt) : teapot_grid(c.opt);
+    if (c.jumps) gs.grid.empty_reach = compute_empty_reach(gs.grid);
+    return gs;
 }
 
 TEST(CpuTraverse, GridWalkFindsExactlyWhatBruteForceFinds) {
     for (const Case& c : cases()) {
         SCOPED_TRACE(c.name);
-        const GridScene gs = c.scene == 1 ? stadium_grid(c.opt) : c.scene == 2 ? far_teapot_grid(c.opt) : teapot_grid(c.opt);
+        const GridScene gs = case_grid(c);
         const auto rays = test::stress_segments(gs, 4000, 5);
-        int hits = 0;
+        int hits = 0, jumps = 0;
         for (std::size_t i = 0; i < rays.size(); ++i) {
             const bool expect = brute_force(gs, rays[i]);
             hits += expect;
@@ -149,9 +172,11 @@ TEST(CpuTraverse, GridWalkFindsExactlyWhatBruteForceFinds) {
             ASSERT_EQ(trace_shadow_ray_cpu(gs, rays[i], {}, nullptr, &visited), expect) << "segment " << i;
             // One cell lists every caster: nothing to cover.
             if (!expect && gs.grid.cells.size() > 1) expect_covering(gs, rays[i], visited, i);
+            for (const VisitedCell& v : visited) jumps += v.jump > 0;
         }
         EXPECT_GT(hits, 200);
         EXPECT_LT(hits, 3800);
+        if (c.jumps) EXPECT_GT(jumps, 1000) << "the walk hardly jumps";
     }
 }
 
@@ -201,6 +226,79 @@ TEST(CpuTraverse, CoverageCheckCatchesASkippedFineCell) {
     }
     EXPECT_EQ(tried, 20);
     EXPECT_EQ(caught, tried);
+}
+
+// Each empty cell's reach is the chessboard distance to the nearest cell that is not empty, in
+// its own level, counted by brute force over every pair of cells.
+TEST(EmptyReach, IsTheChessboardDistanceToTheNearestCellWithTriangles) {
+    BuildOptions budget32, dense8;
+    budget32.budget = 32;
+    dense8.budget = 8;
+    dense8.coarse_density = 1.0;
+    for (const BuildOptions& opt : {budget32, dense8}) {
+        const GridScene gs = teapot_grid(opt);
+        const TwoLevelGrid& g = gs.grid;
+        const std::vector<uint8_t> reach = compute_empty_reach(g);
+        ASSERT_EQ(reach.size(), g.cells.size());
+        std::vector<std::pair<std::size_t, GridLevel>> levels{{0, g.coarse}};
+        for (const SubgridRecord& sg : g.subgrids) levels.emplace_back(sg.cells_begin, subgrid_level(sg));
+        std::size_t wrong = 0, jumping = 0;
+        for (const auto& [base, level] : levels) {
+            const glm::ivec3 res = level.resolution;
+            std::vector<glm::ivec3> full;
+            for (int z = 0; z < res.z; ++z)
+                for (int y = 0; y < res.y; ++y)
+                    for (int x = 0; x < res.x; ++x)
+                        if (g.cells[base + cell_linear_index(res, {x, y, z})].count != 0) full.push_back({x, y, z});
+            for (int z = 0; z < res.z; ++z)
+                for (int y = 0; y < res.y; ++y)
+                    for (int x = 0; x < res.x; ++x) {
+                        const std::size_t i = base + cell_linear_index(res, {x, y, z});
+                        int want = 0;
+                        if (g.cells[i].count == 0) {
+                            want = kMaxEmptyReach;
+                            for (const glm::ivec3& f : full)
+                                want = std::min(want, std::max({std::abs(f.x - x), std::abs(f.y - y), std::abs(f.z - z)}));
+                        }
+                        wrong += reach[i] != want;
+                        jumping += want >= 2;
+                    }
+        }
+        EXPECT_EQ(wrong, 0u);
+        EXPECT_GT(jumping, 500u);
+    }
+}
+
+// The jumps are checked by the answers: a reach one cell too long lets the walk jump over
+// cells with triangles, and both the brute-force answers and the coverage check see it.
+TEST(CpuTraverse, OverlongJumpsAreCaught) {
+    BuildOptions opt;
+    opt.budget = 8;
+    GridScene gs = teapot_grid(opt);
+    gs.grid.empty_reach = compute_empty_reach(gs.grid);
+    for (uint8_t& r : gs.grid.empty_reach)
+        if (r > 0 && r < kMaxEmptyReach) ++r;
+    const auto rays = test::stress_segments(gs, 4000, 5);
+    int wrong = 0, caught = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        std::vector<VisitedCell> v;
+        const bool got = trace_shadow_ray_cpu(gs, rays[i], {}, nullptr, &v);
+        wrong += got != brute_force(gs, rays[i]);
+        if (got) continue;
+        ::testing::TestPartResultArray failures;
+        {
+            ::testing::ScopedFakeTestPartResultReporter reporter(
+                ::testing::ScopedFakeTestPartResultReporter::INTERCEPT_ONLY_CURRENT_THREAD, &failures);
+            expect_covering(gs, rays[i], v, i);
+        }
+        for (int f = 0; f < failures.size(); ++f)
+            caught += std::string(failures.GetTestPartResult(f).message()).find("jumped over a cell that is not empty") !=
+                      std::string::npos;
+    }
+    std::cout << "[ broken   ] reach one cell too long: " << wrong << " of " << rays.size()
+              << " answers wrong, " << caught << " jumps over cells with triangles caught\n";
+    EXPECT_GT(wrong, 10);
+    EXPECT_GT(caught, 100);
 }
 
 // The walk is what makes it correct: a walk that stops one cell early must be caught.

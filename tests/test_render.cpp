@@ -8,9 +8,11 @@
 #include <memory>
 
 #include "cpu_traverse.hpp"
+#include "empty_reach.hpp"
 #include "gl_context.hpp"
 #include "grid_reference.hpp"
 #include "render_inputs.hpp"
+#include "scene_packing.hpp"
 #include "scene_textures.hpp"
 #include "segment_tracer.hpp"
 #include "shadow_renderer.hpp"
@@ -177,6 +179,51 @@ TEST_F(Render, GpuCountersEqualCpuMirror) {
     const std::size_t differ = counter_mismatches(p, rays, broken);
     std::cout << "[ broken   ] fine walk past the segment: " << differ << " of " << rays.size() << " segments' counters differ\n";
     EXPECT_GT(differ, rays.size() / 100);
+}
+
+// Jumps through empty space (forced on, where the rule would leave them off): the GPU does the
+// same work as the CPU mirror and gives its answers, visits fewer cells than stepping, and a
+// jump one cell too long is caught by the answers.
+TEST_F(Render, EmptySpaceJumpsMatchTheCpuMirror) {
+    const std::string too_far = test::shader_dir_with_patch(
+        "traverse.glsl", kBroken + "traverse_jump_one_too_far.glsl", "jump_one_too_far");
+    GridRequest dense;
+    dense.method = Method::twolevel;
+    dense.budget = 8u;
+    dense.build.coarse_density = 1.0;  // mostly empty coarse cells: the coarse loop jumps too
+    for (const auto& [name, scene] : {std::pair{"teapot 8", prepared(kTeapot, Method::twolevel, 8u)},
+                                      std::pair{"teapot 8, dense coarse", prepare_scene(kTeapot, dense)},
+                                      std::pair{"uniform 20", prepared(kTeapot, Method::uniform)}}) {
+        SCOPED_TRACE(name);
+        PreparedScene p = scene;
+        PreparedScene stepping = scene;
+        p.gs.grid.empty_reach = compute_empty_reach(p.gs.grid);
+        stepping.gs.grid.empty_reach.clear();
+        ASSERT_TRUE(pack_scene(p.gs, query_texture_limits()).variant.jump_empty);
+        const auto rays = test::stress_segments(p.gs, 20000, 37);
+        EXPECT_EQ(counter_mismatches(p, rays, std::nullopt), 0u);
+        SegmentTracer gpu(p.gs, query_texture_limits(), std::nullopt, true);
+        const std::vector<uint8_t> got = gpu.trace(rays);
+        SegmentTracer steps(stepping.gs, query_texture_limits(), std::nullopt, true);
+        const std::vector<uint8_t> stepped = steps.trace(rays);
+        std::size_t differ = 0, cells = 0, cells_stepping = 0;
+        for (std::size_t i = 0; i < rays.size(); ++i) {
+            differ += got[i] != (trace_shadow_ray_cpu(p.gs, rays[i]) ? 1 : 0) || got[i] != stepped[i];
+            cells += gpu.last_counters()[i].x;
+            cells_stepping += steps.last_counters()[i].x;
+        }
+        EXPECT_EQ(differ, 0u);
+        std::cout << "[ jumps    ] " << name << ": " << cells << " cells visited against " << cells_stepping
+                  << " stepping\n";
+        EXPECT_LT(cells, cells_stepping * 9 / 10);
+        SegmentTracer broken(p.gs, query_texture_limits(), too_far);
+        const std::vector<uint8_t> wrong = broken.trace(rays);
+        std::size_t missed = 0;
+        for (std::size_t i = 0; i < rays.size(); ++i) missed += wrong[i] != got[i];
+        std::cout << "[ broken   ] " << name << ", jumps one cell too far: " << missed << " of " << rays.size()
+                  << " answers differ\n";
+        EXPECT_GT(missed, 10u);
+    }
 }
 
 TEST_F(Render, ExactMethodsAndTextureLimitsAgreePixelForPixel) {

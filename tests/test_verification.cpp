@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "empty_reach.hpp"
 #include "exact_shadow.hpp"
 #include "gl_context.hpp"
 #include "grid_builder.hpp"
@@ -194,6 +195,45 @@ TEST_F(Verification, RaysFromInsideClosedMeshesAlwaysHit) {
 }
 
 // ---- The detectors bite: each broken variant must be caught. -------------------------------
+
+// Jumps through empty space, forced on where the rule leaves them off (every scene, both grid
+// methods, far from the origin too), are exact; a jump one cell too long punches holes.
+TEST_F(Verification, EmptySpaceJumpsAreExact) {
+    const auto force_jumps = [](GridScene& gs) { gs.grid.empty_reach = compute_empty_reach(gs.grid); };
+    for (const std::string name : {"teapot", "five_cubes", "slivers", "sheet", "touching", "stadium"}) {
+        const SceneGeometry scene = test::verification_scene(name);
+        for (Method m : {Method::twolevel, Method::uniform}) {
+            for (bool directional : {false, true}) {
+                SCOPED_TRACE(fmt::format("{} / {} / {}", name, method_name(m), directional ? "directional" : "point"));
+                VerifyRun run;
+                run.method = m;
+                run.budget = 8;
+                run.edit_grid = force_jumps;
+                if (directional) run.light = Light{true, glm::vec3(-0.4f, 0.7f, 1.0f)};
+                expect_exact(render_and_check(scene, run));
+            }
+        }
+    }
+    const SceneGeometry far = test::transformed(test::verification_scene("teapot"), glm::dvec3(3e5, 1e5, -2e5), 100.0, 12.0);
+    VerifyRun run;
+    run.budget = 8;
+    run.edit_grid = force_jumps;
+    run.light = Light{true, glm::vec3(1.0f, 0.3f, 0.03f)};
+    expect_exact(render_and_check(far, run), 0.05, 100);
+    run.light = std::nullopt;
+    expect_exact(render_and_check(far, run), 0.05);
+    VerifyRun broken_run;
+    broken_run.budget = 8;
+    broken_run.size = 192;
+    broken_run.edit_grid = force_jumps;
+    broken_run.shader_dir = test::shader_dir_with_patch("traverse.glsl", kBroken + "traverse_jump_one_too_far.glsl",
+                                                        "jump_one_too_far");
+    const CheckReport broken = render_and_check(test::verification_scene("teapot"), broken_run);
+    std::cout << "[ broken   ] " << ::testing::UnitTest::GetInstance()->current_test_info()->name() << ": "
+              << describe(broken) << "\n";
+    EXPECT_GT(broken.holes, 0u) << describe(broken);
+    EXPECT_FALSE(broken.passed());
+}
 
 TEST_F(Verification, CatchesAGridThatDropsOneTriangleFromOneCell) {
     const SceneGeometry scene = test::verification_scene("sheet");

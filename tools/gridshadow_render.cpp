@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
     std::optional<uint32_t> budget;
     int uniform_res = 32, max_texture_size = 0, repeat = 1;
     RenderSettings rs;
-    bool json = false, no_clip = false, no_skip_empty = false, no_skip_facing = false, no_specialize = false, no_prepass = false;
+    bool json = false, no_clip = false, no_skip_empty = false, no_jump = false, no_skip_facing = false, no_specialize = false, no_prepass = false;
     app.add_option("INPUT", input, ".gsg, mesh (.obj .off .ply .stl) or scene (.json)")->required();
     app.add_option("-o,--output", output, "Output PNG")->required();
     app.add_option("--size", size, "WxH")->capture_default_str();
@@ -106,6 +106,7 @@ int main(int argc, char** argv) {
     app.add_option("--dump", dump, "Write the frame as .npy arrays and meta.json into DIR");
     app.add_flag("--no-clip", no_clip, "Ablation: do not stop rays at the grid box");
     app.add_flag("--no-skip-empty", no_skip_empty, "Ablation: fetch reference ranges of empty cells");
+    app.add_flag("--no-jump", no_jump, "Ablation: step through empty space cell by cell");
     app.add_flag("--no-skip-facing-away", no_skip_facing, "Ablation: trace pixels facing away from the light");
     app.add_flag("--no-specialize", no_specialize, "Ablation: always use the general two-level shader");
     app.add_flag("--no-prepass", no_prepass,
@@ -143,6 +144,7 @@ int main(int argc, char** argv) {
         rs.method = req.method;
         rs.clip_to_grid = !no_clip;
         rs.skip_empty_cells = !no_skip_empty;
+        rs.jump_empty_space = !no_jump;
         rs.skip_facing_away = !no_skip_facing;
         rs.specialize_variant = !no_specialize;
         if (no_prepass) rs.prepass = Prepass::never;

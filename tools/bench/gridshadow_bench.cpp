@@ -18,6 +18,7 @@
 #include "bench_scenes.hpp"
 #include "bench_summary.hpp"
 #include "embree_anchor.hpp"
+#include "empty_reach.hpp"
 #include "gl_context.hpp"
 #include "grid_builder.hpp"
 #include "render_inputs.hpp"
@@ -307,19 +308,29 @@ int main(int argc, char** argv) {
             // Ablation: each skip switched off in turn, twolevel at budget 32.
             double build32_s = 0;
             const GridScene gs32 = grid_for(s, Method::twolevel, 32, &build32_s);
-            for (int k = 0; k < 6 && wanted("ablation"); ++k) {
+            // The last two rows put the rule of empty_reach_where_it_pays to the test: jumps off
+            // where the grid has them, on where it has not.
+            std::optional<GridScene> forced_jumps;
+            for (int k = 0; k < 8 && wanted("ablation"); ++k) {
                 RenderSettings rs = settings_for(s, Method::twolevel, c);
                 const char* what[] = {"all skips on", "no clip", "no empty-cell skip", "no facing-away skip",
-                                      "no specialized variant", "no pre-pass"};
+                                      "no specialized variant", "no pre-pass", "no empty-space jumps",
+                                      "empty-space jumps forced"};
                 if (k == 1) rs.clip_to_grid = false;
                 if (k == 2) rs.skip_empty_cells = false;
                 if (k == 3) rs.skip_facing_away = false;
                 if (k == 4) rs.specialize_variant = false;
                 if (k == 5) rs.prepass = Prepass::never;
+                if (k == 6) rs.jump_empty_space = false;
+                if (k == 7) {
+                    forced_jumps.emplace(gs32);
+                    forced_jumps->grid.empty_reach = compute_empty_reach(forced_jumps->grid);
+                }
                 Config ac = c;
                 ac.check = false;
-                ablation.push_back(measure(s, gs32, rs, ac, "twolevel", what[k], build32_s));
+                ablation.push_back(measure(s, k == 7 ? *forced_jumps : gs32, rs, ac, "twolevel", what[k], build32_s));
             }
+            forced_jumps.reset();
             if (need_reference) {
                 const RenderSettings rs = settings_for(s, Method::twolevel, c);
                 const auto rays = frame_rays(reference_frame, s.geometry, rs);
