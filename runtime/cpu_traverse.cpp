@@ -117,7 +117,7 @@ struct Walk {
             cell[a] = far[a] + step[a];
             if (cell[a] < 0 || cell[a] >= res[a]) break;
             t = t_leave;
-            t_next[a] = exit_plane_t(level, a, cell[a]);
+            t_next[a] = step[a] == 0 ? kInf : exit_plane_t(level, a, cell[a]);
         }
         return false;
     }

@@ -43,9 +43,16 @@ Level make_level(vec3 origin, vec3 cell_size, ivec3 res) {
     return Level(origin, cell_size, res, vec3(1.0) / cell_size);
 }
 
-// t where the ray leaves cell index k of axis a through the plane it moves towards.
-float exit_t(Level l, int a, int k, vec3 o, vec3 inv, ivec3 stp) {
-    precise float t = (grid_plane(l.origin[a], l.cell_size[a], k + (stp[a] > 0 ? 1 : 0)) - o[a]) * inv[a];
+// t where the ray leaves cells k (one per axis) through the planes it moves towards, all three
+// axes at once: a component picked by a per-lane axis from a uniform (the coarse level's) would
+// be a gather from llvmpipe's constant buffer, a component of this vector is a select.
+vec3 exit_t3(Level l, ivec3 k, vec3 o, vec3 inv, ivec3 stp) {
+    vec3 t;
+    for (int a = 0; a < 3; ++a) {
+        precise float p = grid_plane(l.origin[a], l.cell_size[a], k[a] + (stp[a] > 0 ? 1 : 0));
+        precise float ta = (p - o[a]) * inv[a];
+        t[a] = stp[a] == 0 ? gs_inf() : ta;
+    }
     return t;
 }
 
@@ -58,7 +65,7 @@ void locate(Level l, vec3 o, vec3 dir, vec3 inv, ivec3 stp, float t, out ivec3 c
         precise float rel = (p - l.origin[a]) / l.cell_size[a];
         cell[a] = int(clamp(floor(rel), 0.0, float(l.res[a] - 1)));
     }
-    for (int a = 0; a < 3; ++a) t_next[a] = stp[a] == 0 ? gs_inf() : exit_t(l, a, cell[a], o, inv, stp);
+    t_next = exit_t3(l, cell, o, inv, stp);
 }
 
 // Linear index of a cell in a level of resolution res (x fastest), as cell_linear_index().
@@ -87,8 +94,7 @@ bool advance(Level l, vec3 o, vec3 dir, vec3 inv, ivec3 stp, int r, float t_end,
     // cell is the cell itself, its exit t is t_next's, and the clamp keeps the other axes'
     // cells, so this is the plain step below, bit for bit.
     ivec3 far_cell = clamp(cell + stp * r, ivec3(0), l.res - 1);
-    vec3 t_far;
-    for (int k = 0; k < 3; ++k) t_far[k] = stp[k] == 0 ? gs_inf() : exit_t(l, k, far_cell[k], o, inv, stp);
+    vec3 t_far = exit_t3(l, far_cell, o, inv, stp);
     int a = t_far.x <= t_far.y ? (t_far.x <= t_far.z ? 0 : 2) : (t_far.y <= t_far.z ? 1 : 2);
     t_leave = t_far[a];
     if (min(t_leave, t_end) >= t_end) return false;
@@ -100,17 +106,19 @@ bool advance(Level l, vec3 o, vec3 dir, vec3 inv, ivec3 stp, int r, float t_end,
         next[k] = int(clamp(floor(rel), float(min(cell[k], far_cell[k])), float(max(cell[k], far_cell[k]))));
     }
     next[a] = far_cell[a] + stp[a];
-    if (next[a] < 0 || next[a] >= l.res[a]) return false;
+    // Every axis checked (the others are in range): no per-lane pick from the level's uniforms.
+    if (any(lessThan(next, ivec3(0))) || any(greaterThanEqual(next, l.res))) return false;
     cell = next;
-    for (int k = 0; k < 3; ++k) t_next[k] = stp[k] == 0 ? gs_inf() : exit_t(l, k, cell[k], o, inv, stp);
+    t_next = exit_t3(l, cell, o, inv, stp);
     return true;
 #else
     int a = t_next.x <= t_next.y ? (t_next.x <= t_next.z ? 0 : 2) : (t_next.y <= t_next.z ? 1 : 2);
     t_leave = t_next[a];
     if (min(t_leave, t_end) >= t_end) return false;
-    cell[a] += stp[a];
-    if (cell[a] < 0 || cell[a] >= l.res[a]) return false;
-    t_next[a] = exit_t(l, a, cell[a], o, inv, stp);
+    bvec3 moved = equal(ivec3(a), ivec3(0, 1, 2));
+    cell += ivec3(moved) * stp;
+    if (any(lessThan(cell, ivec3(0))) || any(greaterThanEqual(cell, l.res))) return false;
+    t_next = mix(t_next, exit_t3(l, cell, o, inv, stp), moved);
     return true;
 #endif
 }
