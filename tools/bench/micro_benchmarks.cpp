@@ -5,6 +5,7 @@
 #include <random>
 
 #include "cpu_traverse.hpp"
+#include "empty_reach.hpp"
 #include "grid_builder.hpp"
 #include "scene.hpp"
 #include "scene_packing.hpp"
@@ -68,6 +69,18 @@ void BM_CpuShadowRay(benchmark::State& state) {
     state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
 }
 BENCHMARK(BM_CpuShadowRay);
+
+// The chessboard distance transform build_grid and the .gsg reader run over every cell (its
+// share of a build: the cells per second against BM_BuildTeapotGrid's triangles per second).
+void BM_EmptyReach(benchmark::State& state) {
+    BuildOptions opt;
+    opt.budget = static_cast<uint32_t>(state.range(0));
+    BuildReport r;
+    const TwoLevelGrid g = build_grid(teapot(), opt, r);
+    for (auto _ : state) benchmark::DoNotOptimize(compute_empty_reach(g));
+    state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * g.cells.size()));
+}
+BENCHMARK(BM_EmptyReach)->Arg(8)->Arg(32)->Unit(benchmark::kMicrosecond);
 
 void BM_PackScene(benchmark::State& state) {
     const TextureLimits limits{134217728, 16384, 2048};
