@@ -272,7 +272,7 @@ TwoLevelGrid build_grid(const SceneGeometry& scene, const BuildOptions& opt, Bui
     grid.budget = opt.budget;
     if (casters.empty()) {  // nothing casts: one empty cell, never traversed
         grid.cells.push_back({0, 0});
-        grid.empty_reach = empty_reach_where_it_pays(grid);
+        if (opt.empty_reach) grid.empty_reach = empty_reach_where_it_pays(grid);
         report.seconds = 0.0;
         return grid;
     }
@@ -435,7 +435,7 @@ TwoLevelGrid build_grid(const SceneGeometry& scene, const BuildOptions& opt, Bui
                      [](const OverBudgetCell& a, const OverBudgetCell& b) { return a.triangles > b.triangles; });
     if (over.size() > 8) over.resize(8);
     report.worst = std::move(over);
-    grid.empty_reach = empty_reach_where_it_pays(grid);  // part of the build: the walk needs it
+    if (opt.empty_reach) grid.empty_reach = empty_reach_where_it_pays(grid);
     const auto t_end = std::chrono::steady_clock::now();
     report.assembly_seconds = std::chrono::duration<double>(t_end - t_fine).count();
     report.seconds = std::chrono::duration<double>(t_end - t0).count();

@@ -39,6 +39,9 @@ struct BuildOptions {
     /// refinement stops at is assigned in full. false: every step is assigned in full (the
     /// reference the tests compare the probe against: the same grid, built slower).
     bool probe_refinement = true;
+    /// Fill in TwoLevelGrid::empty_reach (empty_reach_where_it_pays), which the walk needs and a
+    /// .gsg file does not carry (its reader computes it): off for a grid that is only written.
+    bool empty_reach = true;
     /// Memory the build may plan for, bytes: the scene, the coarse cells and every candidate
     /// triangle-cell pair are counted before anything is allocated, the sub-grids as they are
     /// built; beyond it build_grid throws MemoryLimitError.

@@ -1,7 +1,6 @@
 #include "cpu_traverse.hpp"
 
 #include "empty_reach.hpp"
-
 #include "triangle_plane.hpp"
 
 #include <algorithm>

@@ -4,7 +4,7 @@
 // runtime/cpu_traverse.cpp: the same cells and triangles in the same order, the same float
 // expressions (the loops are arranged differently, for llvmpipe's SIMD execution).
 // DESIGN §2 C2: safe reciprocals, exit t recomputed from absolute planes (no drift), indices
-// clamped, loops bounded by nx+ny+nz+3 steps per level.
+// clamped, loops bounded by nx+ny+nz+3 steps per level; a jump passes over empty cells only.
 //
 // Variants (generated defines): GS_SINGLE_CELL (the scene is one cell: a plain loop),
 // GS_HAS_FINE (the grid has sub-grids), GS_CLIP (clip to the grid box), GS_SKIP_EMPTY,

@@ -176,7 +176,9 @@ TEST(CpuTraverse, GridWalkFindsExactlyWhatBruteForceFinds) {
         }
         EXPECT_GT(hits, 200);
         EXPECT_LT(hits, 3800);
-        if (c.jumps) EXPECT_GT(jumps, 1000) << "the walk hardly jumps";
+        if (c.jumps) {
+            EXPECT_GT(jumps, 1000) << "the walk hardly jumps";
+        }
     }
 }
 

@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
     CLI::App app{"Builds the budgeted two-level shadow grid of a mesh or scene file."};
     std::string input, output, up = "z";
     BuildOptions opt;
+    opt.empty_reach = false;  // the file does not carry it; whoever reads the file computes it
     bool json = false, no_ground = false;
     app.add_option("INPUT", input, "Mesh (.obj .off .ply .stl) or scene (.json)")->required();
     app.add_option("-o,--output", output, "Output .gsg file")->required();
