@@ -9,6 +9,7 @@ add_library(gridshadow_format STATIC
   texture_layout.cpp
   cpu_traverse.cpp
   empty_reach.cpp
+  loop_cap.cpp
   scene_packing.cpp
   triangle_plane.cpp
 )
@@ -22,6 +23,7 @@ add_subdirectory(gl)
 # fmt only; the shaders are embedded so the tools run from any directory (DESIGN §6).
 add_library(gridshadow_runtime STATIC
   prepass.cpp
+  resume_passes.cpp
   scene_textures.cpp
   segment_tracer.cpp
   shadow_renderer.cpp
@@ -37,6 +39,7 @@ gridshadow_embed_files(gridshadow_runtime
     ${PROJECT_SOURCE_DIR}/shaders/gbuffer.vert
     ${PROJECT_SOURCE_DIR}/shaders/intersect.glsl
     ${PROJECT_SOURCE_DIR}/shaders/offset.glsl
+    ${PROJECT_SOURCE_DIR}/shaders/resume_mark.frag
     ${PROJECT_SOURCE_DIR}/shaders/segments.frag
     ${PROJECT_SOURCE_DIR}/shaders/subgrid.glsl
     ${PROJECT_SOURCE_DIR}/shaders/shade.frag

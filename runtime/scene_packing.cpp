@@ -2,6 +2,7 @@
 
 #include "cpu_traverse.hpp"
 #include "error.hpp"
+#include "loop_cap.hpp"
 #include "triangle_plane.hpp"
 
 #include <bit>
@@ -118,6 +119,7 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     p.variant.skip_empty_coarse =
         !p.variant.has_fine ||
         static_cast<double>(empty_coarse) >= kSkipEmptyCoarseFraction * static_cast<double>(g.coarse_cell_count());
+    p.variant.resume_passes = resume_passes_needed(walk_loop_bound(g), limits.loop_cap);
     std::size_t ground_begin = gs.scene.triangles.size();
     while (ground_begin > 0 && !gs.scene.caster[ground_begin - 1]) --ground_begin;
     for (const PackedArray* a : {&p.cells, &p.subgrids, &p.ref_tris, &p.tris})
@@ -128,6 +130,8 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
                              "#define GS_JUMP_EMPTY {}\n",
                              p.variant.single_cell ? 1 : 0, p.variant.has_fine ? 1 : 0,
                              p.variant.skip_empty_coarse ? 1 : 0, p.variant.jump_empty ? 1 : 0);
+    p.defines += fmt::format("#define GS_RESUMABLE {}\n#define GS_RESUME_FRESH {}u\n", p.variant.resume_passes > 0 ? 1 : 0,
+                             kResumeFresh);
     p.defines += fmt::format("#define GS_GROUND_BEGIN {}\n", ground_begin);
     // The fine margin as its exact bit pattern (a decimal literal could round differently).
     p.defines += fmt::format("#define GS_GRID_DELTA uintBitsToFloat({}u)\n", bits(g.delta));

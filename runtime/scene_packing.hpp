@@ -38,6 +38,9 @@ struct TraceVariant {
     bool skip_empty_coarse = false;
     /// The walk jumps through empty space (the grid carries empty_reach: where it pays).
     bool jump_empty = false;
+    /// Resume passes a frame may need where the driver caps loops (loop_cap.hpp): 0 where no
+    /// walk can reach the cap, else the shaders record cut walks (GS_RESUMABLE).
+    int resume_passes = 0;
 };
 
 struct PackedScene {

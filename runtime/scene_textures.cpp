@@ -1,8 +1,10 @@
 #include "scene_textures.hpp"
 
 #include <stdexcept>
+#include <string_view>
 
 #include "gl_check.hpp"
+#include "loop_cap.hpp"
 #include "shader_program.hpp"
 
 namespace gridshadow {
@@ -31,8 +33,11 @@ TextureLimits query_texture_limits() {
     glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &buffer);
     glGetIntegerv(GL_MAX_TEXTURE_SIZE, &size);
     glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &layers);
+    const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    const std::string_view name = renderer ? renderer : "";
+    const bool gallivm = name.find("llvmpipe") != std::string_view::npos || name.find("softpipe") != std::string_view::npos;
     gl_check("querying texture limits");
-    return {buffer, size, layers};
+    return {buffer, size, layers, gallivm ? kGallivmLoopCap : 0};
 }
 
 SceneTextures::SceneTextures(const PackedScene& packed) {

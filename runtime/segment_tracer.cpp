@@ -13,6 +13,8 @@
 #include "embedded_shaders.hpp"
 #include "framebuffer.hpp"
 #include "gl_check.hpp"
+#include "loop_cap.hpp"
+#include "resume_passes.hpp"
 #include "scene_packing.hpp"
 #include "scene_textures.hpp"
 #include "shader_loader.hpp"
@@ -40,24 +42,32 @@ struct SegmentTracer::Impl {
     PackedScene packed;
     SceneTextures textures;
     ShaderProgram classify, program;
+    ResumePasses resume;
     GridLevel coarse;
     GLuint vao = 0;
     double ms = 0.0;
     bool counters = false;
     bool prepass = false;
+    int max_resume = 0, last_resume = 0;
+    std::size_t out_resume = 0;
     std::vector<glm::uvec2> last_counters;
     // Kept from one trace() to the next of the same size: a new target's first writes would
     // page-fault its memory in inside the timed passes.
     std::optional<Framebuffer> out;
 
     Impl(const GridScene& gs, const TextureLimits& limits, const std::optional<std::filesystem::path>& dir,
-         bool with_counters, Prepass pre)
+         bool with_counters, Prepass pre, int emulate_loop_cap)
         : packed(pack_scene(gs, limits)), textures(packed), coarse(gs.grid.coarse), counters(with_counters) {
         prepass = use_prepass(pre, gs, packed.variant.single_cell);
-        const std::string defines = packed.defines +
-                                    "#define GS_CLIP 1\n#define GS_SKIP_EMPTY 1\n#define GS_METHOD_SHADOWMAP 0\n" +
-                                    fmt::format("#define GS_SEGMENT_BLOCK {}\n", kBlock) +
-                                    (counters ? "#define GS_COUNTERS 1\n" : "");
+        max_resume = packed.variant.resume_passes;
+        out_resume = counters ? 2 : 1;
+        std::string defines = packed.defines +
+                              "#define GS_CLIP 1\n#define GS_SKIP_EMPTY 1\n#define GS_METHOD_SHADOWMAP 0\n" +
+                              fmt::format("#define GS_SEGMENT_BLOCK {}\n#define GS_OUT_RESUME {}\n", kBlock, out_resume) +
+                              (counters ? "#define GS_COUNTERS 1\n" : "");
+        if (emulate_loop_cap > 0)
+            max_resume = std::max(1, resume_passes_needed(walk_loop_bound(gs.grid), emulate_loop_cap, true));
+        if (max_resume > 0) defines += resumable_defines(emulate_loop_cap);
         auto load = [&](std::vector<std::string> names) {
             return load_shader_sources(shaders::embedded_file, names, dir);
         };
@@ -68,6 +78,14 @@ struct SegmentTracer::Impl {
         program = ShaderProgram(ProgramSources{
             "segments", load({"fullscreen.vert"}),
             load(trace_shader_files("segments.frag")), {}, defines});
+        if (max_resume > 0)
+            resume = ResumePasses(
+                ShaderProgram(ProgramSources{"segments (resume pass)", load({"fullscreen.vert"}),
+                                             load(trace_shader_files("segments.frag")), {},
+                                             defines + "#define GS_RESUME_PASS 1\n"}),
+                ShaderProgram(ProgramSources{"resume mark", load({"fullscreen.vert"}),
+                                             load({"version.glsl", "resume_mark.frag"}), {}, packed.defines}),
+                out_resume, counters ? std::optional<std::size_t>(1) : std::nullopt, max_resume);
         glGenVertexArrays(1, &vao);
     }
     ~Impl() { glDeleteVertexArrays(1, &vao); }
@@ -75,8 +93,8 @@ struct SegmentTracer::Impl {
 
 SegmentTracer::SegmentTracer(const GridScene& gs, const TextureLimits& limits,
                              const std::optional<std::filesystem::path>& shader_dir, bool counters,
-                             Prepass prepass)
-    : impl_(std::make_unique<Impl>(gs, limits, shader_dir, counters, prepass)) {}
+                             Prepass prepass, int emulate_loop_cap)
+    : impl_(std::make_unique<Impl>(gs, limits, shader_dir, counters, prepass, emulate_loop_cap)) {}
 
 SegmentTracer::~SegmentTracer() = default;
 
@@ -85,6 +103,10 @@ double SegmentTracer::last_ms() const { return impl_->ms; }
 bool SegmentTracer::uses_prepass() const { return impl_->prepass; }
 
 const std::vector<glm::uvec2>& SegmentTracer::last_counters() const { return impl_->last_counters; }
+
+int SegmentTracer::last_resume_passes() const { return impl_->last_resume; }
+
+int SegmentTracer::max_resume_passes() const { return impl_->max_resume; }
 
 std::vector<uint8_t> SegmentTracer::trace(const std::vector<ShadowRay>& rays) {
     Impl& m = *impl_;
@@ -124,13 +146,16 @@ std::vector<uint8_t> SegmentTracer::trace(const std::vector<ShadowRay>& rays) {
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_BUFFER, input);
     glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, buffer);
-    if (!m.out || m.out->width() != columns || m.out->height() != rows)
-        m.out.emplace(columns, rows, m.counters ? std::vector<GLenum>{GL_R8UI, GL_RG32UI} : std::vector<GLenum>{GL_R8UI},
-                      false, m.prepass);
+    if (!m.out || m.out->width() != columns || m.out->height() != rows) {
+        std::vector<GLenum> formats{GL_R8UI};
+        if (m.counters) formats.push_back(GL_RG32UI);
+        if (m.max_resume > 0) formats.push_back(GL_RGBA32UI);  // out_resume
+        m.out.emplace(columns, rows, formats, false, m.prepass || m.max_resume > 0);
+    }
     const Framebuffer& out = *m.out;
     out.bind();
-    for (const ShaderProgram* p : {&m.classify, &m.program}) {
-        if (p == &m.classify && !m.prepass) continue;
+    for (const ShaderProgram* p : std::initializer_list<const ShaderProgram*>{&m.classify, &m.program, &m.resume.program()}) {
+        if ((p == &m.classify && !m.prepass) || (p == &m.resume.program() && !m.resume.active())) continue;
         p->use();
         p->set("u_segments", 0);
         p->set("u_columns", columns);
@@ -150,7 +175,9 @@ std::vector<uint8_t> SegmentTracer::trace(const std::vector<ShadowRay>& rays) {
     // The pre-pass answers the segments that need no walk; the tracing pass traces the rest.
     if (m.prepass) draw_prepass(out, m.classify);
     m.program.use();
+    m.resume.before_trace();
     glDrawArrays(GL_TRIANGLES, 0, 3);
+    m.last_resume = m.resume.draw(out, m.prepass);
     if (m.prepass) end_prepass();
     glFinish();
     m.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

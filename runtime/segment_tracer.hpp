@@ -20,15 +20,16 @@ class SegmentTracer {
 public:
     /// Needs a current GL context. `shader_dir`: read shaders from there instead of the
     /// embedded copies. `prepass` (prepass.hpp): answer the segments that miss the grid box in a
-    /// pass of their own.
+    /// pass of their own. `emulate_loop_cap` (tests): RenderSettings::emulate_loop_cap.
     SegmentTracer(const GridScene& gs, const TextureLimits& limits,
                   const std::optional<std::filesystem::path>& shader_dir = std::nullopt,
-                  bool counters = false, Prepass prepass = Prepass::automatic);
+                  bool counters = false, Prepass prepass = Prepass::automatic, int emulate_loop_cap = 0);
     ~SegmentTracer();
     SegmentTracer(const SegmentTracer&) = delete;
     SegmentTracer& operator=(const SegmentTracer&) = delete;
 
-    /// 1 where the segment is blocked, 0 where not, in input order.
+    /// 1 where the segment is blocked, 0 where not, 3 where unfinished (a loop cap cut the walk
+    /// and no resume pass finished it: loop_cap.hpp), in input order.
     [[nodiscard]] std::vector<uint8_t> trace(const std::vector<ShadowRay>& rays);
     /// Whether trace() runs the pre-pass.
     [[nodiscard]] bool uses_prepass() const;
@@ -38,6 +39,9 @@ public:
     /// With `counters`: per segment of the last trace(), (cells visited, triangles tested) as
     /// the shader counted them (GS_COUNTERS), in input order; empty otherwise.
     [[nodiscard]] const std::vector<glm::uvec2>& last_counters() const;
+    /// Resume passes the last trace() drew, and the most it may draw (0: not resumable).
+    [[nodiscard]] int last_resume_passes() const;
+    [[nodiscard]] int max_resume_passes() const;
 
 private:
     struct Impl;

@@ -15,6 +15,8 @@
 #include "framebuffer.hpp"
 #include "gpu_timer.hpp"
 #include "gl_check.hpp"
+#include "loop_cap.hpp"
+#include "resume_passes.hpp"
 #include "scene_packing.hpp"
 #include "scene_textures.hpp"
 #include "shader_loader.hpp"
@@ -25,8 +27,9 @@ namespace {
 
 constexpr int kSceneTextureUnit = 4;  // units 0..3: G-buffer and shadow map
 
-// The shading pass's outputs, one attachment of shade_fbo each, in this order; shade.frag's
-// output locations are these (generated GS_OUT_* defines).
+// The shading pass's outputs, one attachment of shade_fbo each, in this order (the optional
+// ones only where the frame has them, so the resume state's index varies); shade.frag's output
+// locations are these (generated GS_OUT_* defines).
 enum ShadeOutput : std::size_t { kOutColor, kOutShadow, kOutPosition, kOutCost };
 
 glm::mat4 light_clip_from_world(const Light& light, const SceneGeometry& scene) {
@@ -99,7 +102,10 @@ struct ShadowRenderer::Impl {
     PackedScene packed;
     std::unique_ptr<SceneTextures> textures;
     ShaderProgram gbuffer, shade, classify, depth_only;
+    ResumePasses resume;
     bool prepass = false;
+    int max_resume = 0, last_resume = 0;
+    std::size_t out_resume = 0;  // the resume state's attachment, where max_resume > 0
     GLuint vao = 0, vbo = 0, empty_vao = 0;
     // G-buffer: triangle id (R32I, -1 = none) and depth; shading: colour, shadow code, the
     // visible point (recorded on request), optional cost; shadow map: depth only.
@@ -127,9 +133,18 @@ struct ShadowRenderer::Impl {
         if (!s.skip_facing_away) defines += "#define GS_TRACE_FACING_AWAY 1\n";
         if (!s.jump_empty_space) defines += "#undef GS_JUMP_EMPTY\n#define GS_JUMP_EMPTY 0\n";
         if (s.cost_counters) defines += "#define GS_COUNTERS 1\n";
-        defines += fmt::format("#define GS_OUT_COLOR {}\n#define GS_OUT_SHADOW {}\n#define GS_OUT_POSITION {}\n#define GS_OUT_COST {}\n",
+        if (!shadowmap) {
+            max_resume = s.resume_cut_walks ? packed.variant.resume_passes : 0;
+            if (s.emulate_loop_cap > 0)
+                max_resume = std::max(1, resume_passes_needed(walk_loop_bound(gs.grid), s.emulate_loop_cap, true));
+            if (max_resume > 0) defines += resumable_defines(s.emulate_loop_cap);
+        }
+        out_resume = s.cost_counters ? kOutCost + 1 : kOutCost;
+        defines += fmt::format("#define GS_OUT_COLOR {}\n#define GS_OUT_SHADOW {}\n#define GS_OUT_POSITION {}\n#define GS_OUT_COST {}\n"
+                               "#define GS_OUT_RESUME {}\n",
                                static_cast<int>(kOutColor), static_cast<int>(kOutShadow), static_cast<int>(kOutPosition),
-                               static_cast<int>(kOutCost));
+                               static_cast<int>(kOutCost), out_resume);
+        if (max_resume == 0) defines += "#undef GS_RESUMABLE\n#define GS_RESUMABLE 0\n";
         auto load = [&](std::vector<std::string> names) {
             return load_shader_sources(shaders::embedded_file, names, s.shader_dir);
         };
@@ -141,6 +156,13 @@ struct ShadowRenderer::Impl {
             classify = ShaderProgram(ProgramSources{"shade (pre-pass)", load({"fullscreen.vert"}),
                                                     load(trace_shader_files("shade.frag")), {},
                                                     defines + "#define GS_CLASSIFY_PASS 1\n"});
+        if (max_resume > 0)
+            resume = ResumePasses(
+                ShaderProgram(ProgramSources{"shade (resume pass)", load({"fullscreen.vert"}),
+                                             load(trace_shader_files("shade.frag")), {}, defines + "#define GS_RESUME_PASS 1\n"}),
+                ShaderProgram(ProgramSources{"resume mark", load({"fullscreen.vert"}),
+                                             load({"version.glsl", "resume_mark.frag"}), {}, packed.defines}),
+                out_resume, s.cost_counters ? std::optional<std::size_t>(kOutCost) : std::nullopt, max_resume);
         if (shadowmap)
             depth_only = ShaderProgram(ProgramSources{"shadowmap", load({"shadowmap.vert"}), load({"shadowmap.frag"}), {}, ""});
 
@@ -173,7 +195,8 @@ struct ShadowRenderer::Impl {
         shade_formats[kOutShadow] = GL_R8UI;
         shade_formats[kOutPosition] = GL_RGBA32F;
         if (s.cost_counters) shade_formats.push_back(GL_RG32UI);  // kOutCost
-        shade_fbo.emplace(s.width, s.height, shade_formats, false, prepass);
+        if (max_resume > 0) shade_formats.push_back(GL_RGBA32UI);  // out_resume
+        shade_fbo.emplace(s.width, s.height, shade_formats, false, prepass || max_resume > 0);
         if (shadowmap) {
             map_fbo.emplace(s.shadowmap_size, s.shadowmap_size, std::vector<GLenum>{}, true);
             light_clip = light_clip_from_world(s.light, scene);
@@ -233,8 +256,8 @@ struct ShadowRenderer::Impl {
             glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
         }
         const PixelRays rays = s.camera.pixel_rays(s.width, s.height);
-        for (const ShaderProgram* p : {&classify, &shade}) {
-            if (p == &classify && !prepass) continue;
+        for (const ShaderProgram* p : std::initializer_list<const ShaderProgram*>{&classify, &shade, &resume.program()}) {
+            if ((p == &classify && !prepass) || (p == &resume.program() && !resume.active())) continue;
             p->use();
             p->set("u_gbuffer_triangle", 0);
             if (s.method == Method::shadowmap) {
@@ -258,7 +281,9 @@ struct ShadowRenderer::Impl {
         // The pre-pass answers the pixels that need no walk; the tracing pass shades the rest.
         if (prepass) draw_prepass(*shade_fbo, classify);
         shade.use();
+        resume.before_trace();
         glDrawArrays(GL_TRIANGLES, 0, 3);
+        last_resume = resume.draw(*shade_fbo, prepass);
         if (prepass) end_prepass();
         timer.end();
         glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -297,6 +322,10 @@ FrameImages ShadowRenderer::read_back(bool positions) const {
 }
 
 const PackedScene& ShadowRenderer::packed() const { return impl_->packed; }
+
+int ShadowRenderer::last_resume_passes() const { return impl_->last_resume; }
+
+int ShadowRenderer::max_resume_passes() const { return impl_->max_resume; }
 
 void ShadowRenderer::set_view(const Camera& camera, const Light& light) {
     impl_->settings.camera = camera;

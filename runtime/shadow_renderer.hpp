@@ -44,10 +44,16 @@ struct RenderSettings {
     bool jump_empty_space = true;    ///< jump through empty space where the grid's variant does
     bool skip_facing_away = true;    ///< pixels facing away from the light trace no ray
     bool specialize_variant = true;  ///< no fine-level code without sub-grids, plain loop for one cell
+    /// Where the driver caps loops and a walk may reach the cap, the tracing pass notices cut
+    /// walks and resume passes finish them (loop_cap.hpp); off (ablation), cut walks are holes.
+    bool resume_cut_walks = true;
     /// A pre-pass answers the pixels that need no walk (no geometry, facing away, a ray that
     /// misses the grid box) and the tracing pass runs only on the rest (stencil test).
     Prepass prepass = Prepass::automatic;
     bool cost_counters = false;      ///< per-pixel cells visited / triangles tested
+    /// Tests only: a per-pixel stand-in for a driver's loop cap of this many iterations
+    /// (traverse.glsl's GS_EMULATE_LOOP_CAP), with the resume passes it needs; 0: the driver's.
+    int emulate_loop_cap = 0;
     /// Read shaders from here instead of the embedded copies (viewer reload).
     std::optional<std::filesystem::path> shader_dir;
     /// Called with the shading program bound, after the scene's textures, before each draw:
@@ -60,7 +66,9 @@ struct FrameImages {
     int width = 0, height = 0;
     std::vector<uint8_t> rgba;       ///< W*H*4
     std::vector<int32_t> triangle;   ///< W*H, -1 where no geometry
-    std::vector<uint8_t> shadow;     ///< W*H: 0 lit, 1 shadowed, 2 facing away, 255 none
+    /// W*H: 0 lit, 1 shadowed, 2 facing away, 3 unfinished (a loop cap cut the walk and no
+    /// resume pass finished it: loop_cap.hpp), 255 none
+    std::vector<uint8_t> shadow;
     std::vector<float> position;     ///< W*H*3 world position, NaN where no geometry
     std::vector<uint32_t> cost;      ///< W*H*2 (cells visited, triangles tested) with counters
 };
@@ -92,6 +100,10 @@ public:
     [[nodiscard]] unsigned cost_texture() const;
 
     [[nodiscard]] const PackedScene& packed() const;
+    /// Resume passes the last frame drew (loop_cap.hpp); 0 where the scene needs none.
+    [[nodiscard]] int last_resume_passes() const;
+    /// The most resume passes a frame may draw (0: the shaders are not resumable).
+    [[nodiscard]] int max_resume_passes() const;
     /// Texture pages and bytes of the packed scene (plus the shadow map for that method).
     [[nodiscard]] int texture_pages() const;
     [[nodiscard]] int64_t texture_bytes() const;

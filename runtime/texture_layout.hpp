@@ -20,6 +20,10 @@ struct TextureLimits {
     int64_t max_buffer_texels = 0;  ///< GL_MAX_TEXTURE_BUFFER_SIZE
     int max_size = 0;               ///< GL_MAX_TEXTURE_SIZE (texels a side)
     int max_layers = 0;             ///< GL_MAX_ARRAY_TEXTURE_LAYERS
+    /// Not a texture limit but the context's other limit the packing answers to: loop
+    /// iterations after which the driver ends a shader invocation's loops (loop_cap.hpp), 0
+    /// where none is known.
+    int loop_cap = 0;
     /// The limits with a side of at most n texels and a buffer of at most n^2 texels.
     [[nodiscard]] TextureLimits capped(int n) const;
 };

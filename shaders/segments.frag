@@ -1,14 +1,17 @@
 // segments.frag: traces arbitrary segments for tests and benchmarks. Segment i is texels 2i
 // (origin.xyz, exclude id as int bits in w) and 2i + 1 (dir.xyz, t_max) of u_segments; its
 // answer goes to the pixel that segment_pixel() in runtime/segment_tracer.cpp gives it (runs of
-// 16 in 4x4 blocks, so one SIMD group holds neighbouring rays): 1 if blocked, 0 if not (and,
-// with GS_COUNTERS, what the walk did).
+// 16 in 4x4 blocks, so one SIMD group holds neighbouring rays): 1 if blocked, 0 if not, 3 if
+// unfinished (shade.frag) (and, with GS_COUNTERS, what the walk did).
 uniform samplerBuffer u_segments;
 uniform int u_columns;
 uniform int u_count;
 layout(location = 0) out uint o_blocked;
 #ifdef GS_COUNTERS
 layout(location = 1) out uvec2 o_cost;  // cells visited, triangles tested
+#endif
+#if GS_RESUMABLE
+layout(location = GS_OUT_RESUME) out uvec4 o_resume;  // as shade.frag's
 #endif
 // The segment whose answer pixel px holds: the inverse of segment_pixel() in segment_tracer.cpp.
 int segment_index(ivec2 px) {
@@ -18,6 +21,12 @@ int segment_index(ivec2 px) {
 
 void main() {
     int i = segment_index(ivec2(gl_FragCoord.xy));
+#if GS_RESUMABLE
+    o_resume = uvec4(kFresh);
+#ifdef GS_RESUME_PASS
+    if (!resume_here(ivec2(gl_FragCoord.xy))) discard;
+#endif
+#endif
     o_blocked = 255u;
     if (i < u_count) {
         vec4 a = texelFetch(u_segments, 2 * i);
@@ -29,6 +38,12 @@ void main() {
         o_blocked = 0u;
 #else
         o_blocked = trace_shadow_ray(a.xyz, b.xyz, b.w, floatBitsToInt(a.w)) ? 1u : 0u;
+#if GS_RESUMABLE
+        if (g_cut) {
+            o_blocked = 3u;
+            o_resume = g_cut_state;
+        }
+#endif
 #endif
     }
 #ifdef GS_COUNTERS

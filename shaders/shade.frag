@@ -1,6 +1,7 @@
 // shade.frag (the #version line and the generated defines come first): one shadow decision per
 // visible pixel, then Lambert + ambient. Outputs the colour and the shadow code that --dump reads
-// back: 0 lit, 1 shadowed, 2 facing away from the light (not traced), 255 no geometry.
+// back: 0 lit, 1 shadowed, 2 facing away from the light (not traced), 3 unfinished (a driver's
+// loop cap ended the walk and no resume pass finished it: loop_cap.hpp), 255 no geometry.
 // With GS_CLASSIFY_PASS it is the pre-pass: it answers every pixel that needs no walk (no
 // geometry, facing away, a ray that misses the grid box) and discards the others, which keep
 // stencil 1 for the tracing pass (shadow_renderer.cpp).
@@ -28,6 +29,10 @@ layout(location = GS_OUT_POSITION) out vec4 o_position;
 #ifdef GS_COUNTERS
 layout(location = GS_OUT_COST) out uvec2 o_cost;
 #endif
+#if GS_RESUMABLE
+// Where the walk was cut (g_cut_state), kFresh where it finished: what a resume pass reads.
+layout(location = GS_OUT_RESUME) out uvec4 o_resume;
+#endif
 
 const vec3 kBackground = vec3(0.16, 0.18, 0.22);
 const float kAmbient = 0.18;
@@ -38,6 +43,12 @@ vec3 albedo(int id) {
 
 void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
+#if GS_RESUMABLE
+    o_resume = uvec4(kFresh);
+#ifdef GS_RESUME_PASS
+    if (!resume_here(px)) discard;
+#endif
+#endif
     int id = texelFetch(u_gbuffer_triangle, px, 0).x;
     if (id < 0) {
         o_color = vec4(kBackground, 1.0);
@@ -82,6 +93,12 @@ void main() {
         bool blocked = trace_shadow_ray(o, dir, t_max, id);
 #endif
         shadow = cos_theta <= 0.0 ? 2u : (blocked ? 1u : 0u);
+#if GS_RESUMABLE
+        if (g_cut) {
+            shadow = 3u;
+            o_resume = g_cut_state;
+        }
+#endif
 #endif
     }
     float lit = shadow == 0u ? cos_theta : 0.0;

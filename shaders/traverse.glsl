@@ -9,7 +9,8 @@
 // Variants (generated defines): GS_SINGLE_CELL (the scene is one cell: a plain loop),
 // GS_HAS_FINE (the grid has sub-grids), GS_CLIP (clip to the grid box), GS_SKIP_EMPTY,
 // GS_SKIP_EMPTY_COARSE (empty coarse cells in a loop of their own), GS_JUMP_EMPTY (jumps
-// through empty space, where the grid carries each empty cell's reach).
+// through empty space, where the grid carries each empty cell's reach), GS_RESUMABLE (the walk
+// notices where a driver's loop cap ended it and a later pass continues it there: loop_cap.hpp).
 
 uniform vec3 u_grid_origin;
 uniform vec3 u_grid_cell_size;
@@ -18,6 +19,60 @@ uniform ivec3 u_grid_res;
 #ifdef GS_COUNTERS
 int g_cells_visited = 0;
 int g_tris_tested = 0;
+#endif
+
+// llvmpipe ends every loop of a shader invocation (8 pixels) once all its loops together have
+// iterated 65,535 times, silently (DESIGN §8). With GS_RESUMABLE the walk checks, after each
+// loop, whether it ended while its own rule would go on: then it records where it was
+// (cut_walk) and answers nothing, and a resume pass (GS_RESUME_PASS, a fresh invocation with a
+// fresh count) continues from g_resume. The record is (coarse cell, fine cell + 1 or 0, first
+// reference not tested or kFresh, the t where the ray entered the coarse cell, as bits); x =
+// kFresh means "start afresh" in g_resume and "finished" in g_cut_state.
+#if GS_RESUMABLE
+const uint kFresh = GS_RESUME_FRESH;
+uvec4 g_resume = uvec4(kFresh);
+bool g_cut = false;
+uvec4 g_cut_state = uvec4(kFresh);
+#ifndef GS_RESUME_PASS
+// Cut walks of the tracing pass: where there are none, no resume work at all (resume_passes.hpp).
+layout(binding = GS_CUT_COUNTER_BINDING, offset = 0) uniform atomic_uint u_cuts;
+#endif
+void cut_walk(int coarse_cell, int fine_cell, int ref, float t) {
+    g_cut = true;
+    g_cut_state = uvec4(uint(coarse_cell), uint(fine_cell + 1), uint(ref), floatBitsToUint(t));
+#ifndef GS_RESUME_PASS
+    atomicCounterIncrement(u_cuts);
+#endif
+}
+// The rest of a list from reference `ref` on (the list itself where ref < 0).
+uvec2 list_from(uvec2 list, int ref) { return ref < 0 ? list : uvec2(uint(ref), list.x + list.y - uint(ref)); }
+ivec3 cell_of_index(int i, ivec3 res) { return ivec3(i % res.x, (i / res.x) % res.y, i / (res.x * res.y)); }
+#ifdef GS_RESUME_PASS
+// The pass's own resume (and cost) attachments, read only at the pixel that writes them: defined
+// after a texture barrier (GL 4.5 section 9.3.1, one read and one write per texel).
+uniform usampler2D u_resume_in;
+#ifdef GS_COUNTERS
+uniform usampler2D u_cost_in;
+#endif
+// Whether the pixel's walk was cut (else the pass leaves it); sets g_resume and the counters.
+bool resume_here(ivec2 px) {
+    g_resume = texelFetch(u_resume_in, px, 0);
+#ifdef GS_COUNTERS
+    uvec2 so_far = texelFetch(u_cost_in, px, 0).xy;
+    g_cells_visited = int(so_far.x);
+    g_tris_tested = int(so_far.y);
+#endif
+    return g_resume.x != kFresh;
+}
+#endif
+#endif
+// Tests only (loop_cap.hpp): a per-pixel stand-in for the cap, GS_EMULATE_LOOP_CAP iterations, with
+// the driver's rule: a loop whose count is spent ends after the body it is in.
+#ifdef GS_EMULATE_LOOP_CAP
+int g_loop_budget = GS_EMULATE_LOOP_CAP;
+#define GS_LOOP_END if (--g_loop_budget <= 0) break;
+#else
+#define GS_LOOP_END
 #endif
 
 // Infinity for axes the ray does not move along (never a constant division by zero).
@@ -123,23 +178,33 @@ bool advance(Level l, vec3 o, vec3 dir, vec3 inv, ivec3 stp, int r, float t_end,
 #endif
 }
 
-bool test_cell(uvec2 cell, WatertightRay wr, vec3 dir, float t_max, int exclude) {
+// Tests the references of `cell` against the segment; true at a hit. `next` is the first
+// reference not tested: the list's end unless a loop cap ended the loop (cut_short).
+bool test_cell(uvec2 cell, WatertightRay wr, vec3 dir, float t_max, int exclude, out int next) {
+    int begin = int(cell.x);
+    int end = begin + int(cell.y);
+    next = end;
 #if GS_SKIP_EMPTY
     if (cell.y == 0u) return false;
 #endif
-    int begin = int(cell.x);
-    int end = begin + int(cell.y);
-    for (int r = begin; r < end; ++r) {
+    int r = begin;
+    while (r < end) {
         vec4 v0 = fetch_ref_texel(3 * r);
-        if (floatBitsToInt(v0.w) == exclude) continue;
+        if (floatBitsToInt(v0.w) != exclude) {
 #ifdef GS_COUNTERS
-        ++g_tris_tested;
+            ++g_tris_tested;
 #endif
-        if (intersect_watertight(wr, v0.xyz, fetch_ref_texel(3 * r + 1).xyz, fetch_ref_texel(3 * r + 2).xyz, 0.0, t_max))
-            return true;
+            if (intersect_watertight(wr, v0.xyz, fetch_ref_texel(3 * r + 1).xyz, fetch_ref_texel(3 * r + 2).xyz, 0.0, t_max))
+                return true;
+        }
+        ++r;
+        GS_LOOP_END
     }
+    next = r;
     return false;
 }
+
+bool cut_short(uvec2 list, int next) { return next < int(list.x) + int(list.y); }
 
 vec3 safe_inv3(vec3 d) { return vec3(safe_inv(d.x), safe_inv(d.y), safe_inv(d.z)); }
 
@@ -176,8 +241,20 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
 #if GS_SINGLE_CELL
 #ifdef GS_COUNTERS
     ++g_cells_visited;
+#if GS_RESUMABLE
+    if (g_resume.x != kFresh) --g_cells_visited;  // the pass that was cut counted it
 #endif
-    return test_cell(fetch_cell(0), wr, dir, t_max, exclude);
+#endif
+    uvec2 all = fetch_cell(0);
+#if GS_RESUMABLE
+    all = list_from(all, int(g_resume.z));
+#endif
+    int next;
+    if (test_cell(all, wr, dir, t_max, exclude, next)) return true;
+#if GS_RESUMABLE
+    if (cut_short(all, next)) cut_walk(0, -1, next, 0.0);
+#endif
+    return false;
 #else
     vec3 inv = safe_inv3(dir);
     ivec3 stp = ivec3(dir.x > 0.0 ? 1 : (dir.x < 0.0 ? -1 : 0), dir.y > 0.0 ? 1 : (dir.y < 0.0 ? -1 : 0),
@@ -196,13 +273,31 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
     vec3 t_next;
     locate(coarse, o, dir, inv, stp, t_enter, cell, t_next);
     float t = t_enter;
+#if GS_RESUMABLE
+    // A resumed walk starts in the coarse cell where it was cut, with the t it entered it at
+    // (the sub-grid's span depends on it) and at the fine cell and reference it had reached.
+    int resume_fine = -1, resume_ref = -1;
+    if (g_resume.x != kFresh) {
+        cell = cell_of_index(int(g_resume.x), u_grid_res);
+        t_next = exit_t3(coarse, cell, o, inv, stp);
+        t = uintBitsToFloat(g_resume.w);
+        resume_fine = int(g_resume.y) - 1;
+        resume_ref = int(g_resume.z);
+#ifdef GS_COUNTERS
+        --g_cells_visited;  // the pass that was cut counted this cell
+#endif
+    }
+#endif
     int max_steps = u_grid_res.x + u_grid_res.y + u_grid_res.z + 3;
-    for (int i = 0; i < max_steps; ++i) {
+    int i = 0;
+    bool walk_ended = false;  // by the walk's own rule (the segment or the grid ends)
+    for (; i < max_steps; ++i) {
 #ifdef GS_COUNTERS
         ++g_cells_visited;
 #endif
         float t_exit = min(min(t_next.x, t_next.y), min(t_next.z, t_end));
-        uvec2 c = fetch_cell(cell_index(cell, u_grid_res));
+        int ci = cell_index(cell, u_grid_res);
+        uvec2 c = fetch_cell(ci);
 #if GS_SKIP_EMPTY && GS_SKIP_EMPTY_COARSE
         // Empty cells are passed in a loop of their own, a DDA step and a record fetch each
         // (llvmpipe runs a loop body at least once, so an empty cell would otherwise cost a
@@ -219,14 +314,26 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
 #ifdef GS_COUNTERS
             ++g_cells_visited;
 #endif
-            c = fetch_cell(cell_index(cell, u_grid_res));
+            ci = cell_index(cell, u_grid_res);
+            c = fetch_cell(ci);
+            GS_LOOP_END
         }
+#if GS_RESUMABLE
+        if (c.y == 0u) {
+            cut_walk(ci, -1, -1, t);
+            return false;
+        }
+#endif
 #endif
 #if GS_HAS_FINE
         // llvmpipe runs every branch for all 8 lanes and every loop body at least once, so the
         // triangle loop has one call site: a leaf's list is one pass of the loop below, a split
         // cell's shared list its first pass and each fine cell with triangles the next ones.
         uvec2 list = c;
+#if GS_RESUMABLE
+        int list_fine = -1;  // the fine cell `list` belongs to; -1: the coarse cell's own list
+        if (resume_fine < 0 && (c.y & GS_SUBGRID_FLAG) == 0u) list = list_from(c, resume_ref);
+#endif
         bool walking = false;
         Subgrid g = Subgrid(vec3(0.0), 0, vec3(1.0), ivec3(1), uvec2(0u));
         ivec3 f_cell = ivec3(0);
@@ -235,6 +342,9 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
         if ((c.y & GS_SUBGRID_FLAG) != 0u) {
             g = fetch_subgrid(int(c.x));
             list = g.shared_list;
+#if GS_RESUMABLE
+            if (resume_fine < 0) list = list_from(list, resume_ref);
+#endif
             // The fine cells tile a box inside the coarse cell: walk only where the segment
             // crosses it, enlarged by the fine margin (a segment an ulp outside a face it shares
             // with the coarse cell still walks the boundary cells, whose lists cover that margin).
@@ -255,38 +365,104 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
         // loop is bounded); the first is located, the others stepped to.
         int f_left = walking ? g.res.x + g.res.y + g.res.z + 3 : 0;
         bool f_located = true;
+#if GS_RESUMABLE
+        if (resume_fine >= 0) {
+            // Cut in fine cell resume_fine: the rest of its list, then on from it.
+            f_cell = cell_of_index(resume_fine, g.res);
+            f_next = exit_t3(fine, f_cell, o, inv, stp);
+            list = fetch_cell(g.cells_begin + resume_fine);
+            if (list.y != 0u) list = list_from(list, resume_ref);
+            list_fine = resume_fine;
+            f_located = false;
+        }
+        resume_fine = -1;
+        resume_ref = -1;
+#endif
+        bool more = false;
         for (;;) {
-            if (test_cell(list, wr, dir, t_max, exclude)) return true;
+            int next;
+            if (test_cell(list, wr, dir, t_max, exclude, next)) return true;
+#if GS_RESUMABLE
+            if (cut_short(list, next)) {
+                cut_walk(ci, list_fine, next, t);
+                return false;
+            }
+#endif
             // The next fine cell with triangles; an empty one costs a step and a record fetch.
-            bool more = false;
+            more = false;
+            bool f_ended = false;  // by the fine walk's own rule
             while (f_left > 0) {
                 if (!f_located) {
                     // `list` is the record of the fine cell the walk is in.
                     float f_leave;
-                    if (!advance(fine, o, dir, inv, stp, jump_radius(list), f_end, f_cell, f_next, f_leave)) break;
+                    if (!advance(fine, o, dir, inv, stp, jump_radius(list), f_end, f_cell, f_next, f_leave)) {
+                        f_ended = true;
+                        break;
+                    }
                 }
                 f_located = false;
                 --f_left;
 #ifdef GS_COUNTERS
                 ++g_cells_visited;
 #endif
-                list = fetch_cell(g.cells_begin + cell_index(f_cell, g.res));
+                int fi = cell_index(f_cell, g.res);
+                list = fetch_cell(g.cells_begin + fi);
+#if GS_RESUMABLE
+                list_fine = fi;
+#endif
 #if GS_SKIP_EMPTY
                 if (list.y != 0u) { more = true; break; }
 #else
                 more = true;
                 break;
 #endif
+                GS_LOOP_END
             }
+#if GS_RESUMABLE
+            if (!f_ended && !more && f_left > 0) {
+                cut_walk(ci, list_fine, int(list.x), t);  // in an empty fine cell: on from it
+                return false;
+            }
+#endif
             if (!more) break;
+            GS_LOOP_END
         }
+#if GS_RESUMABLE
+        if (more) {  // cut with a fine cell's list still to test
+            cut_walk(ci, list_fine, int(list.x), t);
+            return false;
+        }
+#endif
 #else
-        if (test_cell(c, wr, dir, t_max, exclude)) return true;
+#if GS_RESUMABLE
+        c = list_from(c, resume_ref);
+        resume_ref = -1;
+#endif
+        int next;
+        if (test_cell(c, wr, dir, t_max, exclude, next)) return true;
+#if GS_RESUMABLE
+        if (cut_short(c, next)) {
+            cut_walk(ci, -1, next, t);
+            return false;
+        }
+#endif
 #endif
         float t_leave;
-        if (!advance(coarse, o, dir, inv, stp, jump_radius(c), t_end, cell, t_next, t_leave)) break;
+        if (!advance(coarse, o, dir, inv, stp, jump_radius(c), t_end, cell, t_next, t_leave)) {
+            walk_ended = true;
+            break;
+        }
         t = t_leave;
+        GS_LOOP_END
     }
+#if GS_RESUMABLE
+    if (!walk_ended && i < max_steps) {
+#ifdef GS_COUNTERS
+        ++g_cells_visited;  // counted by this pass, as every other cut counts its cell
+#endif
+        cut_walk(cell_index(cell, u_grid_res), -1, -1, t);
+    }
+#endif
     return false;
 #endif
 }

@@ -12,6 +12,7 @@
 #include "empty_reach.hpp"
 #include "grid_builder.hpp"
 #include "grid_reference.hpp"
+#include "loop_cap.hpp"
 #include "scene.hpp"
 
 namespace gridshadow {
@@ -180,6 +181,35 @@ TEST(CpuTraverse, GridWalkFindsExactlyWhatBruteForceFinds) {
             EXPECT_GT(jumps, 1000) << "the walk hardly jumps";
         }
     }
+}
+
+// The bound that decides where walks may reach a driver's loop cap (loop_cap.hpp) holds: no
+// stress segment's walk visits more cells and tests more triangles than it allows, on every
+// test grid; on one cell it is exact (the list, and the loop's one entry).
+TEST(LoopCap, BoundCoversEveryWalk) {
+    for (const Case& c : cases()) {
+        SCOPED_TRACE(c.name);
+        const GridScene gs = case_grid(c);
+        const WalkLoopBound b = walk_loop_bound(gs.grid);
+        EXPECT_GE(b.per_group, b.per_pixel);
+        EXPECT_LE(b.per_group, kShaderGroupPixels * b.per_pixel);
+        uint64_t worst = 0;
+        for (const ShadowRay& r : test::stress_segments(gs, 4000, 13)) {
+            TraceCounters k;
+            (void)trace_shadow_ray_cpu(gs, r, {}, &k);
+            worst = std::max<uint64_t>(worst, static_cast<uint64_t>(k.coarse_steps + k.fine_steps + k.triangle_tests));
+        }
+        std::cout << "[ bound    ] " << c.name << ": worst walk " << worst << " cells + tests, bound " << b.per_pixel
+                  << " per pixel, " << b.per_group << " per group of " << kShaderGroupPixels << "\n";
+        EXPECT_LE(worst, b.per_pixel);
+        if (gs.grid.cells.size() == 1) EXPECT_EQ(b.per_pixel, uint64_t{gs.grid.cells[0].count} + 1u);
+    }
+    // Passes: none below the cap; above it enough for the group's whole work at cap / 5 a pass.
+    const WalkLoopBound small{100, 800}, large{100000, 800000};
+    EXPECT_EQ(resume_passes_needed(small, kGallivmLoopCap), 0);
+    EXPECT_EQ(resume_passes_needed(small, 0), 0);
+    EXPECT_EQ(resume_passes_needed(large, kGallivmLoopCap), 800000 / (kGallivmLoopCap / 5) + 2);
+    EXPECT_EQ(resume_passes_needed(small, 10, true), 100 / 2 + 1);
 }
 
 TEST(CpuTraverse, SkipSwitchesDoNotChangeAnswers) {

@@ -10,6 +10,7 @@
 #include "cpu_traverse.hpp"
 #include "empty_reach.hpp"
 #include "gl_context.hpp"
+#include "loop_cap.hpp"
 #include "grid_reference.hpp"
 #include "render_inputs.hpp"
 #include "scene_packing.hpp"
@@ -119,8 +120,8 @@ TEST_F(Render, PrepassThatDropsSegmentsFromOutsideIsCaught) {
 // The same cells and triangles, not only the same answers: the shader's loops are arranged for
 // llvmpipe's SIMD execution, the CPU mirror's are nested, and both must do the same work.
 std::size_t counter_mismatches(const PreparedScene& p, const std::vector<ShadowRay>& rays,
-                               const std::optional<std::filesystem::path>& shader_dir) {
-    SegmentTracer gpu(p.gs, query_texture_limits(), shader_dir, true);
+                               const std::optional<std::filesystem::path>& shader_dir, int emulate_loop_cap = 0) {
+    SegmentTracer gpu(p.gs, query_texture_limits(), shader_dir, true, Prepass::automatic, emulate_loop_cap);
     (void)gpu.trace(rays);
     const auto& got = gpu.last_counters();
     EXPECT_EQ(got.size(), rays.size());
@@ -224,6 +225,102 @@ TEST_F(Render, EmptySpaceJumpsMatchTheCpuMirror) {
                   << " answers differ\n";
         EXPECT_GT(missed, 10u);
     }
+}
+
+// Walks cut by a loop cap (loop_cap.hpp) and continued by resume passes give the CPU mirror's
+// answers and do its work exactly, counted across the passes: under an emulated per-pixel cap of
+// a few iterations every loop of the walk is cut somewhere (each cut site of traverse.glsl), on
+// grids with and without sub-grids, with empty coarse cells in their own loop, and on one cell.
+TEST_F(Render, CutWalksResumeExactly) {
+    const std::string skips = test::shader_dir_with_patch(
+        "traverse.glsl", kBroken + "traverse_resume_skips_a_reference.glsl", "resume_skips_a_reference");
+    const std::string unnoticed = test::shader_dir_with_patch(
+        "traverse.glsl", kBroken + "traverse_cut_unnoticed.glsl", "cut_unnoticed");
+    GridRequest dense;
+    dense.method = Method::twolevel;
+    dense.budget = 8u;
+    dense.build.coarse_density = 1.0;
+    for (const auto& [name, scene] : {std::pair{"teapot 8", prepared(kTeapot, Method::twolevel, 8u)},
+                                      std::pair{"teapot 8, dense coarse", prepare_scene(kTeapot, dense)},
+                                      std::pair{"uniform 20", prepared(kTeapot, Method::uniform)},
+                                      std::pair{"brute", prepared(kTeapot, Method::brute)}}) {
+        const PreparedScene& p = scene;
+        const bool brute = std::string(name) == "brute";
+        const auto rays = test::stress_segments(p.gs, brute ? 2000 : 8000, 41);
+        std::vector<uint8_t> want(rays.size());
+        for (std::size_t i = 0; i < rays.size(); ++i) want[i] = trace_shadow_ray_cpu(p.gs, rays[i]) ? 1 : 0;
+        for (int cap : brute ? std::vector<int>{97, 1000} : std::vector<int>{2, 5, 23}) {
+            SCOPED_TRACE(::testing::Message() << name << ", cap " << cap);
+            EXPECT_EQ(counter_mismatches(p, rays, std::nullopt, cap), 0u);
+            SegmentTracer gpu(p.gs, query_texture_limits(), std::nullopt, false, Prepass::automatic, cap);
+            const std::vector<uint8_t> got = gpu.trace(rays);
+            std::size_t differ = 0;
+            for (std::size_t i = 0; i < rays.size(); ++i) differ += got[i] != want[i];
+            EXPECT_EQ(differ, 0u);
+            std::cout << "[ resumed  ] " << name << ", cap " << cap << ": " << gpu.last_resume_passes()
+                      << " resume passes, " << differ << " of " << rays.size() << " answers differ\n";
+            EXPECT_GE(gpu.last_resume_passes(), 3);  // walks were cut, more than once
+            EXPECT_LT(gpu.last_resume_passes(), gpu.max_resume_passes());
+            if (cap != (brute ? 97 : 2)) continue;  // the broken variants at the tightest cap
+            for (const auto& [what, dir] : {std::pair{"resume skips a reference", skips},
+                                            std::pair{"cut unnoticed", unnoticed}}) {
+                SegmentTracer broken(p.gs, query_texture_limits(), dir, false, Prepass::automatic, cap);
+                const std::vector<uint8_t> wrong = broken.trace(rays);
+                std::size_t missed = 0;
+                for (std::size_t i = 0; i < rays.size(); ++i) missed += wrong[i] != want[i];
+                std::cout << "[ broken   ] " << name << ", cap " << cap << ", " << what << ": " << missed
+                          << " answers differ\n";
+                EXPECT_GT(missed, 0u) << what;
+            }
+        }
+    }
+    // A frame: the same shadow as without a cap.
+    const PreparedScene p = prepared(kTeapot, Method::twolevel, 8u);
+    const FrameImages ref = render(p, Method::twolevel, 96, 0);
+    RenderSettings rs;
+    rs.width = rs.height = 96;
+    rs.camera = frame_camera(p.casters, 1.0f);
+    rs.light = default_light(p.casters);
+    rs.emulate_loop_cap = 5;
+    ShadowRenderer capped(p.gs, query_texture_limits(), rs);
+    (void)capped.render();
+    EXPECT_GE(capped.last_resume_passes(), 3);
+    EXPECT_EQ(capped.read_back(false).shadow, ref.shadow);
+}
+
+// llvmpipe's own cap: one cell of 70,000 triangles that do not block, then one that does. Every
+// segment's walk reaches the blocker only after the cap; without resume passes (a context
+// without a known cap) all of them come back unblocked, with them all blocked.
+TEST_F(Render, LlvmpipeLoopCapIsResumed) {
+    const TextureLimits limits = query_texture_limits();
+    if (limits.loop_cap == 0) GTEST_SKIP() << "this driver caps no loops";
+    GridScene gs;
+    const int n = 70000;
+    for (int i = 0; i < n; ++i) {
+        const float x = 4.0f + 1e-4f * static_cast<float>(i);
+        gs.scene.triangles.push_back({glm::vec3(x, 0, 0), glm::vec3(x + 1e-4f, 0, 0), glm::vec3(x, 1e-4f, 0)});
+    }
+    gs.scene.triangles.push_back({glm::vec3(-1, -1, 0.5f), glm::vec3(2, -1, 0.5f), glm::vec3(-1, 2, 0.5f)});
+    gs.scene.caster.assign(gs.scene.triangles.size(), 1);
+    gs.grid = single_cell_grid(gs.scene);
+    std::vector<ShadowRay> rays;
+    for (int i = 0; i < 64; ++i)
+        rays.push_back({glm::vec3(0.01f * static_cast<float>(i % 8), 0.01f * static_cast<float>(i / 8), 0.0f),
+                        glm::vec3(0, 0, 1), 1.0f, -1});
+    for (const ShadowRay& r : rays) ASSERT_TRUE(trace_shadow_ray_cpu(gs, r));
+    ASSERT_GT(pack_scene(gs, limits).variant.resume_passes, 0);
+    SegmentTracer gpu(gs, limits);
+    EXPECT_EQ(count(gpu.trace(rays), 1), rays.size());
+    EXPECT_GE(gpu.last_resume_passes(), 1);
+    TextureLimits uncapped = limits;
+    uncapped.loop_cap = 0;
+    SegmentTracer plain(gs, uncapped);
+    EXPECT_EQ(count(plain.trace(rays), 0), rays.size()) << "the cap no longer cuts this walk: the test proves nothing";
+    std::cout << "[ cap      ] " << n + 1 << " triangles in one cell: " << gpu.last_resume_passes()
+              << " resume passes; without them every segment is a hole\n";
+    SegmentTracer broken(gs, limits, test::shader_dir_with_patch("traverse.glsl", kBroken + "traverse_cut_unnoticed.glsl",
+                                                                 "cut_unnoticed"));
+    EXPECT_EQ(count(broken.trace(rays), 0), rays.size());
 }
 
 TEST_F(Render, ExactMethodsAndTextureLimitsAgreePixelForPixel) {

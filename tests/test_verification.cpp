@@ -41,8 +41,8 @@ protected:
 };
 
 std::string describe(const CheckReport& r) {
-    return fmt::format("traced {} holes {} (largest cluster {}) acne {} facing-wrong {} ambiguous {}", r.traced,
-                       r.holes, r.largest_hole_cluster, r.acne, r.facing_wrong, r.ambiguous);
+    return fmt::format("traced {} holes {} (largest cluster {}) acne {} facing-wrong {} unfinished {} ambiguous {}",
+                       r.traced, r.holes, r.largest_hole_cluster, r.acne, r.facing_wrong, r.unfinished, r.ambiguous);
 }
 
 // The band's share of traced pixels depends on the scene: thin slivers and far offsets put more
@@ -198,6 +198,32 @@ TEST_F(Verification, RaysFromInsideClosedMeshesAlwaysHit) {
 
 // Jumps through empty space, forced on where the rule leaves them off (every scene, both grid
 // methods, far from the origin too), are exact; a jump one cell too long punches holes.
+// Walks cut by a loop cap (emulated: 40 iterations per pixel, so most walks are cut, the long ones
+// many times) and continued by resume passes: exact on every verification scene. Cut walks that
+// no pass resumes are counted as unfinished, an error, whatever the reference says there.
+TEST_F(Verification, CutWalksResumedExactly) {
+    for (const std::string name : {"teapot", "five_cubes", "slivers", "stadium"}) {
+        for (Method m : {Method::twolevel, Method::uniform}) {
+            SCOPED_TRACE(fmt::format("{} / {}", name, method_name(m)));
+            VerifyRun run;
+            run.method = m;
+            run.budget = 8;
+            run.emulate_loop_cap = 40;
+            expect_exact(render_and_check(test::verification_scene(name), run));
+        }
+    }
+    VerifyRun broken_run;
+    broken_run.budget = 8;
+    broken_run.emulate_loop_cap = 7;
+    broken_run.shader_dir = test::shader_dir_with_patch("traverse.glsl", kBroken + "traverse_resume_nothing.glsl",
+                                                        "resume_nothing");
+    const CheckReport broken = render_and_check(test::verification_scene("teapot"), broken_run);
+    std::cout << "[ broken   ] " << ::testing::UnitTest::GetInstance()->current_test_info()->name() << ": "
+              << describe(broken) << "\n";
+    EXPECT_GT(broken.unfinished, broken.traced / 20) << describe(broken);
+    EXPECT_FALSE(broken.passed());
+}
+
 TEST_F(Verification, EmptySpaceJumpsAreExact) {
     const auto force_jumps = [](GridScene& gs) { gs.grid.empty_reach = compute_empty_reach(gs.grid); };
     for (const std::string name : {"teapot", "five_cubes", "slivers", "sheet", "touching", "stadium"}) {

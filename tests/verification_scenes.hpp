@@ -40,6 +40,7 @@ struct VerifyRun {
     std::optional<Light> light;   ///< default: above and to the side
     std::optional<Camera> camera; ///< default: frames the casters
     std::optional<std::string> shader_dir;  ///< broken variants: shaders read from here
+    int emulate_loop_cap = 0;  ///< RenderSettings::emulate_loop_cap
     /// Test-only edit of the built grid before packing (broken variants).
     void (*edit_grid)(GridScene&) = nullptr;
     /// Extra textures the replacement shaders need (RenderSettings::extra_bindings).

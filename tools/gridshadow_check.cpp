@@ -14,16 +14,16 @@
 using namespace gridshadow;
 
 int main(int argc, char** argv) {
-    CLI::App app{"Checks a --dump's shadows against the exact CGAL reference; exit 2 on holes or acne."};
+    CLI::App app{"Checks a --dump's shadows against the exact CGAL reference; exit 2 on holes, acne or unfinished walks."};
     std::string dir, image;
     bool json = false;
     CheckOptions opt;
     app.add_option("DUMP_DIR", dir, "Directory written by gridshadow-render --dump")->required();
     app.add_flag("--json", json, "Print the metrics as one JSON object");
-    app.add_option("--image", image, "Write a PNG of the verdicts (holes red, acne blue, ambiguous yellow)");
+    app.add_option("--image", image, "Write a PNG of the verdicts (holes red, acne blue, ambiguous yellow, unfinished green)");
     app.add_option("--band-relative", opt.relative, "Ambiguity band relative to |p|")->capture_default_str();
     int list = 0;
-    app.add_option("--list", list, "Print the first N holes, acne and facing-rule errors (x, y, triangle, position)");
+    app.add_option("--list", list, "Print the first N holes, acne, facing-rule errors and unfinished walks (x, y, triangle, position)");
     if (const auto status = parse_command_line(app, argc, argv)) return *status;
     try {
         if (!image.empty()) check_output_path(image);  // before the work, not after it
@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
                     case PixelClass::acne: rgb[2] = 255; break;
                     case PixelClass::facing_wrong: rgb[0] = 255; rgb[2] = 255; break;
                     case PixelClass::ambiguous: rgb[0] = 255; rgb[1] = 220; break;
+                    case PixelClass::unfinished: rgb[1] = 255; break;
                 }
                 std::copy(rgb, rgb + 3, px.begin() + static_cast<std::ptrdiff_t>(3 * i));
             }
@@ -53,11 +54,16 @@ int main(int argc, char** argv) {
         }
         for (std::size_t i = 0, shown = 0; i < r.classes.size() && static_cast<int>(shown) < list; ++i) {
             const PixelClass c = r.classes[i];
-            if (c != PixelClass::hole && c != PixelClass::acne && c != PixelClass::facing_wrong) continue;
+            if (c != PixelClass::hole && c != PixelClass::acne && c != PixelClass::facing_wrong &&
+                c != PixelClass::unfinished)
+                continue;
             ++shown;
             const auto& f = dump.frame;
             std::cerr << fmt::format("{} at x {} y {}: triangle {}, position ({:.9g}, {:.9g}, {:.9g}), ours {}\n",
-                                     c == PixelClass::hole ? "hole" : c == PixelClass::acne ? "acne" : "facing rule",
+                                     c == PixelClass::hole         ? "hole"
+                                     : c == PixelClass::acne       ? "acne"
+                                     : c == PixelClass::unfinished ? "unfinished"
+                                                                   : "facing rule",
                                      i % f.width, i / f.width, f.triangle[i], f.position[3 * i], f.position[3 * i + 1],
                                      f.position[3 * i + 2], int(f.shadow[i]));
         }
@@ -72,6 +78,10 @@ int main(int argc, char** argv) {
                                      dir, r.traced, r.holes, r.hole_clusters, r.largest_hole_cluster, r.acne,
                                      r.facing_wrong, r.ambiguous, r.traced ? 100.0 * r.ambiguous / r.traced : 0.0,
                                      r.recall, r.precision);
+            // Only where there are any: scripts parse the line above.
+            if (r.unfinished > 0)
+                std::cout << fmt::format("{}: {} unfinished (a loop cap cut the walk and no resume pass finished it)\n",
+                                         dir, r.unfinished);
         }
         return r.passed() ? 0 : 2;
     } catch (const InputError& e) {

@@ -85,7 +85,8 @@ int main(int argc, char** argv) {
     std::optional<uint32_t> budget;
     int uniform_res = 32, max_texture_size = 0, repeat = 1;
     RenderSettings rs;
-    bool json = false, no_clip = false, no_skip_empty = false, no_jump = false, no_skip_facing = false, no_specialize = false, no_prepass = false;
+    bool json = false, no_clip = false, no_skip_empty = false, no_jump = false, no_skip_facing = false, no_specialize = false, no_prepass = false,
+         no_resume = false;
     app.add_option("INPUT", input, ".gsg, mesh (.obj .off .ply .stl) or scene (.json)")->required();
     app.add_option("-o,--output", output, "Output PNG")->required();
     app.add_option("--size", size, "WxH")->capture_default_str();
@@ -107,6 +108,8 @@ int main(int argc, char** argv) {
     app.add_flag("--no-clip", no_clip, "Ablation: do not stop rays at the grid box");
     app.add_flag("--no-skip-empty", no_skip_empty, "Ablation: fetch reference ranges of empty cells");
     app.add_flag("--no-jump", no_jump, "Ablation: step through empty space cell by cell");
+    app.add_flag("--no-resume", no_resume,
+                 "Ablation: ignore the driver's loop cap (no resume passes: walks it cuts come back as holes)");
     app.add_flag("--no-skip-facing-away", no_skip_facing, "Ablation: trace pixels facing away from the light");
     app.add_flag("--no-specialize", no_specialize, "Ablation: always use the general two-level shader");
     app.add_flag("--no-prepass", no_prepass,
@@ -145,6 +148,7 @@ int main(int argc, char** argv) {
         rs.clip_to_grid = !no_clip;
         rs.skip_empty_cells = !no_skip_empty;
         rs.jump_empty_space = !no_jump;
+        rs.resume_cut_walks = !no_resume;
         rs.skip_facing_away = !no_skip_facing;
         rs.specialize_variant = !no_specialize;
         if (no_prepass) rs.prepass = Prepass::never;
@@ -215,12 +219,17 @@ int main(int argc, char** argv) {
         // recorded (the timed frames skip that store).
         if (!dump.empty()) (void)renderer.render(true);
         const FrameImages frame = renderer.read_back(!dump.empty());
-        std::size_t lit = 0, shadowed = 0, facing = 0;
+        std::size_t lit = 0, shadowed = 0, facing = 0, unfinished = 0;
         for (uint8_t s : frame.shadow) {
             lit += s == 0;
             shadowed += s == 1;
             facing += s == 2;
+            unfinished += s == 3;
         }
+        if (unfinished > 0)
+            std::cerr << fmt::format("warning: {}: {} pixels unfinished: the driver's loop cap cut their walks and {} "
+                                     "resume passes did not finish them (their shadow is unknown)\n",
+                                     input, unfinished, renderer.last_resume_passes());
         try {
             write_png(output, frame.rgba, frame.width, frame.height, 4);
         } catch (const std::runtime_error& e) {
@@ -237,6 +246,9 @@ int main(int argc, char** argv) {
             j["shadowed_pixels"] = shadowed;
             j["lit_pixels"] = lit;
             j["facing_away_pixels"] = facing;
+            j["unfinished_pixels"] = unfinished;
+            j["resume_passes"] = renderer.last_resume_passes();
+            j["max_resume_passes"] = renderer.max_resume_passes();
             j["texture_pages"] = renderer.texture_pages();
             j["texture_bytes"] = renderer.texture_bytes();
             j["backend"] = backend;

@@ -60,6 +60,10 @@ CheckReport check_dump(const FrameDump& d, const CheckOptions& opt) {
         if (t < 0) return;
         PixelClass& out = r.classes[i];
         const uint8_t ours = f.shadow[i];
+        if (ours == 3) {  // no answer at all, whatever the reference says
+            out = PixelClass::unfinished;
+            return;
+        }
         const glm::dvec3 p(f.position[3 * i], f.position[3 * i + 1], f.position[3 * i + 2]);
         const Triangle& tri = d.scene.triangles[static_cast<std::size_t>(t)];
         glm::dvec3 n = glm::normalize(glm::cross(glm::dvec3(tri[1]) - glm::dvec3(tri[0]),
@@ -105,8 +109,12 @@ CheckReport check_dump(const FrameDump& d, const CheckOptions& opt) {
         const PixelClass c = r.classes[i];
         if (c == PixelClass::none) continue;
         ++r.geometry_pixels;
-        r.traced += f.shadow[i] <= 1;
+        r.traced += f.shadow[i] <= 1 || f.shadow[i] == 3;
         r.facing_away += f.shadow[i] == 2;
+        if (c == PixelClass::unfinished) {
+            ++r.unfinished;
+            continue;
+        }
         if (c == PixelClass::ambiguous) {
             ++r.ambiguous;
             continue;
@@ -144,6 +152,7 @@ nlohmann::json check_report_json(const CheckReport& r, const CheckOptions& o) {
             {"acne_clusters", r.acne_clusters},
             {"largest_acne_cluster", r.largest_acne_cluster},
             {"facing_rule_wrong", r.facing_wrong},
+            {"unfinished", r.unfinished},
             {"ambiguous", r.ambiguous},
             {"ambiguous_fraction_of_traced", r.traced ? static_cast<double>(r.ambiguous) / r.traced : 0.0},
             {"band", {{"relative", o.relative}, {"scale_fraction", o.scale_fraction},

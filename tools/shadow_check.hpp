@@ -27,17 +27,18 @@ enum class PixelClass : uint8_t {
     acne,            ///< shadowed by us, lit by the reference
     facing_wrong,    ///< our facing-away rule disagrees with the exact sides of the plane
     ambiguous,       ///< the exact answer changes within the ambiguity band
+    unfinished,      ///< a driver's loop cap cut the walk and no resume pass finished it (code 3)
 };
 
 struct CheckReport {
     std::size_t pixels = 0, geometry_pixels = 0, traced = 0, facing_away = 0;
     std::size_t reference_shadowed = 0;  ///< decided pixels the reference darkens (blocked or facing away)
-    std::size_t ambiguous = 0, holes = 0, acne = 0, facing_wrong = 0;
+    std::size_t ambiguous = 0, holes = 0, acne = 0, facing_wrong = 0, unfinished = 0;
     std::size_t hole_clusters = 0, largest_hole_cluster = 0, acne_clusters = 0, largest_acne_cluster = 0;
     double recall = 1.0, precision = 1.0;  ///< of our dark pixels against the reference's, decided pixels
     double seconds = 0.0;
     std::vector<PixelClass> classes;  ///< H*W, row 0 = top
-    [[nodiscard]] bool passed() const { return holes == 0 && acne == 0 && facing_wrong == 0; }
+    [[nodiscard]] bool passed() const { return holes == 0 && acne == 0 && facing_wrong == 0 && unfinished == 0; }
 };
 
 struct CheckOptions {

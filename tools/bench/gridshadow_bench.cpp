@@ -49,6 +49,8 @@ struct RunRow {
     int64_t gpu_bytes = 0;
     std::size_t traced = 0, holes = 0, acne = 0, facing_wrong = 0, ambiguous = 0;
     double mismatched_pct = 0;
+    std::size_t unfinished = 0;  ///< pixels no resume pass finished (loop_cap.hpp)
+    int resume_passes = 0;       ///< resume passes of the checked frame
 };
 
 /// A swept grid, to be built again for the head-to-head: its row, method and parameters.
@@ -109,7 +111,8 @@ RunRow measure(const BenchScene& s, const GridScene& gs, RenderSettings rs, cons
     FrameDump dump;
     (void)r.render(true);  // the timed frames once more, with their visible points recorded
     dump.frame = r.read_back(true);
-    for (uint8_t v : dump.frame.shadow) row.traced += v <= 1;
+    for (uint8_t v : dump.frame.shadow) row.traced += v <= 1 || v == 3;
+    row.resume_passes = r.last_resume_passes();
     row.rays_per_s = row.traced / (row.frame_ms * 1e-3);
     if (c.check) {
         dump.scene = s.geometry;
@@ -120,7 +123,9 @@ RunRow measure(const BenchScene& s, const GridScene& gs, RenderSettings rs, cons
         row.acne = cr.acne;
         row.facing_wrong = cr.facing_wrong;
         row.ambiguous = cr.ambiguous;
-        row.mismatched_pct = 100.0 * static_cast<double>(cr.holes + cr.acne + cr.facing_wrong) / std::max<std::size_t>(1, cr.traced);
+        row.unfinished = cr.unfinished;
+        row.mismatched_pct = 100.0 * static_cast<double>(cr.holes + cr.acne + cr.facing_wrong + cr.unfinished) /
+                             std::max<std::size_t>(1, cr.traced);
     }
     if (keep) *keep = std::move(dump.frame);
     return row;
@@ -177,18 +182,20 @@ std::vector<ShadowRay> frame_rays(const FrameImages& f, const SceneGeometry& sce
 
 void write_csv(const std::string& path, const std::vector<RunRow>& rows) {
     std::ofstream out(path);
-    out << "scene,method,param,triangles,build_s,gpu_bytes,frame_ms,rays_per_s,traced,holes,acne,facing_wrong,ambiguous,mismatched_pct\n";
+    out << "scene,method,param,triangles,build_s,gpu_bytes,frame_ms,rays_per_s,traced,holes,acne,facing_wrong,ambiguous,"
+           "mismatched_pct,unfinished,resume_passes\n";
     for (const RunRow& r : rows)
-        out << fmt::format("{},{},{},{},{:.6f},{},{:.3f},{:.0f},{},{},{},{},{},{:.5f}\n", r.scene, r.method, r.param, r.triangles,
-                           r.build_s, r.gpu_bytes, r.frame_ms, r.rays_per_s, r.traced, r.holes, r.acne, r.facing_wrong,
-                           r.ambiguous, r.mismatched_pct);
+        out << fmt::format("{},{},{},{},{:.6f},{},{:.3f},{:.0f},{},{},{},{},{},{:.5f},{},{}\n", r.scene, r.method, r.param,
+                           r.triangles, r.build_s, r.gpu_bytes, r.frame_ms, r.rays_per_s, r.traced, r.holes, r.acne,
+                           r.facing_wrong, r.ambiguous, r.mismatched_pct, r.unfinished, r.resume_passes);
 }
 
 nlohmann::json row_json(const RunRow& r) {
     return {{"scene", r.scene}, {"method", r.method}, {"param", r.param}, {"triangles", r.triangles},
             {"build_s", r.build_s}, {"gpu_bytes", r.gpu_bytes}, {"frame_ms", r.frame_ms}, {"rays_per_s", r.rays_per_s},
             {"traced", r.traced}, {"holes", r.holes}, {"acne", r.acne}, {"facing_wrong", r.facing_wrong},
-            {"ambiguous", r.ambiguous}, {"mismatched_pct", r.mismatched_pct}};
+            {"ambiguous", r.ambiguous}, {"mismatched_pct", r.mismatched_pct}, {"unfinished", r.unfinished},
+            {"resume_passes", r.resume_passes}};
 }
 
 }  // namespace
@@ -311,17 +318,20 @@ int main(int argc, char** argv) {
             // The last two rows put the rule of empty_reach_where_it_pays to the test: jumps off
             // where the grid has them, on where it has not.
             std::optional<GridScene> forced_jumps;
-            for (int k = 0; k < 8 && wanted("ablation"); ++k) {
+            // The last row costs the resume passes where the grid may meet the driver's loop cap
+            // (loop_cap.hpp): without them the frame is not exact there, only maybe faster.
+            for (int k = 0; k < 9 && wanted("ablation"); ++k) {
                 RenderSettings rs = settings_for(s, Method::twolevel, c);
                 const char* what[] = {"all skips on", "no clip", "no empty-cell skip", "no facing-away skip",
                                       "no specialized variant", "no pre-pass", "no empty-space jumps",
-                                      "empty-space jumps forced"};
+                                      "empty-space jumps forced", "no resume passes (loop cap ignored)"};
                 if (k == 1) rs.clip_to_grid = false;
                 if (k == 2) rs.skip_empty_cells = false;
                 if (k == 3) rs.skip_facing_away = false;
                 if (k == 4) rs.specialize_variant = false;
                 if (k == 5) rs.prepass = Prepass::never;
                 if (k == 6) rs.jump_empty_space = false;
+                if (k == 8) rs.resume_cut_walks = false;
                 if (k == 7) {
                     forced_jumps.emplace(gs32);
                     forced_jumps->grid.empty_reach = compute_empty_reach(forced_jumps->grid);

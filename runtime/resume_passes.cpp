@@ -1,0 +1,121 @@
+#include "resume_passes.hpp"
+
+#include <glad/gl.h>
+
+#include <algorithm>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "framebuffer.hpp"
+#include "gl_check.hpp"
+#include "loop_cap.hpp"
+
+namespace gridshadow {
+
+std::string resumable_defines(int emulate_loop_cap) {
+    std::string d = fmt::format("#undef GS_RESUMABLE\n#define GS_RESUMABLE 1\n#define GS_CUT_COUNTER_BINDING {}\n"
+                                "#extension GL_ARB_shader_atomic_counters : require\n",
+                                kCutCounterBinding);
+    if (emulate_loop_cap > 0) d += fmt::format("#define GS_EMULATE_LOOP_CAP {}\n", emulate_loop_cap);
+    return d;
+}
+
+ResumePasses::ResumePasses(ShaderProgram resume, ShaderProgram mark, std::size_t state, std::optional<std::size_t> cost,
+                           int max_passes)
+    : resume_(std::move(resume)), mark_(std::move(mark)), state_(state), cost_(cost), max_passes_(max_passes) {
+    if (!active()) return;
+    glGenBuffers(1, &counter_);
+    glBindBuffer(GL_ATOMIC_COUNTER_BUFFER, counter_);
+    const GLuint zero = 0;
+    glBufferData(GL_ATOMIC_COUNTER_BUFFER, sizeof zero, &zero, GL_DYNAMIC_READ);
+    glGenQueries(1, &query_);
+    for (const ShaderProgram* p : {&mark_, &resume_}) {
+        p->set("u_resume_in", kResumeTextureUnit);
+        p->set("u_cost_in", kResumeTextureUnit + 1);
+    }
+    gl_check("creating the resume passes");
+}
+
+ResumePasses::ResumePasses(ResumePasses&& o) noexcept
+    : resume_(std::move(o.resume_)), mark_(std::move(o.mark_)), state_(o.state_), cost_(o.cost_),
+      max_passes_(std::exchange(o.max_passes_, 0)), counter_(std::exchange(o.counter_, 0u)),
+      query_(std::exchange(o.query_, 0u)) {}
+
+ResumePasses& ResumePasses::operator=(ResumePasses&& o) noexcept {
+    if (this != &o) {
+        release();
+        resume_ = std::move(o.resume_);
+        mark_ = std::move(o.mark_);
+        state_ = o.state_;
+        cost_ = o.cost_;
+        max_passes_ = std::exchange(o.max_passes_, 0);
+        counter_ = std::exchange(o.counter_, 0u);
+        query_ = std::exchange(o.query_, 0u);
+    }
+    return *this;
+}
+
+ResumePasses::~ResumePasses() { release(); }
+
+void ResumePasses::release() noexcept {
+    if (counter_) glDeleteBuffers(1, &counter_);
+    if (query_) glDeleteQueries(1, &query_);
+    counter_ = query_ = 0;
+}
+
+void ResumePasses::before_trace() const {
+    if (!active()) return;
+    const GLuint zero = 0;
+    glBindBufferBase(GL_ATOMIC_COUNTER_BUFFER, kCutCounterBinding, counter_);
+    glBufferSubData(GL_ATOMIC_COUNTER_BUFFER, 0, sizeof zero, &zero);
+}
+
+int ResumePasses::draw(const Framebuffer& target, bool traced_marked) const {
+    if (!active() || !GLAD_GL_VERSION_4_5) return 0;
+    GLuint cuts = 0;
+    glMemoryBarrier(GL_ATOMIC_COUNTER_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+    glBindBuffer(GL_ATOMIC_COUNTER_BUFFER, counter_);
+    glGetBufferSubData(GL_ATOMIC_COUNTER_BUFFER, 0, sizeof cuts, &cuts);
+    if (cuts == 0) return 0;
+    glActiveTexture(GL_TEXTURE0 + kResumeTextureUnit);
+    glBindTexture(GL_TEXTURE_2D, target.color_texture(state_));
+    if (cost_) {
+        glActiveTexture(GL_TEXTURE0 + kResumeTextureUnit + 1);
+        glBindTexture(GL_TEXTURE_2D, target.color_texture(*cost_));
+    }
+    glActiveTexture(GL_TEXTURE0);
+    if (!traced_marked) target.clear_stencil(1);
+    glEnable(GL_STENCIL_TEST);
+    glStencilMask(0xFF);
+    int drawn = 0;
+    // Round r: the pixels still in play have stencil r; the mark pass raises the cut ones to
+    // r + 1 and counts them (reading the count waits for the pass: on llvmpipe, the one driver
+    // with a cap, every pass is waited for anyway), the resume pass runs on stencil r + 1.
+    for (int r = 1; drawn < std::min(max_passes_, kMaxResumePasses); ++r) {
+        glTextureBarrier();
+        glStencilFunc(GL_EQUAL, r, 0xFF);
+        glStencilOp(GL_KEEP, GL_KEEP, GL_INCR);
+        glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+        mark_.use();
+        glBeginQuery(GL_ANY_SAMPLES_PASSED, query_);
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        glEndQuery(GL_ANY_SAMPLES_PASSED);
+        glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+        GLuint cut = 0;
+        glGetQueryObjectuiv(query_, GL_QUERY_RESULT, &cut);
+        if (cut == 0) break;
+        glStencilFunc(GL_EQUAL, r + 1, 0xFF);
+        glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+        resume_.use();
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        ++drawn;
+    }
+    glStencilFunc(GL_EQUAL, 1, 0xFF);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+    if (!traced_marked) glDisable(GL_STENCIL_TEST);
+    gl_check("drawing resume passes");
+    return drawn;
+}
+
+}  // namespace gridshadow
