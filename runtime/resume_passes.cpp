@@ -15,43 +15,49 @@ namespace gridshadow {
 
 std::string resumable_defines(int emulate_loop_cap) {
     std::string d = fmt::format("#undef GS_RESUMABLE\n#define GS_RESUMABLE 1\n#define GS_CUT_COUNTER_BINDING {}\n"
-                                "#extension GL_ARB_shader_atomic_counters : require\n",
-                                kCutCounterBinding);
+                                "#define GS_CODE_UNFINISHED {}u\n#extension GL_ARB_shader_atomic_counters : require\n"
+                                "#extension GL_ARB_shader_image_load_store : require\n",
+                                kCutCounterBinding, kCodeUnfinished);
     if (emulate_loop_cap > 0) d += fmt::format("#define GS_EMULATE_LOOP_CAP {}\n", emulate_loop_cap);
     return d;
 }
 
-ResumePasses::ResumePasses(ShaderProgram resume, ShaderProgram mark, std::size_t state, std::optional<std::size_t> cost,
+void set_resume_uniforms(const ShaderProgram& program) { program.set("u_resume_state", kResumeImageUnit); }
+
+ResumePasses::ResumePasses(ShaderProgram resume, ShaderProgram mark, std::size_t code, std::optional<std::size_t> cost,
                            int max_passes)
-    : resume_(std::move(resume)), mark_(std::move(mark)), state_(state), cost_(cost), max_passes_(max_passes) {
+    : resume_(std::move(resume)), mark_(std::move(mark)), code_(code), cost_(cost), max_passes_(max_passes) {
     if (!active()) return;
     glGenBuffers(1, &counter_);
     glBindBuffer(GL_ATOMIC_COUNTER_BUFFER, counter_);
     const GLuint zero = 0;
     glBufferData(GL_ATOMIC_COUNTER_BUFFER, sizeof zero, &zero, GL_DYNAMIC_READ);
     glGenQueries(1, &query_);
-    for (const ShaderProgram* p : {&mark_, &resume_}) {
-        p->set("u_resume_in", kResumeTextureUnit);
-        p->set("u_cost_in", kResumeTextureUnit + 1);
-    }
+    mark_.set("u_code_in", kResumeTextureUnit);
+    resume_.set("u_cost_in", kResumeTextureUnit + 1);
+    set_resume_uniforms(resume_);
     gl_check("creating the resume passes");
 }
 
 ResumePasses::ResumePasses(ResumePasses&& o) noexcept
-    : resume_(std::move(o.resume_)), mark_(std::move(o.mark_)), state_(o.state_), cost_(o.cost_),
+    : resume_(std::move(o.resume_)), mark_(std::move(o.mark_)), code_(o.code_), cost_(o.cost_),
       max_passes_(std::exchange(o.max_passes_, 0)), counter_(std::exchange(o.counter_, 0u)),
-      query_(std::exchange(o.query_, 0u)) {}
+      query_(std::exchange(o.query_, 0u)), state_(std::exchange(o.state_, 0u)), state_width_(o.state_width_),
+      state_height_(o.state_height_) {}
 
 ResumePasses& ResumePasses::operator=(ResumePasses&& o) noexcept {
     if (this != &o) {
         release();
         resume_ = std::move(o.resume_);
         mark_ = std::move(o.mark_);
-        state_ = o.state_;
+        code_ = o.code_;
         cost_ = o.cost_;
         max_passes_ = std::exchange(o.max_passes_, 0);
         counter_ = std::exchange(o.counter_, 0u);
         query_ = std::exchange(o.query_, 0u);
+        state_ = std::exchange(o.state_, 0u);
+        state_width_ = o.state_width_;
+        state_height_ = o.state_height_;
     }
     return *this;
 }
@@ -61,11 +67,26 @@ ResumePasses::~ResumePasses() { release(); }
 void ResumePasses::release() noexcept {
     if (counter_) glDeleteBuffers(1, &counter_);
     if (query_) glDeleteQueries(1, &query_);
-    counter_ = query_ = 0;
+    if (state_) glDeleteTextures(1, &state_);
+    counter_ = query_ = state_ = 0;
 }
 
-void ResumePasses::before_trace() const {
+void ResumePasses::before_trace(const Framebuffer& target) {
     if (!active()) return;
+    if (state_ == 0 || state_width_ != target.width() || state_height_ != target.height()) {
+        if (state_) glDeleteTextures(1, &state_);
+        glGenTextures(1, &state_);
+        // On a unit of its own: the caller's units (the G-buffer's on 0) stay as they are.
+        glActiveTexture(GL_TEXTURE0 + kResumeTextureUnit);
+        glBindTexture(GL_TEXTURE_2D, state_);
+        glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32UI, target.width(), target.height());
+        glBindTexture(GL_TEXTURE_2D, 0);
+        glActiveTexture(GL_TEXTURE0);
+        state_width_ = target.width();
+        state_height_ = target.height();
+    }
+    // Never cleared: a texel is read only where the same frame's pass stored it (answer code 3).
+    glBindImageTexture(kResumeImageUnit, state_, 0, GL_FALSE, 0, GL_READ_WRITE, GL_RGBA32UI);
     const GLuint zero = 0;
     glBindBufferBase(GL_ATOMIC_COUNTER_BUFFER, kCutCounterBinding, counter_);
     glBufferSubData(GL_ATOMIC_COUNTER_BUFFER, 0, sizeof zero, &zero);
@@ -74,12 +95,12 @@ void ResumePasses::before_trace() const {
 int ResumePasses::draw(const Framebuffer& target, bool traced_marked) const {
     if (!active() || !GLAD_GL_VERSION_4_5) return 0;
     GLuint cuts = 0;
-    glMemoryBarrier(GL_ATOMIC_COUNTER_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+    glMemoryBarrier(GL_ATOMIC_COUNTER_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
     glBindBuffer(GL_ATOMIC_COUNTER_BUFFER, counter_);
     glGetBufferSubData(GL_ATOMIC_COUNTER_BUFFER, 0, sizeof cuts, &cuts);
     if (cuts == 0) return 0;
     glActiveTexture(GL_TEXTURE0 + kResumeTextureUnit);
-    glBindTexture(GL_TEXTURE_2D, target.color_texture(state_));
+    glBindTexture(GL_TEXTURE_2D, target.color_texture(code_));
     if (cost_) {
         glActiveTexture(GL_TEXTURE0 + kResumeTextureUnit + 1);
         glBindTexture(GL_TEXTURE_2D, target.color_texture(*cost_));
@@ -109,6 +130,7 @@ int ResumePasses::draw(const Framebuffer& target, bool traced_marked) const {
         glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
         resume_.use();
         glDrawArrays(GL_TRIANGLES, 0, 3);
+        glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
         ++drawn;
     }
     glStencilFunc(GL_EQUAL, 1, 0xFF);

@@ -1,9 +1,10 @@
 #pragma once
 // The resume passes (loop_cap.hpp): where a driver's loop cap cut a walk, a full-screen pass of
-// the tracing shader built with GS_RESUME_PASS continues it from the state the cut pass left in
-// its resume attachment, as a fresh invocation with a fresh count. Only cut pixels run it: the
-// tracing pass counts its cuts in an atomic counter, and only where there are any does a cheap
-// mark pass (resume_mark.frag) raise the cut pixels' stencil before each resume pass. llvmpipe
+// the tracing shader built with GS_RESUME_PASS continues it from the state the cut pass stored
+// for the pixel (an RGBA32UI image written only where a walk was cut), as a fresh invocation
+// with a fresh count. Only cut pixels run it: the tracing pass counts its cuts in an atomic
+// counter, and only where there are any does a cheap mark pass (resume_mark.frag: answer code 3)
+// raise the cut pixels' stencil before each resume pass. llvmpipe
 // skips a group of 8 pixels whose early stencil test fails, but runs the whole shader for a
 // group that discards at its first line (measured on the teapot: a resume pass discarding every
 // pixel cost as much as the tracing pass, 47-50 -> 90-99 ms; a mark pass every frame 5 ms).
@@ -18,23 +19,29 @@ namespace gridshadow {
 
 class Framebuffer;
 
-/// Texture unit of the resume attachment (u_resume_in); the cost attachment (u_cost_in) takes
-/// the next. Above the G-buffer's, the shadow map's and the scene's units.
+/// Texture units of the answer-code attachment (u_code_in) and the cost attachment (u_cost_in):
+/// above the G-buffer's, the shadow map's and the scene's units.
 inline constexpr int kResumeTextureUnit = 10;
-/// Binding of the atomic counter buffer the tracing pass counts its cut walks in.
+/// Image unit of the resume state (u_resume_state); binding of the cut counter's buffer.
+inline constexpr int kResumeImageUnit = 0;
 inline constexpr int kCutCounterBinding = 0;
+/// The answer code of a pixel or segment whose walk was cut and not (yet) finished.
+inline constexpr unsigned kCodeUnfinished = 3;
 
 /// The #define (and #extension) lines that make a tracing shader resumable; with
 /// `emulate_loop_cap` > 0 the walk also stops itself after that many iterations per pixel.
 [[nodiscard]] std::string resumable_defines(int emulate_loop_cap);
+/// For every program of a frame that traces: binds u_resume_state to its image unit.
+void set_resume_uniforms(const ShaderProgram& program);
 
 class ResumePasses {
 public:
     ResumePasses() = default;
-    /// `resume`: the tracing program with GS_RESUME_PASS; `mark`: resume_mark.frag; they read
-    /// attachment `state` and, with counters, `cost` at the pixel they write (GL 4.5 section
-    /// 9.3.1, after a texture barrier). `max_passes` 0: inactive.
-    ResumePasses(ShaderProgram resume, ShaderProgram mark, std::size_t state, std::optional<std::size_t> cost,
+    /// `resume`: the tracing program with GS_RESUME_PASS; `mark`: resume_mark.frag, reading
+    /// attachment `code` (the answers, R8UI); with counters the resume pass reads attachment
+    /// `cost` at the pixel it writes (GL 4.5 section 9.3.1, after a texture barrier).
+    /// `max_passes` 0: inactive.
+    ResumePasses(ShaderProgram resume, ShaderProgram mark, std::size_t code, std::optional<std::size_t> cost,
                  int max_passes);
     ResumePasses(ResumePasses&&) noexcept;
     ResumePasses& operator=(ResumePasses&&) noexcept;
@@ -44,8 +51,9 @@ public:
     [[nodiscard]] int max_passes() const { return max_passes_; }
     /// The resume program, for the tracing pass's uniforms.
     [[nodiscard]] const ShaderProgram& program() const { return resume_; }
-    /// Before the tracing pass: zeroes and binds the cut counter.
-    void before_trace() const;
+    /// Before the tracing pass into `target`: zeroes and binds the cut counter, binds the
+    /// resume state (made at the target's size).
+    void before_trace(const Framebuffer& target);
     /// After the tracing pass into `target` (bound, with a stencil buffer; `traced_marked`: its
     /// traced pixels have stencil 1 and the others 0, as the pre-pass leaves them; else every
     /// pixel was traced): nothing if no walk was cut, else rounds of a mark pass and a resume
@@ -58,11 +66,13 @@ private:
     void release() noexcept;
 
     ShaderProgram resume_, mark_;
-    std::size_t state_ = 0;
+    std::size_t code_ = 0;
     std::optional<std::size_t> cost_;
     int max_passes_ = 0;
     unsigned counter_ = 0;  // GL buffer of one atomic counter
     unsigned query_ = 0;
+    unsigned state_ = 0;    // RGBA32UI texture, state_width_ x state_height_
+    int state_width_ = 0, state_height_ = 0;
 };
 
 }  // namespace gridshadow

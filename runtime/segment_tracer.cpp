@@ -49,7 +49,6 @@ struct SegmentTracer::Impl {
     bool counters = false;
     bool prepass = false;
     int max_resume = 0, last_resume = 0;
-    std::size_t out_resume = 0;
     std::vector<glm::uvec2> last_counters;
     // Kept from one trace() to the next of the same size: a new target's first writes would
     // page-fault its memory in inside the timed passes.
@@ -60,10 +59,9 @@ struct SegmentTracer::Impl {
         : packed(pack_scene(gs, limits)), textures(packed), coarse(gs.grid.coarse), counters(with_counters) {
         prepass = use_prepass(pre, gs, packed.variant.single_cell);
         max_resume = packed.variant.resume_passes;
-        out_resume = counters ? 2 : 1;
         std::string defines = packed.defines +
                               "#define GS_CLIP 1\n#define GS_SKIP_EMPTY 1\n#define GS_METHOD_SHADOWMAP 0\n" +
-                              fmt::format("#define GS_SEGMENT_BLOCK {}\n#define GS_OUT_RESUME {}\n", kBlock, out_resume) +
+                              fmt::format("#define GS_SEGMENT_BLOCK {}\n", kBlock) +
                               (counters ? "#define GS_COUNTERS 1\n" : "");
         if (emulate_loop_cap > 0)
             max_resume = std::max(1, resume_passes_needed(walk_loop_bound(gs.grid), emulate_loop_cap, true));
@@ -84,8 +82,8 @@ struct SegmentTracer::Impl {
                                              load(trace_shader_files("segments.frag")), {},
                                              defines + "#define GS_RESUME_PASS 1\n"}),
                 ShaderProgram(ProgramSources{"resume mark", load({"fullscreen.vert"}),
-                                             load({"version.glsl", "resume_mark.frag"}), {}, packed.defines}),
-                out_resume, counters ? std::optional<std::size_t>(1) : std::nullopt, max_resume);
+                                             load({"version.glsl", "resume_mark.frag"}), {}, defines}),
+                0, counters ? std::optional<std::size_t>(1) : std::nullopt, max_resume);
         glGenVertexArrays(1, &vao);
     }
     ~Impl() { glDeleteVertexArrays(1, &vao); }
@@ -149,7 +147,6 @@ std::vector<uint8_t> SegmentTracer::trace(const std::vector<ShadowRay>& rays) {
     if (!m.out || m.out->width() != columns || m.out->height() != rows) {
         std::vector<GLenum> formats{GL_R8UI};
         if (m.counters) formats.push_back(GL_RG32UI);
-        if (m.max_resume > 0) formats.push_back(GL_RGBA32UI);  // out_resume
         m.out.emplace(columns, rows, formats, false, m.prepass || m.max_resume > 0);
     }
     const Framebuffer& out = *m.out;
@@ -164,6 +161,7 @@ std::vector<uint8_t> SegmentTracer::trace(const std::vector<ShadowRay>& rays) {
         p->set("u_grid_cell_size", m.coarse.cell_size);
         p->set("u_grid_res", m.coarse.resolution);
         m.textures.bind(*p, 4);
+        if (m.resume.active()) set_resume_uniforms(*p);
     }
     glBindVertexArray(m.vao);
     // Wall time between two glFinish calls, as Embree's traces are timed: llvmpipe's timer query
@@ -175,7 +173,7 @@ std::vector<uint8_t> SegmentTracer::trace(const std::vector<ShadowRay>& rays) {
     // The pre-pass answers the segments that need no walk; the tracing pass traces the rest.
     if (m.prepass) draw_prepass(out, m.classify);
     m.program.use();
-    m.resume.before_trace();
+    m.resume.before_trace(out);
     glDrawArrays(GL_TRIANGLES, 0, 3);
     m.last_resume = m.resume.draw(out, m.prepass);
     if (m.prepass) end_prepass();

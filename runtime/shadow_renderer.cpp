@@ -27,9 +27,8 @@ namespace {
 
 constexpr int kSceneTextureUnit = 4;  // units 0..3: G-buffer and shadow map
 
-// The shading pass's outputs, one attachment of shade_fbo each, in this order (the optional
-// ones only where the frame has them, so the resume state's index varies); shade.frag's output
-// locations are these (generated GS_OUT_* defines).
+// The shading pass's outputs, one attachment of shade_fbo each, in this order; shade.frag's
+// output locations are these (generated GS_OUT_* defines).
 enum ShadeOutput : std::size_t { kOutColor, kOutShadow, kOutPosition, kOutCost };
 
 glm::mat4 light_clip_from_world(const Light& light, const SceneGeometry& scene) {
@@ -105,7 +104,6 @@ struct ShadowRenderer::Impl {
     ResumePasses resume;
     bool prepass = false;
     int max_resume = 0, last_resume = 0;
-    std::size_t out_resume = 0;  // the resume state's attachment, where max_resume > 0
     GLuint vao = 0, vbo = 0, empty_vao = 0;
     // G-buffer: triangle id (R32I, -1 = none) and depth; shading: colour, shadow code, the
     // visible point (recorded on request), optional cost; shadow map: depth only.
@@ -139,11 +137,9 @@ struct ShadowRenderer::Impl {
                 max_resume = std::max(1, resume_passes_needed(walk_loop_bound(gs.grid), s.emulate_loop_cap, true));
             if (max_resume > 0) defines += resumable_defines(s.emulate_loop_cap);
         }
-        out_resume = s.cost_counters ? kOutCost + 1 : kOutCost;
-        defines += fmt::format("#define GS_OUT_COLOR {}\n#define GS_OUT_SHADOW {}\n#define GS_OUT_POSITION {}\n#define GS_OUT_COST {}\n"
-                               "#define GS_OUT_RESUME {}\n",
+        defines += fmt::format("#define GS_OUT_COLOR {}\n#define GS_OUT_SHADOW {}\n#define GS_OUT_POSITION {}\n#define GS_OUT_COST {}\n",
                                static_cast<int>(kOutColor), static_cast<int>(kOutShadow), static_cast<int>(kOutPosition),
-                               static_cast<int>(kOutCost), out_resume);
+                               static_cast<int>(kOutCost));
         if (max_resume == 0) defines += "#undef GS_RESUMABLE\n#define GS_RESUMABLE 0\n";
         auto load = [&](std::vector<std::string> names) {
             return load_shader_sources(shaders::embedded_file, names, s.shader_dir);
@@ -161,8 +157,8 @@ struct ShadowRenderer::Impl {
                 ShaderProgram(ProgramSources{"shade (resume pass)", load({"fullscreen.vert"}),
                                              load(trace_shader_files("shade.frag")), {}, defines + "#define GS_RESUME_PASS 1\n"}),
                 ShaderProgram(ProgramSources{"resume mark", load({"fullscreen.vert"}),
-                                             load({"version.glsl", "resume_mark.frag"}), {}, packed.defines}),
-                out_resume, s.cost_counters ? std::optional<std::size_t>(kOutCost) : std::nullopt, max_resume);
+                                             load({"version.glsl", "resume_mark.frag"}), {}, defines}),
+                kOutShadow, s.cost_counters ? std::optional<std::size_t>(kOutCost) : std::nullopt, max_resume);
         if (shadowmap)
             depth_only = ShaderProgram(ProgramSources{"shadowmap", load({"shadowmap.vert"}), load({"shadowmap.frag"}), {}, ""});
 
@@ -195,7 +191,6 @@ struct ShadowRenderer::Impl {
         shade_formats[kOutShadow] = GL_R8UI;
         shade_formats[kOutPosition] = GL_RGBA32F;
         if (s.cost_counters) shade_formats.push_back(GL_RG32UI);  // kOutCost
-        if (max_resume > 0) shade_formats.push_back(GL_RGBA32UI);  // out_resume
         shade_fbo.emplace(s.width, s.height, shade_formats, false, prepass || max_resume > 0);
         if (shadowmap) {
             map_fbo.emplace(s.shadowmap_size, s.shadowmap_size, std::vector<GLenum>{}, true);
@@ -266,6 +261,7 @@ struct ShadowRenderer::Impl {
                 p->set("u_shadow_bias", s.shadowmap_bias);
             }
             textures->bind(*p, kSceneTextureUnit);
+            if (resume.active()) set_resume_uniforms(*p);
             if (s.extra_bindings) s.extra_bindings(*p, packed);
             p->set("u_grid_origin", packed_grid.origin);
             p->set("u_grid_cell_size", packed_grid.cell_size);
@@ -281,7 +277,7 @@ struct ShadowRenderer::Impl {
         // The pre-pass answers the pixels that need no walk; the tracing pass shades the rest.
         if (prepass) draw_prepass(*shade_fbo, classify);
         shade.use();
-        resume.before_trace();
+        resume.before_trace(*shade_fbo);
         glDrawArrays(GL_TRIANGLES, 0, 3);
         last_resume = resume.draw(*shade_fbo, prepass);
         if (prepass) end_prepass();

@@ -10,9 +10,7 @@ layout(location = 0) out uint o_blocked;
 #ifdef GS_COUNTERS
 layout(location = 1) out uvec2 o_cost;  // cells visited, triangles tested
 #endif
-#if GS_RESUMABLE
-layout(location = GS_OUT_RESUME) out uvec4 o_resume;  // as shade.frag's
-#endif
+
 // The segment whose answer pixel px holds: the inverse of segment_pixel() in segment_tracer.cpp.
 int segment_index(ivec2 px) {
     int block = (px.y / GS_SEGMENT_BLOCK) * (u_columns / GS_SEGMENT_BLOCK) + px.x / GS_SEGMENT_BLOCK;
@@ -21,11 +19,8 @@ int segment_index(ivec2 px) {
 
 void main() {
     int i = segment_index(ivec2(gl_FragCoord.xy));
-#if GS_RESUMABLE
-    o_resume = uvec4(kFresh);
 #ifdef GS_RESUME_PASS
-    if (!resume_here(ivec2(gl_FragCoord.xy))) discard;
-#endif
+    resume_at(ivec2(gl_FragCoord.xy));
 #endif
     o_blocked = 255u;
     if (i < u_count) {
@@ -39,10 +34,8 @@ void main() {
 #else
         o_blocked = trace_shadow_ray(a.xyz, b.xyz, b.w, floatBitsToInt(a.w)) ? 1u : 0u;
 #if GS_RESUMABLE
-        if (g_cut) {
-            o_blocked = 3u;
-            o_resume = g_cut_state;
-        }
+        store_cut(ivec2(gl_FragCoord.xy));
+        if (g_cut) o_blocked = 3u;
 #endif
 #endif
     }

@@ -29,10 +29,6 @@ layout(location = GS_OUT_POSITION) out vec4 o_position;
 #ifdef GS_COUNTERS
 layout(location = GS_OUT_COST) out uvec2 o_cost;
 #endif
-#if GS_RESUMABLE
-// Where the walk was cut (g_cut_state), kFresh where it finished: what a resume pass reads.
-layout(location = GS_OUT_RESUME) out uvec4 o_resume;
-#endif
 
 const vec3 kBackground = vec3(0.16, 0.18, 0.22);
 const float kAmbient = 0.18;
@@ -43,11 +39,8 @@ vec3 albedo(int id) {
 
 void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
-#if GS_RESUMABLE
-    o_resume = uvec4(kFresh);
 #ifdef GS_RESUME_PASS
-    if (!resume_here(px)) discard;
-#endif
+    resume_at(px);
 #endif
     int id = texelFetch(u_gbuffer_triangle, px, 0).x;
     if (id < 0) {
@@ -94,10 +87,8 @@ void main() {
 #endif
         shadow = cos_theta <= 0.0 ? 2u : (blocked ? 1u : 0u);
 #if GS_RESUMABLE
-        if (g_cut) {
-            shadow = 3u;
-            o_resume = g_cut_state;
-        }
+        store_cut(px);
+        if (g_cut) shadow = 3u;
 #endif
 #endif
     }

@@ -24,15 +24,24 @@ int g_tris_tested = 0;
 // llvmpipe ends every loop of a shader invocation (8 pixels) once all its loops together have
 // iterated 65,535 times, silently (DESIGN §8). With GS_RESUMABLE the walk checks, after each
 // loop, whether it ended while its own rule would go on: then it records where it was
-// (cut_walk) and answers nothing, and a resume pass (GS_RESUME_PASS, a fresh invocation with a
-// fresh count) continues from g_resume. The record is (coarse cell, fine cell + 1 or 0, first
-// reference not tested or kFresh, the t where the ray entered the coarse cell, as bits); x =
-// kFresh means "start afresh" in g_resume and "finished" in g_cut_state.
+// (cut_walk) and answers nothing, the caller stores that (store_cut) and writes shadow code 3,
+// and a resume pass (GS_RESUME_PASS, a fresh invocation with a fresh count) continues from
+// g_resume. The record is (coarse cell, fine cell + 1 or 0, first reference not tested or -1,
+// the t where the ray entered the coarse cell, as bits); x = kFresh in g_resume: start afresh.
 #if GS_RESUMABLE
 const uint kFresh = GS_RESUME_FRESH;
 uvec4 g_resume = uvec4(kFresh);
 bool g_cut = false;
 uvec4 g_cut_state = uvec4(kFresh);
+// One texel per pixel, written only where a walk was cut: no output every pixel pays for.
+layout(rgba32ui) uniform uimage2D u_resume_state;
+#ifndef GS_CLASSIFY_PASS
+// A shader with side effects (the image, the counter) gets its stencil test after it unless it
+// asks: llvmpipe would then shade every pixel the pre-pass answered (measured: 1M teapot frame
+// 217-292 -> 438-456 ms). The tracing and resume passes keep the stencil, so the test may come
+// first; the pre-pass writes stencil where it keeps a fragment and must not ask.
+layout(early_fragment_tests) in;
+#endif
 #ifndef GS_RESUME_PASS
 // Cut walks of the tracing pass: where there are none, no resume work at all (resume_passes.hpp).
 layout(binding = GS_CUT_COUNTER_BINDING, offset = 0) uniform atomic_uint u_cuts;
@@ -44,25 +53,27 @@ void cut_walk(int coarse_cell, int fine_cell, int ref, float t) {
     atomicCounterIncrement(u_cuts);
 #endif
 }
+void store_cut(ivec2 px) {
+    if (g_cut) imageStore(u_resume_state, px, g_cut_state);
+}
 // The rest of a list from reference `ref` on (the list itself where ref < 0).
 uvec2 list_from(uvec2 list, int ref) { return ref < 0 ? list : uvec2(uint(ref), list.x + list.y - uint(ref)); }
 ivec3 cell_of_index(int i, ivec3 res) { return ivec3(i % res.x, (i / res.x) % res.y, i / (res.x * res.y)); }
 #ifdef GS_RESUME_PASS
-// The pass's own resume (and cost) attachments, read only at the pixel that writes them: defined
-// after a texture barrier (GL 4.5 section 9.3.1, one read and one write per texel).
-uniform usampler2D u_resume_in;
 #ifdef GS_COUNTERS
+// The pass's own cost attachment, read only at the pixel that writes it: defined after a
+// texture barrier (GL 4.5 section 9.3.1, one read and one write per texel).
 uniform usampler2D u_cost_in;
 #endif
-// Whether the pixel's walk was cut (else the pass leaves it); sets g_resume and the counters.
-bool resume_here(ivec2 px) {
-    g_resume = texelFetch(u_resume_in, px, 0);
+// The resume pass runs only on pixels whose walk was cut (stencil): where it was, and the
+// counters so far.
+void resume_at(ivec2 px) {
+    g_resume = imageLoad(u_resume_state, px);
 #ifdef GS_COUNTERS
     uvec2 so_far = texelFetch(u_cost_in, px, 0).xy;
     g_cells_visited = int(so_far.x);
     g_tris_tested = int(so_far.y);
 #endif
-    return g_resume.x != kFresh;
 }
 #endif
 #endif

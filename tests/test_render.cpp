@@ -285,7 +285,8 @@ TEST_F(Render, CutWalksResumeExactly) {
     ShadowRenderer capped(p.gs, query_texture_limits(), rs);
     (void)capped.render();
     EXPECT_GE(capped.last_resume_passes(), 3);
-    EXPECT_EQ(capped.read_back(false).shadow, ref.shadow);
+    const FrameImages got = capped.read_back(false);
+    EXPECT_EQ(got.shadow, ref.shadow);
 }
 
 // llvmpipe's own cap: one cell of 70,000 triangles that do not block, then one that does. Every

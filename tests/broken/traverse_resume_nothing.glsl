@@ -1,5 +1,6 @@
-// Broken variant (patch of traverse.glsl, see test::shader_dir_with_patch): the resume pass takes
-// every pixel for finished, so the walks the cap cut keep their code 3 (unfinished). What
-// gridshadow-check must count as errors, never as answers (Verification.CutWalksResumedExactly).
-//-     return g_resume.x != kFresh;
-    return false;
+// Broken variant (patch of traverse.glsl, see test::shader_dir_with_patch): the resume pass
+// forgets where the walk was cut and starts it afresh, so it is cut at the same place again and
+// no round finishes it: the pixels keep code 3 (unfinished), which gridshadow-check must count
+// as errors, never as answers (Verification.CutWalksResumedExactly).
+//-     g_resume = imageLoad(u_resume_state, px);
+    g_resume = uvec4(kFresh);
