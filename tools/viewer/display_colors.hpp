@@ -25,15 +25,16 @@ inline constexpr std::array<glm::vec3, 7> kHeatRamp{{
 [[nodiscard]] glm::vec3 heat_color(float t);
 
 /// Shadow-mask colours by shadow code: lit, shadowed, facing away (shadowed by rule, not traced),
-/// and no geometry (255).
-inline constexpr std::array<glm::vec3, 4> kMaskColors{{
+/// unfinished (a loop cap cut the walk and no resume pass finished it), and no geometry (255).
+inline constexpr std::array<glm::vec3, 5> kMaskColors{{
     {0.95f, 0.95f, 0.95f},
     {0.02f, 0.02f, 0.02f},
     {0.35f, 0.20f, 0.55f},
+    {0.10f, 0.90f, 0.20f},
     {0.16f, 0.18f, 0.22f},
 }};
-inline constexpr std::array<const char*, 4> kMaskLabels{
-    {"lit (0)", "shadowed (1)", "facing away (2)", "no geometry (255)"}};
+inline constexpr std::array<const char*, 5> kMaskLabels{
+    {"lit (0)", "shadowed (1)", "facing away (2)", "unfinished (3)", "no geometry (255)"}};
 
 /// Wireframe colours (RGBA): the coarse lattice, coarse cells that own a sub-grid, fine cells.
 inline constexpr glm::vec3 kCoarseLineColor{0.85f, 0.85f, 0.85f};

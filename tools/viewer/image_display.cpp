@@ -33,7 +33,7 @@ uniform int u_cost_channel;
 uniform float u_cost_max;
 uniform int u_cost_log;
 uniform vec3 u_ramp[GS_RAMP_STOPS];
-uniform vec3 u_mask[4];
+uniform vec3 u_mask[5];
 out vec4 o_color;
 
 vec3 ramp(float t) {
@@ -49,7 +49,7 @@ void main() {
     vec3 c = texelFetch(u_color, p, 0).rgb;
     if (u_mode == 1) {
         uint s = texelFetch(u_shadow, p, 0).r;
-        c = u_mask[s == 255u ? 3 : int(min(s, 2u))];
+        c = u_mask[s == 255u ? 4 : int(min(s, 3u))];
     } else if (u_mode == 2) {
         uint s = texelFetch(u_shadow, p, 0).r;
         if (s == 255u) {
