@@ -22,6 +22,8 @@ std::string resumable_defines(int emulate_loop_cap) {
     return d;
 }
 
+bool resume_passes_supported() { return GLAD_GL_VERSION_4_5 != 0; }
+
 void set_resume_uniforms(const ShaderProgram& program) { program.set("u_resume_state", kResumeImageUnit); }
 
 ResumePasses::ResumePasses(ShaderProgram resume, ShaderProgram mark, std::size_t code, std::optional<std::size_t> cost,
@@ -93,7 +95,7 @@ void ResumePasses::before_trace(const Framebuffer& target) {
 }
 
 int ResumePasses::draw(const Framebuffer& target, bool traced_marked) const {
-    if (!active() || !GLAD_GL_VERSION_4_5) return 0;
+    if (!active()) return 0;
     GLuint cuts = 0;
     glMemoryBarrier(GL_ATOMIC_COUNTER_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
     glBindBuffer(GL_ATOMIC_COUNTER_BUFFER, counter_);

@@ -31,6 +31,9 @@ inline constexpr unsigned kCodeUnfinished = 3;
 /// The #define (and #extension) lines that make a tracing shader resumable; with
 /// `emulate_loop_cap` > 0 the walk also stops itself after that many iterations per pixel.
 [[nodiscard]] std::string resumable_defines(int emulate_loop_cap);
+/// Whether the context can run resume passes (GL 4.5: image load/store, atomic counters, texture
+/// barriers). Where it cannot, the shaders are not made resumable at all.
+[[nodiscard]] bool resume_passes_supported();
 /// For every program of a frame that traces: binds u_resume_state to its image unit.
 void set_resume_uniforms(const ShaderProgram& program);
 
@@ -58,8 +61,7 @@ public:
     /// traced pixels have stencil 1 and the others 0, as the pre-pass leaves them; else every
     /// pixel was traced): nothing if no walk was cut, else rounds of a mark pass and a resume
     /// pass until no pixel is cut, at most max_passes. Leaves the stencil test as the pre-pass
-    /// left it (on, passing stencil 1), or off. Returns the resume passes drawn; 0 also where the
-    /// context has no texture barrier (GL < 4.5: cut walks keep their "unfinished" answer).
+    /// left it (on, passing stencil 1), or off. Returns the resume passes drawn.
     int draw(const Framebuffer& target, bool traced_marked) const;
 
 private:

@@ -65,6 +65,7 @@ struct SegmentTracer::Impl {
                               (counters ? "#define GS_COUNTERS 1\n" : "");
         if (emulate_loop_cap > 0)
             max_resume = std::max(1, resume_passes_needed(walk_loop_bound(gs.grid), emulate_loop_cap, true));
+        if (!resume_passes_supported()) max_resume = 0;
         if (max_resume > 0) defines += resumable_defines(emulate_loop_cap);
         auto load = [&](std::vector<std::string> names) {
             return load_shader_sources(shaders::embedded_file, names, dir);

@@ -135,6 +135,7 @@ struct ShadowRenderer::Impl {
             max_resume = s.resume_cut_walks ? packed.variant.resume_passes : 0;
             if (s.emulate_loop_cap > 0)
                 max_resume = std::max(1, resume_passes_needed(walk_loop_bound(gs.grid), s.emulate_loop_cap, true));
+            if (!resume_passes_supported()) max_resume = 0;
             if (max_resume > 0) defines += resumable_defines(s.emulate_loop_cap);
         }
         defines += fmt::format("#define GS_OUT_COLOR {}\n#define GS_OUT_SHADOW {}\n#define GS_OUT_POSITION {}\n#define GS_OUT_COST {}\n",
