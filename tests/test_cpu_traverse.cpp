@@ -202,7 +202,9 @@ TEST(LoopCap, BoundCoversEveryWalk) {
         std::cout << "[ bound    ] " << c.name << ": worst walk " << worst << " cells + tests, bound " << b.per_pixel
                   << " per pixel, " << b.per_group << " per group of " << kShaderGroupPixels << "\n";
         EXPECT_LE(worst, b.per_pixel);
-        if (gs.grid.cells.size() == 1) EXPECT_EQ(b.per_pixel, uint64_t{gs.grid.cells[0].count} + 1u);
+        if (gs.grid.cells.size() == 1) {
+            EXPECT_EQ(b.per_pixel, uint64_t{gs.grid.cells[0].count} + 1u);
+        }
     }
     // Passes: none below the cap; above it enough for the group's whole work at cap / 5 a pass.
     const WalkLoopBound small{100, 800}, large{100000, 800000};
