@@ -37,9 +37,9 @@ uvec4 g_cut_state = uvec4(kFresh);
 layout(rgba32ui) uniform uimage2D u_resume_state;
 #ifndef GS_CLASSIFY_PASS
 // A shader with side effects (the image, the counter) gets its stencil test after it unless it
-// asks: llvmpipe would then shade every pixel the pre-pass answered (measured: 1M teapot frame
-// 217-292 -> 438-456 ms). The tracing and resume passes keep the stencil, so the test may come
-// first; the pre-pass writes stencil where it keeps a fragment and must not ask.
+// asks (GL 4.5 section 14.9), so every pixel the pre-pass answered would be traced again for
+// nothing. The tracing and resume passes keep the stencil, so the test may come first; the
+// pre-pass writes stencil where it keeps a fragment and must not ask.
 layout(early_fragment_tests) in;
 #endif
 #ifndef GS_RESUME_PASS
