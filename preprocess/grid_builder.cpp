@@ -292,7 +292,7 @@ TwoLevelGrid build_grid(const SceneGeometry& scene, const BuildOptions& opt, Bui
     if (opt.uniform_resolution > 0) {
         res = glm::ivec3(opt.uniform_resolution);
     } else if (casters.size() <= opt.budget) {
-        res = glm::ivec3(1);  // the whole scene fits the budget: no grid to walk
+        res = glm::ivec3(1);  // the whole scene fits the budget: one coarse cell (split below unless tiny)
     } else {
         res = density_resolution(extent, n, opt.coarse_density, opt.max_coarse_resolution);
     }
@@ -329,7 +329,8 @@ TwoLevelGrid build_grid(const SceneGeometry& scene, const BuildOptions& opt, Bui
     std::vector<std::size_t> split;  // coarse cells that get a sub-grid
     if (opt.uniform_resolution <= 0)
         for (std::size_t c = 0; c < n_coarse; ++c)
-            if (coarse.count(c) > opt.budget) split.push_back(c);
+            if (coarse.count(c) > opt.budget || (n_coarse == 1 && coarse.count(c) > kOneCellMaxCasters))
+                split.push_back(c);
     auto coarse_ijk = [&](std::size_t c) {
         return glm::ivec3(static_cast<int>(c % res.x), static_cast<int>((c / res.x) % res.y),
                           static_cast<int>(c / (static_cast<std::size_t>(res.x) * res.y)));

@@ -128,6 +128,32 @@ TEST(GridBuilder, SceneWithinBudgetIsOneCell) {
     EXPECT_EQ(grid.cells[0].count, 2u);
 }
 
+// A scene within the budget but over kOneCellMaxCasters is still walked: its one coarse cell
+// gets a sub-grid (testing all its casters per ray was 6x slower on the five cubes), with every
+// fine cell within the budget; at kOneCellMaxCasters it stays one cell.
+TEST(GridBuilder, SceneWithinBudgetButNotTinyGetsASubgrid) {
+    std::vector<Triangle> tris;
+    for (uint32_t i = 0; i <= kOneCellMaxCasters; ++i) {  // small triangles spread over a 3x3x3 box
+        const glm::vec3 p(static_cast<float>(i % 3), static_cast<float>(i / 3 % 3), static_cast<float>(i / 9 % 3));
+        tris.push_back(Triangle{p, p + glm::vec3(0.3f, 0, 0), p + glm::vec3(0, 0.3f, 0.2f)});
+    }
+    BuildOptions opt;
+    opt.budget = 128;
+    BuildReport report;
+    const TwoLevelGrid walked = build_grid(test::caster_scene(tris), opt, report);
+    EXPECT_EQ(walked.coarse.resolution, glm::ivec3(1));
+    ASSERT_EQ(walked.subgrids.size(), 1u);
+    const glm::ivec3 fr = unpack_subgrid_resolution(walked.subgrids[0].resolution_packed);
+    EXPECT_GT(fr.x * fr.y * fr.z, 1);
+    EXPECT_EQ(walked.subgrids[0].shared_count, 0u);
+    EXPECT_EQ(compute_grid_stats(walked, opt.budget).voxels_over_budget, 0u);
+    tris.pop_back();
+    const TwoLevelGrid one = build_grid(test::caster_scene(tris), opt, report);
+    EXPECT_TRUE(one.subgrids.empty());
+    ASSERT_EQ(one.cells.size(), 1u);
+    EXPECT_EQ(one.cells[0].count, kOneCellMaxCasters);
+}
+
 // The pre-pass's rule: only geometry outside the grid box (a receiver) lets a surface ray miss it.
 TEST(GridBuilder, GeometryBeyondGridIsTheReceiversOutsideTheCastersBox) {
     GridScene gs;
