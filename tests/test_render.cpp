@@ -274,19 +274,22 @@ TEST_F(Render, CutWalksResumeExactly) {
             }
         }
     }
-    // A frame: the same shadow as without a cap.
+    // A frame: the same shadow as without a cap, and the same work per pixel counted across the
+    // passes (cost.npy).
     const PreparedScene p = prepared(kTeapot, Method::twolevel, 8u);
-    const FrameImages ref = render(p, Method::twolevel, 96, 0);
+    const FrameImages ref = render(p, Method::twolevel, 96, 0, {}, false, +[](RenderSettings& s) { s.cost_counters = true; });
     RenderSettings rs;
     rs.width = rs.height = 96;
     rs.camera = frame_camera(p.casters, 1.0f);
     rs.light = default_light(p.casters);
     rs.emulate_loop_cap = 5;
+    rs.cost_counters = true;
     ShadowRenderer capped(p.gs, query_texture_limits(), rs);
     (void)capped.render();
     EXPECT_GE(capped.last_resume_passes(), 3);
     const FrameImages got = capped.read_back(false);
     EXPECT_EQ(got.shadow, ref.shadow);
+    EXPECT_EQ(got.cost, ref.cost);
 }
 
 // llvmpipe's own cap: one cell of 70,000 triangles that do not block, then one that does. Every
