@@ -106,7 +106,7 @@ TEST_F(Render, PrepassThatDropsSegmentsFromOutsideIsCaught) {
     const auto rays = test::stress_segments(p.gs, 20000, 29);
     const std::string broken = test::shader_dir_with_patch(
         "traverse.glsl", std::string(GRIDSHADOW_SOURCE_DIR) + "/tests/broken/traverse_prepass_origin_only.glsl",
-        "prepass_origin_only");
+        "prepass_origin_only_segments");
     SegmentTracer gpu(p.gs, query_texture_limits(), broken);
     ASSERT_TRUE(gpu.uses_prepass());
     const std::vector<uint8_t> got = gpu.trace(rays);
@@ -187,7 +187,7 @@ TEST_F(Render, GpuCountersEqualCpuMirror) {
 // jump one cell too long is caught by the answers.
 TEST_F(Render, EmptySpaceJumpsMatchTheCpuMirror) {
     const std::string too_far = test::shader_dir_with_patch(
-        "traverse.glsl", kBroken + "traverse_jump_one_too_far.glsl", "jump_one_too_far");
+        "traverse.glsl", kBroken + "traverse_jump_one_too_far.glsl", "jump_one_too_far_segments");
     GridRequest dense;
     dense.method = Method::twolevel;
     dense.budget = 8u;
@@ -323,7 +323,7 @@ TEST_F(Render, LlvmpipeLoopCapIsResumed) {
     std::cout << "[ cap      ] " << n + 1 << " triangles in one cell: " << gpu.last_resume_passes()
               << " resume passes; without them every segment is a hole\n";
     SegmentTracer broken(gs, limits, test::shader_dir_with_patch("traverse.glsl", kBroken + "traverse_cut_unnoticed.glsl",
-                                                                 "cut_unnoticed"));
+                                                                 "cut_unnoticed_real_cap"));
     EXPECT_EQ(count(broken.trace(rays), 0), rays.size());
 }
 

@@ -12,8 +12,15 @@ namespace {
 
 const std::filesystem::path kMeshes = std::filesystem::path(GRIDSHADOW_SOURCE_DIR) / "meshes";
 
+// One directory per test: CTest runs the tests of this file as parallel processes, and one
+// rewriting cube.obj while another reads it was a flaky "empty file".
+std::filesystem::path test_dir() {
+    return std::filesystem::path(::testing::TempDir()) /
+           (std::string("scene_tests_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+}
+
 std::filesystem::path write_temp(const std::string& name, const std::string& text) {
-    const auto dir = std::filesystem::path(::testing::TempDir()) / "scene_tests";
+    const auto dir = test_dir();
     std::filesystem::create_directories(dir);
     std::filesystem::copy_file(kMeshes / "cube.obj", dir / "cube.obj",
                                std::filesystem::copy_options::overwrite_existing);
@@ -103,7 +110,7 @@ TEST(Scene, StrictSchemaErrorsNameFileAndKey) {
 // fuzz targets: a vertex at 4.5e30 gave an infinite margin, NaN resolutions, and a build that
 // spent minutes in CGAL's exact arithmetic). Beyond 2^60 the scene is refused, file named.
 TEST(Scene, CoordinatesBeyondTwoToTheSixtyAreRefused) {
-    const auto dir = std::filesystem::path(::testing::TempDir()) / "scene_tests";
+    const auto dir = test_dir();
     std::filesystem::create_directories(dir);
     std::ofstream(dir / "far.obj") << "v 0 0 0\nv 4.5e30 0 0\nv 0 1 0\nf 1 2 3\n";
     const std::string plain = error_of(dir / "far.obj");

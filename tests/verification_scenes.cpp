@@ -21,8 +21,12 @@ namespace {
 
 const std::filesystem::path kSource = GRIDSHADOW_SOURCE_DIR;
 
+// One directory per test: CTest runs tests as parallel processes, and two of them rewriting the
+// same scene or shader file while the other reads it would be a flaky failure.
 std::filesystem::path temp_dir() {
-    const auto d = std::filesystem::path(::testing::TempDir()) / "verification_scenes";
+    const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
+    const auto d = std::filesystem::path(::testing::TempDir()) /
+                   (std::string("verification_scenes_") + (test ? test->test_suite_name() + std::string("_") + test->name() : "none"));
     std::filesystem::create_directories(d);
     return d;
 }
