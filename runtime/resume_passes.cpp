@@ -7,24 +7,49 @@
 
 #include <fmt/format.h>
 
+#include "embedded_shaders.hpp"
 #include "framebuffer.hpp"
 #include "gl_check.hpp"
 #include "loop_cap.hpp"
+#include "scene_packing.hpp"
+#include "shader_loader.hpp"
 
 namespace gridshadow {
 
-std::string resumable_defines(int emulate_loop_cap) {
-    std::string d = fmt::format("#undef GS_RESUMABLE\n#define GS_RESUMABLE 1\n#define GS_CUT_COUNTER_BINDING {}\n"
-                                "#define GS_CODE_UNFINISHED {}u\n#extension GL_ARB_shader_atomic_counters : require\n"
-                                "#extension GL_ARB_shader_image_load_store : require\n",
-                                kCutCounterBinding, kCodeUnfinished);
-    if (emulate_loop_cap > 0) d += fmt::format("#define GS_EMULATE_LOOP_CAP {}\n", emulate_loop_cap);
-    return d;
+ResumePlan plan_resume(const PackedScene& packed, const TwoLevelGrid& grid, int emulate_loop_cap, bool enabled) {
+    ResumePlan plan;
+    if (enabled && GLAD_GL_VERSION_4_5)
+        plan.max_passes = emulate_loop_cap > 0
+                              ? std::max(1, resume_passes_needed(walk_loop_bound(grid), emulate_loop_cap, true))
+                              : packed.variant.resume_passes;
+    if (plan.max_passes == 0) {
+        plan.defines = "#undef GS_RESUMABLE\n#define GS_RESUMABLE 0\n";
+        return plan;
+    }
+    plan.defines = fmt::format("#undef GS_RESUMABLE\n#define GS_RESUMABLE 1\n#define GS_CUT_COUNTER_BINDING {}\n"
+                               "#define GS_CODE_UNFINISHED {}u\n#extension GL_ARB_shader_atomic_counters : require\n"
+                               "#extension GL_ARB_shader_image_load_store : require\n",
+                               kCutCounterBinding, kCodeUnfinished);
+    if (emulate_loop_cap > 0) plan.defines += fmt::format("#define GS_EMULATE_LOOP_CAP {}\n", emulate_loop_cap);
+    return plan;
 }
 
-bool resume_passes_supported() { return GLAD_GL_VERSION_4_5 != 0; }
-
 void set_resume_uniforms(const ShaderProgram& program) { program.set("u_resume_state", kResumeImageUnit); }
+
+ResumePasses ResumePasses::build(const std::string& label, const std::string& main, const std::string& defines,
+                                 const std::optional<std::filesystem::path>& shader_dir, std::size_t code,
+                                 std::optional<std::size_t> cost, const ResumePlan& plan) {
+    if (plan.max_passes == 0) return {};
+    auto load = [&](std::vector<std::string> names) {
+        return load_shader_sources(shaders::embedded_file, names, shader_dir);
+    };
+    return ResumePasses(ShaderProgram(ProgramSources{label + " (resume pass)", load({"fullscreen.vert"}),
+                                                     load(trace_shader_files(main)), {},
+                                                     defines + "#define GS_RESUME_PASS 1\n"}),
+                        ShaderProgram(ProgramSources{"resume mark", load({"fullscreen.vert"}),
+                                                     load({"version.glsl", "resume_mark.frag"}), {}, defines}),
+                        code, cost, plan.max_passes);
+}
 
 ResumePasses::ResumePasses(ShaderProgram resume, ShaderProgram mark, std::size_t code, std::optional<std::size_t> cost,
                            int max_passes)

@@ -10,14 +10,17 @@
 // pixel cost as much as the tracing pass, 47-50 -> 90-99 ms; a mark pass every frame 5 ms).
 
 #include <cstddef>
+#include <filesystem>
 #include <optional>
 #include <string>
 
+#include "grid.hpp"
 #include "shader_program.hpp"
 
 namespace gridshadow {
 
 class Framebuffer;
+struct PackedScene;
 
 /// Texture units of the answer-code attachment (u_code_in) and the cost attachment (u_cost_in):
 /// above the G-buffer's, the shadow map's and the scene's units.
@@ -28,12 +31,22 @@ inline constexpr int kCutCounterBinding = 0;
 /// The answer code of a pixel or segment whose walk was cut and not (yet) finished.
 inline constexpr unsigned kCodeUnfinished = 3;
 
-/// The #define (and #extension) lines that make a tracing shader resumable; with
-/// `emulate_loop_cap` > 0 the walk also stops itself after that many iterations per pixel.
-[[nodiscard]] std::string resumable_defines(int emulate_loop_cap);
-/// Whether the context can run resume passes (GL 4.5: image load/store, atomic counters, texture
-/// barriers). Where it cannot, the shaders are not made resumable at all.
-[[nodiscard]] bool resume_passes_supported();
+/// How the tracing programs of a packed scene treat cut walks: the resume passes a frame may draw
+/// (0: none, and the shaders carry no resume code) and the #define (and #extension) lines that
+/// say so, to append to the scene's defines.
+struct ResumePlan {
+    int max_passes = 0;
+    std::string defines;
+};
+
+/// The plan for `packed` (its TraceVariant::resume_passes, from the driver's cap) on `grid`.
+/// `emulate_loop_cap` > 0 (tests): the walk also stops itself after that many iterations per
+/// pixel, with the passes that needs. `enabled` false (ablation, or a method that traces
+/// nothing): no resume code. None either where the context lacks GL 4.5 (image load/store,
+/// atomic counters, texture barriers).
+[[nodiscard]] ResumePlan plan_resume(const PackedScene& packed, const TwoLevelGrid& grid, int emulate_loop_cap,
+                                     bool enabled = true);
+
 /// For every program of a frame that traces: binds u_resume_state to its image unit.
 void set_resume_uniforms(const ShaderProgram& program);
 
@@ -49,6 +62,13 @@ public:
     ResumePasses(ResumePasses&&) noexcept;
     ResumePasses& operator=(ResumePasses&&) noexcept;
     ~ResumePasses();
+
+    /// The resume and mark programs for tracing stage `main` (e.g. "shade.frag") built with
+    /// `defines` (which include plan.defines), shaders from `shader_dir` or the embedded ones;
+    /// inactive where plan.max_passes is 0.
+    static ResumePasses build(const std::string& label, const std::string& main, const std::string& defines,
+                              const std::optional<std::filesystem::path>& shader_dir, std::size_t code,
+                              std::optional<std::size_t> cost, const ResumePlan& plan);
 
     [[nodiscard]] bool active() const { return max_passes_ > 0; }
     [[nodiscard]] int max_passes() const { return max_passes_; }

@@ -119,7 +119,8 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     p.variant.skip_empty_coarse =
         !p.variant.has_fine ||
         static_cast<double>(empty_coarse) >= kSkipEmptyCoarseFraction * static_cast<double>(g.coarse_cell_count());
-    p.variant.resume_passes = resume_passes_needed(walk_loop_bound(g), limits.loop_cap);
+    // The bound walks every cell: only where the driver caps loops at all.
+    p.variant.resume_passes = limits.loop_cap > 0 ? resume_passes_needed(walk_loop_bound(g), limits.loop_cap) : 0;
     std::size_t ground_begin = gs.scene.triangles.size();
     while (ground_begin > 0 && !gs.scene.caster[ground_begin - 1]) --ground_begin;
     for (const PackedArray* a : {&p.cells, &p.subgrids, &p.ref_tris, &p.tris})

@@ -13,7 +13,6 @@
 #include "embedded_shaders.hpp"
 #include "framebuffer.hpp"
 #include "gl_check.hpp"
-#include "loop_cap.hpp"
 #include "resume_passes.hpp"
 #include "scene_packing.hpp"
 #include "scene_textures.hpp"
@@ -48,7 +47,7 @@ struct SegmentTracer::Impl {
     double ms = 0.0;
     bool counters = false;
     bool prepass = false;
-    int max_resume = 0, last_resume = 0;
+    int last_resume = 0;
     std::vector<glm::uvec2> last_counters;
     // Kept from one trace() to the next of the same size: a new target's first writes would
     // page-fault its memory in inside the timed passes.
@@ -58,15 +57,11 @@ struct SegmentTracer::Impl {
          bool with_counters, Prepass pre, int emulate_loop_cap)
         : packed(pack_scene(gs, limits)), textures(packed), coarse(gs.grid.coarse), counters(with_counters) {
         prepass = use_prepass(pre, gs, packed.variant.single_cell);
-        max_resume = packed.variant.resume_passes;
-        std::string defines = packed.defines +
-                              "#define GS_CLIP 1\n#define GS_SKIP_EMPTY 1\n#define GS_METHOD_SHADOWMAP 0\n" +
-                              fmt::format("#define GS_SEGMENT_BLOCK {}\n", kBlock) +
-                              (counters ? "#define GS_COUNTERS 1\n" : "");
-        if (emulate_loop_cap > 0)
-            max_resume = std::max(1, resume_passes_needed(walk_loop_bound(gs.grid), emulate_loop_cap, true));
-        if (!resume_passes_supported()) max_resume = 0;
-        if (max_resume > 0) defines += resumable_defines(emulate_loop_cap);
+        const ResumePlan resume_plan = plan_resume(packed, gs.grid, emulate_loop_cap);
+        const std::string defines = packed.defines +
+                                    "#define GS_CLIP 1\n#define GS_SKIP_EMPTY 1\n#define GS_METHOD_SHADOWMAP 0\n" +
+                                    fmt::format("#define GS_SEGMENT_BLOCK {}\n", kBlock) +
+                                    (counters ? "#define GS_COUNTERS 1\n" : "") + resume_plan.defines;
         auto load = [&](std::vector<std::string> names) {
             return load_shader_sources(shaders::embedded_file, names, dir);
         };
@@ -77,14 +72,8 @@ struct SegmentTracer::Impl {
         program = ShaderProgram(ProgramSources{
             "segments", load({"fullscreen.vert"}),
             load(trace_shader_files("segments.frag")), {}, defines});
-        if (max_resume > 0)
-            resume = ResumePasses(
-                ShaderProgram(ProgramSources{"segments (resume pass)", load({"fullscreen.vert"}),
-                                             load(trace_shader_files("segments.frag")), {},
-                                             defines + "#define GS_RESUME_PASS 1\n"}),
-                ShaderProgram(ProgramSources{"resume mark", load({"fullscreen.vert"}),
-                                             load({"version.glsl", "resume_mark.frag"}), {}, defines}),
-                0, counters ? std::optional<std::size_t>(1) : std::nullopt, max_resume);
+        resume = ResumePasses::build("segments", "segments.frag", defines, dir, 0,
+                                     counters ? std::optional<std::size_t>(1) : std::nullopt, resume_plan);
         glGenVertexArrays(1, &vao);
     }
     ~Impl() { glDeleteVertexArrays(1, &vao); }
@@ -105,7 +94,7 @@ const std::vector<glm::uvec2>& SegmentTracer::last_counters() const { return imp
 
 int SegmentTracer::last_resume_passes() const { return impl_->last_resume; }
 
-int SegmentTracer::max_resume_passes() const { return impl_->max_resume; }
+int SegmentTracer::max_resume_passes() const { return impl_->resume.max_passes(); }
 
 std::vector<uint8_t> SegmentTracer::trace(const std::vector<ShadowRay>& rays) {
     Impl& m = *impl_;
@@ -148,7 +137,7 @@ std::vector<uint8_t> SegmentTracer::trace(const std::vector<ShadowRay>& rays) {
     if (!m.out || m.out->width() != columns || m.out->height() != rows) {
         std::vector<GLenum> formats{GL_R8UI};
         if (m.counters) formats.push_back(GL_RG32UI);
-        m.out.emplace(columns, rows, formats, false, m.prepass || m.max_resume > 0);
+        m.out.emplace(columns, rows, formats, false, m.prepass || m.resume.active());
     }
     const Framebuffer& out = *m.out;
     out.bind();

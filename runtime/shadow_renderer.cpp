@@ -15,7 +15,6 @@
 #include "framebuffer.hpp"
 #include "gpu_timer.hpp"
 #include "gl_check.hpp"
-#include "loop_cap.hpp"
 #include "resume_passes.hpp"
 #include "scene_packing.hpp"
 #include "scene_textures.hpp"
@@ -103,7 +102,7 @@ struct ShadowRenderer::Impl {
     ShaderProgram gbuffer, shade, classify, depth_only;
     ResumePasses resume;
     bool prepass = false;
-    int max_resume = 0, last_resume = 0;
+    int last_resume = 0;
     GLuint vao = 0, vbo = 0, empty_vao = 0;
     // G-buffer: triangle id (R32I, -1 = none) and depth; shading: colour, shadow code, the
     // visible point (recorded on request), optional cost; shadow map: depth only.
@@ -131,17 +130,11 @@ struct ShadowRenderer::Impl {
         if (!s.skip_facing_away) defines += "#define GS_TRACE_FACING_AWAY 1\n";
         if (!s.jump_empty_space) defines += "#undef GS_JUMP_EMPTY\n#define GS_JUMP_EMPTY 0\n";
         if (s.cost_counters) defines += "#define GS_COUNTERS 1\n";
-        if (!shadowmap) {
-            max_resume = s.resume_cut_walks ? packed.variant.resume_passes : 0;
-            if (s.emulate_loop_cap > 0)
-                max_resume = std::max(1, resume_passes_needed(walk_loop_bound(gs.grid), s.emulate_loop_cap, true));
-            if (!resume_passes_supported()) max_resume = 0;
-            if (max_resume > 0) defines += resumable_defines(s.emulate_loop_cap);
-        }
+        const ResumePlan resume_plan = plan_resume(packed, gs.grid, s.emulate_loop_cap, !shadowmap && s.resume_cut_walks);
+        defines += resume_plan.defines;
         defines += fmt::format("#define GS_OUT_COLOR {}\n#define GS_OUT_SHADOW {}\n#define GS_OUT_POSITION {}\n#define GS_OUT_COST {}\n",
                                static_cast<int>(kOutColor), static_cast<int>(kOutShadow), static_cast<int>(kOutPosition),
                                static_cast<int>(kOutCost));
-        if (max_resume == 0) defines += "#undef GS_RESUMABLE\n#define GS_RESUMABLE 0\n";
         auto load = [&](std::vector<std::string> names) {
             return load_shader_sources(shaders::embedded_file, names, s.shader_dir);
         };
@@ -153,13 +146,8 @@ struct ShadowRenderer::Impl {
             classify = ShaderProgram(ProgramSources{"shade (pre-pass)", load({"fullscreen.vert"}),
                                                     load(trace_shader_files("shade.frag")), {},
                                                     defines + "#define GS_CLASSIFY_PASS 1\n"});
-        if (max_resume > 0)
-            resume = ResumePasses(
-                ShaderProgram(ProgramSources{"shade (resume pass)", load({"fullscreen.vert"}),
-                                             load(trace_shader_files("shade.frag")), {}, defines + "#define GS_RESUME_PASS 1\n"}),
-                ShaderProgram(ProgramSources{"resume mark", load({"fullscreen.vert"}),
-                                             load({"version.glsl", "resume_mark.frag"}), {}, defines}),
-                kOutShadow, s.cost_counters ? std::optional<std::size_t>(kOutCost) : std::nullopt, max_resume);
+        resume = ResumePasses::build("shade", "shade.frag", defines, s.shader_dir, kOutShadow,
+                                     s.cost_counters ? std::optional<std::size_t>(kOutCost) : std::nullopt, resume_plan);
         if (shadowmap)
             depth_only = ShaderProgram(ProgramSources{"shadowmap", load({"shadowmap.vert"}), load({"shadowmap.frag"}), {}, ""});
 
@@ -192,7 +180,7 @@ struct ShadowRenderer::Impl {
         shade_formats[kOutShadow] = GL_R8UI;
         shade_formats[kOutPosition] = GL_RGBA32F;
         if (s.cost_counters) shade_formats.push_back(GL_RG32UI);  // kOutCost
-        shade_fbo.emplace(s.width, s.height, shade_formats, false, prepass || max_resume > 0);
+        shade_fbo.emplace(s.width, s.height, shade_formats, false, prepass || resume.active());
         if (shadowmap) {
             map_fbo.emplace(s.shadowmap_size, s.shadowmap_size, std::vector<GLenum>{}, true);
             light_clip = light_clip_from_world(s.light, scene);
@@ -322,7 +310,7 @@ const PackedScene& ShadowRenderer::packed() const { return impl_->packed; }
 
 int ShadowRenderer::last_resume_passes() const { return impl_->last_resume; }
 
-int ShadowRenderer::max_resume_passes() const { return impl_->max_resume; }
+int ShadowRenderer::max_resume_passes() const { return impl_->resume.max_passes(); }
 
 void ShadowRenderer::set_view(const Camera& camera, const Light& light) {
     impl_->settings.camera = camera;
