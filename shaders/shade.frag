@@ -2,6 +2,7 @@
 // visible pixel, then Lambert + ambient. Outputs the colour and the shadow code that --dump reads
 // back: 0 lit, 1 shadowed, 2 facing away from the light (not traced), 3 unfinished (a driver's
 // loop cap ended the walk and no resume pass finished it: loop_cap.hpp), 255 no geometry.
+// With GS_NO_WALK (timing only) no ray is traced: every traced pixel is lit.
 // With GS_CLASSIFY_PASS it is the pre-pass: it answers every pixel that needs no walk (no
 // geometry, facing away, a ray that misses the grid box) and discards the others, which keep
 // stencil 1 for the tracing pass (shadow_renderer.cpp).
@@ -82,6 +83,8 @@ void main() {
 #ifdef GS_CLASSIFY_PASS
         if (shadow_ray_enters_grid(o, dir, t_max)) discard;
         bool blocked = false;
+#elif defined(GS_NO_WALK)
+        bool blocked = false;  // timing floor (RenderSettings::trace_rays): the walk compiled out
 #else
         bool blocked = trace_shadow_ray(o, dir, t_max, id);
 #endif

@@ -49,6 +49,7 @@ expect_error "unwritable output" "missing_dir/o.gsg" "$work/missing_dir/o.gsg" \
 head -c 100 "$work/teapot.gsg" >"$work/trunc.gsg"
 expect_error "truncated gsg" "trunc.gsg" "$work/t.png" "$ren" "$work/trunc.gsg" -o "$work/t.png"
 expect_error "unknown method" "--method" "$work/m.png" "$ren" "$work/teapot.gsg" -o "$work/m.png" --method fast
+expect_error "no-trace with dump" "--no-trace" "$work/nt.png" "$ren" "$work/teapot.gsg" -o "$work/nt.png" --no-trace --dump "$work/ntdump"
 expect_error "tiny texture limit" "--max-texture-size" "$work/s.png" \
   "$ren" "$work/teapot.gsg" -o "$work/s.png" --max-texture-size 8
 

@@ -361,6 +361,32 @@ TEST_F(Render, SkipSwitchesDoNotChangeTheShadow) {
               render(one, Method::brute, 96, 0).shadow);
 }
 
+// The timing floor (trace_rays off) is the same frame without its walk: every pixel the real
+// frame traced (lit or shadowed) is lit, every other code and the visible triangles are the
+// same. A floor that still traced, or one that dropped the pre-pass's answers, fails.
+TEST_F(Render, FrameWithoutShadowRaysKeepsEverythingButTheWalk) {
+    const PreparedScene p = prepared(kTeapot, Method::twolevel, 8u);
+    for (Prepass pre : {Prepass::automatic, Prepass::never}) {
+        SCOPED_TRACE(pre == Prepass::never ? "no pre-pass" : "pre-pass");
+        RenderSettings rs;
+        rs.width = rs.height = 128;
+        rs.camera = frame_camera(p.casters, 1.0f);
+        rs.light = default_light(p.casters);
+        rs.prepass = pre;
+        ShadowRenderer traced(p.gs, query_texture_limits(), rs);
+        rs.trace_rays = false;
+        ShadowRenderer floor(p.gs, query_texture_limits(), rs);
+        (void)traced.render();
+        (void)floor.render();
+        const FrameImages a = traced.read_back(false), b = floor.read_back(false);
+        ASSERT_GT(count(a.shadow, 1), 100u);
+        EXPECT_EQ(count(b.shadow, 1), 0u);
+        EXPECT_EQ(a.triangle, b.triangle);
+        for (std::size_t i = 0; i < a.shadow.size(); ++i)
+            ASSERT_EQ(b.shadow[i], a.shadow[i] <= 1 ? 0 : a.shadow[i]) << "pixel " << i;
+    }
+}
+
 // A light above and to the side puts the teapot's shadow on the ground: shadowed ground points see the
 // light through the teapot's box, and ground points whose light path crosses the solid middle
 // of the body are shadowed.

@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
     int uniform_res = 32, max_texture_size = 0, repeat = 1;
     RenderSettings rs;
     bool json = false, no_clip = false, no_skip_empty = false, no_jump = false, no_skip_facing = false, no_specialize = false, no_prepass = false,
-         no_resume = false;
+         no_resume = false, no_trace = false;
     app.add_option("INPUT", input, ".gsg, mesh (.obj .off .ply .stl) or scene (.json)")->required();
     app.add_option("-o,--output", output, "Output PNG")->required();
     app.add_option("--size", size, "WxH")->capture_default_str();
@@ -114,6 +114,8 @@ int main(int argc, char** argv) {
     app.add_flag("--no-specialize", no_specialize, "Ablation: always use the general two-level shader");
     app.add_flag("--no-prepass", no_prepass,
                  "Ablation: trace in one pass (no pre-pass answering the pixels that need no walk)");
+    app.add_flag("--no-trace", no_trace,
+                 "Timing only: trace no shadow ray (every traced pixel lit), to time the rest of the frame");
     app.add_flag("--cost", rs.cost_counters, "Count cells visited and triangles tested per pixel");
     uint64_t max_memory_mib = 0;
     add_max_memory_option(app, max_memory_mib, "Memory limit in MiB for loading and building a mesh or scene");
@@ -132,6 +134,8 @@ int main(int argc, char** argv) {
         if (max_texture_size != 0 && max_texture_size < 64)
             throw InputError(fmt::format("--max-texture-size: {} is below the minimum of 64", max_texture_size));
         if (!light.empty() && !sun.empty()) throw InputError("--light and --sun: give one light, not both");
+        if (no_trace && !dump.empty())
+            throw InputError("--no-trace and --dump: a frame without shadow rays is for timing, there is nothing to check");
         GridRequest req;
         try {
             req.method = parse_method(method);
@@ -152,6 +156,7 @@ int main(int argc, char** argv) {
         rs.skip_facing_away = !no_skip_facing;
         rs.specialize_variant = !no_specialize;
         if (no_prepass) rs.prepass = Prepass::never;
+        rs.trace_rays = !no_trace;
         if (!shader_dir.empty()) rs.shader_dir = shader_dir;
         Backend be;
         try {
@@ -247,6 +252,7 @@ int main(int argc, char** argv) {
             j["lit_pixels"] = lit;
             j["facing_away_pixels"] = facing;
             j["unfinished_pixels"] = unfinished;
+            j["shadow_rays_traced"] = rs.trace_rays;
             j["resume_passes"] = renderer.last_resume_passes();
             j["max_resume_passes"] = renderer.max_resume_passes();
             j["texture_pages"] = renderer.texture_pages();
@@ -275,9 +281,9 @@ int main(int argc, char** argv) {
             }
             std::cout << j.dump(2) << "\n";
         } else {
-            std::cout << fmt::format("{}: {}x{} {} on {}: {:.2f} ms/frame, {} lit, {} shadowed, {} facing away\n",
+            std::cout << fmt::format("{}: {}x{} {} on {}: {:.2f} ms/frame, {} lit, {} shadowed, {} facing away{}\n",
                                      output, rs.width, rs.height, method, ctx->description(), median, lit,
-                                     shadowed, facing);
+                                     shadowed, facing, rs.trace_rays ? "" : " (--no-trace: no shadow ray traced)");
         }
     } catch (const InputError& e) {
         std::cerr << "error: " << one_line(e.what()) << "\n";

@@ -66,13 +66,22 @@ std::string summarize_results(const nlohmann::json& r) {
     md += "### Targets\n\n| scene | fastest exact | speed-up over brute | speed-up over best uniform at <= memory | "
           "shadow map error at about equal frame time |\n| --- | --- | ---: | ---: | --- |\n" + targets + "\n";
     md += "### twolevel against the best uniform grid at <= memory, side by side (both renderers alive, frames alternating)\n\n"
-          "| scene | twolevel | uniform | twolevel ms | uniform ms | speed-up | twolevel bytes | uniform bytes | same shadow |\n"
-          "| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | --- |\n";
-    for (const auto& v : r.value("versus_uniform", nlohmann::json::array()))
-        md += fmt::format("| {} | {} | {}³ | {:.1f} | {:.1f} | {:.2f}x | {} | {} | {} |\n", v["scene"].get<std::string>(),
+          "floor: the same frame with no shadow ray traced (G-buffer, pre-pass, shading), in the same rotation; "
+          "bound = uniform / floor, the most any traversal could gain over that uniform grid here; tracing = "
+          "(uniform - floor) / (twolevel - floor), the walks alone (— where a walk is within 5 % of its frame: noise).\n\n"
+          "| scene | twolevel | uniform | twolevel ms | uniform ms | speed-up | floor ms | bound | tracing | twolevel bytes | uniform bytes | same shadow |\n"
+          "| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n";
+    for (const auto& v : r.value("versus_uniform", nlohmann::json::array())) {
+        // Runs from before the floor was measured have no floor columns.
+        const auto opt = [&](const char* key, const char* unit) {
+            return v.contains(key) && v[key].is_number() ? fmt::format("{:.2f}{}", v[key].get<double>(), unit) : std::string("—");
+        };
+        md += fmt::format("| {} | {} | {}³ | {:.1f} | {:.1f} | {:.2f}x | {} | {} | {} | {} | {} | {} |\n", v["scene"].get<std::string>(),
                           v["twolevel"].get<std::string>(), v["uniform"].get<std::string>(), v["twolevel_ms"].get<double>(),
-                          v["uniform_ms"].get<double>(), v["ratio"].get<double>(), v["twolevel_bytes"].get<int64_t>(),
+                          v["uniform_ms"].get<double>(), v["ratio"].get<double>(), opt("floor_ms", ""), opt("bound", "x"),
+                          opt("tracing_ratio", "x"), v["twolevel_bytes"].get<int64_t>(),
                           v["uniform_bytes"].get<int64_t>(), v["same_shadow"].get<bool>() ? "yes" : "**no**");
+    }
     md += "\n";
     md += "### Ablation (twolevel, budget 32): frame ms with one skip switched off\n\n| scene | switch | frame ms |\n| --- | --- | ---: |\n";
     for (const auto& a : r["ablation"])

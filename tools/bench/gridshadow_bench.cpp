@@ -134,7 +134,10 @@ RunRow measure(const BenchScene& s, const GridScene& gs, RenderSettings rs, cons
 // The target "twolevel >= 2x the best uniform grid at <= memory", measured side by side: the
 // fastest twolevel row of the sweep against the fastest uniform row that needs no more GPU
 // memory, both renderers alive, frames alternating (one row of the sweep alone moves by +-20 %
-// with the machine's load). Null where no uniform grid fits.
+// with the machine's load). A third renderer in the same rotation times the frame without its
+// walk (RenderSettings::trace_rays): G-buffer, pre-pass and shading, which every traversal pays,
+// so uniform / floor bounds the speed-up any traversal could give, and the tracing parts
+// (frame - floor) compare the walks alone. Null where no uniform grid fits.
 nlohmann::json versus_uniform(const BenchScene& s, const std::vector<RunRow>& rows, const std::vector<Candidate>& swept,
                               const Config& c) {
     const Candidate* two = nullptr;
@@ -152,18 +155,26 @@ nlohmann::json versus_uniform(const BenchScene& s, const std::vector<RunRow>& ro
     const GridScene g_uni = grid_for(s, uni->method, uni->param, &unused, uni->opt);
     ShadowRenderer r_two(g_two, query_texture_limits(), settings_for(s, Method::twolevel, c));
     ShadowRenderer r_uni(g_uni, query_texture_limits(), settings_for(s, Method::uniform, c));
+    RenderSettings floor_settings = settings_for(s, Method::twolevel, c);
+    floor_settings.trace_rays = false;
+    ShadowRenderer r_floor(g_two, query_texture_limits(), floor_settings);
     (void)r_two.render();
     (void)r_uni.render();
-    std::vector<double> ms_two, ms_uni;
+    (void)r_floor.render();
+    std::vector<double> ms_two, ms_uni, ms_floor;
     for (int i = 0; i < kVersusFrames; ++i) {
         ms_two.push_back(r_two.render());
         ms_uni.push_back(r_uni.render());
+        ms_floor.push_back(r_floor.render());
     }
     // Exact methods agree pixel for pixel; a difference would make the race meaningless.
     const bool same = r_two.read_back(false).shadow == r_uni.read_back(false).shadow;
-    const double t = median(ms_two), u = median(ms_uni);
+    const double t = median(ms_two), u = median(ms_uni), f = median(ms_floor);
+    // Tracing parts within 5 % of a frame are noise (small frames): no ratio of them.
+    const bool resolved = t - f > 0.05 * t && u - f > 0.05 * u;
     return {{"scene", s.name}, {"twolevel", rows[two->row].param}, {"uniform", rows[uni->row].param},
-            {"twolevel_ms", t}, {"uniform_ms", u}, {"ratio", u / t}, {"twolevel_bytes", rows[two->row].gpu_bytes},
+            {"twolevel_ms", t}, {"uniform_ms", u}, {"ratio", u / t}, {"floor_ms", f}, {"bound", u / f},
+            {"tracing_ratio", resolved ? nlohmann::json((u - f) / (t - f)) : nlohmann::json()}, {"twolevel_bytes", rows[two->row].gpu_bytes},
             {"uniform_bytes", rows[uni->row].gpu_bytes}, {"same_shadow", same}, {"frames", kVersusFrames}};
 }
 
