@@ -214,6 +214,76 @@ TEST(LoopCap, BoundCoversEveryWalk) {
     EXPECT_EQ(resume_passes_needed(small, 10, true), 100 / 2 + 1);
 }
 
+// Two hand-built grids where one segment takes every iteration the bound counts but the loop
+// entries: a column of leaf cells, and one cell whose sub-grid is a column, with a segment
+// along the column past triangles it never hits. A bound that forgot a cell's list or the
+// fine lists falls below the walk; one that counted much more than the entries would not be
+// tight. (The stress walks above come nowhere near the bound on the builder's grids.)
+TEST(LoopCap, BoundIsTightOnAColumn) {
+    constexpr int kCells = 20, kPerCell = 7, kShared = 3;
+    // Small triangles in the corner of the column's cross-section: listed, never on the segment.
+    auto corner_triangle = [](float z) {
+        return Triangle{glm::vec3(0.8f, 0.8f, z), glm::vec3(0.9f, 0.8f, z), glm::vec3(0.8f, 0.9f, z)};
+    };
+    const ShadowRay along{glm::vec3(0.5f, 0.5f, 0.001f), glm::vec3(0.0f, 0.0f, 0.998f), 1.0f, -1};
+    auto walk = [&](const GridScene& gs) {
+        TraceCounters k;
+        EXPECT_FALSE(trace_shadow_ray_cpu(gs, along, {}, &k));
+        return static_cast<uint64_t>(k.coarse_steps + k.fine_steps + k.triangle_tests);
+    };
+    {
+        GridScene gs;
+        gs.grid.coarse.origin = glm::vec3(0.0f);
+        gs.grid.coarse.cell_size = glm::vec3(1.0f, 1.0f, 1.0f / kCells);
+        gs.grid.coarse.resolution = glm::ivec3(1, 1, kCells);
+        for (int c = 0; c < kCells; ++c) {
+            gs.grid.cells.push_back({static_cast<uint32_t>(gs.grid.references.size()), kPerCell});
+            for (int t = 0; t < kPerCell; ++t) {
+                gs.grid.references.push_back(static_cast<uint32_t>(gs.scene.triangles.size()));
+                gs.scene.triangles.push_back(corner_triangle((c + 0.5f) / kCells));
+                gs.scene.caster.push_back(1);
+            }
+        }
+        const uint64_t w = walk(gs);
+        EXPECT_EQ(w, uint64_t{kCells} * (1 + kPerCell));
+        const WalkLoopBound b = walk_loop_bound(gs.grid);
+        EXPECT_GE(b.per_pixel, w);
+        EXPECT_LE(b.per_pixel, w + 4u * kCells + 1u) << "more than the four inner loops' entries per cell";
+    }
+    {
+        GridScene gs;
+        gs.grid.coarse.origin = glm::vec3(0.0f);
+        gs.grid.coarse.cell_size = glm::vec3(1.0f);
+        gs.grid.coarse.resolution = glm::ivec3(1);
+        gs.grid.cells.push_back({0, kSubgridFlag});
+        SubgridRecord sg{};
+        sg.origin = glm::vec3(0.0f);
+        sg.cell_size = glm::vec3(1.0f, 1.0f, 1.0f / kCells);
+        sg.resolution_packed = pack_subgrid_resolution(glm::ivec3(1, 1, kCells));
+        sg.cells_begin = 1;
+        sg.shared_begin = 0;
+        sg.shared_count = kShared;
+        gs.grid.subgrids.push_back(sg);
+        auto add = [&](float z) {
+            gs.grid.references.push_back(static_cast<uint32_t>(gs.scene.triangles.size()));
+            gs.scene.triangles.push_back(corner_triangle(z));
+            gs.scene.caster.push_back(1);
+        };
+        for (int t = 0; t < kShared; ++t) add(0.5f);
+        for (int c = 0; c < kCells; ++c) {
+            gs.grid.cells.push_back({static_cast<uint32_t>(gs.grid.references.size()), kPerCell});
+            for (int t = 0; t < kPerCell; ++t) add((c + 0.5f) / kCells);
+        }
+        const uint64_t w = walk(gs);
+        EXPECT_EQ(w, 1u + kShared + uint64_t{kCells} * (1 + kPerCell));
+        const WalkLoopBound b = walk_loop_bound(gs.grid);
+        EXPECT_GE(b.per_pixel, w);
+        // Per fine step the entries of the cell loop's triangle and fine-step loops and a step the
+        // bound allows beyond the column's (its fine_steps is rx + ry + rz + 3).
+        EXPECT_LE(b.per_pixel, w + 4u * (kCells + 5u) + 10u) << "more than the loop entries per fine step";
+    }
+}
+
 TEST(CpuTraverse, SkipSwitchesDoNotChangeAnswers) {
     BuildOptions opt;
     opt.budget = 16;
