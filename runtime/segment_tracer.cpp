@@ -53,15 +53,16 @@ struct SegmentTracer::Impl {
     // page-fault its memory in inside the timed passes.
     std::optional<Framebuffer> out;
 
-    Impl(const GridScene& gs, const TextureLimits& limits, const std::optional<std::filesystem::path>& dir,
-         bool with_counters, Prepass pre, int emulate_loop_cap)
-        : packed(pack_scene(gs, limits)), textures(packed), coarse(gs.grid.coarse), counters(with_counters) {
-        prepass = use_prepass(pre, gs, packed.variant.single_cell);
-        const ResumePlan resume_plan = plan_resume(packed, gs.grid, emulate_loop_cap);
+    Impl(const GridScene& gs, const TextureLimits& limits, const SegmentTracerOptions& o)
+        : packed(pack_scene(gs, limits)), textures(packed), coarse(gs.grid.coarse), counters(o.counters) {
+        prepass = use_prepass(o.prepass, gs, packed.variant.single_cell);
+        const ResumePlan resume_plan = plan_resume(packed, gs.grid, o.emulate_loop_cap);
+        const auto& dir = o.shader_dir;
         const std::string defines = packed.defines +
                                     "#define GS_CLIP 1\n#define GS_SKIP_EMPTY 1\n#define GS_METHOD_SHADOWMAP 0\n" +
                                     fmt::format("#define GS_SEGMENT_BLOCK {}\n", kBlock) +
-                                    (counters ? "#define GS_COUNTERS 1\n" : "") + resume_plan.defines;
+                                    (counters ? "#define GS_COUNTERS 1\n" : "") + (o.walk ? "" : "#define GS_NO_WALK 1\n") +
+                                    resume_plan.defines;
         auto load = [&](std::vector<std::string> names) {
             return load_shader_sources(shaders::embedded_file, names, dir);
         };
@@ -79,10 +80,8 @@ struct SegmentTracer::Impl {
     ~Impl() { glDeleteVertexArrays(1, &vao); }
 };
 
-SegmentTracer::SegmentTracer(const GridScene& gs, const TextureLimits& limits,
-                             const std::optional<std::filesystem::path>& shader_dir, bool counters,
-                             Prepass prepass, int emulate_loop_cap)
-    : impl_(std::make_unique<Impl>(gs, limits, shader_dir, counters, prepass, emulate_loop_cap)) {}
+SegmentTracer::SegmentTracer(const GridScene& gs, const TextureLimits& limits, const SegmentTracerOptions& options)
+    : impl_(std::make_unique<Impl>(gs, limits, options)) {}
 
 SegmentTracer::~SegmentTracer() = default;
 

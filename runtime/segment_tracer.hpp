@@ -16,14 +16,24 @@
 
 namespace gridshadow {
 
+struct SegmentTracerOptions {
+    /// Read shaders from here instead of the embedded copies.
+    std::optional<std::filesystem::path> shader_dir{};
+    /// Count cells visited and triangles tested per segment (last_counters).
+    bool counters = false;
+    /// prepass.hpp: answer the segments that miss the grid box in a pass of their own.
+    Prepass prepass = Prepass::automatic;
+    /// Tests: RenderSettings::emulate_loop_cap.
+    int emulate_loop_cap = 0;
+    /// Timing only: false compiles the walk out (every segment unblocked), the rest of the
+    /// passes unchanged (RenderSettings::trace_rays): what no traversal can make faster.
+    bool walk = true;
+};
+
 class SegmentTracer {
 public:
-    /// Needs a current GL context. `shader_dir`: read shaders from there instead of the
-    /// embedded copies. `prepass` (prepass.hpp): answer the segments that miss the grid box in a
-    /// pass of their own. `emulate_loop_cap` (tests): RenderSettings::emulate_loop_cap.
-    SegmentTracer(const GridScene& gs, const TextureLimits& limits,
-                  const std::optional<std::filesystem::path>& shader_dir = std::nullopt,
-                  bool counters = false, Prepass prepass = Prepass::automatic, int emulate_loop_cap = 0);
+    /// Needs a current GL context.
+    SegmentTracer(const GridScene& gs, const TextureLimits& limits, const SegmentTracerOptions& options = {});
     ~SegmentTracer();
     SegmentTracer(const SegmentTracer&) = delete;
     SegmentTracer& operator=(const SegmentTracer&) = delete;

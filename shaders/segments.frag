@@ -31,6 +31,10 @@ void main() {
         // others (stencil 1) to the tracing pass.
         if (shadow_ray_enters_grid(a.xyz, b.xyz, b.w)) discard;
         o_blocked = 0u;
+#elif defined(GS_NO_WALK)
+        // Timing floor (SegmentTracerOptions::walk): the walk compiled out, the segment still read
+        // (never true for a segment: t_max > 0, the excluded id >= -1).
+        o_blocked = b.w <= 0.0 || floatBitsToInt(a.w) < -1 ? 1u : 0u;
 #else
         o_blocked = trace_shadow_ray(a.xyz, b.xyz, b.w, floatBitsToInt(a.w)) ? 1u : 0u;
 #if GS_RESUMABLE

@@ -84,7 +84,9 @@ void main() {
         if (shadow_ray_enters_grid(o, dir, t_max)) discard;
         bool blocked = false;
 #elif defined(GS_NO_WALK)
-        bool blocked = false;  // timing floor (RenderSettings::trace_rays): the walk compiled out
+        // Timing floor (RenderSettings::trace_rays): the walk compiled out, the ray it would
+        // trace still made (never true: t_max > 0).
+        bool blocked = t_max <= 0.0 && o.x == dir.x;
 #else
         bool blocked = trace_shadow_ray(o, dir, t_max, id);
 #endif

@@ -82,7 +82,7 @@ TEST_F(Render, GpuTraversalEqualsCpuMirrorOnSegments) {
         // With and without the pre-pass that answers the segments missing the grid box.
         for (const Prepass pre : {Prepass::always, Prepass::never}) {
             SCOPED_TRACE(pre == Prepass::always ? "pre-pass" : "one pass");
-            SegmentTracer gpu(p.gs, limits(c.max_texture_size), std::nullopt, false, pre);
+            SegmentTracer gpu(p.gs, limits(c.max_texture_size), {.prepass = pre});
             const std::vector<uint8_t> got = gpu.trace(rays);
             ASSERT_EQ(got.size(), rays.size());
             std::size_t blocked = 0, differ = 0;
@@ -98,6 +98,22 @@ TEST_F(Render, GpuTraversalEqualsCpuMirrorOnSegments) {
     }
 }
 
+// The segment passes' timing floor (walk off) answers every segment unblocked, with and without
+// the pre-pass, where the real passes block many: a floor that still walked would not.
+TEST_F(Render, SegmentPassesWithoutTheWalkAnswerUnblocked) {
+    const PreparedScene p = prepared(kTeapot, Method::twolevel, 32u);
+    const auto rays = test::stress_segments(p.gs, 4000, 31);
+    for (const Prepass pre : {Prepass::always, Prepass::never}) {
+        SegmentTracerOptions o;
+        o.prepass = pre;
+        SegmentTracer gpu(p.gs, query_texture_limits(), o);
+        o.walk = false;
+        SegmentTracer floor(p.gs, query_texture_limits(), o);
+        EXPECT_GT(count(gpu.trace(rays), 1), rays.size() / 20);
+        EXPECT_EQ(count(floor.trace(rays), 0), rays.size());
+    }
+}
+
 // The pre-pass may leave out only segments the walk would not enter: one that also drops the
 // segments crossing the grid box from outside must be caught by the mirror comparison.
 TEST_F(Render, PrepassThatDropsSegmentsFromOutsideIsCaught) {
@@ -107,7 +123,7 @@ TEST_F(Render, PrepassThatDropsSegmentsFromOutsideIsCaught) {
     const std::string broken = test::shader_dir_with_patch(
         "traverse.glsl", std::string(GRIDSHADOW_SOURCE_DIR) + "/tests/broken/traverse_prepass_origin_only.glsl",
         "prepass_origin_only_segments");
-    SegmentTracer gpu(p.gs, query_texture_limits(), broken);
+    SegmentTracer gpu(p.gs, query_texture_limits(), {.shader_dir = broken});
     ASSERT_TRUE(gpu.uses_prepass());
     const std::vector<uint8_t> got = gpu.trace(rays);
     std::size_t differ = 0;
@@ -121,7 +137,8 @@ TEST_F(Render, PrepassThatDropsSegmentsFromOutsideIsCaught) {
 // llvmpipe's SIMD execution, the CPU mirror's are nested, and both must do the same work.
 std::size_t counter_mismatches(const PreparedScene& p, const std::vector<ShadowRay>& rays,
                                const std::optional<std::filesystem::path>& shader_dir, int emulate_loop_cap = 0) {
-    SegmentTracer gpu(p.gs, query_texture_limits(), shader_dir, true, Prepass::automatic, emulate_loop_cap);
+    SegmentTracer gpu(p.gs, query_texture_limits(),
+                      {.shader_dir = shader_dir, .counters = true, .emulate_loop_cap = emulate_loop_cap});
     (void)gpu.trace(rays);
     const auto& got = gpu.last_counters();
     EXPECT_EQ(got.size(), rays.size());
@@ -203,9 +220,9 @@ TEST_F(Render, EmptySpaceJumpsMatchTheCpuMirror) {
         ASSERT_TRUE(pack_scene(p.gs, query_texture_limits()).variant.jump_empty);
         const auto rays = test::stress_segments(p.gs, 20000, 37);
         EXPECT_EQ(counter_mismatches(p, rays, std::nullopt), 0u);
-        SegmentTracer gpu(p.gs, query_texture_limits(), std::nullopt, true);
+        SegmentTracer gpu(p.gs, query_texture_limits(), {.counters = true});
         const std::vector<uint8_t> got = gpu.trace(rays);
-        SegmentTracer steps(stepping.gs, query_texture_limits(), std::nullopt, true);
+        SegmentTracer steps(stepping.gs, query_texture_limits(), {.counters = true});
         const std::vector<uint8_t> stepped = steps.trace(rays);
         std::size_t differ = 0, cells = 0, cells_stepping = 0;
         for (std::size_t i = 0; i < rays.size(); ++i) {
@@ -217,7 +234,7 @@ TEST_F(Render, EmptySpaceJumpsMatchTheCpuMirror) {
         std::cout << "[ jumps    ] " << name << ": " << cells << " cells visited against " << cells_stepping
                   << " stepping\n";
         EXPECT_LT(cells, cells_stepping * 9 / 10);
-        SegmentTracer broken(p.gs, query_texture_limits(), too_far);
+        SegmentTracer broken(p.gs, query_texture_limits(), {.shader_dir = too_far});
         const std::vector<uint8_t> wrong = broken.trace(rays);
         std::size_t missed = 0;
         for (std::size_t i = 0; i < rays.size(); ++i) missed += wrong[i] != got[i];
@@ -252,7 +269,7 @@ TEST_F(Render, CutWalksResumeExactly) {
         for (int cap : brute ? std::vector<int>{97, 1000} : std::vector<int>{2, 5, 23}) {
             SCOPED_TRACE(::testing::Message() << name << ", cap " << cap);
             EXPECT_EQ(counter_mismatches(p, rays, std::nullopt, cap), 0u);
-            SegmentTracer gpu(p.gs, query_texture_limits(), std::nullopt, false, Prepass::automatic, cap);
+            SegmentTracer gpu(p.gs, query_texture_limits(), {.emulate_loop_cap = cap});
             const std::vector<uint8_t> got = gpu.trace(rays);
             std::size_t differ = 0;
             for (std::size_t i = 0; i < rays.size(); ++i) differ += got[i] != want[i];
@@ -264,7 +281,7 @@ TEST_F(Render, CutWalksResumeExactly) {
             if (cap != (brute ? 97 : 2)) continue;  // the broken variants at the tightest cap
             for (const auto& [what, dir] : {std::pair{"resume skips a reference", skips},
                                             std::pair{"cut unnoticed", unnoticed}}) {
-                SegmentTracer broken(p.gs, query_texture_limits(), dir, false, Prepass::automatic, cap);
+                SegmentTracer broken(p.gs, query_texture_limits(), {.shader_dir = dir, .emulate_loop_cap = cap});
                 const std::vector<uint8_t> wrong = broken.trace(rays);
                 std::size_t missed = 0;
                 for (std::size_t i = 0; i < rays.size(); ++i) missed += wrong[i] != want[i];
@@ -322,8 +339,8 @@ TEST_F(Render, LlvmpipeLoopCapIsResumed) {
     EXPECT_EQ(count(plain.trace(rays), 0), rays.size()) << "the cap no longer cuts this walk: the test proves nothing";
     std::cout << "[ cap      ] " << n + 1 << " triangles in one cell: " << gpu.last_resume_passes()
               << " resume passes; without them every segment is a hole\n";
-    SegmentTracer broken(gs, limits, test::shader_dir_with_patch("traverse.glsl", kBroken + "traverse_cut_unnoticed.glsl",
-                                                                 "cut_unnoticed_real_cap"));
+    SegmentTracer broken(gs, limits, {.shader_dir = test::shader_dir_with_patch("traverse.glsl", kBroken + "traverse_cut_unnoticed.glsl",
+                                                                               "cut_unnoticed_real_cap")});
     EXPECT_EQ(count(broken.trace(rays), 0), rays.size());
 }
 

@@ -410,7 +410,7 @@ TEST_F(Verification, CatchesANonWatertightTriangleTestOnSharedEdges) {
         }
     const ExactShadowReference exact(scene, false, glm::dvec3(0.0));
     auto misses = [&](const std::optional<std::filesystem::path>& dir) {
-        SegmentTracer gpu(gs, query_texture_limits(), dir);
+        SegmentTracer gpu(gs, query_texture_limits(), {.shader_dir = dir});
         const auto got = gpu.trace(rays);
         std::size_t wrong = 0, blocked = 0;
         for (std::size_t i = 0; i < rays.size(); ++i) {

@@ -369,20 +369,28 @@ int main(int argc, char** argv) {
                     embree_builds.push_back(embree_built->build_seconds());
                 }
                 EmbreeAnchor& embree = *embree_built;
-                SegmentTracer gpu(gs32, query_texture_limits(), c.shader_dir);
+                SegmentTracer gpu(gs32, query_texture_limits(), {.shader_dir = c.shader_dir});
                 // Where the pre-pass runs, the same tracer without it is the ablation of the figure.
                 std::optional<SegmentTracer> one_pass;
                 if (gpu.uses_prepass())
-                    one_pass.emplace(gs32, query_texture_limits(), c.shader_dir, false, Prepass::never);
+                    one_pass.emplace(gs32, query_texture_limits(), SegmentTracerOptions{.shader_dir = c.shader_dir, .prepass = Prepass::never});
+                // The same passes with the walk compiled out: reading the segments, the pre-pass,
+                // writing the answers. rays / its time bounds the rate any walk could reach here.
+                SegmentTracerOptions no_walk;
+                no_walk.shader_dir = c.shader_dir;
+                no_walk.walk = false;
+                SegmentTracer floor(gs32, query_texture_limits(), no_walk);
                 // Interleaved after one warm-up trace each, so all see the same machine load;
                 // the same statistic (median) on every side.
-                std::vector<double> ours_ms, one_pass_ms, embree_ms;
+                std::vector<double> ours_ms, one_pass_ms, embree_ms, floor_ms;
                 std::vector<uint8_t> ours, theirs, ours_one_pass;
                 for (int i = 0; i <= kEmbreeRounds; ++i) {
                     ours = gpu.trace(rays);
                     if (one_pass) ours_one_pass = one_pass->trace(rays);
                     theirs = embree.trace(rays);
+                    (void)floor.trace(rays);
                     if (i == 0) continue;
+                    floor_ms.push_back(floor.last_ms());
                     ours_ms.push_back(gpu.last_ms());
                     if (one_pass) one_pass_ms.push_back(one_pass->last_ms());
                     embree_ms.push_back(embree.last_seconds() * 1e3);
@@ -391,7 +399,7 @@ int main(int argc, char** argv) {
                 for (std::size_t i = 0; i < rays.size(); ++i)
                     differ += ours[i] != theirs[i] || (one_pass && ours_one_pass[i] != theirs[i]);
                 // The work behind the figure: one more trace with the shader's counters compiled in.
-                SegmentTracer counting(gs32, query_texture_limits(), c.shader_dir, true);
+                SegmentTracer counting(gs32, query_texture_limits(), {.shader_dir = c.shader_dir, .counters = true});
                 (void)counting.trace(rays);
                 double cells = 0, tests = 0;
                 for (const glm::uvec2& k : counting.last_counters()) {
@@ -406,7 +414,9 @@ int main(int argc, char** argv) {
                                        {"tests_per_ray", tests / rays.size()}, {"gridshadow_build_s", our_build},
                                        {"embree_build_s", embree_build}, {"build_ratio", our_build / embree_build},
                                        {"prepass", gpu.uses_prepass()},
-                                       {"one_pass_rays_per_s", one_pass ? rays.size() / (median(one_pass_ms) * 1e-3) : ours_rps}});
+                                       {"one_pass_rays_per_s", one_pass ? rays.size() / (median(one_pass_ms) * 1e-3) : ours_rps},
+                                       {"floor_rays_per_s", rays.size() / (median(floor_ms) * 1e-3)},
+                                       {"bound", rays.size() / (median(floor_ms) * 1e-3) / embree_rps}});
                 std::cerr << embree_rows.back().dump() << "\n";
             }
         }
