@@ -257,7 +257,7 @@ int main(int argc, char** argv) {
         if (!scenes_arg.empty()) scenes = scenes_arg;
         const std::vector<int> budgets = quick ? std::vector<int>{8, 32} : std::vector<int>{4, 8, 16, 32, 64, 128};
         const std::vector<int> uniform = quick ? std::vector<int>{16, 64} : std::vector<int>{8, 16, 32, 64, 128, 256};
-        const std::vector<int> maps = quick ? std::vector<int>{1024} : std::vector<int>{1024, 2048, 4096, 8192};
+        const std::vector<int> maps = quick ? std::vector<int>{1024} : std::vector<int>{512, 1024, 2048, 4096, 8192};
         const std::vector<float> biases = quick ? std::vector<float>{0.002f} : std::vector<float>{0.0005f, 0.002f, 0.008f};
         const auto wanted = [&](const std::string& what) {
             return methods.empty() || std::find(methods.begin(), methods.end(), what) != methods.end();
