@@ -1,5 +1,5 @@
 // Google Benchmark for the micro parts: the exact overlap test, one triangle assignment pass,
-// the CPU mirror's grid walk, and texture packing.
+// the CPU mirror's grid walk and one DDA step of it, and texture packing.
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -69,6 +69,44 @@ void BM_CpuShadowRay(benchmark::State& state) {
     state.SetItemsProcessed(static_cast<int64_t>(state.iterations()));
 }
 BENCHMARK(BM_CpuShadowRay);
+
+// One DDA step of the CPU mirror's walk: a uniform grid of range(0)^3 cells, empty but for two
+// tiny triangles in opposite corners, crossed by segments from face to face; items are cells
+// visited, so items/s is steps/s. range(1) = 1: jumps through empty space (each move leaves the
+// cube of empty cells its reach guarantees), 0: a step per cell.
+void BM_DdaStep(benchmark::State& state) {
+    const int res = static_cast<int>(state.range(0));
+    const bool jumps = state.range(1) != 0;
+    SceneGeometry scene;
+    scene.triangles = {Triangle{glm::vec3(0.0f), glm::vec3(0.01f, 0.0f, 0.0f), glm::vec3(0.0f, 0.01f, 0.0f)},
+                       Triangle{glm::vec3(1.0f), glm::vec3(0.99f, 1.0f, 1.0f), glm::vec3(1.0f, 0.99f, 1.0f)}};
+    scene.caster = {1, 1};
+    BuildOptions opt;
+    opt.uniform_resolution = res;
+    BuildReport r;
+    GridScene gs{scene, build_grid(scene, opt, r)};
+    if (jumps) gs.grid.empty_reach = compute_empty_reach(gs.grid);
+    TraceSwitches sw;
+    sw.jump_empty = jumps;
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(0.2f, 0.8f);
+    std::vector<ShadowRay> rays(1024);
+    for (ShadowRay& ray : rays) {
+        ray.origin = glm::vec3(u(rng), u(rng), 0.001f);
+        ray.dir = glm::vec3(u(rng), u(rng), 0.999f) - ray.origin;
+    }
+    std::size_t i = 0;
+    int64_t cells = 0;
+    for (auto _ : state) {
+        TraceCounters k;
+        benchmark::DoNotOptimize(trace_shadow_ray_cpu(gs, rays[i], sw, &k));
+        cells += k.coarse_steps + k.fine_steps;
+        i = (i + 1) % rays.size();
+    }
+    state.SetItemsProcessed(cells);
+    state.counters["cells_per_ray"] = static_cast<double>(cells) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_DdaStep)->Args({16, 0})->Args({64, 0})->Args({64, 1});
 
 // The chessboard distance transform build_grid and the .gsg reader run over every cell (its
 // share of a build: the cells per second against BM_BuildTeapotGrid's triangles per second).
