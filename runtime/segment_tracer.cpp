@@ -56,7 +56,7 @@ struct SegmentTracer::Impl {
     Impl(const GridScene& gs, const TextureLimits& limits, const SegmentTracerOptions& o)
         : packed(pack_scene(gs, limits)), textures(packed), coarse(gs.grid.coarse), counters(o.counters) {
         prepass = use_prepass(o.prepass, gs, packed.variant.single_cell);
-        const ResumePlan resume_plan = plan_resume(packed, gs.grid, o.emulate_loop_cap);
+        const ResumePlan resume_plan = plan_resume(packed, gs.grid, o.emulate_loop_cap, o.walk);
         const auto& dir = o.shader_dir;
         const std::string defines = packed.defines +
                                     "#define GS_CLIP 1\n#define GS_SKIP_EMPTY 1\n#define GS_METHOD_SHADOWMAP 0\n" +

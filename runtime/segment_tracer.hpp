@@ -25,8 +25,9 @@ struct SegmentTracerOptions {
     Prepass prepass = Prepass::automatic;
     /// Tests: RenderSettings::emulate_loop_cap.
     int emulate_loop_cap = 0;
-    /// Timing only: false compiles the walk out (every segment unblocked), the rest of the
-    /// passes unchanged (RenderSettings::trace_rays): what no traversal can make faster.
+    /// Timing only: false compiles the walk out (every segment unblocked; nothing to resume),
+    /// the rest of the passes unchanged (RenderSettings::trace_rays): what no traversal can
+    /// make faster.
     bool walk = true;
 };
 

@@ -131,7 +131,7 @@ struct ShadowRenderer::Impl {
         if (!s.jump_empty_space) defines += "#undef GS_JUMP_EMPTY\n#define GS_JUMP_EMPTY 0\n";
         if (s.cost_counters) defines += "#define GS_COUNTERS 1\n";
         if (!s.trace_rays) defines += "#define GS_NO_WALK 1\n";
-        const ResumePlan resume_plan = plan_resume(packed, gs.grid, s.emulate_loop_cap, !shadowmap && s.resume_cut_walks);
+        const ResumePlan resume_plan = plan_resume(packed, gs.grid, s.emulate_loop_cap, !shadowmap && s.trace_rays && s.resume_cut_walks);
         defines += resume_plan.defines;
         defines += fmt::format("#define GS_OUT_COLOR {}\n#define GS_OUT_SHADOW {}\n#define GS_OUT_POSITION {}\n#define GS_OUT_COST {}\n",
                                static_cast<int>(kOutColor), static_cast<int>(kOutShadow), static_cast<int>(kOutPosition),

@@ -51,8 +51,8 @@ struct RenderSettings {
     /// misses the grid box) and the tracing pass runs only on the rest (stencil test).
     Prepass prepass = Prepass::automatic;
     bool cost_counters = false;      ///< per-pixel cells visited / triangles tested
-    /// Timing only: false leaves every shadow ray untraced (lit), the rest of the frame as it is
-    /// (G-buffer, pre-pass, shading): the part of a frame no traversal can make faster.
+    /// Timing only: false leaves every shadow ray untraced (lit; nothing to resume), the rest of
+    /// the frame as it is (G-buffer, pre-pass, shading): the part no traversal can make faster.
     bool trace_rays = true;
     /// Tests only: a per-pixel stand-in for a driver's loop cap of this many iterations
     /// (traverse.glsl's GS_EMULATE_LOOP_CAP), with the resume passes it needs; 0: the driver's.

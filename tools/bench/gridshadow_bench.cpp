@@ -376,10 +376,7 @@ int main(int argc, char** argv) {
                     one_pass.emplace(gs32, query_texture_limits(), SegmentTracerOptions{.shader_dir = c.shader_dir, .prepass = Prepass::never});
                 // The same passes with the walk compiled out: reading the segments, the pre-pass,
                 // writing the answers. rays / its time bounds the rate any walk could reach here.
-                SegmentTracerOptions no_walk;
-                no_walk.shader_dir = c.shader_dir;
-                no_walk.walk = false;
-                SegmentTracer floor(gs32, query_texture_limits(), no_walk);
+                SegmentTracer floor(gs32, query_texture_limits(), {.shader_dir = c.shader_dir, .walk = false});
                 // Interleaved after one warm-up trace each, so all see the same machine load;
                 // the same statistic (median) on every side.
                 std::vector<double> ours_ms, one_pass_ms, embree_ms, floor_ms;
