@@ -2,6 +2,7 @@ find_package(GTest CONFIG REQUIRED)
 
 # One unit-test binary keeps link time low; CGAL stays in the library's few translation units.
 add_executable(gridshadow_unit_tests
+  test_bench_report.cpp
   test_cpu_traverse.cpp
   test_grid_builder.cpp
   test_grid_file.cpp
@@ -15,7 +16,7 @@ add_executable(gridshadow_unit_tests
   grid_reference.cpp
 )
 find_package(TBB CONFIG REQUIRED)
-target_link_libraries(gridshadow_unit_tests PRIVATE gridshadow_preprocess TBB::tbb GTest::gtest_main gridshadow_warnings)
+target_link_libraries(gridshadow_unit_tests PRIVATE gridshadow_preprocess gridshadow_bench_report TBB::tbb GTest::gtest_main gridshadow_warnings)
 target_compile_definitions(gridshadow_unit_tests PRIVATE
   GRIDSHADOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GRIDSHADOW_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
@@ -48,7 +49,10 @@ add_subdirectory(viewer)
 
 # Benchmarks as smoke tests, so they never rot (seconds; the published numbers come from full runs).
 if(TARGET gridshadow-bench)
-  add_test(NAME bench_smoke COMMAND gridshadow-bench --quick --scenes teapot --out ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke)
+  # The plots too (gnuplot comes with tools/install_deps.sh): the Pareto front's data and the PNGs.
+  add_test(NAME bench_smoke COMMAND sh -c
+    "rm -rf bench_smoke && '$<TARGET_FILE:gridshadow-bench>' --quick --scenes teapot --out bench_smoke && grep -q '^teapot,twolevel,' bench_smoke/pareto_front.csv && test -s bench_smoke/pareto.png && test -s bench_smoke/budget.png && test -s bench_smoke/scaling.png"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(bench_smoke PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache" TIMEOUT 300)
   # The segment-pass breakdown (breakdown.sh driving gridshadow-bench) still parses its timings.
   add_test(NAME breakdown_segments_smoke COMMAND sh -c

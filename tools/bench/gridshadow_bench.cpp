@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "bench_plots.hpp"
 #include "bench_scenes.hpp"
 #include "bench_summary.hpp"
 #include "embree_anchor.hpp"
@@ -235,14 +236,16 @@ int main(int argc, char** argv) {
     app.add_option("--shader-dir", shader_dir, "Read the shaders from DIR instead of the embedded copies (A/B experiments)")
         ->check(CLI::ExistingDirectory);
     std::string summarize;
-    app.add_option("--summarize", summarize, "Only write DIR/summary.md from DIR/results.json");
+    app.add_option("--summarize", summarize, "Only write DIR/summary.md and the plots from DIR/results.json (and the run's CSV files)");
     CLI11_PARSE(app, argc, argv);
     try {
         if (!summarize.empty()) {
             std::ifstream in(summarize + "/results.json");
             if (!in) throw std::runtime_error(summarize + "/results.json: cannot open");
-            std::ofstream(summarize + "/summary.md") << summarize_results(nlohmann::json::parse(in));
+            const nlohmann::json results = nlohmann::json::parse(in);
+            std::ofstream(summarize + "/summary.md") << summarize_results(results);
             std::cout << summarize << "/summary.md\n";
+            for (const std::string& png : write_plots(summarize, results)) std::cout << png << "\n";
             return 0;
         }
         const std::string src = GRIDSHADOW_SOURCE_DIR;
@@ -425,7 +428,7 @@ int main(int argc, char** argv) {
             std::cerr << "../shared/data/teapot.bpt not found beside the source tree: preprocess scaling skipped\n";
             levels.clear();
         }
-        double sx = 0, sy = 0, sxx = 0, sxy = 0;
+        std::vector<std::pair<double, double>> scaling_xy;
         for (int level : levels) {
             const SceneGeometry g = teapot_casters(src, level);
             std::vector<double> t;
@@ -436,13 +439,11 @@ int main(int argc, char** argv) {
                 t.push_back(report.seconds);
             }
             const double sec = median(t);
-            const double x = std::log(static_cast<double>(g.triangles.size())), y = std::log(sec);
-            sx += x, sy += y, sxx += x * x, sxy += x * y;
+            scaling_xy.emplace_back(static_cast<double>(g.triangles.size()), sec);
             scaling.push_back({{"triangles", g.triangles.size()}, {"build_s", sec}});
             std::cerr << fmt::format("preprocess {} triangles: {:.4f} s\n", g.triangles.size(), sec);
         }
-        const double n = static_cast<double>(levels.size());
-        const double slope = n >= 2 ? (n * sxy - sx * sy) / (n * sxx - sx * sx) : 0.0;
+        const double slope = loglog_fit(scaling_xy).slope;
 
         write_csv(out_dir + "/results.csv", rows);
         write_csv(out_dir + "/ablation.csv", ablation);
@@ -467,42 +468,11 @@ int main(int argc, char** argv) {
         std::ofstream(out_dir + "/summary.md") << summarize_results(all);
         std::cout << fmt::format("wrote {}/results.csv, ablation.csv, scaling.csv, results.json, summary.md; preprocess log-log slope {:.3f}\n",
                                  out_dir, slope);
-        // Plots (gnuplot, when installed).
-        const std::string gp = out_dir + "/plots.gp";
-        std::ofstream(gp) << fmt::format(R"(set terminal pngcairo size 900,600 noenhanced
-set datafile separator ','
-set key outside right
-set grid
-set output '{0}/pareto.png'
-set title 'Frame time vs error (exact reference), {1}x{1}'
-set xlabel 'frame ms (GPU timer, median)'
-set ylabel 'mismatched pixels (% of traced)'
-set logscale x
-plot for [s in 'teapot five_cubes teapot_100k teapot_1m stadium'] for [m in 'twolevel uniform brute shadowmap'] \
-  '< grep "^'.s.','.m.'," {0}/results.csv' using 7:14 with points pt 7 title s.' '.m
-set output '{0}/budget.png'
-set title 'twolevel: frame time and GPU memory vs budget'
-set xlabel 'budget (triangles per voxel)'
-set ylabel 'frame ms'
-set y2label 'GPU bytes'
-set logscale x 2
-set ytics nomirror
-set y2tics
-plot for [s in 'teapot five_cubes teapot_100k teapot_1m stadium'] '< grep "^'.s.',twolevel,[0-9]*," {0}/results.csv' using 3:7 with linespoints title s.' ms', \
-     for [s in 'teapot five_cubes teapot_100k teapot_1m stadium'] '< grep "^'.s.',twolevel,[0-9]*," {0}/results.csv' using 3:6 axes x1y2 with linespoints dt 2 title s.' bytes'
-unset y2tics
-unset y2label
-set output '{0}/scaling.png'
-set title sprintf('Preprocess time vs triangles (log-log slope %.3f)', {2})
-set xlabel 'triangles'
-set ylabel 'build seconds'
-set logscale xy
-plot '{0}/scaling.csv' using 1:2 skip 1 with linespoints pt 7 title 'gridshadow-preprocess (grid build)'
-)",
-                                         out_dir, c.size, slope);
-        if (std::system("command -v gnuplot >/dev/null 2>&1") == 0 &&
-            std::system(("gnuplot " + gp + " 2>/dev/null").c_str()) == 0)
-            std::cout << fmt::format("plots: {0}/pareto.png {0}/budget.png {0}/scaling.png\n", out_dir);
+        if (const auto pngs = write_plots(out_dir, all); !pngs.empty()) {
+            std::cout << "plots:";
+            for (const std::string& png : pngs) std::cout << " " << png;
+            std::cout << "\n";
+        }
     } catch (const std::exception& e) {
         std::cerr << "error: " << e.what() << "\n";
         return 1;

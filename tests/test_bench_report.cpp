@@ -1,0 +1,116 @@
+// gridshadow-bench's report: the Pareto front its plot draws and the log-log fit of the build's
+// scaling, each against its definition computed the slow way.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "bench_plots.hpp"
+
+namespace gridshadow::bench {
+namespace {
+
+bool dominates(const ErrorPoint& a, const ErrorPoint& b) {
+    return a.scene == b.scene && a.frame_ms <= b.frame_ms && a.mismatched_pct <= b.mismatched_pct &&
+           (a.frame_ms < b.frame_ms || a.mismatched_pct < b.mismatched_pct);
+}
+
+bool same_values(const ErrorPoint& a, const ErrorPoint& b) {
+    return a.scene == b.scene && a.frame_ms == b.frame_ms && a.mismatched_pct == b.mismatched_pct;
+}
+
+// What is wrong with `front` as the Pareto front of `points` (empty: nothing), straight from the
+// definition: every undominated point is on it once (one of several equal points), nothing
+// dominated is, and each scene's part is ordered by frame time.
+std::string front_errors(const std::vector<ErrorPoint>& points, const std::vector<ErrorPoint>& front) {
+    for (const ErrorPoint& f : front)
+        for (const ErrorPoint& p : points)
+            if (dominates(p, f)) return "a dominated point is on the front: " + f.method + " " + f.param;
+    for (const ErrorPoint& p : points) {
+        bool dominated = false;
+        for (const ErrorPoint& q : points) dominated = dominated || dominates(q, p);
+        int copies = 0;
+        for (const ErrorPoint& f : front) copies += same_values(f, p);
+        if (!dominated && copies != 1)
+            return "an undominated point is on the front " + std::to_string(copies) + " times: " + p.method + " " + p.param;
+    }
+    for (std::size_t i = 1; i < front.size(); ++i)
+        if (front[i].scene == front[i - 1].scene && front[i].frame_ms < front[i - 1].frame_ms) return "front out of order";
+    return "";
+}
+
+// Deliberately broken: keeps a point that is only as good as the best so far (<= instead of <),
+// so a slower point at the same error joins the front.
+std::vector<ErrorPoint> front_keeping_ties(std::vector<ErrorPoint> v) {
+    std::stable_sort(v.begin(), v.end(), [](const ErrorPoint& a, const ErrorPoint& b) {
+        return a.frame_ms != b.frame_ms ? a.frame_ms < b.frame_ms : a.mismatched_pct < b.mismatched_pct;
+    });
+    std::vector<ErrorPoint> front;
+    for (const ErrorPoint& p : v)
+        if (front.empty() || p.mismatched_pct <= front.back().mismatched_pct) front.push_back(p);
+    return front;
+}
+
+TEST(BenchReport, ParetoFrontOfABenchLikeScene) {
+    // Shadow maps fast and wrong, exact grids slower at 0 %, one of them slower than another.
+    const std::vector<ErrorPoint> points{
+        {"teapot", "shadowmap", "512/0.002", 18.5, 2.36}, {"teapot", "shadowmap", "1024/0.002", 21.0, 0.90},
+        {"teapot", "shadowmap", "2048/0.0005", 30.0, 1.10}, {"teapot", "twolevel", "32", 43.0, 0.0},
+        {"teapot", "uniform", "32", 46.5, 0.0},         {"teapot", "brute", "", 15090.0, 0.0}};
+    const std::vector<ErrorPoint> front = pareto_front(points);
+    ASSERT_EQ(front.size(), 3u);
+    EXPECT_EQ(front[0].param, "512/0.002");
+    EXPECT_EQ(front[1].param, "1024/0.002");
+    EXPECT_EQ(front[2].method, "twolevel");
+    EXPECT_EQ(front_errors(points, front), "");
+    // The broken front keeps uniform and brute (as exact as twolevel, only slower): the check sees it.
+    const std::string broken = front_errors(points, front_keeping_ties(points));
+    EXPECT_NE(broken, "");
+    std::cout << "[ broken   ] front keeping ties: " << broken << "\n";
+}
+
+TEST(BenchReport, ParetoFrontMatchesItsDefinitionOnRandomPoints) {
+    std::mt19937 rng(7);
+    // Coarse values, so equal times, equal errors and equal points all occur.
+    std::uniform_int_distribution<int> ms(1, 12), err(0, 6), scene(0, 2);
+    const char* scenes[] = {"teapot", "stadium", "teapot_1m"};
+    int broken_caught = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+        std::vector<ErrorPoint> points;
+        const int n = 1 + trial % 25;
+        for (int i = 0; i < n; ++i)
+            points.push_back({scenes[scene(rng)], "m", std::to_string(i), 10.0 * ms(rng), 0.5 * err(rng)});
+        ASSERT_EQ(front_errors(points, pareto_front(points)), "") << "trial " << trial;
+        // One scene at a time for the broken variant, which knows no scenes.
+        std::vector<ErrorPoint> one;
+        for (const ErrorPoint& p : points)
+            if (p.scene == points[0].scene) one.push_back(p);
+        broken_caught += front_errors(one, front_keeping_ties(one)) != "";
+    }
+    EXPECT_GT(broken_caught, 50);
+    std::cout << "[ broken   ] front keeping ties caught in " << broken_caught << " of 300 trials\n";
+}
+
+TEST(BenchReport, LogLogFitRecoversAPowerLaw) {
+    for (const double slope : {0.886, 1.5}) {
+        std::vector<std::pair<double, double>> xy;
+        for (const double n : {992.0, 4032.0, 16256.0, 65280.0, 261632.0, 999002.0, 3998000.0})
+            xy.emplace_back(n, 3e-6 * std::pow(n, slope));
+        const LogLogFit f = loglog_fit(xy);
+        EXPECT_NEAR(f.slope, slope, 1e-9);
+        EXPECT_NEAR(f.intercept, std::log(3e-6), 1e-7);
+        // Broken: the slope of y against x instead of log y against log x is far from it.
+        double sx = 0, sy = 0, sxx = 0, sxy = 0;
+        for (const auto& [x, y] : xy) sx += x, sy += y, sxx += x * x, sxy += x * y;
+        const double n = static_cast<double>(xy.size());
+        EXPECT_GT(std::abs((n * sxy - sx * sy) / (n * sxx - sx * sx) - slope), 0.1);
+    }
+    EXPECT_EQ(loglog_fit({}).slope, 0.0);
+    EXPECT_EQ(loglog_fit({{1000.0, 0.5}}).slope, 0.0);
+    EXPECT_EQ(loglog_fit({{1000.0, 0.5}, {1000.0, 0.7}}).slope, 0.0);  // one x: no slope
+}
+
+}  // namespace
+}  // namespace gridshadow::bench
