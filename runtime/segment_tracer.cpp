@@ -22,7 +22,7 @@
 namespace gridshadow {
 
 namespace {
-// llvmpipe shades 8 pixels at once: a 4x2 half of a 4x4 block. Segments come in frame order
+// llvmpipe shades 8 pixels at once (SegmentTracer::kSimdGroup): a 4x2 half of a 4x4 block. Segments come in frame order
 // (neighbours on screen are neighbours in the list), so 16 consecutive segments fill one 4x4
 // block and every SIMD group holds rays from neighbouring pixels, as in the frame pass; a plain
 // row-major layout would pair each ray with one a whole texture row later. segment_index() in
@@ -90,6 +90,19 @@ double SegmentTracer::last_ms() const { return impl_->ms; }
 bool SegmentTracer::uses_prepass() const { return impl_->prepass; }
 
 const std::vector<glm::uvec2>& SegmentTracer::last_counters() const { return impl_->last_counters; }
+
+std::vector<glm::uvec2> SegmentTracer::last_group_counters() const {
+    static_assert(kSimdGroup * 2 == kBlock * kBlock, "a group is one 4x2 half of a block");
+    const std::vector<glm::uvec2>& k = impl_->last_counters;
+    std::vector<glm::uvec2> most(k.size());
+    for (std::size_t g = 0; g < k.size(); g += kSimdGroup) {
+        const std::size_t end = std::min(k.size(), g + kSimdGroup);
+        glm::uvec2 m(0);
+        for (std::size_t i = g; i < end; ++i) m = glm::max(m, k[i]);
+        std::fill(most.begin() + static_cast<std::ptrdiff_t>(g), most.begin() + static_cast<std::ptrdiff_t>(end), m);
+    }
+    return most;
+}
 
 int SegmentTracer::last_resume_passes() const { return impl_->last_resume; }
 

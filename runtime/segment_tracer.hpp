@@ -50,6 +50,12 @@ public:
     /// With `counters`: per segment of the last trace(), (cells visited, triangles tested) as
     /// the shader counted them (GS_COUNTERS), in input order; empty otherwise.
     [[nodiscard]] const std::vector<glm::uvec2>& last_counters() const;
+    /// With `counters`: per segment of the last trace(), the most cells and tests of any segment
+    /// in its SIMD group (llvmpipe shades kSimdGroup consecutive segments together, every lane for
+    /// as long as the longest walk: segment_tracer.cpp), in input order. Its mean against
+    /// last_counters()' is how much of the walk's work the lanes waited through.
+    [[nodiscard]] std::vector<glm::uvec2> last_group_counters() const;
+    static constexpr std::size_t kSimdGroup = 8;
     /// Resume passes the last trace() drew, and the most it may draw (0: not resumable).
     [[nodiscard]] int last_resume_passes() const;
     [[nodiscard]] int max_resume_passes() const;

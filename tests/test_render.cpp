@@ -152,6 +152,38 @@ std::size_t counter_mismatches(const PreparedScene& p, const std::vector<ShadowR
     return differ;
 }
 
+// The bench's lane-utilization figure: each segment's group value is the most of its group of
+// kSimdGroup consecutive segments (the last group short), and it is not just the segment's own.
+std::size_t group_mismatches(const std::vector<glm::uvec2>& own, const std::vector<glm::uvec2>& group, std::size_t size) {
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < own.size(); ++i) {
+        glm::uvec2 m(0);
+        for (std::size_t j = i / size * size; j < std::min(own.size(), i / size * size + size); ++j) m = glm::max(m, own[j]);
+        differ += group[i] != m;
+    }
+    return differ;
+}
+
+TEST_F(Render, GroupCountersAreTheMostOfEachSimdGroup) {
+    const PreparedScene p = prepared(kTeapot, Method::twolevel, 32u);
+    const auto rays = test::stress_segments(p.gs, 2003, 37);  // 250 groups and a short one
+    SegmentTracer gpu(p.gs, query_texture_limits(), {.counters = true});
+    (void)gpu.trace(rays);
+    const std::vector<glm::uvec2> group = gpu.last_group_counters();
+    ASSERT_EQ(group.size(), rays.size());
+    EXPECT_EQ(group_mismatches(gpu.last_counters(), group, SegmentTracer::kSimdGroup), 0u);
+    std::size_t waiting = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) waiting += group[i] != gpu.last_counters()[i];
+    EXPECT_GT(waiting, rays.size() / 10);
+    // Groups of 16 (a whole 4x4 block) are not what the figure says: the check sees the difference.
+    std::vector<glm::uvec2> block(rays.size());
+    for (std::size_t g = 0; g < rays.size(); g += 16)
+        for (std::size_t i = g; i < std::min(rays.size(), g + 16); ++i) block[i] = glm::max(group[g], group[std::min(rays.size() - 1, g + 8)]);
+    const std::size_t broken = group_mismatches(gpu.last_counters(), block, SegmentTracer::kSimdGroup);
+    std::cout << "[ broken   ] groups of 16: " << broken << " of " << rays.size() << " group values wrong\n";
+    EXPECT_GT(broken, rays.size() / 20);
+}
+
 TEST_F(Render, GpuCountersEqualCpuMirror) {
     for (const auto& [method, budget] : {std::pair{Method::twolevel, 8u}, std::pair{Method::twolevel, 32u},
                                          std::pair{Method::uniform, 0u}, std::pair{Method::brute, 0u}}) {

@@ -89,10 +89,12 @@ std::string summarize_results(const nlohmann::json& r) {
     md += "\n### Embree 3 on the same shadow rays (the twolevel budget-32 frame's rays)\n\n"
           "no walk: the same GPU passes with the walk compiled out (reading the segments, the pre-pass, writing the "
           "answers), in the same rotation; bound = its rate / Embree's, the most any walk could reach here.\n\n"
-          "| scene | rays | gridshadow Mrays/s (GPU pass) | without pre-pass | Embree Mrays/s (all cores) | ratio | no walk Mrays/s | bound | answers that differ | cells / ray | tests / ray | grid build s | Embree BVH build s | build ratio |\n"
-          "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+          "cells / tests per ray (group): the most of any ray in its SIMD group of 8, which every lane of the group runs "
+          "on llvmpipe.\n\n"
+          "| scene | rays | gridshadow Mrays/s (GPU pass) | without pre-pass | Embree Mrays/s (all cores) | ratio | no walk Mrays/s | bound | answers that differ | cells / ray | tests / ray | cells / tests per ray (group) | grid build s | Embree BVH build s | build ratio |\n"
+          "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
     for (const auto& e : r["embree"])
-        md += fmt::format("| {} | {} | {:.2f} | {} | {:.2f} | {:.2f} | {} | {} | {} | {:.2f} | {:.2f} | {:.3f} | {:.3f} | {:.2f} |\n", e["scene"].get<std::string>(),
+        md += fmt::format("| {} | {} | {:.2f} | {} | {:.2f} | {:.2f} | {} | {} | {} | {:.2f} | {:.2f} | {} | {:.3f} | {:.3f} | {:.2f} |\n", e["scene"].get<std::string>(),
                           e["rays"].get<std::size_t>(), e["gridshadow_rays_per_s"].get<double>() * 1e-6,
                           e.value("prepass", false) ? fmt::format("{:.2f}", e["one_pass_rays_per_s"].get<double>() * 1e-6)
                                                     : std::string("(not used)"),
@@ -102,6 +104,9 @@ std::string summarize_results(const nlohmann::json& r) {
                           e.contains("bound") ? fmt::format("{:.2f}", e["bound"].get<double>()) : std::string("—"),
                           e["answers_differ"].get<std::size_t>(),
                           e.value("cells_per_ray", 0.0), e.value("tests_per_ray", 0.0),
+                          e.contains("group_cells_per_ray")
+                              ? fmt::format("{:.2f} / {:.2f}", e["group_cells_per_ray"].get<double>(), e["group_tests_per_ray"].get<double>())
+                              : std::string("—"),
                           e["gridshadow_build_s"].get<double>(), e["embree_build_s"].get<double>(), e["build_ratio"].get<double>());
     md += fmt::format("\n### Preprocess scaling (log-log slope {:.3f})\n\n| triangles | grid build s |\n| ---: | ---: |\n",
                       r["preprocess_scaling"]["loglog_slope"].get<double>());

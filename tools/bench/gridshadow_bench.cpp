@@ -406,12 +406,20 @@ int main(int argc, char** argv) {
                     cells += k.x;
                     tests += k.y;
                 }
+                // What llvmpipe runs: each lane as long as the longest walk of its SIMD group.
+                double group_cells = 0, group_tests = 0;
+                for (const glm::uvec2& k : counting.last_group_counters()) {
+                    group_cells += k.x;
+                    group_tests += k.y;
+                }
                 const double our_build = median(our_builds), embree_build = median(embree_builds);
                 const double ours_rps = rays.size() / (median(ours_ms) * 1e-3), embree_rps = rays.size() / (median(embree_ms) * 1e-3);
                 embree_rows.push_back({{"scene", name}, {"rays", rays.size()}, {"gridshadow_rays_per_s", ours_rps},
                                        {"embree_rays_per_s", embree_rps}, {"ratio", ours_rps / embree_rps},
                                        {"answers_differ", differ}, {"cells_per_ray", cells / rays.size()},
-                                       {"tests_per_ray", tests / rays.size()}, {"gridshadow_build_s", our_build},
+                                       {"tests_per_ray", tests / rays.size()},
+                                       {"group_cells_per_ray", group_cells / rays.size()},
+                                       {"group_tests_per_ray", group_tests / rays.size()}, {"gridshadow_build_s", our_build},
                                        {"embree_build_s", embree_build}, {"build_ratio", our_build / embree_build},
                                        {"prepass", gpu.uses_prepass()},
                                        {"one_pass_rays_per_s", one_pass ? rays.size() / (median(one_pass_ms) * 1e-3) : ours_rps},
