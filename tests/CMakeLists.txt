@@ -49,9 +49,10 @@ add_subdirectory(viewer)
 
 # Benchmarks as smoke tests, so they never rot (seconds; the published numbers come from full runs).
 if(TARGET gridshadow-bench)
-  # The plots too (gnuplot comes with tools/install_deps.sh): the Pareto front's data and the PNGs.
+  # The plots too (gnuplot comes with tools/install_deps.sh): the Pareto front's data, which ends
+  # in an exact row (every exact method ran), and the PNGs.
   add_test(NAME bench_smoke COMMAND sh -c
-    "rm -rf bench_smoke && '$<TARGET_FILE:gridshadow-bench>' --quick --scenes teapot --out bench_smoke && grep -q '^teapot,twolevel,' bench_smoke/pareto_front.csv && test -s bench_smoke/pareto.png && test -s bench_smoke/budget.png && test -s bench_smoke/scaling.png"
+    "rm -rf bench_smoke && '$<TARGET_FILE:gridshadow-bench>' --quick --scenes teapot --out bench_smoke && grep -q '^teapot,' bench_smoke/pareto_front.csv && tail -n 1 bench_smoke/pareto_front.csv | grep -q ',0$' && test -s bench_smoke/pareto.png && test -s bench_smoke/budget.png && test -s bench_smoke/scaling.png"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(bench_smoke PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache" TIMEOUT 300)
   # The segment-pass breakdown (breakdown.sh driving gridshadow-bench) still parses its timings.
