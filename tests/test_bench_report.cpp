@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bench_plots.hpp"
+#include "bench_summary.hpp"
 
 namespace gridshadow::bench {
 namespace {
@@ -110,6 +111,33 @@ TEST(BenchReport, LogLogFitRecoversAPowerLaw) {
     EXPECT_EQ(loglog_fit({}).slope, 0.0);
     EXPECT_EQ(loglog_fit({{1000.0, 0.5}}).slope, 0.0);
     EXPECT_EQ(loglog_fit({{1000.0, 0.5}, {1000.0, 0.7}}).slope, 0.0);  // one x: no slope
+}
+
+nlohmann::json row(const std::string& method, const std::string& param, double ms, double pct) {
+    return {{"method", method}, {"param", param}, {"frame_ms", ms}, {"mismatched_pct", pct}};
+}
+
+// Deliberately broken: the map whose frame time is closest, however wrong (the rule before).
+int closest_map(const std::vector<nlohmann::json>& runs, double ms) {
+    int best = -1;
+    for (std::size_t i = 0; i < runs.size(); ++i)
+        if (runs[i]["method"] == "shadowmap" &&
+            (best < 0 || std::abs(runs[i]["frame_ms"].get<double>() - ms) <
+                             std::abs(runs[static_cast<std::size_t>(best)]["frame_ms"].get<double>() - ms)))
+            best = static_cast<int>(i);
+    return best;
+}
+
+TEST(BenchReport, ShadowMapAtEqualTimeIsTheLeastWrongNoSlower) {
+    const std::vector<nlohmann::json> runs{row("twolevel", "32", 41.0, 0.0), row("shadowmap", "4096/0.0005", 40.5, 0.51),
+                                           row("shadowmap", "2048/0.008", 35.0, 0.077), row("shadowmap", "8192/0.008", 44.0, 0.037),
+                                           row("uniform", "32", 30.0, 0.0)};
+    EXPECT_EQ(shadow_map_at_equal_time(runs, 41.0), 2);  // 0.077 % at 35 ms, not 0.51 % at 40.5
+    EXPECT_EQ(shadow_map_at_equal_time(runs, 20.0), 2);  // none that fast: the fastest map
+    EXPECT_EQ(shadow_map_at_equal_time(runs, 50.0), 3);
+    EXPECT_EQ(shadow_map_at_equal_time({row("twolevel", "32", 41.0, 0.0)}, 41.0), -1);
+    // The closest frame time picks the 0.51 % map: the check sees it.
+    EXPECT_NE(closest_map(runs, 41.0), shadow_map_at_equal_time(runs, 41.0));
 }
 
 }  // namespace

@@ -8,6 +8,18 @@
 
 namespace gridshadow::bench {
 
+int shadow_map_at_equal_time(const std::vector<nlohmann::json>& runs, double ms) {
+    int best = -1, fastest = -1;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+        const nlohmann::json& x = runs[i];
+        if (x["method"] != "shadowmap") continue;
+        const double t = x["frame_ms"].get<double>(), e = x["mismatched_pct"].get<double>();
+        if (fastest < 0 || t < runs[static_cast<std::size_t>(fastest)]["frame_ms"].get<double>()) fastest = static_cast<int>(i);
+        if (t <= ms && (best < 0 || e < runs[static_cast<std::size_t>(best)]["mismatched_pct"].get<double>())) best = static_cast<int>(i);
+    }
+    return best >= 0 ? best : fastest;
+}
+
 std::string summarize_results(const nlohmann::json& r) {
     std::string md;
     md += fmt::format("Machine: {} (`LP_NUM_THREADS={}`), frames {}x{}, median of {} after a warm-up.\n\n",
@@ -53,18 +65,14 @@ std::string summarize_results(const nlohmann::json& r) {
         targets += best_uni ? fmt::format("{:.2f}x (uniform {}) | ", (*best_uni)["frame_ms"].get<double>() / two_ms,
                                           (*best_uni)["param"].get<std::string>())
                             : std::string("no uniform fits its memory | ");
-        // Shadow map error at (about) equal frame time: the closest frame time.
         const nlohmann::json* sm = nullptr;
-        for (const auto& x : runs)
-            if (x["method"] == "shadowmap" &&
-                (!sm || std::abs(x["frame_ms"].get<double>() - two_ms) < std::abs((*sm)["frame_ms"].get<double>() - two_ms)))
-                sm = &x;
+        if (const int i = shadow_map_at_equal_time(runs, two_ms); i >= 0) sm = &runs[static_cast<std::size_t>(i)];
         targets += sm ? fmt::format("shadowmap {} at {:.1f} ms: {:.3f} % mismatched |\n", (*sm)["param"].get<std::string>(),
                                     (*sm)["frame_ms"].get<double>(), (*sm)["mismatched_pct"].get<double>())
                       : std::string("— |\n");
     }
     md += "### Targets\n\n| scene | fastest exact | speed-up over brute | speed-up over best uniform at <= memory | "
-          "shadow map error at about equal frame time |\n| --- | --- | ---: | ---: | --- |\n" + targets + "\n";
+          "least wrong shadow map no slower (the fastest map where none is) |\n| --- | --- | ---: | ---: | --- |\n" + targets + "\n";
     md += "### twolevel against the best uniform grid at <= memory, side by side (both renderers alive, frames alternating)\n\n"
           "floor: the same frame with no shadow ray traced (G-buffer, pre-pass, shading), in the same rotation; "
           "bound = uniform / floor, the most any traversal could gain over that uniform grid here; tracing = "

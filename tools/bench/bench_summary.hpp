@@ -2,11 +2,18 @@
 // Markdown summary of a gridshadow-bench results.json: the tables and the targets, with verdicts.
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 namespace gridshadow::bench {
 
 [[nodiscard]] std::string summarize_results(const nlohmann::json& results);
+
+/// The shadow map a frame of `ms` is compared with: of the shadowmap rows of `runs` (one scene's
+/// rows of results.json) the least wrong one no slower than `ms`, the fastest one where none is
+/// that fast; -1 without shadowmap rows. (A map no slower that is less wrong exists whenever a
+/// user could pick it, so the closest frame time alone would overstate the maps' error.)
+[[nodiscard]] int shadow_map_at_equal_time(const std::vector<nlohmann::json>& runs, double ms);
 
 }  // namespace gridshadow::bench
