@@ -55,6 +55,8 @@ public:
     /// as long as the longest walk: segment_tracer.cpp), in input order. Its mean against
     /// last_counters()' is how much of the walk's work the lanes waited through.
     [[nodiscard]] std::vector<glm::uvec2> last_group_counters() const;
+    /// llvmpipe's lanes with its 256-bit vectors (the default on AVX machines; 4 with
+    /// LP_NATIVE_VECTOR_WIDTH=128), the figure the bench reports.
     static constexpr std::size_t kSimdGroup = 8;
     /// Resume passes the last trace() drew, and the most it may draw (0: not resumable).
     [[nodiscard]] int last_resume_passes() const;

@@ -49,10 +49,15 @@ add_subdirectory(viewer)
 
 # Benchmarks as smoke tests, so they never rot (seconds; the published numbers come from full runs).
 if(TARGET gridshadow-bench)
-  # The plots too (gnuplot comes with tools/install_deps.sh): the Pareto front's data, which ends
-  # in an exact row (every exact method ran), and the PNGs.
+  # The Pareto front's data, whose last row (the teapot's least wrong) is exact, and, where
+  # gnuplot is installed (tools/install_deps.sh brings it), the plots.
+  find_program(GNUPLOT_EXECUTABLE gnuplot)
+  set(bench_smoke_plots "")
+  if(GNUPLOT_EXECUTABLE)
+    set(bench_smoke_plots " && test -s bench_smoke/pareto.png && test -s bench_smoke/budget.png && test -s bench_smoke/scaling.png")
+  endif()
   add_test(NAME bench_smoke COMMAND sh -c
-    "rm -rf bench_smoke && '$<TARGET_FILE:gridshadow-bench>' --quick --scenes teapot --out bench_smoke && grep -q '^teapot,' bench_smoke/pareto_front.csv && tail -n 1 bench_smoke/pareto_front.csv | grep -q ',0$' && test -s bench_smoke/pareto.png && test -s bench_smoke/budget.png && test -s bench_smoke/scaling.png"
+    "rm -rf bench_smoke && '$<TARGET_FILE:gridshadow-bench>' --quick --scenes teapot --out bench_smoke && grep -q '^teapot,' bench_smoke/pareto_front.csv && tail -n 1 bench_smoke/pareto_front.csv | grep -q ',0.00000$'${bench_smoke_plots}"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(bench_smoke PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache" TIMEOUT 300)
   # The segment-pass breakdown (breakdown.sh driving gridshadow-bench) still parses its timings.

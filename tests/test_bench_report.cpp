@@ -2,7 +2,9 @@
 // scaling, each against its definition computed the slow way.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -26,9 +28,14 @@ bool same_values(const ErrorPoint& a, const ErrorPoint& b) {
 // definition: every undominated point is on it once (one of several equal points), nothing
 // dominated is, and each scene's part is ordered by frame time.
 std::string front_errors(const std::vector<ErrorPoint>& points, const std::vector<ErrorPoint>& front) {
-    for (const ErrorPoint& f : front)
+    for (const ErrorPoint& f : front) {
+        const bool measured = std::any_of(points.begin(), points.end(), [&](const ErrorPoint& p) {
+            return same_values(p, f) && p.method == f.method && p.param == f.param;
+        });
+        if (!measured) return "a point on the front that was not measured: " + f.method + " " + f.param;
         for (const ErrorPoint& p : points)
             if (dominates(p, f)) return "a dominated point is on the front: " + f.method + " " + f.param;
+    }
     for (const ErrorPoint& p : points) {
         bool dominated = false;
         for (const ErrorPoint& q : points) dominated = dominated || dominates(q, p);
@@ -37,8 +44,16 @@ std::string front_errors(const std::vector<ErrorPoint>& points, const std::vecto
         if (!dominated && copies != 1)
             return "an undominated point is on the front " + std::to_string(copies) + " times: " + p.method + " " + p.param;
     }
-    for (std::size_t i = 1; i < front.size(); ++i)
-        if (front[i].scene == front[i - 1].scene && front[i].frame_ms < front[i - 1].frame_ms) return "front out of order";
+    std::vector<std::string> seen;  // each scene's part in one piece, fastest first
+    for (std::size_t i = 0; i < front.size(); ++i) {
+        if (i > 0 && front[i].scene == front[i - 1].scene) {
+            if (front[i].frame_ms < front[i - 1].frame_ms) return "front out of order";
+        } else if (std::find(seen.begin(), seen.end(), front[i].scene) != seen.end()) {
+            return "scene " + front[i].scene + " split on the front";
+        } else {
+            seen.push_back(front[i].scene);
+        }
+    }
     return "";
 }
 
@@ -94,6 +109,14 @@ TEST(BenchReport, ParetoFrontMatchesItsDefinitionOnRandomPoints) {
     std::cout << "[ broken   ] front keeping ties caught in " << broken_caught << " of 300 trials\n";
 }
 
+// Deliberately broken: the slope of y against x, not of log y against log x.
+LogLogFit linear_fit(const std::vector<std::pair<double, double>>& xy) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (const auto& [x, y] : xy) sx += x, sy += y, sxx += x * x, sxy += x * y;
+    const double n = static_cast<double>(xy.size());
+    return {(n * sxy - sx * sy) / (n * sxx - sx * sx), 0.0, static_cast<int>(xy.size())};
+}
+
 TEST(BenchReport, LogLogFitRecoversAPowerLaw) {
     for (const double slope : {0.886, 1.5}) {
         std::vector<std::pair<double, double>> xy;
@@ -102,15 +125,21 @@ TEST(BenchReport, LogLogFitRecoversAPowerLaw) {
         const LogLogFit f = loglog_fit(xy);
         EXPECT_NEAR(f.slope, slope, 1e-9);
         EXPECT_NEAR(f.intercept, std::log(3e-6), 1e-7);
-        // Broken: the slope of y against x instead of log y against log x is far from it.
-        double sx = 0, sy = 0, sxx = 0, sxy = 0;
-        for (const auto& [x, y] : xy) sx += x, sy += y, sxx += x * x, sxy += x * y;
-        const double n = static_cast<double>(xy.size());
-        EXPECT_GT(std::abs((n * sxy - sx * sy) / (n * sxx - sx * sx) - slope), 0.1);
+        EXPECT_EQ(f.points, 7);
+        // Points without a logarithm are left out, not turned into NaN.
+        xy.emplace_back(0.0, 1.0);
+        xy.emplace_back(5000.0, -1.0);
+        EXPECT_NEAR(loglog_fit(xy).slope, slope, 1e-9);
+        EXPECT_EQ(loglog_fit(xy).points, 7);
+        xy.resize(7);
+        // The same check on the broken fit fires.
+        EXPECT_GT(std::abs(linear_fit(xy).slope - slope), 0.1);
     }
-    EXPECT_EQ(loglog_fit({}).slope, 0.0);
-    EXPECT_EQ(loglog_fit({{1000.0, 0.5}}).slope, 0.0);
-    EXPECT_EQ(loglog_fit({{1000.0, 0.5}, {1000.0, 0.7}}).slope, 0.0);  // one x: no slope
+    EXPECT_EQ(loglog_fit({}).points, 0);
+    EXPECT_EQ(loglog_fit({{1000.0, 0.5}}).points, 1);
+    const LogLogFit one_x = loglog_fit({{1000.0, 0.5}, {1000.0, 0.7}});  // one x: no line
+    EXPECT_EQ(one_x.slope, 0.0);
+    EXPECT_LE(one_x.points, 1);
 }
 
 nlohmann::json row(const std::string& method, const std::string& param, double ms, double pct) {

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -39,14 +40,19 @@ std::vector<ErrorPoint> pareto_front(const std::vector<ErrorPoint>& points) {
 
 LogLogFit loglog_fit(const std::vector<std::pair<double, double>>& xy) {
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    LogLogFit f;
     for (const auto& [x, y] : xy) {
+        if (!(x > 0 && y > 0 && std::isfinite(x) && std::isfinite(y))) continue;  // no logarithm
         const double lx = std::log(x), ly = std::log(y);
         sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly;
+        ++f.points;
     }
-    const double n = static_cast<double>(xy.size());
+    const double n = static_cast<double>(f.points);
     const double det = n * sxx - sx * sx;
-    LogLogFit f;
-    if (xy.size() < 2 || det <= 1e-12 * std::max(1.0, n * sxx)) return f;
+    if (f.points < 2 || det <= 1e-12 * std::max(1.0, n * sxx)) {
+        f.points = std::min(f.points, 1);  // one x: no line
+        return f;
+    }
     f.slope = (n * sxy - sx * sy) / det;
     f.intercept = (sy - f.slope * sx) / n;
     return f;
@@ -58,121 +64,159 @@ namespace {
 std::vector<std::string> scenes_of(const nlohmann::json& runs) {
     std::vector<std::string> s;
     for (const auto& r : runs) {
-        const std::string name = r["scene"].get<std::string>();
+        const std::string name = r.at("scene").get<std::string>();
         if (std::find(s.begin(), s.end(), name) == s.end()) s.push_back(name);
     }
     return s;
 }
 
-std::string words(const std::vector<std::string>& v) {
-    std::string w;
-    for (const std::string& s : v) w += (w.empty() ? "" : " ") + s;
-    return w;
+bool has_row(const nlohmann::json& runs, const std::string& scene, const std::string& method) {
+    return std::any_of(runs.begin(), runs.end(), [&](const nlohmann::json& r) {
+        return r.at("scene").get<std::string>() == scene && r.at("method").get<std::string>() == method;
+    });
 }
 
-// results.csv columns: 3 param, 6 gpu_bytes, 7 frame_ms, 14 mismatched_pct. Errors on a log axis
-// (shadow maps span 0.01-5 %), exact rows on a line of their own below the smallest error.
-std::string pareto_script(const std::string& dir, int size, const std::vector<std::string>& scenes, double exact_line) {
+// A row of the budget sweep: twolevel with a plain budget as its parameter (the density rows'
+// parameters read "32 c=1/64 f=4").
+bool is_budget_row(const nlohmann::json& r) {
+    const std::string p = r.at("param").get<std::string>();
+    return r.at("method").get<std::string>() == "twolevel" && !p.empty() &&
+           std::all_of(p.begin(), p.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+// The script runs in the run's directory and reads its CSV files by name, selecting rows in
+// gnuplot itself (NaN elsewhere): no path and no scene name passes through a shell.
+// results.csv columns: 1 scene, 2 method, 3 param, 6 gpu_bytes, 7 frame_ms, 14 mismatched_pct.
+const char* kSelect =
+    "row(s, m, v) = (strcol(1) eq s && strcol(2) eq m) ? v : NaN\n"
+    "budget_row(s, v) = (strcol(1) eq s && strcol(2) eq 'twolevel' && strstrt(strcol(3), ' ') == 0) ? v : NaN\n";
+
+// Errors on a log axis (shadow maps span 0.01-5 %), exact rows on a line of their own below the
+// smallest error.
+std::string pareto_script(const nlohmann::json& runs, int size, const std::vector<std::string>& scenes, double exact_line) {
+    struct Style {
+        const char* method;
+        const char* look;
+    };
+    const Style styles[] = {{"twolevel", "pt 7 ps 1.1 lc rgb '#8b1fa9'"},
+                            {"uniform", "pt 5 ps 0.9 lc rgb '#1b9e77'"},
+                            {"brute", "pt 9 ps 1.2 lc rgb '#d62728'"},
+                            {"shadowmap", "pt 13 ps 1.0 lc rgb '#e69f00'"}};
     const int cols = static_cast<int>(std::min<std::size_t>(3, scenes.size()));
     const int rows = static_cast<int>((scenes.size() + 2) / 3);
     std::string gp = fmt::format(
-        "set output '{0}/pareto.png'\n"
-        "set terminal pngcairo size {1},{2} noenhanced font ',10'\n"
-        "set multiplot layout {3},{4} title 'Frame time against error (exact reference), {5}x{5}: every configuration "
+        "set terminal pngcairo size {0},{1} noenhanced font ',10'\n"
+        "set output 'pareto.png'\n"
+        "set multiplot layout {2},{3} title 'Frame time against error (exact reference), {4}x{4}: every configuration "
         "and the Pareto front (none both faster and less wrong)'\n"
-        "exact = {6:g}\n"
+        "exact = {5:g}\n"
         "err(e) = e > 0 ? e : exact\n"
         "set logscale xy\n"
         "set xlabel 'frame ms (median)'\nset ylabel 'mismatched pixels (% of traced)'\n"
         "set yrange [exact / 2:*]\nset format y '%g'\nset ytics add ('exact' exact)\n"
         "set key top right font ',9' samplen 2\n",
-        dir, 440 * cols, 380 * rows + 40, rows, cols, size, exact_line);
+        440 * cols, 380 * rows + 40, rows, cols, size, exact_line);
     for (std::size_t i = 0; i < scenes.size(); ++i) {
         const std::string& s = scenes[i];
-        if (i == 1) gp += "unset key\n";
-        auto rows_of = [&](const std::string& m) { return fmt::format("'< grep \"^{},{},\" {}/results.csv'", s, m, dir); };
+        if (i == 1) gp += "unset key\n";  // one key, on the first panel (the teapot: every method)
+        gp += fmt::format("set title '{}'\nplot ", s);
+        for (const Style& st : styles)
+            if (has_row(runs, s, st.method))
+                gp += fmt::format("'results.csv' skip 1 using 7:(row('{0}', '{1}', err($14))) with points {2} title '{1}', \\\n  ", s,
+                                  st.method, st.look);
         gp += fmt::format(
-            "set title '{0}'\n"
-            "plot {1} using 7:(err($14)) with points pt 7 ps 1.1 lc rgb '#8b1fa9' title 'twolevel', \\\n"
-            "  {2} using 7:(err($14)) with points pt 5 ps 0.9 lc rgb '#1b9e77' title 'uniform', \\\n"
-            "  {3} using 7:(err($14)) with points pt 9 ps 1.2 lc rgb '#d62728' title 'brute', \\\n"
-            "  {4} using 7:(err($14)) with points pt 13 ps 1.0 lc rgb '#e69f00' title 'shadowmap', \\\n"
-            "  '< grep \"^{0},\" {5}/pareto_front.csv' using 4:(err($5)) with steps lw 1.5 lc rgb 'black' title 'Pareto front', \\\n"
-            "  '' using 4:(err($5)):(sprintf('%s %s', strcol(2), strcol(3))) with labels left offset char 0.6,0.6 font ',7' notitle\n",
-            s, rows_of("twolevel"), rows_of("uniform"), rows_of("brute"), rows_of("shadowmap"), dir);
+            "'pareto_front.csv' skip 1 using 4:(strcol(1) eq '{0}' ? err($5) : NaN) with steps lw 1.5 lc rgb 'black' title 'Pareto front', \\\n"
+            "  '' skip 1 using 4:(strcol(1) eq '{0}' ? err($5) : NaN):(sprintf('%s %s', strcol(2), strcol(3))) with labels left "
+            "offset char 0.6,0.6 font ',7' notitle\n",
+            s);
     }
     return gp + "unset multiplot\nunset logscale\nset yrange [*:*]\nset format y\nset ytics autofreq\nunset title\n";
 }
 
-std::string budget_script(const std::string& dir, const std::vector<std::string>& scenes) {
-    // The budget sweep's rows: param a plain number (the density rows carry "32 c=...").
+std::string budget_script(const std::vector<std::string>& scenes) {
+    std::string names;
+    for (const std::string& s : scenes) names += (names.empty() ? "" : " ") + s;
     return fmt::format(
-        "set output '{0}/budget.png'\n"
         "set terminal pngcairo size 900,760 noenhanced font ',10'\n"
-        "scenes = '{1}'\n"
-        "budget_rows(s) = sprintf('< grep \"^%s,twolevel,[0-9]*,\" {0}/results.csv', s)\n"
+        "set output 'budget.png'\n"
+        "scenes = '{0}'\n"
         "set multiplot layout 2,1 title 'twolevel: frame time and GPU memory against the triangle budget'\n"
         "set logscale x 2\nset xrange [3:180]\nset xtics (4, 8, 16, 32, 64, 128)\n"
         "set key outside right font ',9'\n"
         "unset logscale y\nset ylabel 'frame ms (median)'\nunset xlabel\n"
-        "plot for [i=1:words(scenes)] budget_rows(word(scenes, i)) using 3:7 with linespoints pt 7 lc i title word(scenes, i)\n"
-        "set logscale y\nset offsets 0, 0, graph 0.04, graph 0.04\nset ylabel 'GPU memory (MB)'\nset xlabel 'budget (most triangles per voxel)'\n"
-        "plot for [i=1:words(scenes)] budget_rows(word(scenes, i)) using 3:($6/1e6) with linespoints pt 5 dt 2 lc i title word(scenes, i)\n"
+        "plot for [i=1:words(scenes)] 'results.csv' skip 1 using 3:(budget_row(word(scenes, i), $7)) with linespoints pt 7 lc i "
+        "title word(scenes, i)\n"
+        "set logscale y\nset offsets 0, 0, graph 0.04, graph 0.04\nset ylabel 'GPU memory (MB)'\n"
+        "set xlabel 'budget (most triangles per voxel)'\n"
+        "plot for [i=1:words(scenes)] 'results.csv' skip 1 using 3:(budget_row(word(scenes, i), $6 / 1e6)) with linespoints "
+        "pt 5 dt 2 lc i title word(scenes, i)\n"
         "unset multiplot\nunset logscale\nunset offsets\nunset xrange\nset xtics autofreq\n",
-        dir, words(scenes));
+        names);
 }
 
-std::string scaling_script(const std::string& dir, const LogLogFit& fit) {
+std::string scaling_script(const LogLogFit& fit) {
     return fmt::format(
-        "set output '{0}/scaling.png'\n"
         "set terminal pngcairo size 800,600 noenhanced font ',10'\n"
-        "set title sprintf('Grid build time against triangles: log-log slope %.3f', {1})\n"
+        "set output 'scaling.png'\n"
+        "set title sprintf('Grid build time against triangles: log-log slope %.3f', {0})\n"
         "set xlabel 'triangles'\nset ylabel 'build seconds (median)'\n"
         "set logscale xy\nset key inside top left\n"
-        "fit_line(x) = exp({2}) * x**{1}\n"
-        "plot '{0}/scaling.csv' using 1:2 skip 1 with points pt 7 ps 1.2 lc rgb '#8b1fa9' title 'grid build (budget 32)', \\\n"
-        "  fit_line(x) with lines lc rgb 'black' dt 2 title sprintf('least-squares fit, slope %.3f', {1})\n",
-        dir, fit.slope, fit.intercept);
+        "fit_line(x) = exp({1}) * x**{0}\n"
+        "plot 'scaling.csv' skip 1 using 1:2 with points pt 7 ps 1.2 lc rgb '#8b1fa9' title 'grid build (budget 32)', \\\n"
+        "  fit_line(x) with lines lc rgb 'black' dt 2 title sprintf('least-squares fit, slope %.3f', {0})\n",
+        fit.slope, fit.intercept);
+}
+
+// `s` as one word for sh.
+std::string shell_quoted(const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
 }
 
 }  // namespace
 
 std::vector<std::string> write_plots(const std::string& dir, const nlohmann::json& results) {
-    const nlohmann::json& runs = results["runs"];
+    const nlohmann::json runs = results.value("runs", nlohmann::json::array());
     const std::vector<std::string> scenes = scenes_of(runs);
-    const bool checked = results.value("checked", true);
-    std::string gp = "set datafile separator ','\nset grid\n";
+    std::string gp = std::string("set datafile separator ','\nset grid\n") + kSelect;
     std::vector<std::string> pngs;
-    if (checked && !scenes.empty()) {
+    if (results.value("checked", true) && !scenes.empty()) {
         std::vector<ErrorPoint> points;
         for (const auto& r : runs)
-            points.push_back({r["scene"].get<std::string>(), r["method"].get<std::string>(), r["param"].get<std::string>(),
-                              r["frame_ms"].get<double>(), r["mismatched_pct"].get<double>()});
+            points.push_back({r.at("scene").get<std::string>(), r.at("method").get<std::string>(), r.at("param").get<std::string>(),
+                              r.at("frame_ms").get<double>(), r.at("mismatched_pct").get<double>()});
         std::ofstream csv(dir + "/pareto_front.csv");
         csv << "scene,method,param,frame_ms,mismatched_pct\n";
         for (const ErrorPoint& p : pareto_front(points))
-            csv << fmt::format("{},{},{},{},{}\n", p.scene, p.method, p.param, p.frame_ms, p.mismatched_pct);
-        // A decade below the smallest error any configuration made.
+            csv << fmt::format("{},{},{},{:.3f},{:.5f}\n", p.scene, p.method, p.param, p.frame_ms, p.mismatched_pct);
+        // The "exact" line: one to two decades below the smallest error any configuration made.
         double smallest = 1.0;
         for (const ErrorPoint& p : points)
             if (p.mismatched_pct > 0) smallest = std::min(smallest, p.mismatched_pct);
-        gp += pareto_script(dir, results.value("size", 0), scenes, std::pow(10.0, std::floor(std::log10(smallest)) - 1.0));
+        gp += pareto_script(runs, results.value("size", 0), scenes, std::pow(10.0, std::floor(std::log10(smallest)) - 1.0));
         pngs.push_back(dir + "/pareto.png");
     }
-    if (!scenes.empty()) {
-        gp += budget_script(dir, scenes);
+    std::vector<std::string> swept;
+    for (const std::string& s : scenes)
+        if (std::any_of(runs.begin(), runs.end(),
+                        [&](const nlohmann::json& r) { return r.at("scene").get<std::string>() == s && is_budget_row(r); }))
+            swept.push_back(s);
+    if (!swept.empty()) {
+        gp += budget_script(swept);
         pngs.push_back(dir + "/budget.png");
     }
     std::vector<std::pair<double, double>> xy;
-    for (const auto& p : results["preprocess_scaling"]["points"])
-        xy.emplace_back(p["triangles"].get<double>(), p["build_s"].get<double>());
-    if (xy.size() >= 2) {
-        gp += scaling_script(dir, loglog_fit(xy));
+    const nlohmann::json scaling = results.value("preprocess_scaling", nlohmann::json::object());
+    for (const auto& p : scaling.value("points", nlohmann::json::array()))
+        xy.emplace_back(p.at("triangles").get<double>(), p.at("build_s").get<double>());
+    if (const LogLogFit fit = loglog_fit(xy); fit.points >= 2) {
+        gp += scaling_script(fit);
         pngs.push_back(dir + "/scaling.png");
     }
     std::ofstream(dir + "/plots.gp") << gp;
     if (pngs.empty() || std::system("command -v gnuplot >/dev/null 2>&1") != 0 ||
-        std::system(("gnuplot '" + dir + "/plots.gp' 2>/dev/null").c_str()) != 0)
+        std::system(("cd " + shell_quoted(dir) + " && gnuplot plots.gp").c_str()) != 0)
         return {};
     return pngs;
 }

@@ -22,16 +22,20 @@ struct ErrorPoint {
 /// (first appearance), then by frame time.
 [[nodiscard]] std::vector<ErrorPoint> pareto_front(const std::vector<ErrorPoint>& points);
 
-/// Least-squares line through (log x, log y): y ~ exp(intercept) * x^slope. Fewer than two
-/// distinct x give slope 0.
+/// Least-squares line through (log x, log y) of the points with x, y > 0:
+/// y ~ exp(intercept) * x^slope. `points` counts those used; below 2 (or a single x) there is
+/// no line: slope 0, points <= 1.
 struct LogLogFit {
     double slope = 0, intercept = 0;
+    int points = 0;
 };
 [[nodiscard]] LogLogFit loglog_fit(const std::vector<std::pair<double, double>>& xy);
 
 /// From `results` (results.json's object) writes DIR/pareto_front.csv and DIR/plots.gp next to
-/// the run's results.csv and scaling.csv, and runs gnuplot where it is installed. Returns the
-/// PNGs written (none without gnuplot; no Pareto plot for a run without the error check).
+/// the run's results.csv and scaling.csv, and runs gnuplot there where it is installed (its
+/// errors on stderr). Returns the PNGs written: none without gnuplot or where it fails; no Pareto
+/// plot for a run without the error check, no budget plot without a budget sweep, no scaling
+/// plot with fewer than two build sizes.
 std::vector<std::string> write_plots(const std::string& dir, const nlohmann::json& results);
 
 }  // namespace gridshadow::bench

@@ -12,8 +12,9 @@ namespace gridshadow::bench {
 
 /// The shadow map a frame of `ms` is compared with: of the shadowmap rows of `runs` (one scene's
 /// rows of results.json) the least wrong one no slower than `ms`, the fastest one where none is
-/// that fast; -1 without shadowmap rows. (A map no slower that is less wrong exists whenever a
-/// user could pick it, so the closest frame time alone would overstate the maps' error.)
+/// that fast; -1 without shadowmap rows. (The map of the closest frame time, the rule before, may
+/// be far more wrong than a faster one a user would pick, or slower than the frame it is set
+/// against.)
 [[nodiscard]] int shadow_map_at_equal_time(const std::vector<nlohmann::json>& runs, double ms);
 
 }  // namespace gridshadow::bench
