@@ -22,11 +22,11 @@
 namespace gridshadow {
 
 namespace {
-// llvmpipe shades 8 pixels at once (SegmentTracer::kSimdGroup): a 4x2 half of a 4x4 block. Segments come in frame order
-// (neighbours on screen are neighbours in the list), so 16 consecutive segments fill one 4x4
-// block and every SIMD group holds rays from neighbouring pixels, as in the frame pass; a plain
-// row-major layout would pair each ray with one a whole texture row later. segment_index() in
-// segments.frag is the inverse.
+// llvmpipe shades 8 pixels at once (SegmentTracer::kSimdGroup): a 4x2 half of a 4x4 block.
+// Segments come in frame order (neighbours on screen are neighbours in the list), so 16
+// consecutive segments fill one 4x4 block and every SIMD group holds rays from neighbouring
+// pixels, as in the frame pass; a plain row-major layout would pair each ray with one a whole
+// texture row later. segment_index() in segments.frag is the inverse.
 constexpr int kBlock = 4;
 
 glm::ivec2 segment_pixel(std::size_t i, int columns) {

@@ -177,8 +177,9 @@ TEST_F(Render, GroupCountersAreTheMostOfEachSimdGroup) {
     EXPECT_GT(waiting, rays.size() / 10);
     // Groups of 16 (a whole 4x4 block) are not what the figure says: the check sees the difference.
     std::vector<glm::uvec2> block(rays.size());
-    for (std::size_t g = 0; g < rays.size(); g += 16)
-        for (std::size_t i = g; i < std::min(rays.size(), g + 16); ++i) block[i] = glm::max(group[g], group[std::min(rays.size() - 1, g + 8)]);
+    for (std::size_t i = 0; i < rays.size(); ++i)
+        for (std::size_t j = i / 16 * 16; j < std::min(rays.size(), i / 16 * 16 + 16); ++j)
+            block[i] = glm::max(block[i], gpu.last_counters()[j]);
     const std::size_t broken = group_mismatches(gpu.last_counters(), block, SegmentTracer::kSimdGroup);
     std::cout << "[ broken   ] groups of 16: " << broken << " of " << rays.size() << " group values wrong\n";
     EXPECT_GT(broken, rays.size() / 20);

@@ -8,6 +8,14 @@
 
 namespace gridshadow::bench {
 
+namespace {
+// A figure that runs from before it was measured lack: formatted, or "—".
+std::string optional_figure(const nlohmann::json& row, const char* key, double scale = 1.0, const char* unit = "") {
+    return row.contains(key) && row[key].is_number() ? fmt::format("{:.2f}{}", row[key].get<double>() * scale, unit)
+                                                     : std::string("—");
+}
+}  // namespace
+
 int shadow_map_at_equal_time(const std::vector<nlohmann::json>& runs, double ms) {
     int best = -1, fastest = -1;
     for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -80,14 +88,10 @@ std::string summarize_results(const nlohmann::json& r) {
           "| scene | twolevel | uniform | twolevel ms | uniform ms | speed-up | floor ms | bound | tracing | twolevel bytes | uniform bytes | same shadow |\n"
           "| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n";
     for (const auto& v : r.value("versus_uniform", nlohmann::json::array())) {
-        // Runs from before the floor was measured have no floor columns.
-        const auto opt = [&](const char* key, const char* unit) {
-            return v.contains(key) && v[key].is_number() ? fmt::format("{:.2f}{}", v[key].get<double>(), unit) : std::string("—");
-        };
         md += fmt::format("| {} | {} | {}³ | {:.1f} | {:.1f} | {:.2f}x | {} | {} | {} | {} | {} | {} |\n", v["scene"].get<std::string>(),
                           v["twolevel"].get<std::string>(), v["uniform"].get<std::string>(), v["twolevel_ms"].get<double>(),
-                          v["uniform_ms"].get<double>(), v["ratio"].get<double>(), opt("floor_ms", ""), opt("bound", "x"),
-                          opt("tracing_ratio", "x"), v["twolevel_bytes"].get<int64_t>(),
+                          v["uniform_ms"].get<double>(), v["ratio"].get<double>(), optional_figure(v, "floor_ms"), optional_figure(v, "bound", 1.0, "x"),
+                          optional_figure(v, "tracing_ratio", 1.0, "x"), v["twolevel_bytes"].get<int64_t>(),
                           v["uniform_bytes"].get<int64_t>(), v["same_shadow"].get<bool>() ? "yes" : "**no**");
     }
     md += "\n";
@@ -107,13 +111,11 @@ std::string summarize_results(const nlohmann::json& r) {
                           e.value("prepass", false) ? fmt::format("{:.2f}", e["one_pass_rays_per_s"].get<double>() * 1e-6)
                                                     : std::string("(not used)"),
                           e["embree_rays_per_s"].get<double>() * 1e-6, e["ratio"].get<double>(),
-                          // Runs from before the walk-free pass was timed have neither.
-                          e.contains("floor_rays_per_s") ? fmt::format("{:.2f}", e["floor_rays_per_s"].get<double>() * 1e-6) : std::string("—"),
-                          e.contains("bound") ? fmt::format("{:.2f}", e["bound"].get<double>()) : std::string("—"),
+                          optional_figure(e, "floor_rays_per_s", 1e-6), optional_figure(e, "bound"),
                           e["answers_differ"].get<std::size_t>(),
                           e.value("cells_per_ray", 0.0), e.value("tests_per_ray", 0.0),
                           e.contains("group_cells_per_ray")
-                              ? fmt::format("{:.2f} / {:.2f}", e["group_cells_per_ray"].get<double>(), e["group_tests_per_ray"].get<double>())
+                              ? optional_figure(e, "group_cells_per_ray") + " / " + optional_figure(e, "group_tests_per_ray")
                               : std::string("—"),
                           e["gridshadow_build_s"].get<double>(), e["embree_build_s"].get<double>(), e["build_ratio"].get<double>());
     md += fmt::format("\n### Preprocess scaling (log-log slope {:.3f})\n\n| triangles | grid build s |\n| ---: | ---: |\n",
