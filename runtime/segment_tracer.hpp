@@ -11,6 +11,7 @@
 
 #include "cpu_traverse.hpp"
 #include "grid.hpp"
+#include "loop_cap.hpp"
 #include "prepass.hpp"
 #include "texture_layout.hpp"
 
@@ -57,7 +58,7 @@ public:
     [[nodiscard]] std::vector<glm::uvec2> last_group_counters() const;
     /// llvmpipe's lanes with its 256-bit vectors (the default on AVX machines; 4 with
     /// LP_NATIVE_VECTOR_WIDTH=128), the figure the bench reports.
-    static constexpr std::size_t kSimdGroup = 8;
+    static constexpr std::size_t kSimdGroup = kShaderGroupPixels;
     /// Resume passes the last trace() drew, and the most it may draw (0: not resumable).
     [[nodiscard]] int last_resume_passes() const;
     [[nodiscard]] int max_resume_passes() const;

@@ -26,7 +26,7 @@ gtest_discover_tests(gridshadow_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABEL
 add_subdirectory(gl)
 
 # OSMesa image tests of the runtime (CPU-only, llvmpipe).
-add_executable(gridshadow_render_tests test_render.cpp test_view.cpp grid_reference.cpp verification_scenes.cpp)
+add_executable(gridshadow_render_tests test_render.cpp test_view.cpp test_cost_heatmap.cpp grid_reference.cpp verification_scenes.cpp)
 target_link_libraries(gridshadow_render_tests PRIVATE gridshadow_tools GTest::gtest_main gridshadow_warnings)
 target_compile_definitions(gridshadow_render_tests PRIVATE GRIDSHADOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(gridshadow_render_tests DISCOVERY_TIMEOUT 60
@@ -49,7 +49,8 @@ add_subdirectory(viewer)
 
 # Benchmarks as smoke tests, so they never rot (seconds; the published numbers come from full runs).
 if(TARGET gridshadow-bench)
-  # The Pareto front's data, whose last row (the teapot's least wrong) is exact, and, where
+  # The Pareto front's data, whose last row (the teapot's least wrong) is exact; the Embree rays
+  # answered alike by the GPU pass, Embree and the grid's CPU mirror; and, where
   # gnuplot is installed (tools/install_deps.sh brings it), the plots.
   find_program(GNUPLOT_EXECUTABLE gnuplot)
   set(bench_smoke_plots "")
@@ -57,7 +58,7 @@ if(TARGET gridshadow-bench)
     set(bench_smoke_plots " && test -s bench_smoke/pareto.png && test -s bench_smoke/budget.png && test -s bench_smoke/scaling.png")
   endif()
   add_test(NAME bench_smoke COMMAND sh -c
-    "rm -rf bench_smoke && '$<TARGET_FILE:gridshadow-bench>' --quick --scenes teapot --out bench_smoke && grep -q '^teapot,' bench_smoke/pareto_front.csv && tail -n 1 bench_smoke/pareto_front.csv | grep -q ',0.00000$'${bench_smoke_plots}"
+    "rm -rf bench_smoke && '$<TARGET_FILE:gridshadow-bench>' --quick --scenes teapot --out bench_smoke && grep -q '^teapot,' bench_smoke/pareto_front.csv && tail -n 1 bench_smoke/pareto_front.csv | grep -q ',0.00000$' && grep -q '\"answers_differ\": 0,' bench_smoke/results.json && grep -q '\"cpu_mirror_answers_differ\": 0,' bench_smoke/results.json${bench_smoke_plots}"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(bench_smoke PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache" TIMEOUT 300)
   # The segment-pass breakdown (breakdown.sh driving gridshadow-bench) still parses its timings.

@@ -50,6 +50,10 @@ head -c 100 "$work/teapot.gsg" >"$work/trunc.gsg"
 expect_error "truncated gsg" "trunc.gsg" "$work/t.png" "$ren" "$work/trunc.gsg" -o "$work/t.png"
 expect_error "unknown method" "--method" "$work/m.png" "$ren" "$work/teapot.gsg" -o "$work/m.png" --method fast
 expect_error "no-trace with dump" "--no-trace" "$work/nt.png" "$ren" "$work/teapot.gsg" -o "$work/nt.png" --no-trace --dump "$work/ntdump"
+expect_error "heatmap over the output" "--heatmap" "$work/h.png" "$ren" "$work/teapot.gsg" -o "$work/h.png" --heatmap "$work/h.png"
+expect_error "no-trace with heatmap" "--no-trace" "$work/nth.png" "$ren" "$work/teapot.gsg" -o "$work/nto.png" --no-trace --heatmap "$work/nth.png"
+expect_error "heatmap in a missing directory" "missing_dir" "$work/hm.png" "$ren" "$work/teapot.gsg" -o "$work/hm.png" --heatmap "$work/missing_dir/x.png"
+expect_error "negative cost max" "--cost-max" "$work/cm.png" "$ren" "$work/teapot.gsg" -o "$work/cm.png" --heatmap "$work/cmh.png" --cost-max -3
 expect_error "tiny texture limit" "--max-texture-size" "$work/s.png" \
   "$ren" "$work/teapot.gsg" -o "$work/s.png" --max-texture-size 8
 
@@ -64,6 +68,15 @@ for f in position triangle shadow triangles caster; do
 done
 check "dump meta names the light" grep -q '"type": "point"' "$work/dump/meta.json"
 check "dump meta names the method" grep -q '"method": "twolevel"' "$work/dump/meta.json"
+
+"$ren" "$work/teapot.gsg" -o "$work/teapot2.png" --size 96x64 --json --heatmap "$work/heat.png" --cost-simd-group \
+  --cost-channel cells >"$work/heat.json"
+check "heatmap render exits 0" [ $? -eq 0 ]
+check "heatmap png written" [ -s "$work/heat.png" ]
+for key in cells_visited_per_traced_pixel triangles_tested_per_traced_pixel group_cells_visited_per_traced_pixel \
+           group_triangles_tested_per_traced_pixel heatmap; do
+  check "heatmap json has $key" grep -q "\"$key\":" "$work/heat.json"
+done
 
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]

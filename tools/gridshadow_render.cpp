@@ -19,6 +19,7 @@
 #include "atomic_file.hpp"
 #include "cli_error.hpp"
 #include "error.hpp"
+#include "cost_heatmap.hpp"
 #include "frame_dump.hpp"
 #include "gl_context.hpp"
 #include "image_io.hpp"
@@ -117,6 +118,17 @@ int main(int argc, char** argv) {
     app.add_flag("--no-trace", no_trace,
                  "Timing only: trace no shadow ray (every traced pixel lit), to time the rest of the frame");
     app.add_flag("--cost", rs.cost_counters, "Count cells visited and triangles tested per pixel");
+    std::string heatmap, cost_channel = "triangles";
+    float cost_max = 0.0f;
+    bool cost_linear = false, cost_group = false;
+    app.add_option("--heatmap", heatmap, "Also write the traversal-cost heatmap as PNG (implies --cost)");
+    app.add_option("--cost-channel", cost_channel, "--heatmap: cells (visited) or triangles (tested)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"cells", "triangles"}));
+    app.add_option("--cost-max", cost_max, "--heatmap: count at the top of the ramp (default 64 cells, 256 triangles)");
+    app.add_flag("--cost-linear", cost_linear, "--heatmap: linear ramp (default: logarithmic)");
+    app.add_flag("--cost-simd-group", cost_group,
+                 "--heatmap: each pixel shows the most of its SIMD group of 4x2 pixels (what llvmpipe runs)");
     uint64_t max_memory_mib = 0;
     add_max_memory_option(app, max_memory_mib, "Memory limit in MiB for loading and building a mesh or scene");
     std::string shader_dir;
@@ -134,6 +146,10 @@ int main(int argc, char** argv) {
         if (max_texture_size != 0 && max_texture_size < 64)
             throw InputError(fmt::format("--max-texture-size: {} is below the minimum of 64", max_texture_size));
         if (!light.empty() && !sun.empty()) throw InputError("--light and --sun: give one light, not both");
+        if (!heatmap.empty()) rs.cost_counters = true;
+        if (cost_max < 0.0f || !std::isfinite(cost_max)) throw InputError("--cost-max: must be a positive number");
+        if (no_trace && !heatmap.empty())
+            throw InputError("--no-trace and --heatmap: a frame without shadow rays has no traversal cost");
         if (no_trace && !dump.empty())
             throw InputError("--no-trace and --dump: a frame without shadow rays is for timing, there is nothing to check");
         GridRequest req;
@@ -167,6 +183,11 @@ int main(int argc, char** argv) {
         if (be == Backend::glfw) throw InputError("--backend: glfw opens a window; use gridshadow-view");
 
         check_output_path(output);  // before the work, not after it
+        if (!heatmap.empty()) {
+            check_output_path(heatmap);
+            if (std::filesystem::weakly_canonical(heatmap) == std::filesystem::weakly_canonical(output))
+                throw InputError(fmt::format("--heatmap: {} is the --output file too", heatmap));
+        }
         if (!dump.empty()) check_dump_dir(dump);
         // The frame's attachments (G-buffer, depth, shading, cost) and what is read back of them.
         constexpr uint64_t kFrameBytesPerPixel = 48;
@@ -240,6 +261,19 @@ int main(int argc, char** argv) {
         } catch (const std::runtime_error& e) {
             throw InputError(e.what());
         }
+        CostScale scale;
+        scale.channel = cost_channel == "cells" ? CostChannel::cells : CostChannel::triangles;
+        scale.max = cost_max > 0.0f ? cost_max : default_cost_max(scale.channel);
+        scale.log = !cost_linear;
+        std::vector<uint32_t> group_cost;
+        if (rs.cost_counters) group_cost = simd_group_cost(frame);
+        if (!heatmap.empty()) {
+            try {
+                write_png(heatmap, cost_heatmap(frame, cost_group ? group_cost : frame.cost, scale), frame.width, frame.height, 4);
+            } catch (const std::runtime_error& e) {
+                throw InputError(e.what());
+            }
+        }
         if (!dump.empty()) write_frame_dump(dump, frame, prepared.gs.scene, rs, max_texture_size > 0 ? max_texture_size : limits.max_size);
         if (json) {
             nlohmann::json j;
@@ -268,16 +302,22 @@ int main(int argc, char** argv) {
             j["build_seconds"] = prepared.build_seconds;
             j["output"] = output;
             if (rs.cost_counters) {
-                double cells = 0, tris = 0;
+                double cells = 0, tris = 0, group_cells = 0, group_tris = 0;
                 std::size_t traced = 0;
                 for (std::size_t i = 0; i < frame.shadow.size(); ++i) {
                     if (frame.shadow[i] > 1) continue;
                     ++traced;
                     cells += frame.cost[2 * i];
                     tris += frame.cost[2 * i + 1];
+                    group_cells += group_cost[2 * i];
+                    group_tris += group_cost[2 * i + 1];
                 }
                 j["cells_visited_per_traced_pixel"] = traced ? cells / traced : 0.0;
                 j["triangles_tested_per_traced_pixel"] = traced ? tris / traced : 0.0;
+                // The same with each pixel charged its SIMD group's most (what llvmpipe runs).
+                j["group_cells_visited_per_traced_pixel"] = traced ? group_cells / traced : 0.0;
+                j["group_triangles_tested_per_traced_pixel"] = traced ? group_tris / traced : 0.0;
+                if (!heatmap.empty()) j["heatmap"] = heatmap;
             }
             std::cout << j.dump(2) << "\n";
         } else {

@@ -103,16 +103,21 @@ std::string summarize_results(const nlohmann::json& r) {
           "answers), in the same rotation; bound = its rate / Embree's, the most any walk could reach here.\n\n"
           "cells / tests per ray (group): the most of any ray in its SIMD group of 8, which every lane of the group runs "
           "on llvmpipe.\n\n"
-          "| scene | rays | gridshadow Mrays/s (GPU pass) | without pre-pass | Embree Mrays/s (all cores) | ratio | no walk Mrays/s | bound | answers that differ | cells / ray | tests / ray | cells / tests per ray (group) | grid build s | Embree BVH build s | build ratio |\n"
-          "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+          "grid on the CPU: the same grid walked by the traversal's CPU mirror (scalar C++ that repeats the shader's "
+          "arithmetic, not tuned for speed; all cores, in the same rotation), against Embree's BVH on the same cores.\n\n"
+          "| scene | rays | gridshadow Mrays/s (GPU pass) | without pre-pass | Embree Mrays/s (all cores) | ratio | no walk Mrays/s | bound | grid on the CPU Mrays/s | its ratio | answers that differ (GPU; CPU) | cells / ray | tests / ray | cells / tests per ray (group) | grid build s | Embree BVH build s | build ratio |\n"
+          "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
     for (const auto& e : r["embree"])
-        md += fmt::format("| {} | {} | {:.2f} | {} | {:.2f} | {:.2f} | {} | {} | {} | {:.2f} | {:.2f} | {} | {:.3f} | {:.3f} | {:.2f} |\n", e["scene"].get<std::string>(),
+        md += fmt::format("| {} | {} | {:.2f} | {} | {:.2f} | {:.2f} | {} | {} | {} | {} | {} | {:.2f} | {:.2f} | {} | {:.3f} | {:.3f} | {:.2f} |\n", e["scene"].get<std::string>(),
                           e["rays"].get<std::size_t>(), e["gridshadow_rays_per_s"].get<double>() * 1e-6,
                           e.value("prepass", false) ? fmt::format("{:.2f}", e["one_pass_rays_per_s"].get<double>() * 1e-6)
                                                     : std::string("(not used)"),
                           e["embree_rays_per_s"].get<double>() * 1e-6, e["ratio"].get<double>(),
                           optional_figure(e, "floor_rays_per_s", 1e-6), optional_figure(e, "bound"),
-                          e["answers_differ"].get<std::size_t>(),
+                          optional_figure(e, "cpu_mirror_rays_per_s", 1e-6), optional_figure(e, "cpu_mirror_ratio"),
+                          e.contains("cpu_mirror_answers_differ")
+                              ? fmt::format("{}; {}", e["answers_differ"].get<std::size_t>(), e["cpu_mirror_answers_differ"].get<std::size_t>())
+                              : fmt::format("{}", e["answers_differ"].get<std::size_t>()),
                           e.value("cells_per_ray", 0.0), e.value("tests_per_ray", 0.0),
                           e.contains("group_cells_per_ray")
                               ? optional_figure(e, "group_cells_per_ray") + " / " + optional_figure(e, "group_tests_per_ray")

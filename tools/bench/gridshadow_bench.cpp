@@ -18,6 +18,7 @@
 #include "bench_plots.hpp"
 #include "bench_scenes.hpp"
 #include "bench_summary.hpp"
+#include "cpu_mirror_anchor.hpp"
 #include "embree_anchor.hpp"
 #include "empty_reach.hpp"
 #include "gl_context.hpp"
@@ -382,22 +383,27 @@ int main(int argc, char** argv) {
                 SegmentTracer floor(gs32, query_texture_limits(), {.shader_dir = c.shader_dir, .walk = false});
                 // Interleaved after one warm-up trace each, so all see the same machine load;
                 // the same statistic (median) on every side.
-                std::vector<double> ours_ms, one_pass_ms, embree_ms, floor_ms;
-                std::vector<uint8_t> ours, theirs, ours_one_pass;
+                std::vector<double> ours_ms, one_pass_ms, embree_ms, floor_ms, mirror_ms;
+                std::vector<uint8_t> ours, theirs, ours_one_pass, mirror;
                 for (int i = 0; i <= kEmbreeRounds; ++i) {
                     ours = gpu.trace(rays);
                     if (one_pass) ours_one_pass = one_pass->trace(rays);
                     theirs = embree.trace(rays);
                     (void)floor.trace(rays);
+                    double mirror_s = 0;
+                    mirror = trace_with_cpu_mirror(gs32, rays, mirror_s);
                     if (i == 0) continue;
+                    mirror_ms.push_back(mirror_s * 1e3);
                     floor_ms.push_back(floor.last_ms());
                     ours_ms.push_back(gpu.last_ms());
                     if (one_pass) one_pass_ms.push_back(one_pass->last_ms());
                     embree_ms.push_back(embree.last_seconds() * 1e3);
                 }
-                std::size_t differ = 0;
-                for (std::size_t i = 0; i < rays.size(); ++i)
+                std::size_t differ = 0, mirror_differ = 0;
+                for (std::size_t i = 0; i < rays.size(); ++i) {
                     differ += ours[i] != theirs[i] || (one_pass && ours_one_pass[i] != theirs[i]);
+                    mirror_differ += mirror[i] != theirs[i];
+                }
                 // The work behind the figure: one more trace with the shader's counters compiled in.
                 SegmentTracer counting(gs32, query_texture_limits(), {.shader_dir = c.shader_dir, .counters = true});
                 (void)counting.trace(rays);
@@ -424,7 +430,10 @@ int main(int argc, char** argv) {
                                        {"prepass", gpu.uses_prepass()},
                                        {"one_pass_rays_per_s", one_pass ? rays.size() / (median(one_pass_ms) * 1e-3) : ours_rps},
                                        {"floor_rays_per_s", rays.size() / (median(floor_ms) * 1e-3)},
-                                       {"bound", rays.size() / (median(floor_ms) * 1e-3) / embree_rps}});
+                                       {"bound", rays.size() / (median(floor_ms) * 1e-3) / embree_rps},
+                                       {"cpu_mirror_rays_per_s", rays.size() / (median(mirror_ms) * 1e-3)},
+                                       {"cpu_mirror_ratio", rays.size() / (median(mirror_ms) * 1e-3) / embree_rps},
+                                       {"cpu_mirror_answers_differ", mirror_differ}});
                 std::cerr << embree_rows.back().dump() << "\n";
             }
         }

@@ -1,6 +1,7 @@
 #pragma once
 // Colours of the overlays, defined once: the display shader gets them as uniforms and the HUD
-// draws its legends from the same values.
+// draws its legends from the same values (the heat ramp: cost_heatmap.hpp, shared with
+// gridshadow-render --heatmap).
 
 #include <array>
 #include <cstdint>
@@ -8,21 +9,6 @@
 #include <glm/vec3.hpp>
 
 namespace gridshadow::viewer {
-
-/// Heatmap ramp from no cost to the scale's maximum: dark blue, blue, cyan, green, yellow, red,
-/// white. Evenly spaced stops; perceptually ordered so that "more work" always reads brighter.
-inline constexpr std::array<glm::vec3, 7> kHeatRamp{{
-    {0.05f, 0.03f, 0.20f},
-    {0.10f, 0.25f, 0.85f},
-    {0.05f, 0.75f, 0.90f},
-    {0.20f, 0.85f, 0.25f},
-    {0.98f, 0.88f, 0.15f},
-    {0.90f, 0.20f, 0.10f},
-    {1.00f, 1.00f, 1.00f},
-}};
-
-/// The ramp at t in [0, 1] (clamped), linear between stops; the shader does the same.
-[[nodiscard]] glm::vec3 heat_color(float t);
 
 /// Shadow-mask colours by shadow code: lit, shadowed, facing away (shadowed by rule, not traced),
 /// unfinished (a loop cap cut the walk and no resume pass finished it), and no geometry (255).

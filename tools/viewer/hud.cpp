@@ -10,6 +10,7 @@
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
 
+#include "cost_heatmap.hpp"
 #include "display_colors.hpp"
 #include "key_bindings.hpp"
 

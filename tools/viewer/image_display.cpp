@@ -53,7 +53,7 @@ void main() {
     } else if (u_mode == 2) {
         uint s = texelFetch(u_shadow, p, 0).r;
         if (s == 255u) {
-            c *= 0.35;  // no geometry: no ray, keep the background recognisable but quiet
+            c *= GS_HEAT_BACKGROUND_DIM;  // no geometry, no ray
         } else {
             uvec2 k = texelFetch(u_cost, p, 0).rg;
             float v = float(u_cost_channel == 0 ? k.x : k.y);
@@ -67,18 +67,12 @@ void main() {
 
 }  // namespace
 
-float cost_to_ramp(float v, const CostScale& scale) {
-    const float m = std::max(scale.max, 1.0f);
-    const float t = scale.log ? std::log(1.0f + v) / std::log(1.0f + m) : v / m;
-    return std::clamp(t, 0.0f, 1.0f);
-}
-
 ImageDisplay::ImageDisplay() {
     ProgramSources src;
     src.label = "viewer display";
     src.vertex = {{"display.vert", kVertex}};
     src.fragment = {{"display.frag", kFragment}};
-    src.defines = fmt::format("#define GS_RAMP_STOPS {}\n", kHeatRamp.size());
+    src.defines = fmt::format("#define GS_RAMP_STOPS {}\n#define GS_HEAT_BACKGROUND_DIM {:.9g}\n", kHeatRamp.size(), kHeatBackgroundDim);
     program_ = ShaderProgram(src);
     program_.use();
     program_.set("u_color", 0);

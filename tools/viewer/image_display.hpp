@@ -5,6 +5,7 @@
 
 #include <glm/vec2.hpp>
 
+#include "cost_heatmap.hpp"
 #include "shader_program.hpp"
 
 namespace gridshadow::viewer {
@@ -12,27 +13,12 @@ namespace gridshadow::viewer {
 /// What the window shows of the frame.
 enum class DisplayMode { image, mask, cost };
 
-/// Which counter of the cost texture the heatmap shows.
-enum class CostChannel { cells, triangles };
-
-/// How counts map onto the heat ramp: 0 -> first stop, `max` (and above) -> last stop.
-struct CostScale {
-    CostChannel channel = CostChannel::cells;
-    float max = 64.0f;
-    /// log(1 + v) / log(1 + max) instead of v / max: long tails stay readable.
-    bool log = true;
-    bool operator==(const CostScale&) const = default;
-};
-
 /// The textures of one frame (GL_TEXTURE_2D names from ShadowRenderer).
 struct FrameTextures {
     unsigned color = 0;   ///< RGBA8
     unsigned shadow = 0;  ///< R8UI shadow codes
     unsigned cost = 0;    ///< RG32UI (cells visited, triangles tested); 0 without counters
 };
-
-/// The heat ramp position of count `v` under `scale`, in [0, 1]; the shader's formula.
-[[nodiscard]] float cost_to_ramp(float v, const CostScale& scale);
 
 class ImageDisplay {
 public:

@@ -86,7 +86,7 @@ std::variant<ViewerOptions, int> parse_viewer_options(int argc, char** argv) {
         if (channel == "cells") s.cost.channel = CostChannel::cells;
         else if (channel == "triangles") s.cost.channel = CostChannel::triangles;
         else throw InputError(fmt::format("--cost-channel: '{}' is not cells or triangles", channel));
-        s.cost.max = cost_max > 0.0f ? cost_max : (s.cost.channel == CostChannel::cells ? 64.0f : 256.0f);
+        s.cost.max = cost_max > 0.0f ? cost_max : default_cost_max(s.cost.channel);
         s.hud = !no_hud;
         if (!(s.render_scale >= 0.05f && s.render_scale <= 1.0f))
             throw InputError("--render-scale: must be within 0.05..1");
