@@ -53,6 +53,7 @@ expect_error "no-trace with dump" "--no-trace" "$work/nt.png" "$ren" "$work/teap
 expect_error "heatmap over the output" "--heatmap" "$work/h.png" "$ren" "$work/teapot.gsg" -o "$work/h.png" --heatmap "$work/h.png"
 expect_error "no-trace with heatmap" "--no-trace" "$work/nth.png" "$ren" "$work/teapot.gsg" -o "$work/nto.png" --no-trace --heatmap "$work/nth.png"
 expect_error "heatmap in a missing directory" "missing_dir" "$work/hm.png" "$ren" "$work/teapot.gsg" -o "$work/hm.png" --heatmap "$work/missing_dir/x.png"
+expect_error "heatmap of a shadow map" "shadowmap" "$work/hs.png" "$ren" "$work/teapot.gsg" -o "$work/hso.png" --method shadowmap --heatmap "$work/hs.png"
 expect_error "negative cost max" "--cost-max" "$work/cm.png" "$ren" "$work/teapot.gsg" -o "$work/cm.png" --heatmap "$work/cmh.png" --cost-max -3
 expect_error "tiny texture limit" "--max-texture-size" "$work/s.png" \
   "$ren" "$work/teapot.gsg" -o "$work/s.png" --max-texture-size 8

@@ -165,6 +165,8 @@ int main(int argc, char** argv) {
         req.build.max_memory_bytes = max_memory_bytes(max_memory_mib);
         req.uniform_resolution = uniform_res;
         rs.method = req.method;
+        if (!heatmap.empty() && req.method == Method::shadowmap)
+            throw InputError("--heatmap and --method shadowmap: a shadow map traces no rays, there is no traversal cost to show");
         rs.clip_to_grid = !no_clip;
         rs.skip_empty_cells = !no_skip_empty;
         rs.jump_empty_space = !no_jump;
