@@ -47,6 +47,9 @@ void main() {
     if (id < 0) {
         o_color = vec4(kBackground, 1.0);
         o_shadow = 255u;
+#ifdef GS_COUNTERS
+        o_cost = uvec2(0u);  // no ray; the attachment is not cleared between frames
+#endif
         return;
     }
     // The visible point: where the pixel's view ray meets the triangle's plane (one texel: the

@@ -58,7 +58,7 @@ if(TARGET gridshadow-bench)
     set(bench_smoke_plots " && test -s bench_smoke/pareto.png && test -s bench_smoke/budget.png && test -s bench_smoke/scaling.png")
   endif()
   add_test(NAME bench_smoke COMMAND sh -c
-    "rm -rf bench_smoke && '$<TARGET_FILE:gridshadow-bench>' --quick --scenes teapot --out bench_smoke && grep -q '^teapot,' bench_smoke/pareto_front.csv && tail -n 1 bench_smoke/pareto_front.csv | grep -q ',0.00000$' && grep -q '\"answers_differ\": 0,' bench_smoke/results.json && grep -q '\"cpu_mirror_answers_differ\": 0,' bench_smoke/results.json${bench_smoke_plots}"
+    "rm -rf bench_smoke && '$<TARGET_FILE:gridshadow-bench>' --quick --scenes teapot --out bench_smoke && grep -q '^teapot,' bench_smoke/pareto_front.csv && tail -n 1 bench_smoke/pareto_front.csv | grep -q ',0.00000$' && grep -q '\"cpu_mirror_answers_differ\": 0,' bench_smoke/results.json && ! grep -Eq '\"(cpu_mirror_)?answers_differ\": [1-9]' bench_smoke/results.json${bench_smoke_plots}"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(bench_smoke PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache" TIMEOUT 300)
   # The segment-pass breakdown (breakdown.sh driving gridshadow-bench) still parses its timings.

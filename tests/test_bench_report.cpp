@@ -167,6 +167,10 @@ TEST(BenchReport, ShadowMapAtEqualTimeIsTheLeastWrongNoSlower) {
     EXPECT_EQ(shadow_map_at_equal_time({row("twolevel", "32", 41.0, 0.0)}, 41.0), -1);
     // The closest frame time picks the 0.51 % map: the check sees it.
     EXPECT_NE(closest_map(runs, 41.0), shadow_map_at_equal_time(runs, 41.0));
+    // Equally wrong maps (the stadium's): the faster, whichever comes first.
+    const std::vector<nlohmann::json> tie{row("shadowmap", "512/0.0005", 18.0, 4.556), row("shadowmap", "512/0.002", 16.3, 4.556),
+                                          row("shadowmap", "1024/0.002", 17.0, 4.556)};
+    EXPECT_EQ(shadow_map_at_equal_time(tie, 57.0), 1);
 }
 
 }  // namespace

@@ -52,9 +52,13 @@ expect_error "unknown method" "--method" "$work/m.png" "$ren" "$work/teapot.gsg"
 expect_error "no-trace with dump" "--no-trace" "$work/nt.png" "$ren" "$work/teapot.gsg" -o "$work/nt.png" --no-trace --dump "$work/ntdump"
 expect_error "heatmap over the output" "--heatmap" "$work/h.png" "$ren" "$work/teapot.gsg" -o "$work/h.png" --heatmap "$work/h.png"
 expect_error "no-trace with heatmap" "--no-trace" "$work/nth.png" "$ren" "$work/teapot.gsg" -o "$work/nto.png" --no-trace --heatmap "$work/nth.png"
+check "no-trace with heatmap: no image left" [ ! -e "$work/nto.png" ]
+expect_error "heatmap option without heatmap" "--cost-max" "$work/nh.png" "$ren" "$work/teapot.gsg" -o "$work/nh.png" --cost-max 8
 expect_error "heatmap in a missing directory" "missing_dir" "$work/hm.png" "$ren" "$work/teapot.gsg" -o "$work/hm.png" --heatmap "$work/missing_dir/x.png"
 expect_error "heatmap of a shadow map" "shadowmap" "$work/hs.png" "$ren" "$work/teapot.gsg" -o "$work/hso.png" --method shadowmap --heatmap "$work/hs.png"
+check "heatmap of a shadow map: no image left" [ ! -e "$work/hso.png" ]
 expect_error "negative cost max" "--cost-max" "$work/cm.png" "$ren" "$work/teapot.gsg" -o "$work/cm.png" --heatmap "$work/cmh.png" --cost-max -3
+check "negative cost max: no heatmap left" [ ! -e "$work/cmh.png" ]
 expect_error "tiny texture limit" "--max-texture-size" "$work/s.png" \
   "$ren" "$work/teapot.gsg" -o "$work/s.png" --max-texture-size 8
 
@@ -78,6 +82,13 @@ for key in cells_visited_per_traced_pixel triangles_tested_per_traced_pixel grou
            group_triangles_tested_per_traced_pixel heatmap; do
   check "heatmap json has $key" grep -q "\"$key\":" "$work/heat.json"
 done
+# The figures are measured, not placeholders: some triangles tested, and a group's most no less.
+figure() { sed -n "s/.*\"$1\": \([0-9.e+-]*\).*/\1/p" "$work/heat.json"; }
+own=$(figure triangles_tested_per_traced_pixel) group=$(figure group_triangles_tested_per_traced_pixel)
+check "heatmap json: tests per pixel > 0 ($own)" awk -v a="$own" 'BEGIN { exit !(a > 0) }'
+check "heatmap json: group's tests >= own ($group >= $own)" awk -v a="$own" -v b="$group" 'BEGIN { exit !(b >= a) }'
+# The PNG has the frame's size (IHDR: width and height, big-endian, at bytes 16..23).
+check "heatmap png is 96x64" [ "$(od -An -tu1 -j16 -N8 "$work/heat.png" | tr -s ' ')" = " 0 0 0 96 0 0 0 64" ]
 
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -107,7 +107,8 @@ TEST(CostHeatmap, ColoursFollowTheRampAndTheChannel) {
 // the frame a group may hold the probe alone: (12, 6) has no mates).
 TEST(CostHeatmap, SimdGroupsAreTheOnesLlvmpipeRuns) {
     const std::unique_ptr<GlContext> context = create_context({});
-    if (context->description().find("llvmpipe") == std::string::npos) GTEST_SKIP() << "not llvmpipe";
+    if (!has_simd_groups_of_4x2(context->description()))
+        GTEST_SKIP() << context->description() << " does not run llvmpipe's 4x2 groups";
     constexpr int kN = 40000;
     static_assert(kN < kGallivmLoopCap && 2 * kN > kGallivmLoopCap);
     ProgramSources src;

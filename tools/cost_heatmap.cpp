@@ -23,6 +23,10 @@ float cost_to_ramp(float v, const CostScale& scale) {
     return std::clamp(t, 0.0f, 1.0f);
 }
 
+bool has_simd_groups_of_4x2(const std::string& renderer) {
+    return renderer.find("llvmpipe") != std::string::npos && renderer.find("256 bits") != std::string::npos;
+}
+
 std::vector<uint32_t> simd_group_cost(const FrameImages& f) {
     const auto w = static_cast<std::size_t>(f.width), h = static_cast<std::size_t>(f.height);
     if (f.cost.size() != w * h * 2) throw std::invalid_argument("simd_group_cost: the frame has no cost counters");

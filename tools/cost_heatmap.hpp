@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -30,7 +31,8 @@ struct CostScale {
 [[nodiscard]] float default_cost_max(CostChannel channel);
 
 /// Heatmap ramp from no cost to the scale's maximum: dark blue, blue, cyan, green, yellow, red,
-/// white. Evenly spaced stops; perceptually ordered so that "more work" always reads brighter.
+/// white. Evenly spaced stops, ordered from cold to hot with white at the top, so "more work"
+/// reads hotter (not always brighter: red is darker than yellow).
 inline constexpr std::array<glm::vec3, 7> kHeatRamp{{
     {0.05f, 0.03f, 0.20f},
     {0.10f, 0.25f, 0.85f},
@@ -51,11 +53,18 @@ inline constexpr float kHeatBackgroundDim = 0.35f;
 /// The heat ramp position of count `v` under `scale`, in [0, 1]; the shader's formula.
 [[nodiscard]] float cost_to_ramp(float v, const CostScale& scale);
 
-/// llvmpipe shades a 4x4 block of pixels (aligned in window coordinates, y up) as two SIMD
-/// groups of 4x2, and every lane of a group runs until the group's longest walk ends. This is
-/// `f.cost` (W*H*2, row 0 the top row) with each pixel's counters replaced by the most of its
-/// group's: the work the driver does for that pixel.
+/// llvmpipe with 256-bit vectors shades a 4x4 block of pixels (aligned in window coordinates,
+/// y up) as two SIMD groups of 4x2, and every lane of a group runs until the group's longest
+/// walk ends. This is `f.cost` (W*H*2, row 0 the top row) with each pixel's counters replaced by
+/// the most of its group's: a lower bound on the work the driver does for that pixel (the lanes
+/// move in lockstep, so each step costs the group its costliest lane's step, and the sum of those
+/// can exceed any one lane's total).
 [[nodiscard]] std::vector<uint32_t> simd_group_cost(const FrameImages& f);
+
+/// Whether a renderer (GlContext::description()) runs the 4x2 groups simd_group_cost assumes:
+/// llvmpipe with 256-bit vectors (LP_NATIVE_VECTOR_WIDTH=128 or a CPU without AVX gives
+/// groups of 4, other drivers their own).
+[[nodiscard]] bool has_simd_groups_of_4x2(const std::string& renderer);
 
 /// The heatmap of `cost` (W*H*2, as FrameImages::cost) over frame `f`: RGBA8, row 0 the top row;
 /// pixels without geometry get f's colour dimmed by kHeatBackgroundDim.

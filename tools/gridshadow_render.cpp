@@ -121,14 +121,18 @@ int main(int argc, char** argv) {
     std::string heatmap, cost_channel = "triangles";
     float cost_max = 0.0f;
     bool cost_linear = false, cost_group = false;
-    app.add_option("--heatmap", heatmap, "Also write the traversal-cost heatmap as PNG (implies --cost)");
+    CLI::Option* heatmap_option =
+        app.add_option("--heatmap", heatmap, "Also write the traversal-cost heatmap as PNG (implies --cost)");
     app.add_option("--cost-channel", cost_channel, "--heatmap: cells (visited) or triangles (tested)")
         ->capture_default_str()
-        ->check(CLI::IsMember({"cells", "triangles"}));
-    app.add_option("--cost-max", cost_max, "--heatmap: count at the top of the ramp (default 64 cells, 256 triangles)");
-    app.add_flag("--cost-linear", cost_linear, "--heatmap: linear ramp (default: logarithmic)");
+        ->check(CLI::IsMember({"cells", "triangles"}))
+        ->needs(heatmap_option);
+    app.add_option("--cost-max", cost_max, "--heatmap: count at the top of the ramp (default 64 cells, 256 triangles)")
+        ->needs(heatmap_option);
+    app.add_flag("--cost-linear", cost_linear, "--heatmap: linear ramp (default: logarithmic)")->needs(heatmap_option);
     app.add_flag("--cost-simd-group", cost_group,
-                 "--heatmap: each pixel shows the most of its SIMD group of 4x2 pixels (what llvmpipe runs)");
+                 "--heatmap: each pixel shows the most of its SIMD group of 4x2 pixels (llvmpipe's)")
+        ->needs(heatmap_option);
     uint64_t max_memory_mib = 0;
     add_max_memory_option(app, max_memory_mib, "Memory limit in MiB for loading and building a mesh or scene");
     std::string shader_dir;
@@ -147,7 +151,8 @@ int main(int argc, char** argv) {
             throw InputError(fmt::format("--max-texture-size: {} is below the minimum of 64", max_texture_size));
         if (!light.empty() && !sun.empty()) throw InputError("--light and --sun: give one light, not both");
         if (!heatmap.empty()) rs.cost_counters = true;
-        if (cost_max < 0.0f || !std::isfinite(cost_max)) throw InputError("--cost-max: must be a positive number");
+        if (cost_max != 0.0f && !(cost_max >= 1.0f && std::isfinite(cost_max)))
+            throw InputError(fmt::format("--cost-max: {} is not a count of at least 1", cost_max));
         if (no_trace && !heatmap.empty())
             throw InputError("--no-trace and --heatmap: a frame without shadow rays has no traversal cost");
         if (no_trace && !dump.empty())
@@ -187,12 +192,15 @@ int main(int argc, char** argv) {
         check_output_path(output);  // before the work, not after it
         if (!heatmap.empty()) {
             check_output_path(heatmap);
-            if (std::filesystem::weakly_canonical(heatmap) == std::filesystem::weakly_canonical(output))
+            std::error_code ec_heat, ec_out;
+            const auto heat_path = std::filesystem::weakly_canonical(heatmap, ec_heat);
+            if (!ec_heat && heat_path == std::filesystem::weakly_canonical(output, ec_out) && !ec_out)
                 throw InputError(fmt::format("--heatmap: {} is the --output file too", heatmap));
         }
         if (!dump.empty()) check_dump_dir(dump);
         // The frame's attachments (G-buffer, depth, shading, cost) and what is read back of them.
-        constexpr uint64_t kFrameBytesPerPixel = 48;
+        // With counters, the group figures and the heatmap: 12 more (cost_heatmap.hpp).
+        const uint64_t kFrameBytesPerPixel = rs.cost_counters ? 60 : 48;
         try {
             check_memory_limit(fmt::format("--size {}x{}", rs.width, rs.height),
                                uint64_t(rs.width) * uint64_t(rs.height) * kFrameBytesPerPixel,
@@ -224,6 +232,9 @@ int main(int argc, char** argv) {
         } catch (const std::runtime_error& e) {
             throw InputError(fmt::format("{}: {}", backend, e.what()));
         }
+        if (cost_group && !has_simd_groups_of_4x2(ctx->description()))
+            throw InputError(fmt::format("--cost-simd-group: the 4x2 groups are llvmpipe's with 256-bit vectors, not {}'s",
+                                         ctx->description()));
         TextureLimits limits = query_texture_limits();
         if (max_texture_size > 0) limits = limits.capped(max_texture_size);
         std::unique_ptr<ShadowRenderer> renderer_owner;
@@ -258,23 +269,27 @@ int main(int argc, char** argv) {
             std::cerr << fmt::format("warning: {}: {} pixels unfinished: the driver's loop cap cut their walks and {} "
                                      "resume passes did not finish them (their shadow is unknown)\n",
                                      input, unfinished, renderer.last_resume_passes());
-        try {
-            write_png(output, frame.rgba, frame.width, frame.height, 4);
-        } catch (const std::runtime_error& e) {
-            throw InputError(e.what());
-        }
-        CostScale scale;
-        scale.channel = cost_channel == "cells" ? CostChannel::cells : CostChannel::triangles;
-        scale.max = cost_max > 0.0f ? cost_max : default_cost_max(scale.channel);
-        scale.log = !cost_linear;
-        std::vector<uint32_t> group_cost;
-        if (rs.cost_counters) group_cost = simd_group_cost(frame);
+        // The group figures are llvmpipe's (cost_heatmap.hpp); another driver groups otherwise.
+        const bool simd_groups = rs.cost_counters && has_simd_groups_of_4x2(ctx->description());
+        const std::vector<uint32_t> group_cost = simd_groups ? simd_group_cost(frame) : std::vector<uint32_t>{};
+        // The heatmap first and the image second, so that a failure of either leaves neither.
         if (!heatmap.empty()) {
+            CostScale scale;
+            scale.channel = cost_channel == "cells" ? CostChannel::cells : CostChannel::triangles;
+            scale.max = cost_max > 0.0f ? cost_max : default_cost_max(scale.channel);
+            scale.log = !cost_linear;
             try {
                 write_png(heatmap, cost_heatmap(frame, cost_group ? group_cost : frame.cost, scale), frame.width, frame.height, 4);
             } catch (const std::runtime_error& e) {
                 throw InputError(e.what());
             }
+        }
+        try {
+            write_png(output, frame.rgba, frame.width, frame.height, 4);
+        } catch (const std::runtime_error& e) {
+            std::error_code ec;
+            if (!heatmap.empty()) std::filesystem::remove(heatmap, ec);
+            throw InputError(e.what());
         }
         if (!dump.empty()) write_frame_dump(dump, frame, prepared.gs.scene, rs, max_texture_size > 0 ? max_texture_size : limits.max_size);
         if (json) {
@@ -311,14 +326,17 @@ int main(int argc, char** argv) {
                     ++traced;
                     cells += frame.cost[2 * i];
                     tris += frame.cost[2 * i + 1];
+                    if (!simd_groups) continue;
                     group_cells += group_cost[2 * i];
                     group_tris += group_cost[2 * i + 1];
                 }
                 j["cells_visited_per_traced_pixel"] = traced ? cells / traced : 0.0;
                 j["triangles_tested_per_traced_pixel"] = traced ? tris / traced : 0.0;
-                // The same with each pixel charged its SIMD group's most (what llvmpipe runs).
-                j["group_cells_visited_per_traced_pixel"] = traced ? group_cells / traced : 0.0;
-                j["group_triangles_tested_per_traced_pixel"] = traced ? group_tris / traced : 0.0;
+                // Each pixel charged its SIMD group's most: a lower bound on llvmpipe's work.
+                if (simd_groups) {
+                    j["group_cells_visited_per_traced_pixel"] = traced ? group_cells / traced : 0.0;
+                    j["group_triangles_tested_per_traced_pixel"] = traced ? group_tris / traced : 0.0;
+                }
                 if (!heatmap.empty()) j["heatmap"] = heatmap;
             }
             std::cout << j.dump(2) << "\n";

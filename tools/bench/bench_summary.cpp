@@ -23,7 +23,11 @@ int shadow_map_at_equal_time(const std::vector<nlohmann::json>& runs, double ms)
         if (x["method"] != "shadowmap") continue;
         const double t = x["frame_ms"].get<double>(), e = x["mismatched_pct"].get<double>();
         if (fastest < 0 || t < runs[static_cast<std::size_t>(fastest)]["frame_ms"].get<double>()) fastest = static_cast<int>(i);
-        if (t <= ms && (best < 0 || e < runs[static_cast<std::size_t>(best)]["mismatched_pct"].get<double>())) best = static_cast<int>(i);
+        if (t > ms) continue;
+        // Of equally wrong maps the faster (the stadium's are all 4.556 % wrong).
+        const double best_e = best < 0 ? 0.0 : runs[static_cast<std::size_t>(best)]["mismatched_pct"].get<double>();
+        const double best_t = best < 0 ? 0.0 : runs[static_cast<std::size_t>(best)]["frame_ms"].get<double>();
+        if (best < 0 || e < best_e || (e == best_e && t < best_t)) best = static_cast<int>(i);
     }
     return best >= 0 ? best : fastest;
 }

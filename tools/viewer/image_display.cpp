@@ -21,8 +21,9 @@ void main() {
 }
 )";
 
-// GS_RAMP_STOPS comes from the C++ side, and the ramp and mask colours as uniforms from
-// display_colors.hpp, so the HUD legends show exactly these colours.
+// GS_RAMP_STOPS and GS_HEAT_BACKGROUND_DIM come from the C++ side, the ramp (cost_heatmap.hpp)
+// and mask colours (display_colors.hpp) as uniforms, so the HUD legends and gridshadow-render
+// --heatmap show exactly these colours.
 constexpr const char* kFragment = R"(#version 330 core
 uniform sampler2D u_color;
 uniform usampler2D u_shadow;
