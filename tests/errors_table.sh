@@ -247,6 +247,11 @@ refuse "render: shadow map bias NaN" "--shadowmap-bias" out.png "$ren" cube.obj 
 refuse "render: light at NaN" "--light" out.png "$ren" cube.obj -o out.png --light nan,0,0
 refuse "render: camera eye at its target" "--eye" out.png "$ren" cube.obj -o out.png --eye 1,1,1 --target 1,1,1
 refuse "render: unknown method" "--method" out.png "$ren" cube.obj -o out.png --method fast
+refuse "render: heatmap onto the image" "--heatmap" out.png "$ren" cube.obj -o out.png --heatmap out.png
+refuse "render: heatmap of a shadow map" "shadowmap" heat.png "$ren" cube.obj -o out.png --method shadowmap --heatmap heat.png
+refuse "render: heatmap without rays" "--no-trace" heat.png "$ren" cube.obj -o out.png --no-trace --heatmap heat.png
+refuse "render: heatmap ramp top below 1" "--cost-max" heat.png "$ren" cube.obj -o out.png --heatmap heat.png --cost-max 0.5
+refuse "render: heatmap option without --heatmap" "--cost-channel" out.png "$ren" cube.obj -o out.png --cost-channel cells
 
 heading "memory"
 refuse "mesh larger than --max-memory" "teapot.obj" out.gsg "$pre" teapot.obj -o out.gsg --max-memory 1
@@ -344,6 +349,10 @@ if [ "$(id -u)" -eq 0 ] && mkdir -p full ro && mount -t tmpfs -o size=64k tmpfs 
   mounted="full"
   refuse "disk full (64 KiB tmpfs)" "full/teapot.gsg" full/teapot.gsg "$pre" teapot.obj -o full/teapot.gsg
   refuse "render: disk full (64 KiB tmpfs)" "full/teapot.png" full/teapot.png "$ren" teapot.obj -o full/teapot.png --size 512x512
+  # The heatmap is written first and removed if the image then fails: neither is left alone.
+  refuse "render: heatmap on a full disk" "full/heat.png" full/heat.png "$ren" teapot.obj -o heat_image.png --size 1024x1024 --heatmap full/heat.png
+  [ ! -e heat_image.png ] || fail "render: heatmap on a full disk: left heat_image.png behind"
+  refuse "render: image on a full disk, heatmap elsewhere" "full/teapot.png" heat_ok.png "$ren" teapot.obj -o full/teapot.png --size 512x512 --heatmap heat_ok.png
   if mount -t tmpfs -o size=1m,ro tmpfs ro 2>/dev/null; then
     mounted="full ro"
     refuse "read-only directory" "ro/out.gsg" ro/out.gsg "$pre" cube.obj -o ro/out.gsg
