@@ -270,7 +270,7 @@ int main(int argc, char** argv) {
                                      "resume passes did not finish them (their shadow is unknown)\n",
                                      input, unfinished, renderer.last_resume_passes());
         // The group figures are llvmpipe's (cost_heatmap.hpp); another driver groups otherwise.
-        const bool simd_groups = rs.cost_counters && has_simd_groups_of_4x2(ctx->description());
+        const bool simd_groups = rs.cost_counters && (json || cost_group) && has_simd_groups_of_4x2(ctx->description());
         const std::vector<uint32_t> group_cost = simd_groups ? simd_group_cost(frame) : std::vector<uint32_t>{};
         // The heatmap first and the image second, so that a failure of either leaves neither.
         if (!heatmap.empty()) {
