@@ -353,6 +353,10 @@ if [ "$(id -u)" -eq 0 ] && mkdir -p full ro && mount -t tmpfs -o size=64k tmpfs 
   refuse "render: heatmap on a full disk" "full/heat.png" full/heat.png "$ren" teapot.obj -o heat_image.png --size 1024x1024 --heatmap full/heat.png
   [ ! -e heat_image.png ] || fail "render: heatmap on a full disk: left heat_image.png behind"
   refuse "render: image on a full disk, heatmap elsewhere" "full/teapot.png" heat_ok.png "$ren" teapot.obj -o full/teapot.png --size 512x512 --heatmap heat_ok.png
+  # A dump that fills the disk half way is removed whole, and so is one beside a failed image.
+  refuse "render: dump on a full disk" "full/dump" full/dump "$ren" teapot.obj -o dump_image.png --size 64x64 --dump full/dump
+  [ ! -e dump_image.png ] || fail "render: dump on a full disk: left dump_image.png behind"
+  refuse "render: image on a full disk, dump elsewhere" "full/teapot.png" dump_ok "$ren" teapot.obj -o full/teapot.png --size 512x512 --dump dump_ok
   if mount -t tmpfs -o size=1m,ro tmpfs ro 2>/dev/null; then
     mounted="full ro"
     refuse "read-only directory" "ro/out.gsg" ro/out.gsg "$pre" cube.obj -o ro/out.gsg

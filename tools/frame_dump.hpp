@@ -3,16 +3,30 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "grid.hpp"
 #include "shadow_renderer.hpp"
 
 namespace gridshadow {
 
-/// Writes position.npy, triangle.npy, shadow.npy, triangles.npy, caster.npy and meta.json into
-/// `dir` (created if missing). Throws InputError naming the file on failure.
-void write_frame_dump(const std::filesystem::path& dir, const FrameImages& frame,
-                      const SceneGeometry& scene, const RenderSettings& settings, int max_texture_size);
+/// What one write_frame_dump() put on disk.
+struct WrittenDump {
+    std::filesystem::path dir;
+    bool created_dir = false;  ///< `dir` did not exist before
+    std::vector<std::filesystem::path> files;
+};
+
+/// Writes position.npy, triangle.npy, shadow.npy, (with counters) cost.npy, triangles.npy,
+/// caster.npy and meta.json into `dir` (created if missing), each file atomically. Throws
+/// InputError naming the file on failure, after removing what it had written (and `dir` if it
+/// made it): a dump is whole or absent, never a mix of this frame's files and missing ones.
+WrittenDump write_frame_dump(const std::filesystem::path& dir, const FrameImages& frame,
+                             const SceneGeometry& scene, const RenderSettings& settings, int max_texture_size);
+
+/// Removes a dump's files (and its directory if write_frame_dump made it), for a caller whose
+/// next output failed. Never throws.
+void remove_dump(const WrittenDump& dump) noexcept;
 
 }  // namespace gridshadow
 

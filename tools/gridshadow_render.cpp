@@ -272,7 +272,11 @@ int main(int argc, char** argv) {
         // The group figures are llvmpipe's (cost_heatmap.hpp); another driver groups otherwise.
         const bool simd_groups = rs.cost_counters && (json || cost_group) && has_simd_groups_of_4x2(ctx->description());
         const std::vector<uint32_t> group_cost = simd_groups ? simd_group_cost(frame) : std::vector<uint32_t>{};
-        // The heatmap first and the image second, so that a failure of either leaves neither.
+        // The dump, the heatmap, then the image: whichever fails, the ones before it are removed,
+        // so a refused run leaves no output behind.
+        WrittenDump written_dump;
+        if (!dump.empty())
+            written_dump = write_frame_dump(dump, frame, prepared.gs.scene, rs, max_texture_size > 0 ? max_texture_size : limits.max_size);
         if (!heatmap.empty()) {
             CostScale scale;
             scale.channel = cost_channel == "cells" ? CostChannel::cells : CostChannel::triangles;
@@ -281,6 +285,7 @@ int main(int argc, char** argv) {
             try {
                 write_png(heatmap, cost_heatmap(frame, cost_group ? group_cost : frame.cost, scale), frame.width, frame.height, 4);
             } catch (const std::runtime_error& e) {
+                remove_dump(written_dump);
                 throw InputError(e.what());
             }
         }
@@ -289,9 +294,9 @@ int main(int argc, char** argv) {
         } catch (const std::runtime_error& e) {
             std::error_code ec;
             if (!heatmap.empty()) std::filesystem::remove(heatmap, ec);
+            remove_dump(written_dump);
             throw InputError(e.what());
         }
-        if (!dump.empty()) write_frame_dump(dump, frame, prepared.gs.scene, rs, max_texture_size > 0 ? max_texture_size : limits.max_size);
         if (json) {
             nlohmann::json j;
             j["method"] = method;
