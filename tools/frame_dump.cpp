@@ -41,22 +41,22 @@ WrittenDump write_frame_dump(const std::filesystem::path& dir, const FrameImages
                 for (const glm::vec3& v : t) tris.insert(tris.end(), {v.x, v.y, v.z});
             write_npy(file("triangles.npy"), std::span<const float>(tris), {scene.triangles.size(), 3, 3});
             write_npy(file("caster.npy"), std::span<const uint8_t>(scene.caster), {scene.caster.size()});
+            const glm::vec3 l = settings.light.value, e = settings.camera.eye;
+            nlohmann::json meta;
+            meta["light"] = settings.light.directional
+                                ? nlohmann::json{{"type", "directional"}, {"direction", {l.x, l.y, l.z}}}
+                                : nlohmann::json{{"type", "point"}, {"position", {l.x, l.y, l.z}}};
+            meta["camera"] = {{"eye", {e.x, e.y, e.z}},
+                              {"target", {settings.camera.target.x, settings.camera.target.y, settings.camera.target.z}}};
+            meta["method"] = std::string(method_name(settings.method));
+            meta["max_texture_size"] = max_texture_size;
+            meta["width"] = f.width;
+            meta["height"] = f.height;
+            const std::string text = meta.dump(2) + "\n";
+            write_file_atomically(file("meta.json"), std::as_bytes(std::span(text)));
         } catch (const std::runtime_error& e) {
-            throw InputError(e.what());
+            throw InputError(e.what());  // the message names the file
         }
-        const glm::vec3 l = settings.light.value, e = settings.camera.eye;
-        nlohmann::json meta;
-        meta["light"] = settings.light.directional
-                            ? nlohmann::json{{"type", "directional"}, {"direction", {l.x, l.y, l.z}}}
-                            : nlohmann::json{{"type", "point"}, {"position", {l.x, l.y, l.z}}};
-        meta["camera"] = {{"eye", {e.x, e.y, e.z}},
-                          {"target", {settings.camera.target.x, settings.camera.target.y, settings.camera.target.z}}};
-        meta["method"] = std::string(method_name(settings.method));
-        meta["max_texture_size"] = max_texture_size;
-        meta["width"] = f.width;
-        meta["height"] = f.height;
-        const std::string text = meta.dump(2) + "\n";
-        write_file_atomically(file("meta.json"), std::as_bytes(std::span(text)));
     } catch (...) {
         remove_dump(out);
         throw;
