@@ -29,34 +29,33 @@ WrittenDump write_frame_dump(const std::filesystem::path& dir, const FrameImages
         return out.files.back();
     };
     try {
-        try {
-            write_npy(file("position.npy"), std::span<const float>(f.position), {h, w, 3});
-            write_npy(file("triangle.npy"), std::span<const int32_t>(f.triangle), {h, w});
-            write_npy(file("shadow.npy"), std::span<const uint8_t>(f.shadow), {h, w});
-            // With --cost: cells visited and triangles tested per pixel, for heat maps and profiling.
-            if (!f.cost.empty()) write_npy(file("cost.npy"), std::span<const uint32_t>(f.cost), {h, w, 2});
-            std::vector<float> tris;
-            tris.reserve(scene.triangles.size() * 9);
-            for (const Triangle& t : scene.triangles)
-                for (const glm::vec3& v : t) tris.insert(tris.end(), {v.x, v.y, v.z});
-            write_npy(file("triangles.npy"), std::span<const float>(tris), {scene.triangles.size(), 3, 3});
-            write_npy(file("caster.npy"), std::span<const uint8_t>(scene.caster), {scene.caster.size()});
-            const glm::vec3 l = settings.light.value, e = settings.camera.eye;
-            nlohmann::json meta;
-            meta["light"] = settings.light.directional
-                                ? nlohmann::json{{"type", "directional"}, {"direction", {l.x, l.y, l.z}}}
-                                : nlohmann::json{{"type", "point"}, {"position", {l.x, l.y, l.z}}};
-            meta["camera"] = {{"eye", {e.x, e.y, e.z}},
-                              {"target", {settings.camera.target.x, settings.camera.target.y, settings.camera.target.z}}};
-            meta["method"] = std::string(method_name(settings.method));
-            meta["max_texture_size"] = max_texture_size;
-            meta["width"] = f.width;
-            meta["height"] = f.height;
-            const std::string text = meta.dump(2) + "\n";
-            write_file_atomically(file("meta.json"), std::as_bytes(std::span(text)));
-        } catch (const std::runtime_error& e) {
-            throw InputError(e.what());  // the message names the file
-        }
+        write_npy(file("position.npy"), std::span<const float>(f.position), {h, w, 3});
+        write_npy(file("triangle.npy"), std::span<const int32_t>(f.triangle), {h, w});
+        write_npy(file("shadow.npy"), std::span<const uint8_t>(f.shadow), {h, w});
+        // With --cost: cells visited and triangles tested per pixel, for heat maps and profiling.
+        if (!f.cost.empty()) write_npy(file("cost.npy"), std::span<const uint32_t>(f.cost), {h, w, 2});
+        std::vector<float> tris;
+        tris.reserve(scene.triangles.size() * 9);
+        for (const Triangle& t : scene.triangles)
+            for (const glm::vec3& v : t) tris.insert(tris.end(), {v.x, v.y, v.z});
+        write_npy(file("triangles.npy"), std::span<const float>(tris), {scene.triangles.size(), 3, 3});
+        write_npy(file("caster.npy"), std::span<const uint8_t>(scene.caster), {scene.caster.size()});
+        const glm::vec3 l = settings.light.value, e = settings.camera.eye;
+        nlohmann::json meta;
+        meta["light"] = settings.light.directional
+                            ? nlohmann::json{{"type", "directional"}, {"direction", {l.x, l.y, l.z}}}
+                            : nlohmann::json{{"type", "point"}, {"position", {l.x, l.y, l.z}}};
+        meta["camera"] = {{"eye", {e.x, e.y, e.z}},
+                          {"target", {settings.camera.target.x, settings.camera.target.y, settings.camera.target.z}}};
+        meta["method"] = std::string(method_name(settings.method));
+        meta["max_texture_size"] = max_texture_size;
+        meta["width"] = f.width;
+        meta["height"] = f.height;
+        const std::string text = meta.dump(2) + "\n";
+        write_file_atomically(file("meta.json"), std::as_bytes(std::span(text)));
+    } catch (const std::runtime_error& e) {
+        remove_dump(out);
+        throw InputError(e.what());  // the message names the file
     } catch (...) {
         remove_dump(out);
         throw;
