@@ -10,6 +10,9 @@ endif()
 
 option(GRIDSHADOW_BUILD_PREPROCESS "Build the CGAL/OpenMesh preprocessor and the tools that use it" ON)
 option(GRIDSHADOW_BUILD_TESTS "Build the test suite (top-level builds only)" ${PROJECT_IS_TOP_LEVEL})
+# OFF leaves Mesa's OSMesa (and the 100 MB of LLVM it loads) out of every binary, for a GPU
+# machine that renders through EGL only (tools/device/); the tests need OSMesa, so OFF skips them.
+option(GRIDSHADOW_OSMESA "Build the OSMesa backend (the default GL backend, and the tests' one)" ON)
 option(GRIDSHADOW_FUZZ "Build the libFuzzer targets in tests/fuzz with ASan and UBSan (clang only; use a separate build directory)" OFF)
 
 if(GRIDSHADOW_FUZZ)
@@ -40,7 +43,7 @@ if(GRIDSHADOW_BUILD_PREPROCESS)
   add_subdirectory(tools)
 endif()
 
-if(GRIDSHADOW_BUILD_TESTS AND GRIDSHADOW_BUILD_PREPROCESS)
+if(GRIDSHADOW_BUILD_TESTS AND GRIDSHADOW_BUILD_PREPROCESS AND GRIDSHADOW_OSMESA)
   enable_testing()
   add_subdirectory(tests)
 endif()

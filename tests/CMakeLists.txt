@@ -61,6 +61,15 @@ if(TARGET gridshadow-bench)
     "rm -rf bench_smoke && '$<TARGET_FILE:gridshadow-bench>' --quick --scenes teapot --out bench_smoke && grep -q '^teapot,' bench_smoke/pareto_front.csv && tail -n 1 bench_smoke/pareto_front.csv | grep -q ',0.00000$' && grep -q '\"cpu_mirror_answers_differ\": 0,' bench_smoke/results.json && ! grep -Eq '\"(cpu_mirror_)?answers_differ\": [1-9]' bench_smoke/results.json${bench_smoke_plots}"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(bench_smoke PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache" TIMEOUT 300)
+  # The bench through EGL at a frame that is not square (what tools/device/gpu_bench.sh runs on a
+  # GPU): the context is EGL's, every frame read back has 96x64 pixels, the check still finds
+  # twolevel exact.
+  # Skips (77) where this machine's EGL gives no context at all.
+  add_test(NAME bench_smoke_egl COMMAND sh -c
+    "'$<TARGET_FILE:gridshadow-render>' '${PROJECT_SOURCE_DIR}/meshes/cube.obj' --backend egl --size 16x16 -o egl_probe.png >/dev/null 2>&1 || exit 77; rm -rf bench_egl && '$<TARGET_FILE:gridshadow-bench>' --quick --backend egl --scenes teapot --methods twolevel,uniform --no-embree --size 96 --height 64 --out bench_egl && grep -q '\"backend\": \"egl\"' bench_egl/results.json && grep -q '\"renderer\": \".*EGL' bench_egl/results.json && grep -q '\"height\": 64,' bench_egl/results.json && grep -q '\"pixels\": 6144,' bench_egl/results.json && ! grep '\"pixels\":' bench_egl/results.json | grep -qv '\"pixels\": 6144,' && grep -q 'frames 96x64' bench_egl/summary.md && tail -n 1 bench_egl/pareto_front.csv | grep -q '^teapot,twolevel,.*,0.00000$'"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(bench_smoke_egl PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+    ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
   # The segment-pass breakdown (breakdown.sh driving gridshadow-bench) still parses its timings.
   add_test(NAME breakdown_segments_smoke COMMAND sh -c
     "sh '${PROJECT_SOURCE_DIR}/tools/bench/breakdown.sh' '$<TARGET_FILE:gridshadow-bench>' teapot 1 --size 96 --repeat 1 > breakdown_segments.txt && grep -q '^full [0-9.]* ms' breakdown_segments.txt && grep -q '^walk [0-9.]* ms' breakdown_segments.txt"

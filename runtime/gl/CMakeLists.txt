@@ -3,7 +3,9 @@
 # (DESIGN §1: no CGAL/OpenMesh in runtime/).
 
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(GRIDSHADOW_OSMESA REQUIRED IMPORTED_TARGET osmesa)
+if(GRIDSHADOW_OSMESA)
+  pkg_check_modules(GRIDSHADOW_OSMESA REQUIRED IMPORTED_TARGET osmesa)
+endif()
 pkg_check_modules(GRIDSHADOW_EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(GRIDSHADOW_GLFW REQUIRED IMPORTED_TARGET glfw3)
 pkg_check_modules(GRIDSHADOW_STB REQUIRED IMPORTED_TARGET stb)
@@ -39,7 +41,7 @@ target_include_directories(gridshadow_glad SYSTEM PUBLIC ${glad_dir}/include)
 add_library(gridshadow_gl STATIC
   context_egl.cpp
   context_glfw.cpp
-  context_osmesa.cpp
+  $<IF:$<BOOL:${GRIDSHADOW_OSMESA}>,context_osmesa.cpp,context_osmesa_absent.cpp>
   framebuffer.cpp
   gl_check.cpp
   gl_context.cpp
@@ -52,8 +54,11 @@ add_library(gridshadow_gl STATIC
 target_include_directories(gridshadow_gl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gridshadow_gl
   PUBLIC gridshadow_glad glm::glm fmt::fmt
-  PRIVATE gridshadow_format PkgConfig::GRIDSHADOW_OSMESA PkgConfig::GRIDSHADOW_EGL
+  PRIVATE gridshadow_format PkgConfig::GRIDSHADOW_EGL
           PkgConfig::GRIDSHADOW_GLFW PkgConfig::GRIDSHADOW_STB gridshadow_warnings)
+if(GRIDSHADOW_OSMESA)
+  target_link_libraries(gridshadow_gl PRIVATE PkgConfig::GRIDSHADOW_OSMESA)
+endif()
 
 # --- tiny shader set for the GL tests ---------------------------------------------------------
 # Built only when something links it (the tests); the product shaders live in shaders/.

@@ -93,7 +93,7 @@ const char* kSelect =
 
 // Errors on a log axis (shadow maps span 0.01-5 %), exact rows on a line of their own below the
 // smallest error.
-std::string pareto_script(const nlohmann::json& runs, int size, const std::vector<std::string>& scenes, double exact_line) {
+std::string pareto_script(const nlohmann::json& runs, const std::string& frame, const std::vector<std::string>& scenes, double exact_line) {
     struct Style {
         const char* method;
         const char* look;
@@ -107,7 +107,7 @@ std::string pareto_script(const nlohmann::json& runs, int size, const std::vecto
     std::string gp = fmt::format(
         "set terminal pngcairo size {0},{1} noenhanced font ',10'\n"
         "set output 'pareto.png'\n"
-        "set multiplot layout {2},{3} title 'Frame time against error (exact reference), {4}x{4}: every configuration "
+        "set multiplot layout {2},{3} title 'Frame time against error (exact reference), {4}: every configuration "
         "and the Pareto front (none both faster and less wrong)'\n"
         "exact = {5:g}\n"
         "err(e) = e > 0 ? e : exact\n"
@@ -115,7 +115,7 @@ std::string pareto_script(const nlohmann::json& runs, int size, const std::vecto
         "set xlabel 'frame ms (median)'\nset ylabel 'mismatched pixels (% of traced)'\n"
         "set yrange [exact / 2:*]\nset format y '%g'\nset ytics add ('exact' exact)\n"
         "set key top right font ',9' samplen 2\n",
-        440 * cols, 380 * rows + 40, rows, cols, size, exact_line);
+        440 * cols, 380 * rows + 40, rows, cols, frame, exact_line);
     for (std::size_t i = 0; i < scenes.size(); ++i) {
         const std::string& s = scenes[i];
         if (i == 1) gp += "unset key\n";  // one key, on the first panel (the teapot: every method)
@@ -194,7 +194,9 @@ std::vector<std::string> write_plots(const std::string& dir, const nlohmann::jso
         double smallest = 1.0;
         for (const ErrorPoint& p : points)
             if (p.mismatched_pct > 0) smallest = std::min(smallest, p.mismatched_pct);
-        gp += pareto_script(runs, results.value("size", 0), scenes, std::pow(10.0, std::floor(std::log10(smallest)) - 1.0));
+        const int width = results.value("size", 0);
+        const std::string frame = fmt::format("{}x{}", width, results.value("height", width));
+        gp += pareto_script(runs, frame, scenes, std::pow(10.0, std::floor(std::log10(smallest)) - 1.0));
         pngs.push_back(dir + "/pareto.png");
     }
     std::vector<std::string> swept;

@@ -34,9 +34,11 @@ int shadow_map_at_equal_time(const std::vector<nlohmann::json>& runs, double ms)
 
 std::string summarize_results(const nlohmann::json& r) {
     std::string md;
-    md += fmt::format("Machine: {} (`LP_NUM_THREADS={}`), frames {}x{}, median of {} after a warm-up.\n\n",
-                      r["machine"]["renderer"].get<std::string>(), r["machine"]["lp_num_threads"].get<std::string>(),
-                      r["size"].get<int>(), r["size"].get<int>(), r["repeat"].get<int>());
+    const std::string threads = r["machine"]["lp_num_threads"].get<std::string>();
+    md += fmt::format("Machine: {}{}, frames {}x{}, median of {} after a warm-up.\n\n",
+                      r["machine"]["renderer"].get<std::string>(),
+                      threads.empty() ? std::string() : fmt::format(" (`LP_NUM_THREADS={}`)", threads),
+                      r["size"].get<int>(), r.value("height", r["size"].get<int>()), r["repeat"].get<int>());
     if (!r.value("checked", true))
         md += "**Errors not checked** (`--no-check`): the holes, acne and mismatched columns below were not measured.\n\n";
     std::map<std::string, std::vector<nlohmann::json>> by_scene;

@@ -39,6 +39,7 @@ constexpr int kVersusFrames = 15; // frames per side in the twolevel-uniform hea
 
 struct Config {
     int size = 1024;
+    int height = 0;  ///< 0: square frames (size x size)
     int repeat = 5;
     bool check = true;
     std::optional<std::filesystem::path> shader_dir;  // shader variants for A/B experiments
@@ -53,6 +54,7 @@ struct RunRow {
     double mismatched_pct = 0;
     std::size_t unfinished = 0;  ///< pixels no resume pass finished (loop_cap.hpp)
     int resume_passes = 0;       ///< resume passes of the checked frame
+    std::size_t pixels = 0;      ///< of the frame read back (width x height as rendered)
 };
 
 /// A swept grid, to be built again for the head-to-head: its row, method and parameters.
@@ -88,7 +90,8 @@ GridScene grid_for(const BenchScene& s, Method m, int param, double* build_s, Bu
 
 RenderSettings settings_for(const BenchScene& s, Method m, const Config& c) {
     RenderSettings rs;
-    rs.width = rs.height = c.size;
+    rs.width = c.size;
+    rs.height = c.height > 0 ? c.height : c.size;
     rs.shader_dir = c.shader_dir;
     rs.method = m;
     rs.camera = frame_camera(s.focus, 1.0f);
@@ -113,6 +116,7 @@ RunRow measure(const BenchScene& s, const GridScene& gs, RenderSettings rs, cons
     FrameDump dump;
     (void)r.render(true);  // the timed frames once more, with their visible points recorded
     dump.frame = r.read_back(true);
+    row.pixels = dump.frame.shadow.size();
     for (uint8_t v : dump.frame.shadow) row.traced += v <= 1 || v == 3;
     row.resume_passes = r.last_resume_passes();
     row.rays_per_s = row.traced / (row.frame_ms * 1e-3);
@@ -208,7 +212,7 @@ nlohmann::json row_json(const RunRow& r) {
             {"build_s", r.build_s}, {"gpu_bytes", r.gpu_bytes}, {"frame_ms", r.frame_ms}, {"rays_per_s", r.rays_per_s},
             {"traced", r.traced}, {"holes", r.holes}, {"acne", r.acne}, {"facing_wrong", r.facing_wrong},
             {"ambiguous", r.ambiguous}, {"mismatched_pct", r.mismatched_pct}, {"unfinished", r.unfinished},
-            {"resume_passes", r.resume_passes}};
+            {"resume_passes", r.resume_passes}, {"pixels", r.pixels}};
 }
 
 }  // namespace
@@ -224,7 +228,9 @@ int main(int argc, char** argv) {
     app.add_option("--scenes", scenes_arg, "Comma-separated scenes (default: all of the mode)")
         ->delimiter(',')
         ->check(CLI::IsMember({"teapot", "five_cubes", "teapot_100k", "teapot_1m", "stadium"}));
-    app.add_option("--size", c.size, "Frame width and height")->capture_default_str();
+    app.add_option("--size", c.size, "Frame width and height")->capture_default_str()->check(CLI::PositiveNumber);
+    app.add_option("--height", c.height, "Frame height, when it differs from --size's width (3840x2160: --size 3840 --height 2160)")
+        ->check(CLI::PositiveNumber);
     app.add_option("--repeat", c.repeat, "Timed frames per run (median)")->capture_default_str();
     app.add_flag("--no-embree", no_embree, "Skip the Embree anchor");
     bool no_check = false;
@@ -236,6 +242,15 @@ int main(int argc, char** argv) {
     std::string shader_dir;
     app.add_option("--shader-dir", shader_dir, "Read the shaders from DIR instead of the embedded copies (A/B experiments)")
         ->check(CLI::ExistingDirectory);
+    std::string backend = "osmesa";
+    app.add_option("--backend", backend, "osmesa or egl (a GPU through EGL: tools/device/)")
+        ->check(CLI::IsMember({"osmesa", "egl"}))
+        ->capture_default_str();
+    std::string source_dir = GRIDSHADOW_SOURCE_DIR;
+    app.add_option("--source-dir", source_dir,
+                   "Checkout the scenes come from: DIR/meshes/ and DIR/../shared/data/teapot.bpt (a GPU machine's kit)")
+        ->check(CLI::ExistingDirectory)
+        ->capture_default_str();
     std::string summarize;
     app.add_option("--summarize", summarize, "Only write DIR/summary.md and the plots from DIR/results.json (and the run's CSV files)");
     CLI11_PARSE(app, argc, argv);
@@ -249,11 +264,12 @@ int main(int argc, char** argv) {
             for (const std::string& png : write_plots(summarize, results)) std::cout << png << "\n";
             return 0;
         }
-        const std::string src = GRIDSHADOW_SOURCE_DIR;
+        const std::string& src = source_dir;
         if (!shader_dir.empty()) c.shader_dir = shader_dir;
         c.check = !no_check;
         if (quick) {
             c.size = std::min(c.size, 128);
+            if (c.height > 0) c.height = std::min(c.height, 128);
             c.repeat = std::min(c.repeat, 2);
         }
         std::vector<std::string> scenes = quick ? std::vector<std::string>{"teapot", "stadium"}
@@ -273,7 +289,9 @@ int main(int argc, char** argv) {
             if (cd != defaults.coarse_density) densities.emplace_back(cd, defaults.fine_density);
         for (double fd : quick ? std::vector<double>{} : std::vector<double>{0.25, 4.0}) densities.emplace_back(defaults.coarse_density, fd);
         std::filesystem::create_directories(out_dir);
-        auto ctx = create_context({});
+        ContextOptions context_options;
+        context_options.backend = parse_backend(backend);
+        auto ctx = create_context(context_options);
         std::vector<RunRow> rows, ablation;
         nlohmann::json embree_rows = nlohmann::json::array(), versus_rows = nlohmann::json::array();
         for (const std::string& name : scenes) {
@@ -470,8 +488,9 @@ int main(int argc, char** argv) {
             for (const auto& p : scaling) sc << p["triangles"].get<std::size_t>() << "," << p["build_s"].get<double>() << "\n";
         }
         nlohmann::json all;
-        all["machine"] = {{"renderer", ctx->description()}, {"lp_num_threads", std::getenv("LP_NUM_THREADS") ? std::getenv("LP_NUM_THREADS") : ""}};
+        all["machine"] = {{"renderer", ctx->description()}, {"backend", backend}, {"lp_num_threads", std::getenv("LP_NUM_THREADS") ? std::getenv("LP_NUM_THREADS") : ""}};
         all["size"] = c.size;
+        all["height"] = c.height > 0 ? c.height : c.size;
         all["repeat"] = c.repeat;
         all["checked"] = c.check;  // false: --no-check, the error columns were not measured
         all["runs"] = nlohmann::json::array();
