@@ -63,10 +63,9 @@ if(TARGET gridshadow-bench)
   set_tests_properties(bench_smoke PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache" TIMEOUT 300)
   # The bench through EGL at a frame that is not square (what tools/device/gpu_bench.sh runs on a
   # GPU): the context is EGL's, every frame read back has 96x64 pixels, the check still finds
-  # twolevel exact.
-  # Skips (77) where this machine's EGL gives no context at all.
+  # twolevel exact in every row. Skips (77) only where this machine's EGL gives no context at all.
   add_test(NAME bench_smoke_egl COMMAND sh -c
-    "'$<TARGET_FILE:gridshadow-render>' '${PROJECT_SOURCE_DIR}/meshes/cube.obj' --backend egl --size 16x16 -o egl_probe.png >/dev/null 2>&1 || exit 77; rm -rf bench_egl && '$<TARGET_FILE:gridshadow-bench>' --quick --backend egl --scenes teapot --methods twolevel,uniform --no-embree --size 96 --height 64 --out bench_egl && grep -q '\"backend\": \"egl\"' bench_egl/results.json && grep -q '\"renderer\": \".*EGL' bench_egl/results.json && grep -q '\"height\": 64,' bench_egl/results.json && grep -q '\"pixels\": 6144,' bench_egl/results.json && ! grep '\"pixels\":' bench_egl/results.json | grep -qv '\"pixels\": 6144,' && grep -q 'frames 96x64' bench_egl/summary.md && tail -n 1 bench_egl/pareto_front.csv | grep -q '^teapot,twolevel,.*,0.00000$'"
+    "if ! '$<TARGET_FILE:gridshadow-render>' '${PROJECT_SOURCE_DIR}/meshes/cube.obj' --backend egl --size 16x16 -o egl_probe.png >/dev/null 2>egl_probe.err; then grep -q 'EGL: no ' egl_probe.err && exit 77; cat egl_probe.err; exit 1; fi; rm -rf bench_egl && '$<TARGET_FILE:gridshadow-bench>' --quick --backend egl --scenes teapot --methods twolevel,uniform --no-embree --size 96 --height 64 --out bench_egl && grep -q '\"backend\": \"egl\"' bench_egl/results.json && grep -q '\"renderer\": \".*EGL' bench_egl/results.json && grep -q '\"height\": 64,' bench_egl/results.json && grep -q '\"pixels\": 6144,' bench_egl/results.json && ! grep '\"pixels\":' bench_egl/results.json | grep -qv '\"pixels\": 6144,' && grep -q 'frames 96x64' bench_egl/summary.md && tail -n 1 bench_egl/pareto_front.csv | grep -q '^teapot,[a-z]*,.*,0.00000$' && grep -q '^teapot,twolevel,' bench_egl/results.csv && ! grep '^teapot,twolevel,' bench_egl/results.csv | grep -qv ',0.00000,0,[0-9]*$'"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(bench_smoke_egl PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
     ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")

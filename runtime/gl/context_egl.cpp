@@ -123,13 +123,13 @@ std::vector<Candidate> candidate_displays(std::vector<std::string>& failures) {
         EGLDisplay display =
             get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
         if (display != EGL_NO_DISPLAY)
-            candidates.push_back({display, "Mesa surfaceless"});
+            candidates.push_back({display, "EGL Mesa surfaceless"});
         else
             failures.push_back(fmt::format("Mesa surfaceless: no display ({})", last_egl_error()));
     }
     EGLDisplay display = eglGetDisplay(EGL_DEFAULT_DISPLAY);
     if (display != EGL_NO_DISPLAY)
-        candidates.push_back({display, "default display"});
+        candidates.push_back({display, "EGL default display"});
     else
         failures.push_back("default display: none");
     return candidates;

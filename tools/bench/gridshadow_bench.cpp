@@ -94,7 +94,7 @@ RenderSettings settings_for(const BenchScene& s, Method m, const Config& c) {
     rs.height = c.height > 0 ? c.height : c.size;
     rs.shader_dir = c.shader_dir;
     rs.method = m;
-    rs.camera = frame_camera(s.focus, 1.0f);
+    rs.camera = frame_camera(s.focus, static_cast<float>(rs.width) / static_cast<float>(rs.height));
     rs.light = default_light(s.focus);
     return rs;
 }

@@ -35,10 +35,29 @@ for b in "$kit"/bin/*; do ldd "$b"; done | awk '$2 == "=>" && $3 ~ /^\// {print 
 while read -r lib; do
     is_system "$(basename "$lib")" || cp -L "$lib" "$kit/lib/"
 done
+# Loaded with dlopen, so ldd does not list it: without it TBB falls back to malloc, and the
+# builds' and checks' timings would not compare with this machine's.
+tbbmalloc=$(ldconfig -p | awk '/libtbbmalloc\.so\.2 / {print $NF; exit}')
+[ -n "$tbbmalloc" ] && cp -L "$tbbmalloc" "$kit/lib/"
+# glibc itself, for a machine whose own is older than the kit needs (gpu_bench.sh then starts
+# every tool through this loader instead of the machine's).
+mkdir -p "$kit/glibc"
+for b in "$kit"/bin/*; do ldd "$b"; done | awk '{print ($2 == "=>") ? $3 : $1}' | grep '^/' | sort -u |
+while read -r lib; do
+    is_system "$(basename "$lib")" && cp -L "$lib" "$kit/glibc/"
+done
+# What a GL vendor's own libraries (NVIDIA's) may load beside those.
+for extra in librt.so.1 libdl.so.2 libpthread.so.0; do
+    path=$(ldconfig -p | awk -v n="$extra" '$1 == n && /x86-64/ {print $NF; exit}')
+    [ -n "$path" ] && cp -L "$path" "$kit/glibc/"
+done
+needed=$(for f in "$kit"/bin/* "$kit"/lib/*; do objdump -T "$f"; done | grep -o 'GLIBC_2\.[0-9]*' | sort -t. -k2 -n -u | tail -n 1)
+echo "${needed#GLIBC_}" >"$kit/glibc/needed"
 # The kit must not load OSMesa (LLVM); and nothing but glibc may come from outside it.
-if ls "$kit/lib" | grep -q -e OSMesa -e LLVM; then
-    echo "make_kit: OSMesa/LLVM in the kit: the build did not take -DGRIDSHADOW_OSMESA=OFF" >&2; exit 1
-fi
+for f in "$kit"/lib/*OSMesa* "$kit"/lib/*LLVM*; do
+    [ -e "$f" ] || continue
+    echo "make_kit: $(basename "$f") in the kit: the build did not take -DGRIDSHADOW_OSMESA=OFF" >&2; exit 1
+done
 for b in "$kit"/bin/* "$kit"/lib/*; do
     LD_LIBRARY_PATH="$kit/lib" ldd "$b" | awk '$2 == "=>" {print $1, $3}' | while read -r name path; do
         is_system "$name" && continue
@@ -52,5 +71,5 @@ cp -r "$root/meshes" "$kit/src/"
 cp "$root/../shared/data/teapot.bpt" "$kit/shared/data/"
 cp "$root/tools/device/gpu_bench.sh" "$kit/"
 tar czf "$root/.device/kit.tgz" -C "$root/.device" kit
+echo "$root/.device/kit.tgz: $(du -h "$root/.device/kit.tgz" | cut -f1) ($tools; needs glibc $(cat "$kit/glibc/needed" 2>/dev/null || echo "?") or its own)"
 rm -rf "$kit"
-echo "$root/.device/kit.tgz: $(du -h "$root/.device/kit.tgz" | cut -f1) ($(ls "$build/tools" >/dev/null && echo "$tools"))"
