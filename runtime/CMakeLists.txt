@@ -9,6 +9,7 @@ add_library(gridshadow_format STATIC
   texture_layout.cpp
   cpu_traverse.cpp
   empty_reach.cpp
+  focus_box.cpp
   loop_cap.cpp
   scene_packing.cpp
   triangle_plane.cpp

@@ -14,15 +14,17 @@ class Framebuffer;
 class ShaderProgram;
 
 enum class Prepass {
-    automatic,  ///< where it can pay: a walk to clip (not one cell) and geometry beyond the grid box
+    automatic,  ///< where it can pay: a walk to clip (not one cell), and geometry beyond the grid
+                ///< box or a focus box (focus_box.hpp)
     always,
     never,
 };
 
-/// Whether `p` asks for the pre-pass on `gs`; `single_cell`: the packed variant has no walk.
-[[nodiscard]] inline bool use_prepass(Prepass p, const GridScene& gs, bool single_cell) {
+/// Whether `p` asks for the pre-pass on `gs`; `single_cell`: the packed variant has no walk;
+/// `focus`: the pre-pass answers rays that miss a focus box too.
+[[nodiscard]] inline bool use_prepass(Prepass p, const GridScene& gs, bool single_cell, bool focus) {
     if (p != Prepass::automatic) return p == Prepass::always;
-    return !single_cell && geometry_beyond_grid(gs);
+    return !single_cell && (focus || geometry_beyond_grid(gs));
 }
 
 /// Draws `prepass` over the whole of `target` (bound, with a stencil buffer; a VAO for the

@@ -2,6 +2,7 @@
 
 #include "cpu_traverse.hpp"
 #include "error.hpp"
+#include "focus_box.hpp"
 #include "loop_cap.hpp"
 #include "triangle_plane.hpp"
 
@@ -121,6 +122,8 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
         static_cast<double>(empty_coarse) >= kSkipEmptyCoarseFraction * static_cast<double>(g.coarse_cell_count());
     // The bound walks every cell: only where the driver caps loops at all.
     p.variant.resume_passes = limits.loop_cap > 0 ? resume_passes_needed(walk_loop_bound(g), limits.loop_cap) : 0;
+    const std::optional<FocusBox> focus = p.variant.single_cell ? std::nullopt : find_focus_box(gs);
+    p.variant.focus_big = focus ? static_cast<int>(focus->big.size()) : 0;
     std::size_t ground_begin = gs.scene.triangles.size();
     while (ground_begin > 0 && !gs.scene.caster[ground_begin - 1]) --ground_begin;
     for (const PackedArray* a : {&p.cells, &p.subgrids, &p.ref_tris, &p.tris})
@@ -136,6 +139,7 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     p.defines += fmt::format("#define GS_GROUND_BEGIN {}\n", ground_begin);
     // The fine margin as its exact bit pattern (a decimal literal could round differently).
     p.defines += fmt::format("#define GS_GRID_DELTA uintBitsToFloat({}u)\n", bits(g.delta));
+    p.defines += focus_defines(focus, gs.scene);
     p.defines += glsl_offset_defines();
     return p;
 }

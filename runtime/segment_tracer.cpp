@@ -55,7 +55,7 @@ struct SegmentTracer::Impl {
 
     Impl(const GridScene& gs, const TextureLimits& limits, const SegmentTracerOptions& o)
         : packed(pack_scene(gs, limits)), textures(packed), coarse(gs.grid.coarse), counters(o.counters) {
-        prepass = use_prepass(o.prepass, gs, packed.variant.single_cell);
+        prepass = use_prepass(o.prepass, gs, packed.variant.single_cell, packed.variant.focus_big > 0);
         const ResumePlan resume_plan = plan_resume(packed, gs.grid, o.emulate_loop_cap, o.walk);
         const auto& dir = o.shader_dir;
         const std::string defines = packed.defines +

@@ -129,6 +129,8 @@ struct ShadowRenderer::Impl {
                                s.clip_to_grid ? 1 : 0, s.skip_empty_cells ? 1 : 0, shadowmap ? 1 : 0);
         if (!s.skip_facing_away) defines += "#define GS_TRACE_FACING_AWAY 1\n";
         if (!s.jump_empty_space) defines += "#undef GS_JUMP_EMPTY\n#define GS_JUMP_EMPTY 0\n";
+        const bool focus = s.focus_prepass && packed.variant.focus_big > 0;
+        if (!focus) defines += "#undef GS_FOCUS_BIG\n#define GS_FOCUS_BIG 0\n";
         if (s.cost_counters) defines += "#define GS_COUNTERS 1\n";
         if (!s.trace_rays) defines += "#define GS_NO_WALK 1\n";
         const ResumePlan resume_plan = plan_resume(packed, gs.grid, s.emulate_loop_cap, !shadowmap && s.trace_rays && s.resume_cut_walks);
@@ -142,7 +144,7 @@ struct ShadowRenderer::Impl {
         gbuffer = ShaderProgram(ProgramSources{"gbuffer", load({"gbuffer.vert"}), load({"gbuffer.frag"}), {}, ""});
         shade = ShaderProgram(ProgramSources{"shade", load({"fullscreen.vert"}),
                                load(trace_shader_files("shade.frag")), {}, defines});
-        prepass = !shadowmap && use_prepass(s.prepass, gs, packed.variant.single_cell && s.specialize_variant);
+        prepass = !shadowmap && use_prepass(s.prepass, gs, packed.variant.single_cell && s.specialize_variant, focus);
         if (prepass)
             classify = ShaderProgram(ProgramSources{"shade (pre-pass)", load({"fullscreen.vert"}),
                                                     load(trace_shader_files("shade.frag")), {},
@@ -318,6 +320,8 @@ void ShadowRenderer::set_view(const Camera& camera, const Light& light) {
     impl_->settings.light = light;
     if (impl_->settings.method == Method::shadowmap) impl_->light_clip = light_clip_from_world(light, impl_->scene);
 }
+
+bool ShadowRenderer::uses_prepass() const { return impl_->prepass; }
 
 const RenderSettings& ShadowRenderer::settings() const { return impl_->settings; }
 

@@ -50,6 +50,9 @@ struct RenderSettings {
     /// A pre-pass answers the pixels that need no walk (no geometry, facing away, a ray that
     /// misses the grid box) and the tracing pass runs only on the rest (stencil test).
     Prepass prepass = Prepass::automatic;
+    /// Where the scene has a focus box (focus_box.hpp: a few big casters, the rest in a small
+    /// box), the pre-pass also answers rays that miss it, by testing the big casters alone.
+    bool focus_prepass = true;
     bool cost_counters = false;      ///< per-pixel cells visited / triangles tested
     /// Timing only: false leaves every shadow ray untraced (lit; nothing to resume), the rest of
     /// the frame as it is (G-buffer, pre-pass, shading): the part no traversal can make faster.
@@ -103,6 +106,8 @@ public:
     [[nodiscard]] unsigned cost_texture() const;
 
     [[nodiscard]] const PackedScene& packed() const;
+    /// Whether frames draw the pre-pass (prepass.hpp) before the tracing pass.
+    [[nodiscard]] bool uses_prepass() const;
     /// Resume passes the last frame drew (loop_cap.hpp); 0 where the scene needs none.
     [[nodiscard]] int last_resume_passes() const;
     /// The most resume passes a frame may draw (0: the shaders are not resumable).

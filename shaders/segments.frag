@@ -29,8 +29,9 @@ void main() {
 #ifdef GS_CLASSIFY_PASS
         // The first of two passes: answers the segments that need no walk and leaves the
         // others (stencil 1) to the tracing pass.
-        if (shadow_ray_enters_grid(a.xyz, b.xyz, b.w)) discard;
-        o_blocked = 0u;
+        bool blocked;
+        if (shadow_ray_needs_walk(a.xyz, b.xyz, b.w, floatBitsToInt(a.w), blocked)) discard;
+        o_blocked = blocked ? 1u : 0u;
 #elif defined(GS_NO_WALK)
         // Timing floor (SegmentTracerOptions::walk): the walk compiled out, the segment still read
         // (never true for a segment: t_max > 0, the excluded id >= -1).

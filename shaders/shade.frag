@@ -4,7 +4,7 @@
 // loop cap ended the walk and no resume pass finished it: loop_cap.hpp), 255 no geometry.
 // With GS_NO_WALK (timing only) no ray is traced: every traced pixel is lit.
 // With GS_CLASSIFY_PASS it is the pre-pass: it answers every pixel that needs no walk (no
-// geometry, facing away, a ray that misses the grid box) and discards the others, which keep
+// geometry, facing away, a ray that needs no walk: shadow_ray_needs_walk) and discards the others, which keep
 // stencil 1 for the tracing pass (shadow_renderer.cpp).
 
 uniform isampler2D u_gbuffer_triangle;
@@ -84,8 +84,8 @@ void main() {
         vec3 dir = point ? u_light.xyz - o : u_light.xyz;
         float t_max = point ? 1.0 : 3.0e38;
 #ifdef GS_CLASSIFY_PASS
-        if (shadow_ray_enters_grid(o, dir, t_max)) discard;
-        bool blocked = false;
+        bool blocked;
+        if (shadow_ray_needs_walk(o, dir, t_max, id, blocked)) discard;
 #elif defined(GS_NO_WALK)
         // Timing floor (RenderSettings::trace_rays): the walk compiled out, the ray it would
         // trace still made (never true: t_max > 0).

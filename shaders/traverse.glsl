@@ -246,6 +246,42 @@ bool shadow_ray_enters_grid(vec3 o, vec3 dir, float t_max) {
 #endif
 }
 
+/// True where trace_shadow_ray(o, dir, t_max, exclude) must walk; false where its answer is
+/// known without a walk, and then `blocked` is that answer. With GS_CLIP a segment that misses
+/// the grid box is not blocked. With a focus box (focus_box.hpp) a segment that misses it can be
+/// blocked only by the GS_FOCUS_BIG big casters, which are tested here as the walk would test
+/// them in its cells. The pre-pass answers such rays, so the stencil keeps them out of the
+/// tracing pass (whole groups of 8 on llvmpipe, where no branch could skip the walk's code).
+bool shadow_ray_needs_walk(vec3 o, vec3 dir, float t_max, int exclude, out bool blocked) {
+    blocked = false;
+    if (!shadow_ray_enters_grid(o, dir, t_max)) return false;
+#if GS_FOCUS_BIG > 0
+    // The focus box widened by delta once more, as a sub-grid's box (its casters' bounds are
+    // widened by 2 delta already): a float clip cannot miss what lies near its faces.
+    vec3 inv = safe_inv3(dir);
+    float t_in = 0.0, t_out = t_max;
+    for (int a = 0; a < 3; ++a) {
+        precise float lo = GS_FOCUS_LO[a] - GS_GRID_DELTA;
+        precise float hi = GS_FOCUS_HI[a] + GS_GRID_DELTA;
+        precise float t0 = (lo - o[a]) * inv[a];
+        precise float t1 = (hi - o[a]) * inv[a];
+        t_in = max(t_in, min(t0, t1));
+        t_out = min(t_out, max(t0, t1));
+    }
+    if (t_in <= t_out) return true;
+    WatertightRay wr = make_watertight_ray(o, dir);
+    const int ids[GS_FOCUS_BIG] = GS_FOCUS_BIG_IDS;
+    const vec3 v[3 * GS_FOCUS_BIG] = GS_FOCUS_BIG_VERTICES;
+    for (int k = 0; k < GS_FOCUS_BIG; ++k) {
+        if (ids[k] != exclude && intersect_watertight(wr, v[3 * k], v[3 * k + 1], v[3 * k + 2], 0.0, t_max))
+            blocked = true;
+    }
+    return false;
+#else
+    return true;
+#endif
+}
+
 /// True if a caster other than `exclude` blocks o + t * dir for t in (0, t_max).
 bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
     WatertightRay wr = make_watertight_ray(o, dir);

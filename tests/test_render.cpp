@@ -3,12 +3,14 @@
 // teapot's shadow lies where the light puts it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <memory>
 
 #include "cpu_traverse.hpp"
 #include "empty_reach.hpp"
+#include "focus_box.hpp"
 #include "gl_context.hpp"
 #include "loop_cap.hpp"
 #include "grid_reference.hpp"
@@ -25,6 +27,7 @@ namespace {
 const std::string kTeapot = std::string(GRIDSHADOW_SOURCE_DIR) + "/meshes/teapot.obj";
 const std::string kFiveCubes = std::string(GRIDSHADOW_SOURCE_DIR) + "/meshes/five_cubes.json";
 const std::string kBroken = std::string(GRIDSHADOW_SOURCE_DIR) + "/tests/broken/";
+const std::string kRoofStadium = std::string(GRIDSHADOW_SOURCE_DIR) + "/tests/scenes/roof_stadium.json";
 
 class Render : public ::testing::Test {
 protected:
@@ -131,6 +134,76 @@ TEST_F(Render, PrepassThatDropsSegmentsFromOutsideIsCaught) {
     std::cout << "[ broken   ] pre-pass keeps only segments starting in the box: " << differ << " of "
               << rays.size() << " answers differ\n";
     EXPECT_GT(differ, rays.size() / 100);
+}
+
+// The pre-pass of a scene with a focus box (focus_box.hpp: the roof and the ground of
+// tests/scenes/roof_stadium.json are big, the teapot is the rest) answers the segments that miss
+// the teapot's box by testing the four big casters alone: the same answers as the walk, with the
+// pre-pass and without it, on segments many of which only the roof blocks.
+TEST_F(Render, FocusPrepassAnswersAsTheWalkWould) {
+    const PreparedScene p = prepared(kRoofStadium, Method::twolevel, 32u);
+    const std::optional<FocusBox> focus = find_focus_box(p.gs);
+    ASSERT_TRUE(focus);
+    ASSERT_EQ(focus->big.size(), 4u);
+    ASSERT_FALSE(geometry_beyond_grid(p.gs));  // without the focus box no pre-pass would run
+    const auto rays = test::stress_segments(p.gs, 20000, 41);
+    std::size_t outside_blocked = 0;  // segments that miss the focus box and are blocked anyway
+    for (const ShadowRay& r : rays) {
+        const glm::vec3 d = r.dir, inv(1.0f / d.x, 1.0f / d.y, 1.0f / d.z);
+        float t_in = 0.0f, t_out = r.t_max;
+        for (int a = 0; a < 3; ++a) {
+            const float t0 = (focus->lo[a] - r.origin[a]) * inv[a], t1 = (focus->hi[a] - r.origin[a]) * inv[a];
+            t_in = std::max(t_in, std::min(t0, t1));
+            t_out = std::min(t_out, std::max(t0, t1));
+        }
+        outside_blocked += t_in > t_out && trace_shadow_ray_cpu(p.gs, r);
+    }
+    EXPECT_GT(outside_blocked, rays.size() / 20);
+    for (const Prepass pre : {Prepass::automatic, Prepass::never}) {
+        SCOPED_TRACE(pre == Prepass::automatic ? "pre-pass" : "one pass");
+        SegmentTracer gpu(p.gs, query_texture_limits(), {.prepass = pre});
+        EXPECT_EQ(gpu.uses_prepass(), pre == Prepass::automatic);
+        const std::vector<uint8_t> got = gpu.trace(rays);
+        std::size_t differ = 0;
+        for (std::size_t i = 0; i < rays.size(); ++i)
+            if (got[i] != (trace_shadow_ray_cpu(p.gs, rays[i]) ? 1 : 0) && differ++ < 5)
+                ADD_FAILURE() << "segment " << i << ": gpu " << int(got[i]);
+        EXPECT_EQ(differ, 0u);
+    }
+    // The frame, seen from under the roof: the teapot, its shadow and the roof's on the ground,
+    // the same with the focus pre-pass and without it.
+    const Light light{false, glm::vec3(30.0f, 20.0f, 40.0f)};
+    auto under_roof = +[](RenderSettings& s) {
+        s.camera.eye = glm::vec3(14.0f, -16.0f, 3.5f);
+        s.camera.target = glm::vec3(-3.0f, 1.0f, 0.0f);
+    };
+    const FrameImages with = render(p, Method::twolevel, 128, 0, light, false, under_roof);
+    const FrameImages without = render(p, Method::twolevel, 128, 0, light, false, +[](RenderSettings& s) {
+        s.camera.eye = glm::vec3(14.0f, -16.0f, 3.5f);
+        s.camera.target = glm::vec3(-3.0f, 1.0f, 0.0f);
+        s.focus_prepass = false;
+    });
+    EXPECT_EQ(with.shadow, without.shadow);
+    EXPECT_GT(count(with.shadow, 1), with.shadow.size() / 20);
+    EXPECT_GT(count(with.shadow, 0), with.shadow.size() / 5);
+}
+
+// A pre-pass that answers the segments outside the focus box without testing the big casters
+// (nothing but ground out there, it assumes) is caught: the roof's shadow is gone.
+TEST_F(Render, FocusPrepassThatIgnoresTheBigCastersIsCaught) {
+    const PreparedScene p = prepared(kRoofStadium, Method::twolevel, 32u);
+    const auto rays = test::stress_segments(p.gs, 20000, 43);
+    const std::string broken = test::shader_dir_with_patch(
+        "traverse.glsl", std::string(GRIDSHADOW_SOURCE_DIR) + "/tests/broken/traverse_focus_ignores_big.glsl",
+        "focus_ignores_big");
+    SegmentTracer gpu(p.gs, query_texture_limits(), {.shader_dir = broken});
+    ASSERT_TRUE(gpu.uses_prepass());
+    const std::vector<uint8_t> got = gpu.trace(rays);
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) differ += got[i] != (trace_shadow_ray_cpu(p.gs, rays[i]) ? 1 : 0);
+    std::cout << "[ broken   ] focus pre-pass ignores the big casters: " << differ << " of " << rays.size()
+              << " answers differ\n";
+    EXPECT_GT(differ, rays.size() / 20);
 }
 
 // The same cells and triangles, not only the same answers: the shader's loops are arranged for

@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
     int uniform_res = 32, max_texture_size = 0, repeat = 1;
     RenderSettings rs;
     bool json = false, no_clip = false, no_skip_empty = false, no_jump = false, no_skip_facing = false, no_specialize = false, no_prepass = false,
-         no_resume = false, no_trace = false;
+         no_resume = false, no_trace = false, no_focus = false;
     app.add_option("INPUT", input, ".gsg, mesh (.obj .off .ply .stl) or scene (.json)")->required();
     app.add_option("-o,--output", output, "Output PNG")->required();
     app.add_option("--size", size, "WxH")->capture_default_str();
@@ -115,6 +115,8 @@ int main(int argc, char** argv) {
     app.add_flag("--no-specialize", no_specialize, "Ablation: always use the general two-level shader");
     app.add_flag("--no-prepass", no_prepass,
                  "Ablation: trace in one pass (no pre-pass answering the pixels that need no walk)");
+    app.add_flag("--no-focus-prepass", no_focus,
+                 "Ablation: the pre-pass does not answer rays that miss the focus box (by testing the few big casters)");
     app.add_flag("--no-trace", no_trace,
                  "Timing only: trace no shadow ray (every traced pixel lit), to time the rest of the frame");
     app.add_flag("--cost", rs.cost_counters, "Count cells visited and triangles tested per pixel");
@@ -179,6 +181,7 @@ int main(int argc, char** argv) {
         rs.skip_facing_away = !no_skip_facing;
         rs.specialize_variant = !no_specialize;
         if (no_prepass) rs.prepass = Prepass::never;
+        rs.focus_prepass = !no_focus;
         rs.trace_rays = !no_trace;
         if (!shader_dir.empty()) rs.shader_dir = shader_dir;
         Backend be;
@@ -313,6 +316,9 @@ int main(int argc, char** argv) {
             j["max_resume_passes"] = renderer.max_resume_passes();
             j["texture_pages"] = renderer.texture_pages();
             j["texture_bytes"] = renderer.texture_bytes();
+            j["prepass"] = renderer.uses_prepass();
+            // Big casters the pre-pass tests for rays that miss the focus box (0: none).
+            j["focus_big_casters"] = renderer.uses_prepass() && rs.focus_prepass ? renderer.packed().variant.focus_big : 0;
             j["backend"] = backend;
             j["renderer"] = ctx->description();
             const char* threads = std::getenv("LP_NUM_THREADS");

@@ -353,11 +353,12 @@ int main(int argc, char** argv) {
             std::optional<GridScene> forced_jumps;
             // The last row costs the resume passes where the grid may meet the driver's loop cap
             // (loop_cap.hpp): without them the frame is not exact there, only maybe faster.
-            for (int k = 0; k < 9 && wanted("ablation"); ++k) {
+            for (int k = 0; k < 10 && wanted("ablation"); ++k) {
                 RenderSettings rs = settings_for(s, Method::twolevel, c);
                 const char* what[] = {"all skips on", "no clip", "no empty-cell skip", "no facing-away skip",
                                       "no specialized variant", "no pre-pass", "no empty-space jumps",
-                                      "empty-space jumps forced", "no resume passes (loop cap ignored)"};
+                                      "empty-space jumps forced", "no resume passes (loop cap ignored)",
+                                      "no focus pre-pass"};
                 if (k == 1) rs.clip_to_grid = false;
                 if (k == 2) rs.skip_empty_cells = false;
                 if (k == 3) rs.skip_facing_away = false;
@@ -365,6 +366,7 @@ int main(int argc, char** argv) {
                 if (k == 5) rs.prepass = Prepass::never;
                 if (k == 6) rs.jump_empty_space = false;
                 if (k == 8) rs.resume_cut_walks = false;
+                if (k == 9) rs.focus_prepass = false;
                 if (k == 7) {
                     forced_jumps.emplace(gs32);
                     forced_jumps->grid.empty_reach = compute_empty_reach(forced_jumps->grid);
