@@ -1,5 +1,7 @@
 #include "cpu_traverse.hpp"
 
+#include "focus_box.hpp"
+
 #include "empty_reach.hpp"
 #include "triangle_plane.hpp"
 
@@ -226,6 +228,25 @@ bool trace_shadow_ray_cpu(const GridScene& gs, const ShadowRay& ray, const Trace
     if (sw.clip_to_grid) {
         if (t_enter > t_box_exit) return false;
         t_exit = t_box_exit;
+    }
+    if (sw.focus) {
+        // shadow_ray_needs_walk() in traverse.glsl: the same expressions.
+        float f_in = 0.0f, f_out = ray.t_max;
+        for (int a = 0; a < 3; ++a) {
+            const float flo = sw.focus->lo[a] - g.delta, fhi = sw.focus->hi[a] + g.delta;
+            const float t0 = (flo - ray.origin[a]) * w.inv[a], t1 = (fhi - ray.origin[a]) * w.inv[a];
+            f_in = std::max(f_in, std::min(t0, t1));
+            f_out = std::min(f_out, std::max(t0, t1));
+        }
+        if (f_in > f_out) {
+            bool blocked = false;
+            for (uint32_t id : sw.focus->big) {
+                if (static_cast<int>(id) == ray.exclude) continue;
+                if (counters) ++counters->triangle_tests;
+                blocked = intersect_watertight(gs.scene.triangles[id], ray.origin, ray.dir, 0.0f, ray.t_max) || blocked;
+            }
+            return blocked;
+        }
     }
     return w.dda(g.coarse, t_enter, t_exit, counters ? &counters->coarse_steps : nullptr,
                  [&](glm::ivec3 ijk, float t0, float t1) {

@@ -21,6 +21,8 @@ struct ShadowRay {
     int exclude = -1;  ///< triangle id never reported as a hit (the fragment's own)
 };
 
+struct FocusBox;
+
 /// Which "skip what the scene does not need" paths are taken (each can be switched off for the
 /// benchmark's ablation; every combination gives the same answer).
 struct TraceSwitches {
@@ -29,6 +31,10 @@ struct TraceSwitches {
     /// Jump through empty space where the grid carries its empty cells' reach (skip_empty too).
     bool jump_empty = true;
     bool use_fine = true;       ///< walk sub-grids (false only valid when there are none)
+    /// The pre-pass's focus test (focus_box.hpp), as the GPU runs it where the scene has a focus
+    /// box: a segment that misses the box is answered by the big casters alone, counted as the
+    /// pre-pass counts them. Null: the walk alone (the same answer, more work).
+    const FocusBox* focus = nullptr;
 };
 
 /// What a walk did, counted as traverse.glsl counts it under GS_COUNTERS: cells visited

@@ -23,6 +23,8 @@ double volume(glm::vec3 lo, glm::vec3 hi) {
 }  // namespace
 
 std::optional<FocusBox> find_focus_box(const GridScene& gs) {
+    // One cell (brute force): no walk for the pre-pass to save.
+    if (gs.grid.cells.size() == 1 && gs.grid.subgrids.empty()) return std::nullopt;
     const GridLevel& c = gs.grid.coarse;
     const glm::vec3 grid_lo = c.origin, grid_hi = cell_min_corner(c, c.resolution);
     const glm::vec3 grid_extent = grid_hi - grid_lo;
@@ -44,7 +46,11 @@ std::optional<FocusBox> find_focus_box(const GridScene& gs) {
         }
     }
     if (f.big.empty()) return std::nullopt;
-    if (lo.x <= hi.x) {
+    if (lo.x > hi.x) {
+        // No other caster: a point outside the grid box, which only segments that leave the
+        // grid towards it can cross (they are walked: the walk is exact too).
+        f.lo = f.hi = grid_hi + grid_extent;
+    } else {
         const float margin = 2.0f * gs.grid.delta;
         f.lo = lo - margin;
         f.hi = hi + margin;

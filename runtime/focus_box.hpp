@@ -29,12 +29,15 @@ inline constexpr double kFocusVolumeFraction = 0.25;
 
 struct FocusBox {
     std::vector<uint32_t> big;  ///< ids of the big casters, ascending (1..kMaxBigCasters)
-    glm::vec3 lo{0.0f};         ///< bounds of every other caster, widened by 2 delta, world units
-    glm::vec3 hi{-1.0f};        ///< lo > hi on an axis: there is no other caster
+    /// Bounds of every other caster widened by 2 delta, world units; where there is none, one
+    /// point outside the grid box.
+    glm::vec3 lo{0.0f};
+    glm::vec3 hi{0.0f};
 };
 
-/// The focus box of `gs` where it pays: 1 to kMaxBigCasters big casters and every other caster
-/// inside a box of at most kFocusVolumeFraction of the grid box. Empty otherwise.
+/// The focus box of `gs` where it pays: a grid of more than one cell, 1 to kMaxBigCasters big
+/// casters and every other caster inside a box of at most kFocusVolumeFraction of the grid box.
+/// Empty otherwise.
 [[nodiscard]] std::optional<FocusBox> find_focus_box(const GridScene& gs);
 
 /// The shader's constants for `focus` (or GS_FOCUS_BIG 0 without one), every float as its bits.

@@ -122,7 +122,7 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
         static_cast<double>(empty_coarse) >= kSkipEmptyCoarseFraction * static_cast<double>(g.coarse_cell_count());
     // The bound walks every cell: only where the driver caps loops at all.
     p.variant.resume_passes = limits.loop_cap > 0 ? resume_passes_needed(walk_loop_bound(g), limits.loop_cap) : 0;
-    const std::optional<FocusBox> focus = p.variant.single_cell ? std::nullopt : find_focus_box(gs);
+    const std::optional<FocusBox> focus = find_focus_box(gs);
     p.variant.focus_big = focus ? static_cast<int>(focus->big.size()) : 0;
     std::size_t ground_begin = gs.scene.triangles.size();
     while (ground_begin > 0 && !gs.scene.caster[ground_begin - 1]) --ground_begin;

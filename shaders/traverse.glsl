@@ -269,13 +269,19 @@ bool shadow_ray_needs_walk(vec3 o, vec3 dir, float t_max, int exclude, out bool 
         t_out = min(t_out, max(t0, t1));
     }
     if (t_in <= t_out) return true;
+#ifndef GS_NO_WALK  // the timing floor answers these unblocked too: it traces nothing
     WatertightRay wr = make_watertight_ray(o, dir);
     const int ids[GS_FOCUS_BIG] = GS_FOCUS_BIG_IDS;
     const vec3 v[3 * GS_FOCUS_BIG] = GS_FOCUS_BIG_VERTICES;
     for (int k = 0; k < GS_FOCUS_BIG; ++k) {
-        if (ids[k] != exclude && intersect_watertight(wr, v[3 * k], v[3 * k + 1], v[3 * k + 2], 0.0, t_max))
+        if (ids[k] == exclude) continue;
+#ifdef GS_COUNTERS
+        ++g_tris_tested;
+#endif
+        if (intersect_watertight(wr, v[3 * k], v[3 * k + 1], v[3 * k + 2], 0.0, t_max))
             blocked = true;
     }
+#endif
     return false;
 #else
     return true;

@@ -80,19 +80,35 @@ TEST(FocusBox, NoneWithMoreBigCastersThanThePrepassTests) {
     EXPECT_FALSE(find_focus_box(gs));
 }
 
+// More small casters than a budget, so the scene gets a grid (one cell would need no focus box).
+void add_small_casters(SceneGeometry& g, glm::vec3 at, int n) {
+    for (int i = 0; i < n; ++i) {
+        const glm::vec3 p = at + glm::vec3(0.01f * static_cast<float>(i), 0.0f, 0.0f);
+        g.triangles.push_back({p, p + glm::vec3(0.2f, 0, 0), p + glm::vec3(0, 0.2f, 0.05f)});
+        g.caster.push_back(1);
+    }
+}
+
 TEST(FocusBox, NoneWhereTheOtherCastersFillTheGrid) {
     SceneGeometry g;
-    // A big ground and two small casters at opposite corners above it: their box is the grid's.
-    g.triangles = {{glm::vec3(0, 0, 0), glm::vec3(10, 0, 0), glm::vec3(10, 10, 0)},
-                   {glm::vec3(0, 0, 2), glm::vec3(0.5f, 0, 2), glm::vec3(0, 0.5f, 2)},
-                   {glm::vec3(10, 10, 3), glm::vec3(9.5f, 10, 3), glm::vec3(10, 9.5f, 3)}};
-    g.caster = {1, 1, 1};
+    // A big ground and small casters at opposite corners above it: their box is the grid's.
+    g.triangles = {{glm::vec3(0, 0, 0), glm::vec3(10, 0, 0), glm::vec3(10, 10, 0)}};
+    g.caster = {1};
+    SceneGeometry corner = g;
+    add_small_casters(g, glm::vec3(0.1f, 0.1f, 2.0f), 30);
+    add_small_casters(g, glm::vec3(9.0f, 9.5f, 3.0f), 30);
     EXPECT_FALSE(find_focus_box(grid_scene(g)));
-    // The same ground with both small casters near one corner: a focus box, the ground big.
-    g.triangles[2] = {glm::vec3(1, 1, 3), glm::vec3(0.5f, 1, 3), glm::vec3(1, 0.5f, 3)};
-    const std::optional<FocusBox> f = find_focus_box(grid_scene(g));
+    // The same ground with all of them near one corner: a focus box, the ground its big caster.
+    add_small_casters(corner, glm::vec3(0.1f, 0.1f, 2.0f), 30);
+    add_small_casters(corner, glm::vec3(0.5f, 0.5f, 3.0f), 30);
+    const std::optional<FocusBox> f = find_focus_box(grid_scene(corner));
     ASSERT_TRUE(f);
     EXPECT_EQ(f->big, std::vector<uint32_t>{0});
+    // One cell (all of them within a budget): no walk to save, no focus box.
+    SceneGeometry few = g;
+    few.triangles.resize(5);
+    few.caster.resize(5);
+    EXPECT_FALSE(find_focus_box(grid_scene(few)));
 }
 
 // The shader gets every constant as its exact bits (a decimal literal could round elsewhere).

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <random>
 
 #include "cpu_traverse.hpp"
 #include "empty_reach.hpp"
@@ -136,29 +137,82 @@ TEST_F(Render, PrepassThatDropsSegmentsFromOutsideIsCaught) {
     EXPECT_GT(differ, rays.size() / 100);
 }
 
+// Segments that graze the focus box where it is tightest: through points within 2 delta of each
+// caster vertex that sets one of the box's faces, outside and inside it, along the face and
+// slightly across it. A box a little too small (or a clip that rounds the wrong way) answers
+// some of them without the walk the teapot's triangles there need.
+std::vector<ShadowRay> focus_grazing_segments(const GridScene& gs, const FocusBox& f) {
+    glm::vec3 lo(INFINITY), hi(-INFINITY);
+    std::vector<glm::vec3> vertices;
+    for (uint32_t i = 0; i < gs.scene.triangles.size(); ++i) {
+        if (!gs.scene.caster[i] || std::find(f.big.begin(), f.big.end(), i) != f.big.end()) continue;
+        for (const glm::vec3& v : gs.scene.triangles[i]) {
+            vertices.push_back(v);
+            lo = glm::min(lo, v);
+            hi = glm::max(hi, v);
+        }
+    }
+    const float delta = gs.grid.delta, length = 0.2f * glm::length(hi - lo);
+    std::mt19937 rng(47);
+    std::uniform_real_distribution<float> angle(0.0f, 6.2831853f);
+    std::vector<ShadowRay> out;
+    for (int a = 0; a < 3; ++a) {
+        for (int side = 0; side < 2; ++side) {
+            const float bound = side == 0 ? lo[a] : hi[a], inward = side == 0 ? 1.0f : -1.0f;
+            int used = 0;
+            for (const glm::vec3& v : vertices) {
+                if (v[a] != bound || used == 8) continue;
+                ++used;
+                for (float e : {-2.0f, -1.0f, -0.5f, 0.0f, 0.5f, 1.0f, 2.0f}) {
+                    glm::vec3 p = v;
+                    p[a] += inward * e * delta;
+                    for (int k = 0; k < 4; ++k) {
+                        const float phi = angle(rng);
+                        glm::vec3 u(0.0f);
+                        u[(a + 1) % 3] = std::cos(phi);
+                        u[(a + 2) % 3] = std::sin(phi);
+                        for (float tilt : {0.0f, 1e-4f, -1e-4f}) {
+                            ShadowRay r;
+                            r.origin = p + length * u;
+                            glm::vec3 end = p - length * u;
+                            end[a] += tilt * length;
+                            r.dir = end - r.origin;
+                            out.push_back(r);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    return out;
+}
+
 // The pre-pass of a scene with a focus box (focus_box.hpp: the roof and the ground of
 // tests/scenes/roof_stadium.json are big, the teapot is the rest) answers the segments that miss
 // the teapot's box by testing the four big casters alone: the same answers as the walk, with the
-// pre-pass and without it, on segments many of which only the roof blocks.
+// pre-pass and without it, on segments many of which only the roof blocks and on segments that
+// graze the box; and the same work as the CPU mirror that models the pre-pass, segment by segment.
 TEST_F(Render, FocusPrepassAnswersAsTheWalkWould) {
     const PreparedScene p = prepared(kRoofStadium, Method::twolevel, 32u);
     const std::optional<FocusBox> focus = find_focus_box(p.gs);
     ASSERT_TRUE(focus);
     ASSERT_EQ(focus->big.size(), 4u);
     ASSERT_FALSE(geometry_beyond_grid(p.gs));  // without the focus box no pre-pass would run
-    const auto rays = test::stress_segments(p.gs, 20000, 41);
-    std::size_t outside_blocked = 0;  // segments that miss the focus box and are blocked anyway
-    for (const ShadowRay& r : rays) {
-        const glm::vec3 d = r.dir, inv(1.0f / d.x, 1.0f / d.y, 1.0f / d.z);
-        float t_in = 0.0f, t_out = r.t_max;
-        for (int a = 0; a < 3; ++a) {
-            const float t0 = (focus->lo[a] - r.origin[a]) * inv[a], t1 = (focus->hi[a] - r.origin[a]) * inv[a];
-            t_in = std::max(t_in, std::min(t0, t1));
-            t_out = std::min(t_out, std::max(t0, t1));
-        }
-        outside_blocked += t_in > t_out && trace_shadow_ray_cpu(p.gs, r);
+    auto rays = test::stress_segments(p.gs, 20000, 41);
+    const auto grazing = focus_grazing_segments(p.gs, *focus);
+    ASSERT_GT(grazing.size(), 3000u);
+    rays.insert(rays.end(), grazing.begin(), grazing.end());
+    TraceSwitches with_focus;
+    with_focus.focus = &*focus;
+    std::size_t outside_blocked = 0, grazing_blocked = 0;  // answered by the pre-pass and blocked
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        TraceCounters c;
+        const bool blocked = trace_shadow_ray_cpu(p.gs, rays[i], with_focus, &c);
+        EXPECT_EQ(blocked, trace_shadow_ray_cpu(p.gs, rays[i])) << "segment " << i;
+        const bool answered = c.coarse_steps == 0 && blocked;
+        (i < 20000 ? outside_blocked : grazing_blocked) += answered;
     }
-    EXPECT_GT(outside_blocked, rays.size() / 20);
+    EXPECT_GT(outside_blocked, 1000u);
     for (const Prepass pre : {Prepass::automatic, Prepass::never}) {
         SCOPED_TRACE(pre == Prepass::automatic ? "pre-pass" : "one pass");
         SegmentTracer gpu(p.gs, query_texture_limits(), {.prepass = pre});
@@ -170,6 +224,16 @@ TEST_F(Render, FocusPrepassAnswersAsTheWalkWould) {
                 ADD_FAILURE() << "segment " << i << ": gpu " << int(got[i]);
         EXPECT_EQ(differ, 0u);
     }
+    SegmentTracer counting(p.gs, query_texture_limits(), {.counters = true});
+    (void)counting.trace(rays);
+    std::size_t work_differs = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        TraceCounters c;
+        (void)trace_shadow_ray_cpu(p.gs, rays[i], with_focus, &c);
+        work_differs += counting.last_counters()[i] !=
+                        glm::uvec2(static_cast<uint32_t>(c.coarse_steps + c.fine_steps), static_cast<uint32_t>(c.triangle_tests));
+    }
+    EXPECT_EQ(work_differs, 0u);
     // The frame, seen from under the roof: the teapot, its shadow and the roof's on the ground,
     // the same with the focus pre-pass and without it.
     const Light light{false, glm::vec3(30.0f, 20.0f, 40.0f)};
@@ -188,22 +252,40 @@ TEST_F(Render, FocusPrepassAnswersAsTheWalkWould) {
     EXPECT_GT(count(with.shadow, 0), with.shadow.size() / 5);
 }
 
-// A pre-pass that answers the segments outside the focus box without testing the big casters
-// (nothing but ground out there, it assumes) is caught: the roof's shadow is gone.
-TEST_F(Render, FocusPrepassThatIgnoresTheBigCastersIsCaught) {
+// Broken pre-passes are caught by the mirror: one that answers the segments outside the focus box
+// without testing the big casters (nothing but ground out there, it assumes), one whose box is a
+// delta smaller than its casters' bounds, and one whose box is exactly their bounds (no margin:
+// the float clip rounds a few grazing segments out).
+TEST_F(Render, FocusPrepassThatIgnoresTheBigCastersOrShrinksTheBoxIsCaught) {
     const PreparedScene p = prepared(kRoofStadium, Method::twolevel, 32u);
-    const auto rays = test::stress_segments(p.gs, 20000, 43);
-    const std::string broken = test::shader_dir_with_patch(
-        "traverse.glsl", std::string(GRIDSHADOW_SOURCE_DIR) + "/tests/broken/traverse_focus_ignores_big.glsl",
-        "focus_ignores_big");
-    SegmentTracer gpu(p.gs, query_texture_limits(), {.shader_dir = broken});
-    ASSERT_TRUE(gpu.uses_prepass());
-    const std::vector<uint8_t> got = gpu.trace(rays);
-    std::size_t differ = 0;
-    for (std::size_t i = 0; i < rays.size(); ++i) differ += got[i] != (trace_shadow_ray_cpu(p.gs, rays[i]) ? 1 : 0);
-    std::cout << "[ broken   ] focus pre-pass ignores the big casters: " << differ << " of " << rays.size()
-              << " answers differ\n";
-    EXPECT_GT(differ, rays.size() / 20);
+    const std::optional<FocusBox> focus = find_focus_box(p.gs);
+    ASSERT_TRUE(focus);
+    auto rays = test::stress_segments(p.gs, 20000, 43);
+    const std::size_t stress = rays.size();
+    const auto grazing = focus_grazing_segments(p.gs, *focus);
+    rays.insert(rays.end(), grazing.begin(), grazing.end());
+    std::vector<uint8_t> want(rays.size());
+    for (std::size_t i = 0; i < rays.size(); ++i) want[i] = trace_shadow_ray_cpu(p.gs, rays[i]) ? 1 : 0;
+    struct Broken {
+        const char* patch;
+        const char* what;
+        bool among_stress;  // caught among the stress segments; else among the grazing ones
+        std::size_t more_than;
+    };
+    for (const Broken& b : {Broken{"traverse_focus_ignores_big.glsl", "ignores the big casters", true, 1000},
+                            Broken{"traverse_focus_box_too_small.glsl", "box a delta too small", false, 100},
+                            Broken{"traverse_focus_box_no_margin.glsl", "box without its margin", false, 0}}) {
+        const std::string broken = test::shader_dir_with_patch(
+            "traverse.glsl", std::string(GRIDSHADOW_SOURCE_DIR) + "/tests/broken/" + b.patch, b.patch);
+        SegmentTracer gpu(p.gs, query_texture_limits(), {.shader_dir = broken});
+        ASSERT_TRUE(gpu.uses_prepass());
+        const std::vector<uint8_t> got = gpu.trace(rays);
+        std::size_t differ_stress = 0, differ_grazing = 0;
+        for (std::size_t i = 0; i < rays.size(); ++i) (i < stress ? differ_stress : differ_grazing) += got[i] != want[i];
+        std::cout << "[ broken   ] focus pre-pass, " << b.what << ": " << differ_stress << " of " << stress
+                  << " stress and " << differ_grazing << " of " << rays.size() - stress << " grazing answers differ\n";
+        EXPECT_GT(b.among_stress ? differ_stress : differ_grazing, b.more_than);
+    }
 }
 
 // The same cells and triangles, not only the same answers: the shader's loops are arranged for
