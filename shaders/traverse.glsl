@@ -273,12 +273,13 @@ bool shadow_ray_needs_walk(vec3 o, vec3 dir, float t_max, int exclude, out bool 
     WatertightRay wr = make_watertight_ray(o, dir);
     const int ids[GS_FOCUS_BIG] = GS_FOCUS_BIG_IDS;
     const vec3 v[3 * GS_FOCUS_BIG] = GS_FOCUS_BIG_VERTICES;
+    // No `continue` here: llvmpipe then keeps the loop (19 against 23 Mrays/s on the stadium).
     for (int k = 0; k < GS_FOCUS_BIG; ++k) {
-        if (ids[k] == exclude) continue;
+        bool other = ids[k] != exclude;
 #ifdef GS_COUNTERS
-        ++g_tris_tested;
+        if (other) ++g_tris_tested;
 #endif
-        if (intersect_watertight(wr, v[3 * k], v[3 * k + 1], v[3 * k + 2], 0.0, t_max))
+        if (other && intersect_watertight(wr, v[3 * k], v[3 * k + 1], v[3 * k + 2], 0.0, t_max))
             blocked = true;
     }
 #endif
