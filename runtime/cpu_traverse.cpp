@@ -1,8 +1,7 @@
 #include "cpu_traverse.hpp"
 
-#include "focus_box.hpp"
-
 #include "empty_reach.hpp"
+#include "focus_box.hpp"
 #include "triangle_plane.hpp"
 
 #include <algorithm>
@@ -22,6 +21,16 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 // 1/d with zero components replaced by +-1e-30 first: huge but finite reciprocals keep every t
 // finite and ordered (DESIGN §2 C2: safe reciprocals).
 float safe_inv(float d) { return 1.0f / (std::abs(d) > 1e-30f ? d : std::copysign(1e-30f, d)); }
+
+// Narrows [t0, t1] to where o + t * dir (inv: its safe reciprocals) is inside the box [lo, hi]:
+// the slab expressions of traverse.glsl's box clips (grid box, sub-grid box, focus box).
+void clip_to_box(glm::vec3 lo, glm::vec3 hi, glm::vec3 o, glm::vec3 inv, float& t0, float& t1) {
+    for (int a = 0; a < 3; ++a) {
+        const float s0 = (lo[a] - o[a]) * inv[a], s1 = (hi[a] - o[a]) * inv[a];
+        t0 = std::max(t0, std::min(s0, s1));
+        t1 = std::min(t1, std::max(s0, s1));
+    }
+}
 
 // Plane k of axis a of a level: the same expression as cell_min_corner.
 float plane(const GridLevel& l, int a, int k) {
@@ -219,12 +228,7 @@ bool trace_shadow_ray_cpu(const GridScene& gs, const ShadowRay& ray, const Trace
     // The walk must start where the segment enters the grid; clipping also stops it where the
     // segment leaves, and a segment that misses the grid box costs nothing.
     float t_enter = 0.0f, t_exit = ray.t_max, t_box_exit = ray.t_max;
-    const glm::vec3 lo = g.coarse.origin, hi = cell_min_corner(g.coarse, g.coarse.resolution);
-    for (int a = 0; a < 3; ++a) {
-        const float t0 = (lo[a] - ray.origin[a]) * w.inv[a], t1 = (hi[a] - ray.origin[a]) * w.inv[a];
-        t_enter = std::max(t_enter, std::min(t0, t1));
-        t_box_exit = std::min(t_box_exit, std::max(t0, t1));
-    }
+    clip_to_box(g.coarse.origin, cell_min_corner(g.coarse, g.coarse.resolution), ray.origin, w.inv, t_enter, t_box_exit);
     if (sw.clip_to_grid) {
         if (t_enter > t_box_exit) return false;
         t_exit = t_box_exit;
@@ -232,12 +236,7 @@ bool trace_shadow_ray_cpu(const GridScene& gs, const ShadowRay& ray, const Trace
     if (sw.focus) {
         // shadow_ray_needs_walk() in traverse.glsl: the same expressions.
         float f_in = 0.0f, f_out = ray.t_max;
-        for (int a = 0; a < 3; ++a) {
-            const float flo = sw.focus->lo[a] - g.delta, fhi = sw.focus->hi[a] + g.delta;
-            const float t0 = (flo - ray.origin[a]) * w.inv[a], t1 = (fhi - ray.origin[a]) * w.inv[a];
-            f_in = std::max(f_in, std::min(t0, t1));
-            f_out = std::min(f_out, std::max(t0, t1));
-        }
+        clip_to_box(sw.focus->lo - g.delta, sw.focus->hi + g.delta, ray.origin, w.inv, f_in, f_out);
         if (f_in > f_out) {
             bool blocked = false;
             for (uint32_t id : sw.focus->big) {
@@ -264,13 +263,8 @@ bool trace_shadow_ray_cpu(const GridScene& gs, const ShadowRay& ray, const Trace
                      const int s = static_cast<int>(c.begin);
                      // Only where the segment crosses the box the fine cells tile, enlarged
                      // by the fine margin (as traverse.glsl).
-                     const glm::vec3 flo = fine.origin, fhi = cell_min_corner(fine, fine.resolution);
-                     for (int a = 0; a < 3; ++a) {
-                         const float lo = flo[a] - g.delta, hi = fhi[a] + g.delta;
-                         const float f0 = (lo - ray.origin[a]) * w.inv[a], f1 = (hi - ray.origin[a]) * w.inv[a];
-                         t0 = std::max(t0, std::min(f0, f1));
-                         t1 = std::min(t1, std::max(f0, f1));
-                     }
+                     clip_to_box(fine.origin - g.delta, cell_min_corner(fine, fine.resolution) + g.delta, ray.origin,
+                                 w.inv, t0, t1);
                      if (t0 > t1) return 0;
                      const bool hit = w.dda(fine, t0, t1, counters ? &counters->fine_steps : nullptr,
                                             [&](glm::ivec3 f, float f0, float f1) {

@@ -232,6 +232,20 @@ void grid_box_span(vec3 o, vec3 inv, float t_max, out float t_enter, out float t
     }
 }
 
+// Narrows [t_in, t_out] to where o + t * dir (inv = safe_inv3(dir)) is inside [lo, hi] widened by
+// the fine margin on every side: a float clip then cannot miss what lies near the box's faces (a
+// sub-grid's box, the focus box). Mirrored by clip_to_box() in cpu_traverse.cpp.
+void clip_to_widened_box(vec3 lo, vec3 hi, vec3 o, vec3 inv, inout float t_in, inout float t_out) {
+    for (int a = 0; a < 3; ++a) {
+        precise float l = lo[a] - GS_GRID_DELTA;
+        precise float h = hi[a] + GS_GRID_DELTA;
+        precise float t0 = (l - o[a]) * inv[a];
+        precise float t1 = (h - o[a]) * inv[a];
+        t_in = max(t_in, min(t0, t1));
+        t_out = min(t_out, max(t0, t1));
+    }
+}
+
 /// False only where trace_shadow_ray(o, dir, t_max, ...) is false without walking a cell: with
 /// GS_CLIP, a segment that misses the grid box (the same expressions decide both). A pass
 /// leaves such rays out of the tracing pass with the stencil test: llvmpipe then skips whole
@@ -256,18 +270,9 @@ bool shadow_ray_needs_walk(vec3 o, vec3 dir, float t_max, int exclude, out bool 
     blocked = false;
     if (!shadow_ray_enters_grid(o, dir, t_max)) return false;
 #if GS_FOCUS_BIG > 0
-    // The focus box widened by delta once more, as a sub-grid's box (its casters' bounds are
-    // widened by 2 delta already): a float clip cannot miss what lies near its faces.
-    vec3 inv = safe_inv3(dir);
+    // Widened once more, as a sub-grid's box (its casters' bounds are widened by 2 delta already).
     float t_in = 0.0, t_out = t_max;
-    for (int a = 0; a < 3; ++a) {
-        precise float lo = GS_FOCUS_LO[a] - GS_GRID_DELTA;
-        precise float hi = GS_FOCUS_HI[a] + GS_GRID_DELTA;
-        precise float t0 = (lo - o[a]) * inv[a];
-        precise float t1 = (hi - o[a]) * inv[a];
-        t_in = max(t_in, min(t0, t1));
-        t_out = min(t_out, max(t0, t1));
-    }
+    clip_to_widened_box(GS_FOCUS_LO, GS_FOCUS_HI, o, safe_inv3(dir), t_in, t_out);
     if (t_in <= t_out) return true;
 #ifndef GS_NO_WALK  // the timing floor answers these unblocked too: it traces nothing
     WatertightRay wr = make_watertight_ray(o, dir);
@@ -403,14 +408,9 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
             // crosses it, enlarged by the fine margin (a segment an ulp outside a face it shares
             // with the coarse cell still walks the boundary cells, whose lists cover that margin).
             float f_begin = t;
-            for (int a = 0; a < 3; ++a) {
-                precise float lo = g.origin[a] - GS_GRID_DELTA;
-                precise float hi = grid_plane(g.origin[a], g.cell_size[a], g.res[a]) + GS_GRID_DELTA;
-                precise float t0 = (lo - o[a]) * inv[a];
-                precise float t1 = (hi - o[a]) * inv[a];
-                f_begin = max(f_begin, min(t0, t1));
-                f_end = min(f_end, max(t0, t1));
-            }
+            vec3 g_far = vec3(grid_plane(g.origin.x, g.cell_size.x, g.res.x), grid_plane(g.origin.y, g.cell_size.y, g.res.y),
+                              grid_plane(g.origin.z, g.cell_size.z, g.res.z));
+            clip_to_widened_box(g.origin, g_far, o, inv, f_begin, f_end);
             walking = f_begin <= f_end;
             locate(make_level(g.origin, g.cell_size, g.res), o, dir, inv, stp, f_begin, f_cell, f_next);
         }

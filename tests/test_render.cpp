@@ -187,6 +187,12 @@ std::vector<ShadowRay> focus_grazing_segments(const GridScene& gs, const FocusBo
     return out;
 }
 
+// The camera of the roof scene's frames: under the roof, towards the teapot.
+void under_roof(RenderSettings& s) {
+    s.camera.eye = glm::vec3(14.0f, -16.0f, 3.5f);
+    s.camera.target = glm::vec3(-3.0f, 1.0f, 0.0f);
+}
+
 // The pre-pass of a scene with a focus box (focus_box.hpp: the roof and the ground of
 // tests/scenes/roof_stadium.json are big, the teapot is the rest) answers the segments that miss
 // the teapot's box by testing the four big casters alone: the same answers as the walk, with the
@@ -204,13 +210,12 @@ TEST_F(Render, FocusPrepassAnswersAsTheWalkWould) {
     rays.insert(rays.end(), grazing.begin(), grazing.end());
     TraceSwitches with_focus;
     with_focus.focus = &*focus;
-    std::size_t outside_blocked = 0, grazing_blocked = 0;  // answered by the pre-pass and blocked
+    std::size_t outside_blocked = 0;  // stress segments the pre-pass answers blocked
     for (std::size_t i = 0; i < rays.size(); ++i) {
         TraceCounters c;
         const bool blocked = trace_shadow_ray_cpu(p.gs, rays[i], with_focus, &c);
         EXPECT_EQ(blocked, trace_shadow_ray_cpu(p.gs, rays[i])) << "segment " << i;
-        const bool answered = c.coarse_steps == 0 && blocked;
-        (i < 20000 ? outside_blocked : grazing_blocked) += answered;
+        outside_blocked += i < 20000 && c.coarse_steps == 0 && blocked;
     }
     EXPECT_GT(outside_blocked, 1000u);
     for (const Prepass pre : {Prepass::automatic, Prepass::never}) {
@@ -237,14 +242,9 @@ TEST_F(Render, FocusPrepassAnswersAsTheWalkWould) {
     // The frame, seen from under the roof: the teapot, its shadow and the roof's on the ground,
     // the same with the focus pre-pass and without it.
     const Light light{false, glm::vec3(30.0f, 20.0f, 40.0f)};
-    auto under_roof = +[](RenderSettings& s) {
-        s.camera.eye = glm::vec3(14.0f, -16.0f, 3.5f);
-        s.camera.target = glm::vec3(-3.0f, 1.0f, 0.0f);
-    };
     const FrameImages with = render(p, Method::twolevel, 128, 0, light, false, under_roof);
     const FrameImages without = render(p, Method::twolevel, 128, 0, light, false, +[](RenderSettings& s) {
-        s.camera.eye = glm::vec3(14.0f, -16.0f, 3.5f);
-        s.camera.target = glm::vec3(-3.0f, 1.0f, 0.0f);
+        under_roof(s);
         s.focus_prepass = false;
     });
     EXPECT_EQ(with.shadow, without.shadow);

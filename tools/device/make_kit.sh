@@ -31,21 +31,17 @@ is_system() {
     esac
     return 1
 }
-for b in "$kit"/bin/*; do ldd "$b"; done | awk '$2 == "=>" && $3 ~ /^\// {print $3}' | sort -u |
+# glibc's own go to glibc/, for a machine whose glibc is older than the kit needs (gpu_bench.sh
+# then starts every tool through this loader instead of the machine's); the rest to lib/.
+mkdir -p "$kit/glibc"
+for b in "$kit"/bin/*; do ldd "$b"; done | awk '{print ($2 == "=>") ? $3 : $1}' | grep '^/' | sort -u |
 while read -r lib; do
-    is_system "$(basename "$lib")" || cp -L "$lib" "$kit/lib/"
+    if is_system "$(basename "$lib")"; then cp -L "$lib" "$kit/glibc/"; else cp -L "$lib" "$kit/lib/"; fi
 done
 # Loaded with dlopen, so ldd does not list it: without it TBB falls back to malloc, and the
 # builds' and checks' timings would not compare with this machine's.
 tbbmalloc=$(ldconfig -p | awk '/libtbbmalloc\.so\.2 / {print $NF; exit}')
 [ -n "$tbbmalloc" ] && cp -L "$tbbmalloc" "$kit/lib/"
-# glibc itself, for a machine whose own is older than the kit needs (gpu_bench.sh then starts
-# every tool through this loader instead of the machine's).
-mkdir -p "$kit/glibc"
-for b in "$kit"/bin/*; do ldd "$b"; done | awk '{print ($2 == "=>") ? $3 : $1}' | grep '^/' | sort -u |
-while read -r lib; do
-    is_system "$(basename "$lib")" && cp -L "$lib" "$kit/glibc/"
-done
 # What a GL vendor's own libraries (NVIDIA's) may load beside those.
 for extra in librt.so.1 libdl.so.2 libpthread.so.0; do
     path=$(ldconfig -p | awk -v n="$extra" '$1 == n && /x86-64/ {print $NF; exit}')
