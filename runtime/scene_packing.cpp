@@ -64,6 +64,18 @@ std::vector<std::string> trace_shader_files(const std::string& main) {
     return {"version.glsl", "fetch.glsl", "subgrid.glsl", "intersect.glsl", "offset.glsl", "traverse.glsl", main};
 }
 
+bool wants_skip_empty_coarse(const TwoLevelGrid& g) {
+    // The extra loop runs at least once per coarse step (llvmpipe), so with sub-grids it pays
+    // only where rays cross runs of empty coarse cells. Measured on the Embree comparison's rays
+    // (budget 32): teapot_100k (68 % of its coarse cells empty) 0.34 -> 0.41 and teapot_1m (85 %)
+    // 0.27 -> 0.33 of Embree's rate; the 6k teapot (24 %) 0.47 -> 0.46 and the stadium (0 %,
+    // its ground is in every cell) 0.33 -> 0.32.
+    if (g.subgrids.empty()) return true;
+    std::size_t empty_coarse = 0;
+    for (std::size_t i = 0; i < g.coarse_cell_count(); ++i) empty_coarse += g.cells[i].count == 0;
+    return static_cast<double>(empty_coarse) >= kSkipEmptyCoarseFraction * static_cast<double>(g.coarse_cell_count());
+}
+
 PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     const TwoLevelGrid& g = gs.grid;
     PackedScene p;
@@ -110,16 +122,7 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     p.variant.single_cell = g.cells.size() == 1 && g.subgrids.empty();
     p.variant.jump_empty = !g.empty_reach.empty() && !p.variant.single_cell;
     p.variant.has_fine = !g.subgrids.empty();
-    // The extra loop runs at least once per coarse step (llvmpipe), so with sub-grids it pays
-    // only where rays cross runs of empty coarse cells. Measured on the Embree comparison's rays
-    // (budget 32): teapot_100k (68 % of its coarse cells empty) 0.34 -> 0.41 and teapot_1m (85 %)
-    // 0.27 -> 0.33 of Embree's rate; the 6k teapot (24 %) 0.47 -> 0.46 and the stadium (0 %,
-    // its ground is in every cell) 0.33 -> 0.32.
-    std::size_t empty_coarse = 0;
-    for (std::size_t i = 0; i < g.coarse_cell_count(); ++i) empty_coarse += g.cells[i].count == 0;
-    p.variant.skip_empty_coarse =
-        !p.variant.has_fine ||
-        static_cast<double>(empty_coarse) >= kSkipEmptyCoarseFraction * static_cast<double>(g.coarse_cell_count());
+    p.variant.skip_empty_coarse = wants_skip_empty_coarse(g);
     // The bound walks every cell: only where the driver caps loops at all.
     p.variant.resume_passes = limits.loop_cap > 0 ? resume_passes_needed(walk_loop_bound(g), limits.loop_cap) : 0;
     const std::optional<FocusBox> focus = find_focus_box(gs);

@@ -63,6 +63,10 @@ struct PackedScene {
 /// the order they are concatenated, ending with `main` (the stage that calls trace_shadow_ray).
 [[nodiscard]] std::vector<std::string> trace_shader_files(const std::string& main);
 
+/// TraceVariant::skip_empty_coarse for grid `g`: always without sub-grids, with them where at
+/// least kSkipEmptyCoarseFraction of the coarse cells are empty.
+[[nodiscard]] bool wants_skip_empty_coarse(const TwoLevelGrid& g);
+
 /// Packs `gs` for textures within `limits`; throws InputError when an array cannot fit.
 [[nodiscard]] PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits);
 

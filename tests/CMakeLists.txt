@@ -10,6 +10,7 @@ add_executable(gridshadow_unit_tests
   test_mesh_loader.cpp
   test_refinement_step.cpp
   test_scene.cpp
+  test_simd_model.cpp
   test_texture_layout.cpp
   test_triangle_plane.cpp
   test_voxelize.cpp

@@ -129,6 +129,26 @@ std::string summarize_results(const nlohmann::json& r) {
                               ? optional_figure(e, "group_cells_per_ray") + " / " + optional_figure(e, "group_tests_per_ray")
                               : std::string("—"),
                           e["gridshadow_build_s"].get<double>(), e["embree_build_s"].get<double>(), e["build_ratio"].get<double>());
+    bool any_model = false;
+    for (const auto& e : r["embree"]) any_model = any_model || (e.contains("simd_model") && e["simd_model"].is_object());
+    if (any_model) {
+        md += "\n### Loop passes per SIMD group on the same rays (simd_model.hpp)\n\n"
+              "The walk replayed from the CPU mirror into traverse.glsl's loops, per group of 8 rays that walks (the "
+              "pre-pass keeps the others out): passes run in lockstep, each loop as long as its costliest lane and at "
+              "least once per entry, and in parentheses the most passes one lane of the group needs by itself.\n\n"
+              "| scene | groups that walk | coarse cells / fine cells per walking ray | coarse steps | empty-coarse loop | lists | triangle loop | fine walk |\n"
+              "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+        for (const auto& e : r["embree"]) {
+            if (!e.contains("simd_model") || !e["simd_model"].is_object()) continue;
+            const auto& m = e["simd_model"];
+            const auto cell = [&](const char* k) {
+                return fmt::format("{:.2f} ({:.2f})", m["lockstep"][k].get<double>(), m["costliest_alone"][k].get<double>());
+            };
+            md += fmt::format("| {} | {} | {:.2f} / {:.2f} | {} | {} | {} | {} | {} |\n", e["scene"].get<std::string>(),
+                              m["groups"].get<std::size_t>(), m["coarse_cells_per_ray"].get<double>(), m["fine_cells_per_ray"].get<double>(),
+                              cell("coarse"), cell("skip"), cell("lists"), cell("tests"), cell("fine"));
+        }
+    }
     md += fmt::format("\n### Preprocess scaling (log-log slope {:.3f})\n\n| triangles | grid build s |\n| ---: | ---: |\n",
                       r["preprocess_scaling"]["loglog_slope"].get<double>());
     for (const auto& p : r["preprocess_scaling"]["points"])

@@ -21,12 +21,15 @@
 #include "cpu_mirror_anchor.hpp"
 #include "embree_anchor.hpp"
 #include "empty_reach.hpp"
+#include "focus_box.hpp"
 #include "gl_context.hpp"
 #include "grid_builder.hpp"
 #include "render_inputs.hpp"
+#include "scene_packing.hpp"
 #include "scene_textures.hpp"
 #include "segment_tracer.hpp"
 #include "shadow_check.hpp"
+#include "simd_model.hpp"
 
 using namespace gridshadow;
 using namespace gridshadow::bench;
@@ -438,6 +441,19 @@ int main(int argc, char** argv) {
                     group_cells += k.x;
                     group_tests += k.y;
                 }
+                // Where the lockstep groups spend their loop passes (simd_model.hpp), where the grid has
+                // sub-grids (the walk's nesting the model follows).
+                nlohmann::json simd = nullptr;
+                if (!gs32.grid.subgrids.empty()) {
+                    const std::optional<FocusBox> focus = find_focus_box(gs32);
+                    const SimdModel sm = model_simd_groups(gs32, rays, SegmentTracer::kSimdGroup,
+                                                           wants_skip_empty_coarse(gs32.grid), focus ? &*focus : nullptr);
+                    const auto passes = [](const LoopPasses& p) {
+                        return nlohmann::json{{"coarse", p.coarse}, {"skip", p.skip}, {"lists", p.lists}, {"tests", p.tests}, {"fine", p.fine}};
+                    };
+                    simd = {{"groups", sm.groups}, {"lockstep", passes(sm.lockstep)}, {"costliest_alone", passes(sm.costliest_alone)},
+                            {"coarse_cells_per_ray", sm.coarse_cells_per_ray}, {"fine_cells_per_ray", sm.fine_cells_per_ray}};
+                }
                 const double our_build = median(our_builds), embree_build = median(embree_builds);
                 const double ours_rps = rays.size() / (median(ours_ms) * 1e-3), embree_rps = rays.size() / (median(embree_ms) * 1e-3);
                 embree_rows.push_back({{"scene", name}, {"rays", rays.size()}, {"gridshadow_rays_per_s", ours_rps},
@@ -453,7 +469,7 @@ int main(int argc, char** argv) {
                                        {"bound", rays.size() / (median(floor_ms) * 1e-3) / embree_rps},
                                        {"cpu_mirror_rays_per_s", rays.size() / (median(mirror_ms) * 1e-3)},
                                        {"cpu_mirror_ratio", rays.size() / (median(mirror_ms) * 1e-3) / embree_rps},
-                                       {"cpu_mirror_answers_differ", mirror_differ}});
+                                       {"cpu_mirror_answers_differ", mirror_differ}, {"simd_model", simd}});
                 std::cerr << embree_rows.back().dump() << "\n";
             }
         }

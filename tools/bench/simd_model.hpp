@@ -1,0 +1,48 @@
+#pragma once
+// What llvmpipe's lockstep execution makes a SIMD group of rays pay in traverse.glsl's loops.
+// llvmpipe runs a fragment shader as masked straight-line code for 8 lanes at once: a loop runs
+// until its last lane leaves it, and its body at least once per entry even where no lane needs
+// it (DESIGN §8, design-notes.md). The per-ray counters (cells, tests) and their group maxima
+// miss what that nesting costs: lanes in different coarse cells wait for each other at every
+// coarse step, so a group runs the sum over steps of each step's costliest lane, not the
+// costliest lane's sum. This model replays each ray's walk from the CPU mirror (the same cells
+// and lists in the same order) into the shader's loop structure and counts the loop passes a
+// group runs, against the passes its costliest lane would run alone.
+
+#include <cstddef>
+#include <vector>
+
+#include "cpu_traverse.hpp"
+#include "grid.hpp"
+
+namespace gridshadow::bench {
+
+/// Passes of traverse.glsl's loops (GS_HAS_FINE), per group of lanes.
+struct LoopPasses {
+    double coarse = 0;  ///< coarse steps: the main loop's passes
+    double skip = 0;    ///< the empty-coarse-cell loop's (GS_SKIP_EMPTY_COARSE; 0 without it)
+    double lists = 0;   ///< the list loop's: one per list tested (a leaf's, a shared list, a fine cell's)
+    double tests = 0;   ///< the triangle loop's (one per reference, the excluded one too)
+    double fine = 0;    ///< the fine walk's: one per fine cell visited, and one where it ends
+};
+
+struct SimdModel {
+    std::size_t groups = 0;       ///< groups with at least one lane that walks
+    LoopPasses lockstep;          ///< passes per group in lockstep (the masked minimum included)
+    LoopPasses costliest_alone;   ///< per group, the most passes any of its lanes runs by itself
+    double coarse_cells_per_ray = 0, fine_cells_per_ray = 0;  ///< visits per walking ray
+};
+
+/// One ray's own loop passes, without the masked minimum (what its walk alone asks for), replayed
+/// from the CPU mirror's visits: coarse + skip are its coarse cells, tests its list entries (the
+/// excluded triangle's too), fine its fine cells plus one pass per fine walk that ends by itself.
+[[nodiscard]] LoopPasses lane_passes(const GridScene& gs, const ShadowRay& ray, bool skip_empty_coarse, const FocusBox* focus);
+
+/// Models groups of `group` consecutive rays of `rays` (the segment tracer's SIMD groups) walking
+/// `gs` with the default switches; `skip_empty_coarse` is the packed scene's variant. Rays with
+/// no walk (they miss the grid box or, with `focus`, the focus box: the pre-pass answers them)
+/// are lanes that never run; groups of only such lanes are left out, as the stencil leaves them.
+[[nodiscard]] SimdModel model_simd_groups(const GridScene& gs, const std::vector<ShadowRay>& rays, std::size_t group,
+                                          bool skip_empty_coarse, const FocusBox* focus);
+
+}  // namespace gridshadow::bench
