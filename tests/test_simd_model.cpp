@@ -1,6 +1,7 @@
-// The bench's lockstep model (tools/bench/simd_model.hpp): each ray's replayed loop passes agree
-// with what the CPU mirror counts for it, and a group's lockstep passes lie between its costliest
-// lane alone and all its lanes one after another, equal to one lane where the lanes are the same.
+// The bench's lockstep model (tools/bench/simd_model.hpp): each ray's replayed loop passes are its
+// CPU-mirror walk in the shader's loops, lanes in lockstep run each loop as long as the costliest
+// lane and at least once, and a group's passes lie between its costliest lane alone and all its
+// lanes one after another, equal to one lane where the lanes are the same.
 #include <gtest/gtest.h>
 
 #include "cpu_traverse.hpp"
@@ -26,12 +27,7 @@ GridScene stadium_grid() {
     return {test::teapot_stadium(), build_grid(test::teapot_stadium(), BuildOptions{}, report)};
 }
 
-std::vector<ShadowRay> rays_of(const GridScene& gs, uint32_t seed) {
-    std::vector<ShadowRay> rays = test::stress_segments(gs, 3000, seed);
-    // The mirror does not count the excluded triangle, the loop passes do: compare without one.
-    for (ShadowRay& r : rays) r.exclude = -1;
-    return rays;
-}
+std::vector<ShadowRay> rays_of(const GridScene& gs, uint32_t seed) { return test::stress_segments(gs, 3000, seed); }
 
 void expect_le(const LoopPasses& a, const LoopPasses& b, const char* what) {
     EXPECT_LE(a.coarse, b.coarse) << what;
@@ -41,37 +37,119 @@ void expect_le(const LoopPasses& a, const LoopPasses& b, const char* what) {
     EXPECT_LE(a.fine, b.fine) << what;
 }
 
-TEST(SimdModel, EachRaysPassesAreWhatTheMirrorCounts) {
+// What a ray's walk holds beyond the mirror's counters, read from the cells it visited: the
+// lists the triangle loop ran to their end (each costs the pass that finds r == end), the
+// excluded triangle's iterations (the shader's loop runs them, the counter does not), the fine
+// walks that ended by themselves (each costs the pass whose step finds the end), the non-empty
+// coarse cells, and whether the walk ended among empty coarse cells.
+struct WalkFacts {
+    int lists_run_out = 0, excluded = 0, fine_walks_ended = 0, nonempty_coarse = 0;
+    bool ends_in_empty_coarse = false;
+};
+
+WalkFacts facts(const GridScene& gs, const ShadowRay& r) {
+    std::vector<VisitedCell> v;
+    const bool blocked = trace_shadow_ray_cpu(gs, r, {}, nullptr, &v);
+    const TwoLevelGrid& g = gs.grid;
+    WalkFacts f;
+    bool hit = false;
+    // One list the triangle loop runs over, in the walk's order; false once a reference hits.
+    auto run = [&](const CellRecord& list) {
+        for (uint32_t k = list.begin; k < list.begin + list.count; ++k) {
+            const auto id = static_cast<int>(g.references[k]);
+            if (id == r.exclude) {
+                ++f.excluded;
+                continue;
+            }
+            if (blocked && intersect_watertight(gs.scene.triangles[static_cast<std::size_t>(id)], r.origin, r.dir, 0.0f, r.t_max)) {
+                hit = true;
+                return;
+            }
+        }
+        f.lists_run_out += list.count > 0;
+    };
+    for (std::size_t i = 0; i < v.size() && !hit; ++i) {
+        if (v[i].subgrid >= 0) continue;
+        const CellRecord& c = g.cells[cell_linear_index(g.coarse.resolution, v[i].ijk)];
+        f.nonempty_coarse += c.count != 0;
+        if (!v[i].split) {
+            run(c);
+            continue;
+        }
+        const SubgridRecord& sg = g.subgrids[c.begin];
+        run({sg.shared_begin, sg.shared_count});
+        bool walked = false;
+        for (std::size_t j = i + 1; j < v.size() && v[j].subgrid >= 0 && !hit; ++j) {
+            walked = true;
+            run(g.cells[sg.cells_begin + cell_linear_index(subgrid_level(sg).resolution, v[j].ijk)]);
+        }
+        f.fine_walks_ended += walked && !hit;
+    }
+    f.ends_in_empty_coarse = !v.empty() && v.back().subgrid < 0 && !v.back().split &&
+                             g.cells[cell_linear_index(g.coarse.resolution, v.back().ijk)].count == 0;
+    return f;
+}
+
+TEST(SimdModel, EachRaysPassesAreTheMirrorsWalkInTheShadersLoops) {
     for (int scene = 0; scene < 2; ++scene) {
         const GridScene gs = scene == 0 ? teapot_grid() : stadium_grid();
         ASSERT_GT(gs.grid.subgrids.size(), 0u);
         for (const bool skip_empty_coarse : {false, true}) {
-            SCOPED_TRACE(testing::Message() << (scene == 0 ? "teapot" : "stadium") << ", skip loop " << skip_empty_coarse);
-            LoopPasses total;
+            SCOPED_TRACE(testing::Message() << (scene == 0 ? "teapot" : "stadium") << ", empty-coarse loop " << skip_empty_coarse);
+            WalkFacts all;
             for (const ShadowRay& r : rays_of(gs, 7)) {
                 TraceCounters k;
                 (void)trace_shadow_ray_cpu(gs, r, {}, &k);
+                const WalkFacts f = facts(gs, r);
                 const LoopPasses p = bench::lane_passes(gs, r, skip_empty_coarse, nullptr);
-                ASSERT_EQ(p.tests, k.triangle_tests);
-                ASSERT_EQ(p.coarse + p.skip, k.coarse_steps);
-                if (!skip_empty_coarse) {
+                ASSERT_EQ(p.tests, k.triangle_tests + f.excluded + f.lists_run_out);
+                ASSERT_EQ(p.fine, k.fine_steps + f.fine_walks_ended);
+                if (skip_empty_coarse) {
+                    // A pass per empty coarse cell and one more per coarse step, where the loop
+                    // finds its cell not empty.
+                    ASSERT_EQ(p.skip, k.coarse_steps);
+                    ASSERT_EQ(p.coarse, f.nonempty_coarse + (f.ends_in_empty_coarse ? 1 : 0));
+                } else {
                     ASSERT_EQ(p.skip, 0);
+                    ASSERT_EQ(p.coarse, k.coarse_steps);
                 }
-                // Each fine cell once, plus the pass that finds a fine walk ended (one per coarse step at most).
-                ASSERT_GE(p.fine, k.fine_steps);
-                ASSERT_LE(p.fine, k.fine_steps + p.coarse);
-                total.skip += p.skip;
-                total.tests += p.tests;
-                total.fine += p.fine;
+                all.lists_run_out += f.lists_run_out;
+                all.excluded += f.excluded;
+                all.fine_walks_ended += f.fine_walks_ended;
+                all.ends_in_empty_coarse = all.ends_in_empty_coarse || f.ends_in_empty_coarse;
             }
             // The rays reach every part of the replay.
-            EXPECT_GT(total.tests, 0);
-            EXPECT_GT(total.fine, 0);
-            if (skip_empty_coarse && scene == 0) {
-                EXPECT_GT(total.skip, 0);
+            EXPECT_GT(all.lists_run_out, 0);
+            EXPECT_GT(all.excluded, 0);
+            EXPECT_GT(all.fine_walks_ended, 0);
+            if (scene == 0) {
+                EXPECT_TRUE(all.ends_in_empty_coarse);
             }
         }
     }
+}
+
+// Two hand-written lanes. A: one coarse step, lists (3 tests, 2 fine passes), (1, 1). B: a coarse
+// step with one list (2, 1), then a walk that ends after two empty coarse cells.
+TEST(SimdModel, LockstepRunsEachLoopAsLongAsItsCostliestLaneAndAtLeastOnce) {
+    using bench::detail::Lane;
+    const Lane a{{0, {{3, 2}, {1, 1}}}};
+    const Lane b{{0, {{2, 1}}}, {2, {}}};
+    LoopPasses p = bench::detail::lockstep_passes({&a, &b}, true, true);
+    // Coarse pass 0: 1 empty-coarse pass (the minimum), 2 list passes: tests max(3, 2) then 1,
+    // fine max(2, 1) then 1. Coarse pass 1 (B alone): 2 empty-coarse passes, then the list loop, the
+    // triangle loop and the fine walk once each with no lane in them.
+    EXPECT_EQ(p.coarse, 2);
+    EXPECT_EQ(p.skip, 1 + 2);
+    EXPECT_EQ(p.lists, 2 + 1);
+    EXPECT_EQ(p.tests, 3 + 1 + 1);
+    EXPECT_EQ(p.fine, 2 + 1 + 1);
+    // Without the empty-coarse loop and without sub-grids: no such loops at all.
+    p = bench::detail::lockstep_passes({&a, &b}, false, false);
+    EXPECT_EQ(p.skip, 0);
+    EXPECT_EQ(p.lists, 0);
+    EXPECT_EQ(p.fine, 0);
+    EXPECT_EQ(p.tests, 3 + 1 + 1);
 }
 
 TEST(SimdModel, AGroupOfOneRayRepeatedRunsWhatTheRayRunsAlone) {

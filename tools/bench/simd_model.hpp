@@ -26,22 +26,58 @@ struct LoopPasses {
     double fine = 0;    ///< the fine walk's: one per fine cell visited, and one where it ends
 };
 
+namespace detail {
+
+/// One list-loop pass of one lane: its passes of the triangle loop over that list, then of the
+/// fine walk to the next fine cell with triangles (or to the walk's end).
+struct ListPass {
+    int tests = 0;
+    int fine = 0;
+};
+
+/// One coarse-loop pass of one lane: its passes of the empty-coarse loop, then its list passes
+/// (none where the walk ended in the empty-coarse loop).
+struct CoarsePass {
+    int skip = 0;
+    std::vector<ListPass> lists;
+};
+
+/// A lane's passes, loop by loop, in the shader's order. A `while (condition)` loop costs a lane
+/// one pass more than its iterations where the condition ends it: llvmpipe tests whether any lane
+/// is still active only at the end of the body (gallivm's lp_exec_endloop), so the pass in which
+/// the lane finds the condition false runs the body too, masked. A lane that leaves by `break` or
+/// `return` costs the passes it ran.
+using Lane = std::vector<CoarsePass>;
+
+/// The lane of `ray` walking `gs` (the CPU mirror's visits with the default switches, and the
+/// focus box where given), for a shader with or without the empty-coarse loop.
+[[nodiscard]] Lane replay_lane(const GridScene& gs, const ShadowRay& ray, bool skip_empty_coarse, const FocusBox* focus);
+
+/// Passes of `lanes` run in lockstep: coarse pass j for every lane that has one, then list pass q
+/// for every lane whose coarse pass j has one; each loop as long as its costliest lane and at
+/// least once per entry. Without sub-grids (`has_fine` false) there is no fine walk.
+[[nodiscard]] LoopPasses lockstep_passes(const std::vector<const Lane*>& lanes, bool skip_empty_coarse, bool has_fine);
+
+}  // namespace detail
+
 struct SimdModel {
     std::size_t groups = 0;       ///< groups with at least one lane that walks
     LoopPasses lockstep;          ///< passes per group in lockstep (the masked minimum included)
-    LoopPasses costliest_alone;   ///< per group, the most passes any of its lanes runs by itself
+    /// Per group and loop, the most passes any of its lanes runs by itself (per loop: the tests'
+    /// and the fine walk's maxima may be different lanes').
+    LoopPasses costliest_alone;
     double coarse_cells_per_ray = 0, fine_cells_per_ray = 0;  ///< visits per walking ray
 };
 
-/// One ray's own loop passes, without the masked minimum (what its walk alone asks for), replayed
-/// from the CPU mirror's visits: coarse + skip are its coarse cells, tests its list entries (the
-/// excluded triangle's too), fine its fine cells plus one pass per fine walk that ends by itself.
+/// One ray's own loop passes summed over its lane (detail::replay_lane), without the masked
+/// minimum a group pays where none of its lanes needs a loop.
 [[nodiscard]] LoopPasses lane_passes(const GridScene& gs, const ShadowRay& ray, bool skip_empty_coarse, const FocusBox* focus);
 
 /// Models groups of `group` consecutive rays of `rays` (the segment tracer's SIMD groups) walking
 /// `gs` with the default switches; `skip_empty_coarse` is the packed scene's variant. Rays with
 /// no walk (they miss the grid box or, with `focus`, the focus box: the pre-pass answers them)
 /// are lanes that never run; groups of only such lanes are left out, as the stencil leaves them.
+/// Walks a loop cap cuts (GS_RESUMABLE) are modelled as if they ran to their end in one pass.
 [[nodiscard]] SimdModel model_simd_groups(const GridScene& gs, const std::vector<ShadowRay>& rays, std::size_t group,
                                           bool skip_empty_coarse, const FocusBox* focus);
 
