@@ -135,7 +135,8 @@ std::string summarize_results(const nlohmann::json& r) {
         md += "\n### Loop passes per SIMD group on the same rays (simd_model.hpp)\n\n"
               "The walk replayed from the CPU mirror into traverse.glsl's loops, per group of 8 rays that walks (the "
               "pre-pass keeps the others out): passes run in lockstep, each loop as long as its costliest lane and at "
-              "least once per entry, and in parentheses the most passes one lane of the group needs by itself.\n\n"
+              "least once per entry (a while loop one pass more where its condition ends it), and in parentheses the "
+              "most passes one lane of the group needs by itself.\n\n"
               "| scene | groups that walk | coarse cells / fine cells per walking ray | coarse steps | empty-coarse loop | lists | triangle loop | fine walk |\n"
               "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
         for (const auto& e : r["embree"]) {

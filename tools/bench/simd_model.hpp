@@ -75,8 +75,9 @@ struct SimdModel {
 
 /// Models groups of `group` consecutive rays of `rays` (the segment tracer's SIMD groups) walking
 /// `gs` with the default switches; `skip_empty_coarse` is the packed scene's variant. Rays with
-/// no walk (they miss the grid box or, with `focus`, the focus box: the pre-pass answers them)
-/// are lanes that never run; groups of only such lanes are left out, as the stencil leaves them.
+/// no walk (they miss the grid box or, with `focus`, the focus box) are lanes that never run, as
+/// where the pre-pass answers them (every bench scene's segment pass uses it); groups of only
+/// such lanes are left out, as the stencil leaves them.
 /// Walks a loop cap cuts (GS_RESUMABLE) are modelled as if they ran to their end in one pass.
 [[nodiscard]] SimdModel model_simd_groups(const GridScene& gs, const std::vector<ShadowRay>& rays, std::size_t group,
                                           bool skip_empty_coarse, const FocusBox* focus);
