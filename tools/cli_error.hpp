@@ -2,8 +2,12 @@
 // How the command-line tools print a failure: one line "error: FILE: reason" on stderr, exit
 // status 1 (docs/errors.md). These helpers keep that true for messages built elsewhere.
 
+#include <exception>
+#include <iostream>
 #include <string>
 #include <string_view>
+
+#include "error.hpp"
 
 namespace gridshadow {
 
@@ -25,6 +29,21 @@ namespace gridshadow {
     }
     while (!out.empty() && out.back() == ' ') out.pop_back();
     return out;
+}
+
+/// Runs a tool's work and reports what it throws in that one line: an InputError names its file
+/// or option itself, anything else (a library's exception, bad_alloc) is charged to `subject`,
+/// the input the work was on. Returns work()'s exit status, or 1 after the error line.
+template <class Work>
+int report_errors(const std::string& subject, Work&& work) {
+    try {
+        return work();
+    } catch (const InputError& e) {
+        std::cerr << "error: " << one_line(e.what()) << "\n";
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << subject << ": " << one_line(e.what()) << "\n";
+    }
+    return 1;
 }
 
 }  // namespace gridshadow

@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
     int list = 0;
     app.add_option("--list", list, "Print the first N holes, acne, facing-rule errors and unfinished walks (x, y, triangle, position)");
     if (const auto status = parse_command_line(app, argc, argv)) return *status;
-    try {
+    return report_errors(dir, [&]() -> int {
         if (!image.empty()) check_output_path(image);  // before the work, not after it
         const FrameDump dump = read_frame_dump(dir);
         const CheckReport r = check_dump(dump, opt);
@@ -84,11 +84,5 @@ int main(int argc, char** argv) {
                                          dir, r.unfinished);
         }
         return r.passed() ? 0 : 2;
-    } catch (const InputError& e) {
-        std::cerr << "error: " << one_line(e.what()) << "\n";
-        return 1;
-    } catch (const std::exception& e) {
-        std::cerr << "error: " << dir << ": " << one_line(e.what()) << "\n";
-        return 1;
-    }
+    });
 }

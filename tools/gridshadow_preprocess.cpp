@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
     uint64_t max_memory_mib = 0;
     add_max_memory_option(app, max_memory_mib, "Memory limit in MiB for loading and building");
     if (const auto status = parse_command_line(app, argc, argv)) return *status;
-    try {
+    return report_errors(input, [&]() -> int {
         if (opt.budget < 1) throw InputError(fmt::format("--budget: {} is not at least 1", opt.budget));
         if (opt.uniform_resolution < 0 || opt.uniform_resolution > 1024)
             throw InputError(fmt::format("--uniform: {} is outside 1..1024", opt.uniform_resolution));
@@ -101,12 +101,6 @@ int main(int argc, char** argv) {
             std::cout << fmt::format("{} -> {}\n", input, output)
                       << build_stats_text(scene, gs.grid, report, file_bytes);
         }
-    } catch (const InputError& e) {
-        std::cerr << "error: " << one_line(e.what()) << "\n";
-        return 1;
-    } catch (const std::exception& e) {
-        std::cerr << "error: " << input << ": " << one_line(e.what()) << "\n";
-        return 1;
-    }
-    return 0;
+        return 0;
+    });
 }

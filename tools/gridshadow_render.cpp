@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
     std::string shader_dir;
     app.add_option("--shader-dir", shader_dir, "Read the shaders from DIR instead of the embedded copies");
     if (const auto status = parse_command_line(app, argc, argv)) return *status;
-    try {
+    return report_errors(input, [&]() -> int {
         if (std::sscanf(size.c_str(), "%dx%d", &rs.width, &rs.height) != 2 || rs.width < 1 ||
             rs.height < 1 || rs.width > 16384 || rs.height > 16384)
             throw InputError(fmt::format("--size: '{}' is not WxH within 1..16384", size));
@@ -356,12 +356,6 @@ int main(int argc, char** argv) {
                                      output, rs.width, rs.height, method, ctx->description(), median, lit,
                                      shadowed, facing, rs.trace_rays ? "" : " (--no-trace: no shadow ray traced)");
         }
-    } catch (const InputError& e) {
-        std::cerr << "error: " << one_line(e.what()) << "\n";
-        return 1;
-    } catch (const std::exception& e) {
-        std::cerr << "error: " << input << ": " << one_line(e.what()) << "\n";
-        return 1;
-    }
-    return 0;
+        return 0;
+    });
 }
