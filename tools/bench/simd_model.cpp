@@ -72,6 +72,20 @@ Lane replay(const GridScene& gs, const ShadowRay& ray, const std::vector<Visited
     return lane;
 }
 
+TraceSwitches switches(const FocusBox* focus) {
+    TraceSwitches sw;
+    sw.focus = focus;
+    return sw;
+}
+
+// The lane of `ray`: the CPU mirror's walk (its visits left in `visited`) replayed.
+Lane walk_lane(const GridScene& gs, const ShadowRay& ray, const TraceSwitches& sw, bool skip_empty_coarse,
+               std::vector<VisitedCell>& visited) {
+    visited.clear();
+    const bool blocked = trace_shadow_ray_cpu(gs, ray, sw, nullptr, &visited);
+    return replay(gs, ray, visited, blocked, skip_empty_coarse);
+}
+
 void add(LoopPasses& a, const LoopPasses& b) {
     a.coarse += b.coarse;
     a.skip += b.skip;
@@ -102,11 +116,8 @@ void divide(LoopPasses& a, double n) {
 namespace detail {
 
 Lane replay_lane(const GridScene& gs, const ShadowRay& ray, bool skip_empty_coarse, const FocusBox* focus) {
-    TraceSwitches sw;
-    sw.focus = focus;
     std::vector<VisitedCell> visited;
-    const bool blocked = trace_shadow_ray_cpu(gs, ray, sw, nullptr, &visited);
-    return replay(gs, ray, visited, blocked, skip_empty_coarse);
+    return walk_lane(gs, ray, switches(focus), skip_empty_coarse, visited);
 }
 
 LoopPasses lockstep_passes(const std::vector<const Lane*>& lanes, bool skip_empty_coarse, bool has_fine) {
@@ -158,8 +169,7 @@ LoopPasses lane_passes(const GridScene& gs, const ShadowRay& ray, bool skip_empt
 
 SimdModel model_simd_groups(const GridScene& gs, const std::vector<ShadowRay>& rays, std::size_t group,
                             bool skip_empty_coarse, const FocusBox* focus) {
-    TraceSwitches sw;
-    sw.focus = focus;
+    const TraceSwitches sw = switches(focus);
     const bool has_fine = !gs.grid.subgrids.empty();
     SimdModel m;
     std::size_t walking = 0;
@@ -168,12 +178,11 @@ SimdModel model_simd_groups(const GridScene& gs, const std::vector<ShadowRay>& r
     for (std::size_t begin = 0; begin < rays.size(); begin += group) {
         lanes.clear();
         for (std::size_t i = begin; i < std::min(begin + group, rays.size()); ++i) {
-            visited.clear();
-            const bool blocked = trace_shadow_ray_cpu(gs, rays[i], sw, nullptr, &visited);
+            Lane lane = walk_lane(gs, rays[i], sw, skip_empty_coarse, visited);
             if (visited.empty()) continue;  // answered without a walk: the pre-pass's
             ++walking;
             for (const VisitedCell& v : visited) (v.subgrid < 0 ? m.coarse_cells_per_ray : m.fine_cells_per_ray) += 1;
-            lanes.push_back(replay(gs, rays[i], visited, blocked, skip_empty_coarse));
+            lanes.push_back(std::move(lane));
         }
         if (lanes.empty()) continue;
         ++m.groups;
