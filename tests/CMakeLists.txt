@@ -19,9 +19,7 @@ add_executable(gridshadow_unit_tests
 )
 find_package(TBB CONFIG REQUIRED)
 target_link_libraries(gridshadow_unit_tests PRIVATE gridshadow_preprocess gridshadow_bench_report TBB::tbb GTest::gtest_main gridshadow_warnings)
-target_compile_definitions(gridshadow_unit_tests PRIVATE
-  GRIDSHADOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  GRIDSHADOW_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+target_compile_definitions(gridshadow_unit_tests PRIVATE GRIDSHADOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 include(GoogleTest)
 gtest_discover_tests(gridshadow_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
@@ -108,6 +106,3 @@ set_tests_properties(faults PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
 add_test(NAME determinism COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_determinism.sh
   $<TARGET_FILE_DIR:gridshadow-preprocess> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/determinism_work)
 set_tests_properties(determinism PROPERTIES TIMEOUT 300)
-
-# Both make their large meshes from ../shared/data/teapot.bpt and skip (77) without it.
-set_tests_properties(faults determinism PROPERTIES SKIP_RETURN_CODE 77)

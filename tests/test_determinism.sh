@@ -14,20 +14,15 @@ if ! command -v taskset >/dev/null; then
   echo "FAIL: taskset (util-linux) is missing"
   exit 1
 fi
-# The patches live in ../shared/data beside the checkout (CI lays a copy there); without them
-# this test cannot make its large mesh, and says so as a CTest skip (exit 77).
-if [ ! -f "$src/../shared/data/teapot.bpt" ]; then
-  echo "SKIP: $src/../shared/data/teapot.bpt not found"
-  exit 77
-fi
-"$tools/gridshadow-teapot" "$src/../shared/data/teapot.bpt" --level 40 -o teapot40.obj >/dev/null ||
+# The large mesh is tessellated from the repository's own patch file, meshes/teapot.bpt.
+"$tools/gridshadow-teapot" "$src/meshes/teapot.bpt" --level 40 -o teapot40.obj >/dev/null ||
   { echo "FAIL: cannot generate teapot40.obj"; exit 1; }
 
 # same NAME INPUT ARGS...: three runs, identical bytes.
 same() {
   name=$1 input=$2; shift 2
-  "$pre" "$input" -o "$name.1.gsg" "$@" >/dev/null || fail "$name: run 1 failed"
-  "$pre" "$input" -o "$name.2.gsg" "$@" >/dev/null || fail "$name: run 2 failed"
+  "$pre" "$input" -o "$name.1.gsg" "$@" >/dev/null || fail "$name: first build failed"
+  "$pre" "$input" -o "$name.2.gsg" "$@" >/dev/null || fail "$name: second build failed"
   taskset -c 0 "$pre" "$input" -o "$name.one_core.gsg" "$@" >/dev/null || fail "$name: one-core run failed"
   if cmp -s "$name.1.gsg" "$name.2.gsg" && cmp -s "$name.1.gsg" "$name.one_core.gsg"; then
     passes=$((passes + 1))

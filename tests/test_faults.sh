@@ -17,13 +17,8 @@ fails=0 passes=0
 fail() { fails=$((fails + 1)); echo "FAIL: $*"; }
 check() { name=$1; shift; if "$@"; then passes=$((passes + 1)); else fail "$name"; fi; }
 
-# The patches live in ../shared/data beside the checkout (CI lays a copy there); without them
-# this test cannot make its large mesh, and says so as a CTest skip (exit 77).
-if [ ! -f "$src/../shared/data/teapot.bpt" ]; then
-  echo "SKIP: $src/../shared/data/teapot.bpt not found"
-  exit 77
-fi
-"$tools/gridshadow-teapot" "$src/../shared/data/teapot.bpt" --level "$level" -o big.obj >/dev/null ||
+# The large mesh is tessellated from the repository's own patch file, meshes/teapot.bpt.
+"$tools/gridshadow-teapot" "$src/meshes/teapot.bpt" --level "$level" -o big.obj >/dev/null ||
   { echo "FAIL: cannot generate big.obj"; exit 1; }
 
 # start_and_kill WHAT: starts a preprocess of big.obj into out.gsg, waits until WHAT happens

@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
     CLI::App app{"Tessellates Bezier patches (.bpt) into a triangle mesh (.obj)."};
     std::string input, output;
     int level = 10;
-    app.add_option("INPUT", input, "Patch file, e.g. ../shared/data/teapot.bpt")->required();
+    app.add_option("INPUT", input, "Patch file, e.g. meshes/teapot.bpt")->required();
     app.add_option("-o,--output", output, "Output .obj")->required();
     app.add_option("--level", level, "Quads per patch side (2*level^2 triangles per patch)")
         ->capture_default_str()

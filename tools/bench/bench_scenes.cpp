@@ -11,7 +11,7 @@
 namespace gridshadow::bench {
 
 SceneGeometry teapot_casters(const std::string& source_dir, int level) {
-    const PatchMesh mesh = tessellate_patch_file(source_dir + "/../shared/data/teapot.bpt", level);
+    const PatchMesh mesh = tessellate_patch_file(source_dir + "/meshes/teapot.bpt", level);
     std::vector<glm::vec3> v;
     v.reserve(mesh.vertices.size());
     for (const std::string& s : mesh.vertices) {

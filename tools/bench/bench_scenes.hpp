@@ -16,7 +16,7 @@ struct BenchScene {
 };
 
 /// "teapot" (meshes/teapot.obj), "five_cubes", "teapot_100k" and "teapot_1m" (finer
-/// tessellations of ../shared/data/teapot.bpt), "stadium" (the teapot on a ground 60 times its
+/// tessellations of meshes/teapot.bpt), "stadium" (the teapot on a ground 60 times its
 /// size that casts too, so the grid must span it). Throws on unknown names.
 [[nodiscard]] BenchScene make_bench_scene(const std::string& name, const std::string& source_dir);
 

@@ -251,7 +251,7 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     std::string source_dir = GRIDSHADOW_SOURCE_DIR;
     app.add_option("--source-dir", source_dir,
-                   "Checkout the scenes come from: DIR/meshes/ and DIR/../shared/data/teapot.bpt (a GPU machine's kit)")
+                   "Checkout the scenes come from: DIR/meshes/ (a GPU machine's kit)")
         ->check(CLI::ExistingDirectory)
         ->capture_default_str();
     std::string summarize;
@@ -477,10 +477,6 @@ int main(int argc, char** argv) {
         nlohmann::json scaling = nlohmann::json::array();
         std::vector<int> levels = quick ? std::vector<int>{4, 8, 16} : std::vector<int>{4, 8, 16, 32, 64, 125, 250};
         if (!wanted("scaling")) levels.clear();
-        if (!levels.empty() && !std::filesystem::exists(src + "/../shared/data/teapot.bpt")) {
-            std::cerr << "../shared/data/teapot.bpt not found beside the source tree: preprocess scaling skipped\n";
-            levels.clear();
-        }
         std::vector<std::pair<double, double>> scaling_xy;
         for (int level : levels) {
             const SceneGeometry g = teapot_casters(src, level);

@@ -2,7 +2,7 @@
 # Builds, here, the kit a GPU machine lent through the device tool runs (tools/device/gpu_bench.sh):
 # the bench and render tools without OSMesa (whose LLVM alone is over the 64 MiB a call may carry),
 # every shared library they load except the C library's and the GL vendor's, and the scene inputs
-# (meshes/, the teapot patches), packed into .device/kit.tgz. The machine is bare (no Debian
+# (meshes/, the teapot patches among them), packed into .device/kit.tgz. The machine is bare (no Debian
 # packages) and reaches no network, so nothing may be left for it to find.
 #   sh tools/device/make_kit.sh          (~4 min on 2 cores; then call device.run with carry [".device"])
 set -eu
@@ -17,7 +17,7 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DGRIDSHADOW_OS
 cmake --build "$build" --target $tools -j "${GRIDSHADOW_JOBS:-2}"
 
 rm -rf "$kit" "$root/.device/kit.tgz"
-mkdir -p "$kit/bin" "$kit/lib" "$kit/src" "$kit/shared/data"
+mkdir -p "$kit/bin" "$kit/lib" "$kit/src"
 for t in $tools; do
     found=$(find "$build/tools" -name "$t" -type f -perm -u+x | head -n 1)
     [ -n "$found" ] || { echo "make_kit: $t was not built (is Embree installed? sh tools/install_deps.sh)" >&2; exit 1; }
@@ -64,7 +64,6 @@ for b in "$kit"/bin/* "$kit"/lib/*; do
     done
 done
 cp -r "$root/meshes" "$kit/src/"
-cp "$root/../shared/data/teapot.bpt" "$kit/shared/data/"
 cp "$root/tools/device/gpu_bench.sh" "$kit/"
 tar czf "$root/.device/kit.tgz" -C "$root/.device" kit
 echo "$root/.device/kit.tgz: $(du -h "$root/.device/kit.tgz" | cut -f1) ($tools; needs glibc $(cat "$kit/glibc/needed" 2>/dev/null || echo "?") or its own)"
