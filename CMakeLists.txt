@@ -31,7 +31,7 @@ endif()
 add_library(gridshadow_warnings INTERFACE)
 target_compile_options(gridshadow_warnings INTERFACE -Wall -Wextra -Wpedantic)
 # The CPU must evaluate cell-box expressions exactly as written (no fused multiply-add),
-# because the shader marks the same expressions `precise` (DESIGN §2 C1).
+# because the shader marks the same expressions `precise` (docs/design.md §2 C1).
 target_compile_options(gridshadow_warnings INTERFACE -ffp-contract=off)
 
 find_package(glm CONFIG REQUIRED)

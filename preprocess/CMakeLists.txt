@@ -1,6 +1,7 @@
 # gridshadow_preprocess: mesh loading, scenes and the exact grid builder (CGAL, OpenMesh, TBB).
 find_package(CGAL CONFIG REQUIRED)
-find_package(OpenMesh CONFIG REQUIRED)  # CONFIG: CGAL's FindOpenMesh.cmake is broken (DESIGN §8)
+# CONFIG: CGAL's FindOpenMesh.cmake is broken (docs/design.md §8).
+find_package(OpenMesh CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 

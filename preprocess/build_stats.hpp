@@ -1,5 +1,5 @@
 #pragma once
-// The statistics a user asks for first (DESIGN §3), as JSON and as a short human summary.
+// The statistics a user asks for first (docs/design.md §3), as JSON and as a short human summary.
 
 #include <string>
 

@@ -1,6 +1,7 @@
 #pragma once
-// The exact shadow reference (DESIGN §2 C5): whether a segment to the light is blocked, decided
-// with CGAL's exact predicates over an AABB tree of the casters, never with float arithmetic.
+// The exact shadow reference (docs/design.md §2 C5): whether a segment to the light is blocked,
+// decided with CGAL's exact predicates over an AABB tree of the casters, never with float
+// arithmetic.
 
 #include <memory>
 

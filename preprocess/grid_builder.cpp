@@ -72,9 +72,9 @@ std::vector<uint32_t> spanning_triangles(std::span<const Triangle> tris, std::sp
 
 // The box the fine cells tile: the triangles' bounding boxes clipped to the coarse cell [lo, hi]
 // enlarged by delta (the region a whole-cell sub-grid's enlarged fine cells covered), widened by
-// 2 delta (so a segment's float clip against it cannot miss geometry near its faces, DESIGN §2
-// C2) and clipped to the cell. The fine cells, enlarged by delta, then cover every listed
-// triangle's part of the enlarged cell. The whole cell if the box degenerates.
+// 2 delta (so a segment's float clip against it cannot miss geometry near its faces,
+// docs/design.md §2 C2) and clipped to the cell. The fine cells, enlarged by delta, then cover
+// every listed triangle's part of the enlarged cell. The whole cell if the box degenerates.
 void tight_box(std::span<const Triangle> tris, std::span<const uint32_t> ids, glm::vec3 lo,
                glm::vec3 hi, float delta, glm::vec3& box_lo, glm::vec3& box_hi) {
     glm::vec3 clo(INFINITY), chi(-INFINITY);
@@ -129,7 +129,7 @@ FineResult build_fine(const GridLevel& coarse, glm::ivec3 ci, std::span<const Tr
         // The fine cell size as the density rule gives it for the whole coarse cell; the box is
         // tiled with cells of (about) that size. Sizing by the box itself would make cells finer
         // wherever the box is smaller than the cell, for no budget's sake (more references and
-        // exact tests: +23 % references on the 1M-triangle teapot).
+        // exact tests; measured: docs/performance.md).
         const double density = opt.fine_density * scale * scale * scale;
         const glm::ivec3 whole = density_resolution(cell_hi - cell_lo, static_cast<double>(ids.size()),
                                                     density, kMaxSubgridRes);
@@ -217,7 +217,7 @@ float grid_margin(glm::vec3 lo, glm::vec3 hi) {
     for (int a = 0; a < 3; ++a) magnitude = std::max({magnitude, std::abs(lo[a]), std::abs(hi[a])});
     const float diag = glm::length(hi - lo);
     // 2^-18 relative: 32 float ulps of the largest coordinate plus the extent, several times the
-    // few ulps by which the shader's DDA positions can miss a cell plane (DESIGN §2 C2).
+    // few ulps by which the shader's DDA positions can miss a cell plane (docs/design.md §2 C2).
     return std::ldexp(magnitude + diag, -18);
 }
 

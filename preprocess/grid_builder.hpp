@@ -1,5 +1,5 @@
 #pragma once
-// Builds the adaptive two-level grid (DESIGN §3) over the caster triangles of a scene.
+// Builds the adaptive two-level grid (docs/design.md §3) over the caster triangles of a scene.
 
 #include <cstdint>
 #include <functional>
@@ -14,8 +14,7 @@ namespace gridshadow {
 
 /// A scene whose casters all fit the budget is one coarse cell; that cell still gets a sub-grid
 /// unless it holds at most this many casters. Testing every caster per ray costs more than a
-/// walk from a cube's 12 triangles on (1024² frames on llvmpipe, budget 128: one cube 29.3 ms as
-/// one cell, 25.0 ms split; two cubes 64.1 against 25.0; the five cubes 146.9 against 25.7).
+/// walk from a cube's 12 triangles on (measured: docs/performance.md).
 inline constexpr uint32_t kOneCellMaxCasters = 8;
 
 struct BuildOptions {

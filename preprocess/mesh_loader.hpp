@@ -1,6 +1,6 @@
 #pragma once
 // Mesh files through OpenMesh (OBJ, OFF, PLY, STL), never trusting its return value alone
-// (DESIGN §8): the file is scanned independently and every face it holds must arrive.
+// (docs/design.md §8): the file is scanned independently and every face it holds must arrive.
 
 #include <cstddef>
 #include <cstdint>

@@ -1,8 +1,9 @@
 #pragma once
-// Independent, light parsers for the mesh files OpenMesh reads. OpenMesh fails quietly (DESIGN §8):
-// it drops faces, skips unparsable vertices and misreads some valid-looking files without an
-// error. The scan walks each file the way OpenMesh's reader does, refuses everything that reader
-// would get wrong, and counts what it must deliver, so the loader can check every face arrived.
+// Independent, light parsers for the mesh files OpenMesh reads. OpenMesh fails quietly
+// (docs/design.md §8): it drops faces, skips unparsable vertices and misreads some valid-looking
+// files without an error. The scan walks each file the way OpenMesh's reader does, refuses
+// everything that reader would get wrong, and counts what it must deliver, so the loader can check
+// every face arrived.
 
 #include <cstddef>
 #include <filesystem>

@@ -1,6 +1,6 @@
 #pragma once
-// Whether a sub-grid's refinement step is refined away (DESIGN §3: refine until the budget is met
-// or subdivision cannot help), decided without assigning the step in full.
+// Whether a sub-grid's refinement step is refined away (docs/design.md §3: refine until the budget
+// is met or subdivision cannot help), decided without assigning the step in full.
 
 #include <cstdint>
 #include <span>
@@ -24,8 +24,8 @@ struct StepVerdict {
 /// The verdict on `level` (`ranges` from candidate_ranges over it and `ids`) without assigning it
 /// in full. Only a cell with more candidates than the budget can list more than the budget; one
 /// such cell over the budget, its triangles not all through one point, decides the step is
-/// refined away. Fullest first, the first one usually does: assigning every step in full spent
-/// ~40 % of the build's exact tests on the 1M-triangle teapot.
+/// refined away. Fullest first, the first one usually does: assigning every step in full spends
+/// exact tests on steps that are thrown away (measured: docs/performance.md).
 [[nodiscard]] StepVerdict probe_step(const GridLevel& level, float delta, std::span<const Triangle> tris,
                                      std::span<const uint32_t> ids, const CandidateRanges& ranges,
                                      uint32_t budget, const AssignOptions& opt);

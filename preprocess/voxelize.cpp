@@ -1,4 +1,4 @@
-// The one translation unit of the grid builder that includes CGAL (each costs ~11 s to compile).
+// The one translation unit of the grid builder that includes CGAL (each is slow to compile).
 #include "voxelize.hpp"
 
 #include <algorithm>

@@ -1,9 +1,9 @@
 #pragma once
-// Exact triangle-to-cell assignment (DESIGN §2 C1): a triangle is listed in a cell iff CGAL's exact
-// do_intersect(Triangle_3, Bbox_3) says it touches the cell box enlarged by delta. Cheap exact
-// pre-filters decide most pairs without CGAL: the containment tests compare doubles that hold the
-// input floats exactly, and the plane test rejects only when its rigorous error bound allows, so
-// none of them can disagree with the exact test.
+// Exact triangle-to-cell assignment (docs/design.md §2 C1): a triangle is listed in a cell iff
+// CGAL's exact do_intersect(Triangle_3, Bbox_3) says it touches the cell box enlarged by delta.
+// Cheap exact pre-filters decide most pairs without CGAL: the containment tests compare doubles
+// that hold the input floats exactly, and the plane test rejects only when its rigorous error bound
+// allows, so none of them can disagree with the exact test.
 
 #include <cstdint>
 #include <span>

@@ -1,5 +1,5 @@
 # gridshadow_format: the grid data model and the .gsg file. Shared by preprocess/ and the GL
-# runtime; depends on GLM and fmt only (DESIGN §1: no CGAL below runtime/).
+# runtime; depends on GLM and fmt only (docs/design.md §1: no CGAL below runtime/).
 add_library(gridshadow_format STATIC
   atomic_file.cpp
   crc32.cpp
@@ -21,7 +21,7 @@ target_link_libraries(gridshadow_format PUBLIC glm::glm fmt::fmt PRIVATE gridsha
 add_subdirectory(gl)
 
 # gridshadow_runtime: texture packing upload, the shadow renderer, camera and light. GL, GLM and
-# fmt only; the shaders are embedded so the tools run from any directory (DESIGN §6).
+# fmt only; the shaders are embedded so the tools run from any directory (docs/design.md §6).
 add_library(gridshadow_runtime STATIC
   prepass.cpp
   resume_passes.cpp

@@ -1,5 +1,5 @@
 #pragma once
-// Little-endian field-by-field serialization (DESIGN §4: never sizeof(*this)).
+// Little-endian field-by-field serialization (docs/design.md §4: never sizeof(*this)).
 
 #include <bit>
 #include <cstddef>

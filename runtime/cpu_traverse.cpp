@@ -19,7 +19,7 @@ namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 // 1/d with zero components replaced by +-1e-30 first: huge but finite reciprocals keep every t
-// finite and ordered (DESIGN §2 C2: safe reciprocals).
+// finite and ordered (docs/design.md §2 C2: safe reciprocals).
 float safe_inv(float d) { return 1.0f / (std::abs(d) > 1e-30f ? d : std::copysign(1e-30f, d)); }
 
 // Narrows [t0, t1] to where o + t * dir (inv: its safe reciprocals) is inside the box [lo, hi]:

@@ -21,11 +21,9 @@ inline constexpr uint8_t kMaxEmptyReach = 255;
 /// 26-neighbourhood give the chessboard distance.
 [[nodiscard]] std::vector<uint8_t> compute_empty_reach(const TwoLevelGrid& g);
 
-/// Mean jump radius (reach - 1) over all empty cells from which jumps pay. A jump
-/// costs llvmpipe about twice a plain step in every pass of the walk's loops (it runs all lanes
-/// through the same code), so it pays only where jumps are long: measured on the Embree
-/// comparison's rays (budget 32; docs/performance.md), the stadium (mean 3.4) and the 1M teapot
-/// (2.5) gain, the 100k teapot (1.4) breaks even, the 6k teapot (0.8) and five cubes (0.1) lose.
+/// Mean jump radius (reach - 1) over all empty cells from which jumps pay. A jump costs llvmpipe
+/// about twice a plain step in every pass of the walk's loops (it runs all lanes through the same
+/// code), so it pays only where jumps are long (measured: docs/performance.md).
 inline constexpr double kMinMeanJump = 2.0;
 
 /// compute_empty_reach(g) where the grid's empty cells allow a mean jump radius of at least

@@ -1,13 +1,13 @@
 #pragma once
-// The focus box (DESIGN §3 "skip what the scene does not need"): in a scene whose grid box is
-// set by a few big casters — the teapot in a stadium, whose ground fills every coarse cell — the
+// The focus box (docs/design.md §3 "skip what the scene does not need"): in a scene whose grid box
+// is set by a few big casters — the teapot in a stadium, whose ground fills every coarse cell — the
 // grid box holds the rays of nearly every pixel, so the pre-pass that answers rays missing it
-// answers none. A segment that misses the box of every other caster can be blocked only by the
-// big ones, and the pre-pass tests those few with the walk's own watertight test: the walk would
-// have tested them in its cells (they are listed in every cell they touch) with the same result,
-// and met nothing else (the box is the casters' bounds widened by 2 delta, and the shader adds
-// delta more, as a sub-grid's box: DESIGN §2 C2). So the pre-pass answers those rays exactly and
-// the stencil keeps llvmpipe from running the tracing shader for them at all.
+// answers none. A segment that misses the box of every other caster can be blocked only by the big
+// ones, and the pre-pass tests those few with the walk's own watertight test: the walk would have
+// tested them in its cells (they are listed in every cell they touch) with the same result, and met
+// nothing else (the box is the casters' bounds widened by 2 delta, and the shader adds delta more,
+// as a sub-grid's box: docs/design.md §2 C2). So the pre-pass answers those rays exactly and the
+// stencil keeps llvmpipe from running the tracing shader for them at all.
 
 #include <cstdint>
 #include <optional>

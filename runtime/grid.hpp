@@ -1,7 +1,8 @@
 #pragma once
-// The two-level grid as both the CPU builder and the GPU read it. Every struct the GPU reads has
-// a byte comment per field and a static_assert on its size; the packer copies these arrays into
-// textures verbatim (DESIGN §5), so this file is the single definition of the CPU<->GPU layout.
+// The two-level grid as both the CPU builder and the GPU read it. Every struct the GPU reads has a
+// byte comment per field and a static_assert on its size; the packer copies these arrays into
+// textures verbatim (docs/design.md §5), so this file is the single definition of the CPU<->GPU
+// layout.
 
 #include <array>
 #include <cstddef>
@@ -65,7 +66,7 @@ struct GridLevel {
 struct TwoLevelGrid {
     GridLevel coarse;
     /// Fine cell boxes are enlarged by delta, coarse ones by 2 delta (world units), before the
-    /// exact overlap test (DESIGN §2 C1).
+    /// exact overlap test (docs/design.md §2 C1).
     float delta = 0.0f;
     /// Triangle budget per voxel the grid was built for (informative; 0 = unbudgeted).
     uint32_t budget = 0;

@@ -1,5 +1,5 @@
 #pragma once
-// The .gsg file (DESIGN §4). Layout, all little-endian:
+// The .gsg file (docs/design.md §4). Layout, all little-endian:
 //
 //   bytes 0-7    magic "GSGRID\r\n"
 //   u32          format version (kGridFileVersion)

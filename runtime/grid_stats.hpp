@@ -8,7 +8,7 @@
 
 namespace gridshadow {
 
-/// Occupancy statistics of a built grid (what users ask for first, DESIGN §3).
+/// Occupancy statistics of a built grid (what users ask for first, docs/design.md §3).
 struct GridStats {
     glm::ivec3 coarse_resolution{1};
     std::size_t coarse_cells = 0;

@@ -1,9 +1,9 @@
 #pragma once
-// Drivers that cap a shader's loops (DESIGN §8: llvmpipe ends every loop of an invocation once
-// all its loops together have iterated 65,535 times, and says nothing). A walk the cap ends
-// would answer "unblocked": a hole. Where a grid lets a walk iterate that often, the shaders
-// notice each cut (traverse.glsl, GS_RESUMABLE) and resume passes continue the cut walks, each
-// pass a fresh invocation with a fresh count (resume_passes.hpp).
+// Drivers that cap a shader's loops (docs/design.md §8: llvmpipe ends every loop of an invocation
+// once all its loops together have iterated 65,535 times, and says nothing). A walk the cap ends
+// would answer "unblocked": a hole. Where a grid lets a walk iterate that often, the shaders notice
+// each cut (traverse.glsl, GS_RESUMABLE) and resume passes continue the cut walks, each pass a
+// fresh invocation with a fresh count (resume_passes.hpp).
 
 #include <cstdint>
 

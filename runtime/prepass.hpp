@@ -1,10 +1,10 @@
 #pragma once
-// The pre-pass (DESIGN §3 "skip what the scene does not need", measured in docs/performance.md):
-// a cheap full-screen pass answers the pixels or segments that need no walk and clears their
-// stencil, so the tracing pass runs only on the rest. llvmpipe skips a group of 8 pixels whose
-// early stencil test fails before shading it; no branch inside the tracing shader can (it runs
-// every branch, masked). The pre-pass itself costs about a plain full-screen pass and more, so it
-// runs only where rays can miss the grid box.
+// The pre-pass (docs/design.md §3 "skip what the scene does not need", measured in
+// docs/performance.md): a cheap full-screen pass answers the pixels or segments that need no walk
+// and clears their stencil, so the tracing pass runs only on the rest. llvmpipe skips a group of 8
+// pixels whose early stencil test fails before shading it; no branch inside the tracing shader can
+// (it runs every branch, masked). The pre-pass itself costs about a plain full-screen pass and
+// more, so it runs only where rays can miss the grid box.
 
 #include "grid.hpp"
 

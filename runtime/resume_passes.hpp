@@ -4,10 +4,10 @@
 // for the pixel (an RGBA32UI image written only where a walk was cut), as a fresh invocation
 // with a fresh count. Only cut pixels run it: the tracing pass counts its cuts in an atomic
 // counter, and only where there are any does a cheap mark pass (resume_mark.frag: answer code 3)
-// raise the cut pixels' stencil before each resume pass. llvmpipe
-// skips a group of 8 pixels whose early stencil test fails, but runs the whole shader for a
-// group that discards at its first line (measured on the teapot: a resume pass discarding every
-// pixel cost as much as the tracing pass, 47-50 -> 90-99 ms; a mark pass every frame 5 ms).
+// raise the cut pixels' stencil before each resume pass. llvmpipe skips a group of 8 pixels whose
+// early stencil test fails, but runs the whole shader for a group that discards at its first line
+// (a resume pass discarding every pixel costs as much as the tracing pass; measured:
+// docs/performance.md).
 
 #include <cstddef>
 #include <filesystem>

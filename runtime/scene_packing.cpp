@@ -66,10 +66,8 @@ std::vector<std::string> trace_shader_files(const std::string& main) {
 
 bool wants_skip_empty_coarse(const TwoLevelGrid& g) {
     // The extra loop runs at least once per coarse step (llvmpipe), so with sub-grids it pays
-    // only where rays cross runs of empty coarse cells. Measured on the Embree comparison's rays
-    // (budget 32): teapot_100k (68 % of its coarse cells empty) 0.34 -> 0.41 and teapot_1m (85 %)
-    // 0.27 -> 0.33 of Embree's rate; the 6k teapot (24 %) 0.47 -> 0.46 and the stadium (0 %,
-    // its ground is in every cell) 0.33 -> 0.32.
+    // only where rays cross runs of empty coarse cells: it gains where most coarse cells are
+    // empty and loses a little where few are (measured: docs/performance.md).
     if (g.subgrids.empty()) return true;
     std::size_t empty_coarse = 0;
     for (std::size_t i = 0; i < g.coarse_cell_count(); ++i) empty_coarse += g.cells[i].count == 0;
@@ -108,7 +106,7 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     w.clear();
     w.reserve(g.references.size() * 12);
     // The id rides in the first texel's w as integer bits (RGBA32F round-trips every bit
-    // pattern, DESIGN §8).
+    // pattern, docs/design.md §8).
     for (uint32_t id : g.references) append_triangle(w, gs.scene.triangles[id], id);
     p.ref_tris = make_array("REF_TRIS", TexelFormat::rgba32f, std::move(w), limits);
     w.clear();

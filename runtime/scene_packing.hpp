@@ -1,7 +1,7 @@
 #pragma once
-// CPU side of the texture packing (DESIGN §5): the grid and triangle arrays as texel words with
-// their layouts, and the #define block the shaders need, generated here so the two sides cannot
-// drift. The GL upload (scene_textures) copies these words verbatim.
+// CPU side of the texture packing (docs/design.md §5): the grid and triangle arrays as texel words
+// with their layouts, and the #define block the shaders need, generated here so the two sides
+// cannot drift. The GL upload (scene_textures) copies these words verbatim.
 
 #include <cstdint>
 #include <string>
@@ -48,9 +48,9 @@ struct TraceVariant {
 
 struct PackedScene {
     /// ref_tris: per reference (each triangle a leaf cell or shared list lists), the triangle
-    /// itself, so the walk reads a cell's triangles contiguously (DESIGN §8: the reference ->
-    /// triangle indirection costs 4.8 / 22 ns per test against 3.8 / 13 ns direct). tris: every
-    /// triangle's plane by id (triangle_plane(): one texel), for the visible point and normal.
+    /// itself, so the walk reads a cell's triangles contiguously (docs/design.md §8: an indirection
+    /// from reference to triangle costs more per test than a direct read). tris: every triangle's
+    /// plane by id (triangle_plane(): one texel), for the visible point and normal.
     PackedArray cells, subgrids, ref_tris, tris;
     TraceVariant variant;
     /// #define lines for the shaders (layouts, shared constants).

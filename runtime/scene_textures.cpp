@@ -58,7 +58,7 @@ SceneTextures::SceneTextures(const PackedScene& packed) {
         } else {
             t.target = GL_TEXTURE_2D_ARRAY;
             glBindTexture(GL_TEXTURE_2D_ARRAY, t.texture);
-            // Nearest and no mipmaps: texels are records, never filtered (DESIGN §5).
+            // Nearest and no mipmaps: texels are records, never filtered (docs/design.md §5).
             glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
             glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
             glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAX_LEVEL, 0);

@@ -137,7 +137,8 @@ std::vector<uint8_t> SegmentTracer::trace(const std::vector<ShadowRay>& rays) {
         t[6] = r.dir.z;
         t[7] = r.t_max;
     }
-    // A texture buffer: the cheapest fetch on llvmpipe (DESIGN §8), so the pass times the walk.
+    // A texture buffer: the cheapest fetch on llvmpipe (docs/design.md §8), so the pass times the
+    // walk.
     GLuint buffer = 0, input = 0;
     glGenBuffers(1, &buffer);
     glBindBuffer(GL_TEXTURE_BUFFER, buffer);
@@ -168,8 +169,8 @@ std::vector<uint8_t> SegmentTracer::trace(const std::vector<ShadowRay>& rays) {
     glBindVertexArray(m.vao);
     // Wall time between two glFinish calls, as Embree's traces are timed: llvmpipe's timer query
     // undercounts passes whose shader is trivial or that share a scene with earlier commands
-    // (it restarts per tile: 0.01 ms measured for a 2.4 ms pass), and on llvmpipe the GPU is the
-    // CPU, so the wall clock is its time.
+    // (it restarts per tile, so such a pass reads near 0), and on llvmpipe the GPU is the CPU, so
+    // the wall clock is its time.
     glFinish();
     const auto start = std::chrono::steady_clock::now();
     // The pre-pass answers the segments that need no walk; the tracing pass traces the rest.

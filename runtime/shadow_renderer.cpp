@@ -292,7 +292,7 @@ FrameImages ShadowRenderer::read_back(bool positions) const {
     FrameImages f;
     f.width = m.settings.width;
     f.height = m.settings.height;
-    // Integers come back through their integer attachments (DESIGN §8), never recomputed.
+    // Integers come back through their integer attachments (docs/design.md §8), never recomputed.
     f.rgba = m.shade_fbo->read_color<uint8_t>(kOutColor);
     f.shadow = m.shade_fbo->read_color<uint8_t>(kOutShadow);
     f.triangle = m.gbuffer_fbo->read_color<int32_t>(0);

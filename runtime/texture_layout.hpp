@@ -1,6 +1,6 @@
 #pragma once
-// How a flat array of texels is laid out in a texture (DESIGN §5). Each array goes either into
-// one texture buffer (fastest on llvmpipe, §8) or, when it exceeds the buffer limit, into a 2D
+// How a flat array of texels is laid out in a texture (docs/design.md §5). Each array goes either
+// into one texture buffer (fastest on llvmpipe, §8) or, when it exceeds the buffer limit, into a 2D
 // texture array whose layers are the pages. Texels are always addressed by integer index through
 // texelFetch; texel_coord() is the one definition of index -> (x, y, layer), and the GLSL
 // gs_texel_coord() that glsl_layout_defines() describes mirrors it bit for bit.

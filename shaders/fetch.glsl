@@ -1,7 +1,9 @@
-// fetch.glsl: integer-addressed access to the packed scene (DESIGN §5). Each array is either one
-// texture buffer or a 2D texture array whose layers are the pages; gs_texel_coord mirrors the C++
-// texel_coord() (runtime/texture_layout.hpp). The GS_* layout defines are generated from C++.
-// Never a sampler array indexed per pixel: llvmpipe silently returns wrong texels (DESIGN §8).
+// fetch.glsl: integer-addressed access to the packed scene (docs/design.md §5). Each array is
+// either one texture buffer or a 2D texture array whose layers are the pages; gs_texel_coord
+// mirrors the C++ texel_coord() (runtime/texture_layout.hpp). The GS_* layout defines are generated
+// from C++.
+// Never a sampler array indexed per pixel: llvmpipe silently returns wrong texels
+// (docs/design.md §8).
 
 ivec3 gs_texel_coord(int i, int xbits, int ybits) {
     return ivec3(i & ((1 << xbits) - 1), (i >> xbits) & ((1 << ybits) - 1), i >> (xbits + ybits));

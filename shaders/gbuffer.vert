@@ -1,6 +1,6 @@
 #version 400 core
 // gbuffer.vert: scene triangles, three unshared vertices each, so gl_PrimitiveID is the global
-// triangle id (DESIGN §2 C4).
+// triangle id (docs/design.md §2 C4).
 layout(location = 0) in vec3 a_position;
 uniform mat4 u_clip_from_world;
 void main() {

@@ -1,5 +1,5 @@
 // offset.glsl: ray-origin offset along the normal scaled with the coordinates' magnitude
-// (Waechter & Binder 2019), never a fixed absolute epsilon (DESIGN §2 C4). Their constants
+// (Waechter & Binder 2019), never a fixed absolute epsilon (docs/design.md §2 C4). Their constants
 // assume a scene of unit size near the origin; `scale` (the scene's extent) carries them to any
 // size, so a scene shrunk by 1e-4 gets offsets shrunk alike. Mirrored by offset_ray_origin() in
 // runtime/cpu_traverse.cpp.

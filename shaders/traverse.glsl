@@ -3,8 +3,9 @@
 // against the whole segment, so any hit ends the walk. Mirrored by trace_shadow_ray_cpu() in
 // runtime/cpu_traverse.cpp: the same cells and triangles in the same order, the same float
 // expressions (the loops are arranged differently, for llvmpipe's SIMD execution).
-// DESIGN §2 C2: safe reciprocals, exit t recomputed from absolute planes (no drift), indices
-// clamped, loops bounded by nx+ny+nz+3 steps per level; a jump passes over empty cells only.
+// docs/design.md §2 C2: safe reciprocals, exit t recomputed from absolute planes (no drift),
+// indices clamped, loops bounded by nx+ny+nz+3 steps per level; a jump passes over empty
+// cells only.
 //
 // Variants (generated defines): GS_SINGLE_CELL (the scene is one cell: a plain loop),
 // GS_HAS_FINE (the grid has sub-grids), GS_CLIP (clip to the grid box), GS_SKIP_EMPTY,
@@ -22,12 +23,12 @@ int g_tris_tested = 0;
 #endif
 
 // llvmpipe ends every loop of a shader invocation (8 pixels) once all its loops together have
-// iterated 65,535 times, silently (DESIGN §8). With GS_RESUMABLE the walk checks, after each
-// loop, whether it ended while its own rule would go on: then it records where it was
-// (cut_walk) and answers nothing, the caller stores that (store_cut) and writes shadow code 3,
-// and a resume pass (GS_RESUME_PASS, a fresh invocation with a fresh count) continues from
-// g_resume. The record is (coarse cell, fine cell + 1 or 0, first reference not tested or -1,
-// the t where the ray entered the coarse cell, as bits); x = kFresh in g_resume: start afresh.
+// iterated 65,535 times, silently (docs/design.md §8). With GS_RESUMABLE the walk checks, after
+// each loop, whether it ended while its own rule would go on: then it records where it was
+// (cut_walk) and answers nothing, the caller stores that (store_cut) and writes shadow code 3, and
+// a resume pass (GS_RESUME_PASS, a fresh invocation with a fresh count) continues from g_resume.
+// The record is (coarse cell, fine cell + 1 or 0, first reference not tested or -1, the t where the
+// ray entered the coarse cell, as bits); x = kFresh in g_resume: start afresh.
 #if GS_RESUMABLE
 const uint kFresh = GS_RESUME_FRESH;
 uvec4 g_resume = uvec4(kFresh);
@@ -278,7 +279,8 @@ bool shadow_ray_needs_walk(vec3 o, vec3 dir, float t_max, int exclude, out bool 
     WatertightRay wr = make_watertight_ray(o, dir);
     const int ids[GS_FOCUS_BIG] = GS_FOCUS_BIG_IDS;
     const vec3 v[3 * GS_FOCUS_BIG] = GS_FOCUS_BIG_VERTICES;
-    // No `continue` here: llvmpipe then keeps the loop (19 against 23 Mrays/s on the stadium).
+    // No `continue` here: with one, llvmpipe keeps the loop, which is slower (measured:
+    // docs/performance.md).
     for (int k = 0; k < GS_FOCUS_BIG; ++k) {
         bool other = ids[k] != exclude;
 #ifdef GS_COUNTERS

@@ -96,6 +96,9 @@ add_test(NAME errors_table COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/errors_table.s
 set_tests_properties(errors_table PROPERTIES TIMEOUT 300
   ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
 
+# docs/cli.md quotes every program's --help exactly (tools/cli_reference.sh --update rewrites it).
+add_test(NAME cli_reference COMMAND sh ${PROJECT_SOURCE_DIR}/tools/cli_reference.sh ${CMAKE_BINARY_DIR})
+
 # kill -9 while building and while writing leaves no partial .gsg; stale temporaries are cleaned.
 add_test(NAME faults COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_faults.sh
   $<TARGET_FILE_DIR:gridshadow-preprocess> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/faults_work)

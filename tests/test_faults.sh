@@ -7,7 +7,7 @@
 # Usage: test_faults.sh TOOLS_DIR SOURCE_DIR WORK_DIR
 # GRIDSHADOW_FAULT_LEVEL: teapot patch level of the large mesh (default 200: 2.56 M triangles,
 # big enough that the build reports progress, which it does after 1 s, with a margin on a fast
-# machine: 1.25 M triangles built in 0.65-0.9 s once refinement steps were probed).
+# machine, where 1.25 M triangles build in under 1 s).
 set -u
 tools=$(cd "$1" && pwd) src=$(cd "$2" && pwd) work=$3
 level=${GRIDSHADOW_FAULT_LEVEL:-200}

@@ -1,5 +1,5 @@
-// DESIGN §3: budgets met where geometrically possible, what cannot be met reported, work skipped
-// where the scene does not need it, builds deterministic.
+// docs/design.md §3: budgets met where geometrically possible, what cannot be met reported, work
+// skipped where the scene does not need it, builds deterministic.
 #include <gtest/gtest.h>
 
 #include <tbb/global_control.h>
@@ -129,7 +129,7 @@ TEST(GridBuilder, SceneWithinBudgetIsOneCell) {
 }
 
 // A scene within the budget but over kOneCellMaxCasters is still walked: its one coarse cell
-// gets a sub-grid (testing all its casters per ray was 6x slower on the five cubes), with every
+// gets a sub-grid (testing all its casters per ray costs more than the walk), with every
 // fine cell within the budget; at kOneCellMaxCasters it stays one cell.
 TEST(GridBuilder, SceneWithinBudgetButNotTinyGetsASubgrid) {
     std::vector<Triangle> tris;

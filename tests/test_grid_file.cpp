@@ -1,5 +1,5 @@
-// DESIGN §4: round trip field by field; any flipped byte, any truncation, any inconsistent index
-// makes the reader refuse the file.
+// docs/design.md §4: round trip field by field; any flipped byte, any truncation, any inconsistent
+// index makes the reader refuse the file.
 #include <gtest/gtest.h>
 
 #include <unistd.h>

@@ -1,5 +1,6 @@
-// Mesh loading through OpenMesh with the independent scan (DESIGN §8): every failure mode is
-// refused with "path: reason", good files arrive complete, in file order, with exact coordinates.
+// Mesh loading through OpenMesh with the independent scan (docs/design.md §8): every failure mode
+// is refused with "path: reason", good files arrive complete, in file order, with exact
+// coordinates.
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>

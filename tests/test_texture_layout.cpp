@@ -1,4 +1,4 @@
-// DESIGN §5: the packer's layouts respect the limits and address every texel exactly once.
+// docs/design.md §5: the packer's layouts respect the limits and address every texel exactly once.
 #include <gtest/gtest.h>
 
 #include <set>

@@ -1,6 +1,6 @@
-// DESIGN §2 C5 against the exact reference: zero holes and zero acne outside the ambiguity band
-// on every scene, light, texture limit, exact method and numerical stress; and every failure of
-// the original experiment, rebuilt as a test-only broken variant, is caught.
+// docs/design.md §2 C5 against the exact reference: zero holes and zero acne outside the ambiguity
+// band on every scene, light, texture limit, exact method and numerical stress; and every failure
+// of the original experiment, rebuilt as a test-only broken variant, is caught.
 //
 // GRIDSHADOW_STRESS=thorough widens the stress sweep (CI runs the quick one).
 #include <gtest/gtest.h>
@@ -94,7 +94,7 @@ TEST_F(Verification, EveryScenLightLimitAndMethodIsExact) {
     }
 }
 
-// The bar: the ambiguity band holds under 0.05 % of the teapot's traced pixels.
+// The accuracy requirement: the ambiguity band holds under 0.05 % of the teapot's traced pixels.
 TEST_F(Verification, TeapotAmbiguityBandIsTight) {
     VerifyRun run;
     run.size = 512;

@@ -1,6 +1,6 @@
 # gridshadow_gl: GL loader, context backends (OSMesa, EGL, GLFW), shader programs, offscreen
 # framebuffers, GPU timers and the .npy/.png writers. Needs GL, GLM, fmt and stb only
-# (DESIGN §1: no CGAL/OpenMesh in runtime/).
+# (docs/design.md §1: no CGAL/OpenMesh in runtime/).
 
 find_package(PkgConfig REQUIRED)
 if(GRIDSHADOW_OSMESA)

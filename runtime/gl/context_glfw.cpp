@@ -1,5 +1,5 @@
 // GLFW: a window for the interactive viewer. Needs a display: glfwInit fails without DISPLAY
-// (DESIGN §8), so that case gets a message pointing at the offscreen backends.
+// (docs/design.md §8), so that case gets a message pointing at the offscreen backends.
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 

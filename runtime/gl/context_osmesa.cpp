@@ -1,6 +1,6 @@
 // OSMesa: Mesa's software rasterizer (llvmpipe) without any window system. The default backend,
 // since it runs on every machine the project builds on. Mesa 22 gives 4.5 core; 4.6 fails
-// (DESIGN §8).
+// (docs/design.md §8).
 #include <GL/osmesa.h>
 
 #include <cstddef>

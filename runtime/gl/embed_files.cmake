@@ -3,8 +3,8 @@
 #     BASENAME  <stem of the generated files, e.g. embedded_shaders>
 #     FILES     <file>...)
 #
-# Embeds the text of each file into <target> at build time, so executables find their shaders
-# from any working directory (DESIGN §6). Generates <BASENAME>.hpp and <BASENAME>.cpp in the
+# Embeds the text of each file into <target> at build time, so executables find their shaders from
+# any working directory (docs/design.md §6). Generates <BASENAME>.hpp and <BASENAME>.cpp in the
 # current binary directory, adds the .cpp to <target>'s sources and the directory to its PUBLIC
 # include path. The header declares, inside NAMESPACE:
 #

@@ -11,7 +11,7 @@ namespace gridshadow {
 
 /// Where a GL context comes from. OSMesa is the default because it works everywhere the
 /// project builds (tests, CPU-only machines); EGL is headless on GPUs without a display; GLFW
-/// opens a window and needs a display (DESIGN §6, §8).
+/// opens a window and needs a display (docs/design.md §6, §8).
 enum class Backend { osmesa, egl, glfw };
 
 /// "osmesa", "egl" or "glfw".
@@ -62,7 +62,7 @@ public:
     [[nodiscard]] virtual GLFWwindow* window() const { return nullptr; }
 
     /// Presents the back buffer (GLFW); no-op offscreen. Read pixels for screenshots before
-    /// calling it: the front buffer reads as zeros under Xvfb (DESIGN §8).
+    /// calling it: the front buffer reads as zeros under Xvfb (docs/design.md §8).
     virtual void swap_buffers() {}
 
     /// A GL entry point, type-erased as loaders (glad, imgui) want it.
@@ -99,7 +99,7 @@ private:
 /// "GLFW: no display (DISPLAY is not set); offscreen rendering needs the osmesa or egl backend".
 [[nodiscard]] std::unique_ptr<GlContext> create_context(const ContextOptions& options);
 
-/// Whether `backend` can create a context here, by trying it (tens of milliseconds). On false,
+/// Whether `backend` can create a context here, by trying it (it creates a context). On false,
 /// `why` (if given) receives the one-line reason create_context would throw. The context that
 /// was current before (if made current through GlContext) is current again afterwards.
 [[nodiscard]] bool backend_available(Backend backend, std::string* why = nullptr);

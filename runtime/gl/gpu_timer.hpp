@@ -9,10 +9,10 @@ namespace gridshadow {
 ///
 /// Call begin() before the first command of the work, clears included: llvmpipe restarts the
 /// query on every tile of a scene that already holds commands, so the result then covers only
-/// each thread's last tile (measured: 0.07 ms for a 37 ms pass of two draws after a stencil
-/// clear). A frame timed from its first command reads ~2 ms under the wall clock (the G-buffer
-/// pass's binning); a lone pass with a trivial shader can still read near 0, which is why the
-/// segment tracer times with the wall clock.
+/// each thread's last tile (a pass of two draws after a stencil clear reads a small fraction of
+/// its wall time). A frame timed from its first command reads a little under the wall clock (the
+/// G-buffer pass's binning); a lone pass with a trivial shader can still read near 0, which is
+/// why the segment tracer times with the wall clock.
 class GpuTimer {
 public:
     GpuTimer();

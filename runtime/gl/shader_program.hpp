@@ -58,7 +58,7 @@ struct ProgramSources {
     std::vector<ShaderSource> fragment;
     std::vector<ShaderSource> compute;
     /// `#define` lines injected after `#version` in every stage, so C++-side constants reach
-    /// the shaders without a second copy (DESIGN §5).
+    /// the shaders without a second copy (docs/design.md §5).
     std::string defines;
 };
 

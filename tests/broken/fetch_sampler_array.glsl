@@ -1,7 +1,8 @@
 // TEST-ONLY broken variant (never shipped): shaders/fetch.glsl with the walk's triangle pages (the
 // reference records) as an ARRAY OF SAMPLERS indexed per pixel, the design that split triangles
 // across several textures. On llvmpipe a non-uniform index returns wrong texels without an error
-// (DESIGN §8): holes the check must find. The test binds one 2D texture per page to u_ref_pages[k].
+// (docs/design.md §8): holes the check must find. The test binds one 2D texture per page to
+// u_ref_pages[k].
 //
 // A patch, applied by test::shader_dir_with_patch: each "//- " line names a line of fetch.glsl
 // exactly, and the lines after it replace that line.

@@ -3,8 +3,8 @@
 
 namespace gridshadow::test {
 
-/// One OSMesa context shared by the tests of this binary (creating one costs ~50 ms), made
-/// current before it is returned.
+/// One OSMesa context shared by the tests of this binary (creating one per test would cost more
+/// than most tests), made current before it is returned.
 GlContext& osmesa_context();
 
 }  // namespace gridshadow::test

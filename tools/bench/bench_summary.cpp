@@ -24,7 +24,7 @@ int shadow_map_at_equal_time(const std::vector<nlohmann::json>& runs, double ms)
         const double t = x["frame_ms"].get<double>(), e = x["mismatched_pct"].get<double>();
         if (fastest < 0 || t < runs[static_cast<std::size_t>(fastest)]["frame_ms"].get<double>()) fastest = static_cast<int>(i);
         if (t > ms) continue;
-        // Of equally wrong maps the faster (the stadium's are all 4.556 % wrong).
+        // Of equally wrong maps the faster (the stadium's are all equally wrong).
         const double best_e = best < 0 ? 0.0 : runs[static_cast<std::size_t>(best)]["mismatched_pct"].get<double>();
         const double best_t = best < 0 ? 0.0 : runs[static_cast<std::size_t>(best)]["frame_ms"].get<double>();
         if (best < 0 || e < best_e || (e == best_e && t < best_t)) best = static_cast<int>(i);

@@ -141,12 +141,12 @@ RunRow measure(const BenchScene& s, const GridScene& gs, RenderSettings rs, cons
 }
 
 // The target "twolevel >= 2x the best uniform grid at <= memory", measured side by side: the
-// fastest twolevel row of the sweep against the fastest uniform row that needs no more GPU
-// memory, both renderers alive, frames alternating (one row of the sweep alone moves by +-20 %
-// with the machine's load). A third renderer in the same rotation times the frame without its
-// walk (RenderSettings::trace_rays): G-buffer, pre-pass and shading, which every traversal pays,
-// so uniform / floor bounds the speed-up any traversal could give, and the tracing parts
-// (frame - floor) compare the walks alone. Null where no uniform grid fits.
+// fastest twolevel row of the sweep against the fastest uniform row that needs no more GPU memory,
+// both renderers alive, frames alternating (one row of the sweep alone moves with the machine's
+// load by more than the differences it compares). A third renderer in the same rotation times the
+// frame without its walk (RenderSettings::trace_rays): G-buffer, pre-pass and shading, which every
+// traversal pays, so uniform / floor bounds the speed-up any traversal could give, and the tracing
+// parts (frame - floor) compare the walks alone. Null where no uniform grid fits.
 nlohmann::json versus_uniform(const BenchScene& s, const std::vector<RunRow>& rows, const std::vector<Candidate>& swept,
                               const Config& c) {
     const Candidate* two = nullptr;

@@ -1,13 +1,13 @@
 #pragma once
 // What llvmpipe's lockstep execution makes a SIMD group of rays pay in traverse.glsl's loops.
 // llvmpipe runs a fragment shader as masked straight-line code for 8 lanes at once: a loop runs
-// until its last lane leaves it, and its body at least once per entry even where no lane needs
-// it (DESIGN §8, design-notes.md). The per-ray counters (cells, tests) and their group maxima
-// miss what that nesting costs: lanes in different coarse cells wait for each other at every
-// coarse step, so a group runs the sum over steps of each step's costliest lane, not the
-// costliest lane's sum. This model replays each ray's walk from the CPU mirror (the same cells
-// and lists in the same order) into the shader's loop structure and counts the loop passes a
-// group runs, against the passes its costliest lane would run alone.
+// until its last lane leaves it, and its body at least once per entry even where no lane needs it
+// (docs/design.md §8). The per-ray counters (cells, tests) and their group maxima miss what that
+// nesting costs: lanes in different coarse cells wait for each other at every coarse step, so a
+// group runs the sum over steps of each step's costliest lane, not the costliest lane's sum. This
+// model replays each ray's walk from the CPU mirror (the same cells and lists in the same order)
+// into the shader's loop structure and counts the loop passes a group runs, against the passes its
+// costliest lane would run alone.
 
 #include <cstddef>
 #include <vector>

@@ -6,7 +6,7 @@
 # and results.tgz (every run's results.json/csv, to redraw with gridshadow-bench --summarize).
 # Each scene is its own bench run under its own limit, and what a run finished is kept as it ends,
 # so a call cut short keeps the runs before it. The limits add up to 350 s, so that with the
-# machine's start a second, shorter call still fits the session's 15 minutes.
+# machine's start a second, shorter call still fits a 15-minute device budget.
 # Here, without a GPU: `bash tools/device/gpu_bench.sh quick` (Mesa's EGL device, 10 s);
 # GRIDSHADOW_KIT_GLIBC=1 forces the kit's own glibc, as on a machine whose glibc is too old.
 set -u

@@ -4,7 +4,7 @@
 # every shared library they load except the C library's and the GL vendor's, and the scene inputs
 # (meshes/, the teapot patches among them), packed into .device/kit.tgz. The machine is bare (no Debian
 # packages) and reaches no network, so nothing may be left for it to find.
-#   sh tools/device/make_kit.sh          (~4 min on 2 cores; then call device.run with carry [".device"])
+#   sh tools/device/make_kit.sh          (a full build; then call device.run with carry [".device"])
 set -eu
 root=$(cd "$(dirname "$0")/../.." && pwd)
 build=${GRIDSHADOW_DEVICE_BUILD:-$root/build-device}

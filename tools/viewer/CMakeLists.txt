@@ -1,7 +1,7 @@
 # gridshadow-view: the interactive viewer (GLFW window, imgui HUD). Its logic lives in small
 # files by concept; main.cpp only parses the command line.
 find_package(PkgConfig REQUIRED)
-# Debian's libimgui.a already holds the GLFW and OpenGL 3 backends (DESIGN §8). Imported
+# Debian's libimgui.a already holds the GLFW and OpenGL 3 backends (docs/design.md §8). Imported
 # pkg-config targets make their include folders SYSTEM, so imgui's and GLFW's headers bring no
 # warnings into ours.
 pkg_check_modules(GRIDSHADOW_VIEW_IMGUI REQUIRED IMPORTED_TARGET imgui)

@@ -1,6 +1,6 @@
 #pragma once
 // Screenshots of the window: the back buffer, read before the swap (the front buffer reads as
-// zeros under Xvfb, DESIGN §8), so the HUD is in the picture.
+// zeros under Xvfb, docs/design.md §8), so the HUD is in the picture.
 
 #include <cstdint>
 #include <filesystem>
