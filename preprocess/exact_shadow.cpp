@@ -50,22 +50,44 @@ ExactShadowReference::ExactShadowReference(const SceneGeometry& scene, bool dire
 
 ExactShadowReference::~ExactShadowReference() = default;
 
+namespace {
+
+// Whether a caster other than `exclude` meets `query` (a segment or a ray), exactly.
+template <class Query>
+bool any_other(const Tree& tree, const std::vector<Tri3>& triangles, const std::vector<int>& ids, const Query& query,
+               int exclude) {
+    if (triangles.empty() || !tree.do_intersect(query)) return false;
+    std::vector<Tree::Primitive_id> hits;
+    tree.all_intersected_primitives(query, std::back_inserter(hits));
+    for (const Tree::Primitive_id& h : hits)
+        if (ids[static_cast<std::size_t>(h - triangles.begin())] != exclude) return true;
+    return false;
+}
+
+}  // namespace
+
 bool ExactShadowReference::blocked(const glm::dvec3& p, int exclude) const {
     const Impl& m = *impl_;
-    if (m.triangles.empty()) return false;
-    const Point a(p.x, p.y, p.z);
-    std::vector<Tree::Primitive_id> hits;
-    auto any_other = [&](const auto& query) {
-        if (!m.tree.do_intersect(query)) return false;
-        m.tree.all_intersected_primitives(query, std::back_inserter(hits));
-        for (const Tree::Primitive_id& h : hits)
-            if (m.ids[static_cast<std::size_t>(h - m.triangles.begin())] != exclude) return true;
-        return false;
-    };
-    if (m.directional) return any_other(K::Ray_3(a, K::Vector_3(m.light.x, m.light.y, m.light.z)));
-    const Point l(m.light.x, m.light.y, m.light.z);
-    if (a == l) return false;
-    return any_other(K::Segment_3(a, l));
+    return m.directional ? ray_blocked(p, m.light, exclude) : segment_blocked(p, m.light, exclude);
+}
+
+bool ExactShadowReference::segment_blocked(const glm::dvec3& a, const glm::dvec3& b, int exclude) const {
+    const Impl& m = *impl_;
+    const Point pa(a.x, a.y, a.z), pb(b.x, b.y, b.z);
+    if (pa == pb) return false;
+    return any_other(m.tree, m.triangles, m.ids, K::Segment_3(pa, pb), exclude);
+}
+
+bool ExactShadowReference::ray_blocked(const glm::dvec3& a, const glm::dvec3& direction, int exclude) const {
+    const Impl& m = *impl_;
+    if (direction == glm::dvec3(0.0)) return false;
+    return any_other(m.tree, m.triangles, m.ids,
+                     K::Ray_3(Point(a.x, a.y, a.z), K::Vector_3(direction.x, direction.y, direction.z)), exclude);
+}
+
+int ExactShadowReference::side_of_plane(int t, const glm::dvec3& q) const {
+    const Triangle& tri = impl_->all[static_cast<std::size_t>(t)];
+    return static_cast<int>(CGAL::orientation(point(tri[0]), point(tri[1]), point(tri[2]), Point(q.x, q.y, q.z)));
 }
 
 int ExactShadowReference::light_side(int t, const glm::dvec3& eye) const {

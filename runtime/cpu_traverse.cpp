@@ -135,42 +135,42 @@ struct Walk {
 
 }  // namespace
 
-glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 n, float scale) {
-    const float kOrigin = scale * kOffsetOriginZone, kFloatScale = scale * kOffsetNearOrigin;
-    constexpr auto kIntScale = static_cast<float>(kOffsetUlps);
-    glm::vec3 out;
-    for (int a = 0; a < 3; ++a) {
-        const auto of_i = static_cast<int32_t>(kIntScale * n[a]);
-        // Unsigned, so that it wraps as GLSL's int arithmetic does: near -0 (bits 0x80000000) a
-        // signed sum overflows, which is undefined in C++ (the near-origin branch discards it).
-        const uint32_t bits =
-            std::bit_cast<uint32_t>(p[a]) + static_cast<uint32_t>(p[a] < 0.0f ? -of_i : of_i);
-        const float p_i = std::bit_cast<float>(bits);
-        const float scaled = kFloatScale * n[a];
-        out[a] = std::abs(p[a]) < kOrigin ? p[a] + scaled : p_i;
-    }
-    return out;
+glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 n, float w, float plane_floor) {
+    const float m = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z), std::abs(w)});
+    // The float spacing at m: the power of two of its exponent times 2^-23, as offset.glsl.
+    const float ulp_m = std::bit_cast<float>(std::bit_cast<uint32_t>(m) & 0x7f800000u) * (1.0f / 8388608.0f);
+    const float s = static_cast<float>(kOffsetUlps) * ulp_m + plane_floor;
+    return {p.x + s * n.x, p.y + s * n.y, p.z + s * n.z};
 }
 
-std::string glsl_offset_defines() {
-    return "#define GS_OFFSET_ULPS " + std::to_string(kOffsetUlps) + ".0\n" +
-           "#define GS_OFFSET_NEAR_ORIGIN " + std::to_string(1.0 / kOffsetNearOrigin) + "\n" +
-           "#define GS_OFFSET_ORIGIN_ZONE " + std::to_string(1.0 / kOffsetOriginZone) + "\n";
+std::string glsl_offset_defines() { return "#define GS_OFFSET_ULPS " + std::to_string(kOffsetUlps) + ".0\n"; }
+
+float offset_floor(const SceneGeometry& scene) {
+    double worst = 0.0;
+    for (const Triangle& t : scene.triangles) {
+        const glm::vec4 plane = triangle_plane(t);
+        for (const glm::vec3& v : t)
+            worst = std::max(worst, std::abs(glm::dot(glm::dvec3(plane), glm::dvec3(v)) - static_cast<double>(plane.w)));
+    }
+    // Rounded up, so the float is never below twice the worst.
+    const auto f = static_cast<float>(2.0 * worst);
+    return static_cast<double>(f) >= 2.0 * worst ? f : std::nextafter(f, INFINITY);
 }
 
 ShadowRay visible_point_ray(const Triangle& t, int id, glm::vec3 p, glm::vec3 eye, glm::vec3 light,
-                            bool directional, float scale) {
-    glm::vec3 n(triangle_plane(t));
+                            bool directional, float plane_floor) {
+    const glm::vec4 plane = triangle_plane(t);
+    glm::vec3 n(plane);
     if (glm::dot(n, eye - p) < 0.0f) n = -n;
     ShadowRay r;
-    r.origin = offset_ray_origin(p, n, scale);
+    r.origin = offset_ray_origin(p, n, plane.w, plane_floor);
     r.dir = directional ? light : light - r.origin;
     r.t_max = directional ? 3.0e38f : 1.0f;
     r.exclude = id;
     return r;
 }
 
-float offset_scale(const SceneGeometry& scene) {
+float scene_diagonal(const SceneGeometry& scene) {
     glm::vec3 lo(INFINITY), hi(-INFINITY);
     for (const Triangle& t : scene.triangles)
         for (const glm::vec3& v : t) {

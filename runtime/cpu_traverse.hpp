@@ -59,34 +59,37 @@ struct VisitedCell {
     int jump = 0;
 };
 
-/// The ray-origin offset's constants (shared with offset.glsl through generated #defines):
-/// kOffsetUlps float ulps per axis, or kOffsetNearOrigin of the scene's extent within
-/// kOffsetOriginZone of it from the origin.
-inline constexpr int kOffsetUlps = 32;
-inline constexpr float kOffsetNearOrigin = 1.0f / 262144.0f;  // 32 ulps of the scene's extent
-inline constexpr float kOffsetOriginZone = 1.0f / 32.0f;
+/// The ray-origin offset: kOffsetUlps float ulps of max(|p|_inf, |w|) along the normal, plus
+/// the scene's plane floor (offset_floor). The visible point, on its plane after shade.frag's
+/// Newton step, is off the plane texel by at most ~7.5 ulps of that magnitude (the dot
+/// product's gamma_3 bound, 5.2, and three roundings of 0.87 or less, docs/design.md §2 C4), so
+/// 8 ulps keep the origin on the visible side.
+inline constexpr int kOffsetUlps = 8;
 
 /// #define lines carrying the offset constants to GLSL.
 [[nodiscard]] std::string glsl_offset_defines();
 
-/// Ray-origin offset along unit normal `n` scaled with the coordinates' magnitude (Waechter &
-/// Binder 2019, "A Fast and Robust Method for Avoiding Self-Intersection", Ray Tracing Gems
-/// ch. 6): kOffsetUlps float ulps per axis, or scale * kOffsetNearOrigin within
-/// scale * kOffsetOriginZone of the origin, where `scale` is the scene's extent (their constants
-/// assume 1). Their 256 ulps (and 1/65536 near the origin) cover ray-traced hit points;
-/// rasterized positions are off by a few ulps of their triangle's vertices, so 32 ulps of the
-/// point, or of the scene's extent near the origin, suffice and keep contact shadows 8x tighter.
-[[nodiscard]] glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 n, float scale);
+/// Ray origin for visible point `p` of the plane (n, w) (triangle_plane), `n` turned towards the
+/// visible side: p + (kOffsetUlps * ulp(max(|p|_inf, |w|)) + plane_floor) n. Scales with the
+/// coordinates (Waechter & Binder 2019, "A Fast and Robust Method for Avoiding Self-Intersection",
+/// Ray Tracing Gems ch. 6, offset by ulps), but as one scalar along the normal sized by the point's
+/// actual error bound, so contact shadows move by no more than that.
+[[nodiscard]] glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 n, float w, float plane_floor);
+
+/// How far a plane texel may stray from its triangle: twice the largest |dot(n, v) - w| over
+/// every triangle's vertices (where a plane's distance to its triangle peaks), 0 where every
+/// plane is exact (axis-aligned planes at float heights).
+[[nodiscard]] float offset_floor(const SceneGeometry& scene);
 
 /// The shadow ray shade.frag traces from visible point `p` of triangle `id` (`t`) seen from `eye`:
 /// the triangle's plane normal (triangle_plane) turned towards the eye, the origin offset along it,
 /// towards the point light at `light` (t_max 1) or along the direction `light` (`directional`).
-/// The one CPU mirror of those expressions: the bench's Embree rays, gridshadow-check's origin.
+/// The one CPU mirror of those expressions (the bench's Embree rays).
 [[nodiscard]] ShadowRay visible_point_ray(const Triangle& t, int id, glm::vec3 p, glm::vec3 eye, glm::vec3 light,
-                                          bool directional, float scale);
+                                          bool directional, float plane_floor);
 
-/// The `scale` offset_ray_origin wants for a scene: its bounding-box diagonal (1 if empty).
-[[nodiscard]] float offset_scale(const SceneGeometry& scene);
+/// The scene's bounding-box diagonal (1 if empty).
+[[nodiscard]] float scene_diagonal(const SceneGeometry& scene);
 
 /// Watertight ray/triangle test (Woop, Benthin, Wald 2013) for t in (t_min, t_max).
 [[nodiscard]] bool intersect_watertight(const Triangle& tri, glm::vec3 origin, glm::vec3 dir,

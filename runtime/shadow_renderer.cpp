@@ -28,7 +28,7 @@ constexpr int kSceneTextureUnit = 4;  // units 0..3: G-buffer and shadow map
 
 // The shading pass's outputs, one attachment of shade_fbo each, in this order; shade.frag's
 // output locations are these (generated GS_OUT_* defines).
-enum ShadeOutput : std::size_t { kOutColor, kOutShadow, kOutPosition, kOutCost };
+enum ShadeOutput : std::size_t { kOutColor, kOutShadow, kOutPosition, kOutOrigin, kOutCost };
 
 glm::mat4 light_clip_from_world(const Light& light, const SceneGeometry& scene) {
     // Fitted to the casters: only they are in the map, and a tight depth range keeps the bias
@@ -113,12 +113,12 @@ struct ShadowRenderer::Impl {
     GLsizei vertex_count = 0;
     float scene_radius = 1.0f;
     GridLevel packed_grid;
-    float offset_scale_ = 1.0f;
+    float offset_floor_ = 0.0f;
 
     Impl(const GridScene& gs, const TextureLimits& limits, const RenderSettings& s)
         : settings(s), scene(gs.scene), packed(pack_scene(gs, limits)), packed_grid(gs.grid.coarse) {
         textures = std::make_unique<SceneTextures>(packed);
-        offset_scale_ = offset_scale(gs.scene);
+        offset_floor_ = offset_floor(gs.scene);
         std::string defines = packed.defines;
         const bool shadowmap = s.method == Method::shadowmap;
         if (!s.specialize_variant) {
@@ -135,9 +135,11 @@ struct ShadowRenderer::Impl {
         if (!s.trace_rays) defines += "#define GS_NO_WALK 1\n";
         const ResumePlan resume_plan = plan_resume(packed, gs.grid, s.emulate_loop_cap, !shadowmap && s.trace_rays && s.resume_cut_walks);
         defines += resume_plan.defines;
-        defines += fmt::format("#define GS_OUT_COLOR {}\n#define GS_OUT_SHADOW {}\n#define GS_OUT_POSITION {}\n#define GS_OUT_COST {}\n",
-                               static_cast<int>(kOutColor), static_cast<int>(kOutShadow), static_cast<int>(kOutPosition),
-                               static_cast<int>(kOutCost));
+        defines += fmt::format(
+            "#define GS_OUT_COLOR {}\n#define GS_OUT_SHADOW {}\n#define GS_OUT_POSITION {}\n#define GS_OUT_ORIGIN {}\n"
+            "#define GS_OUT_COST {}\n",
+            static_cast<int>(kOutColor), static_cast<int>(kOutShadow), static_cast<int>(kOutPosition),
+            static_cast<int>(kOutOrigin), static_cast<int>(kOutCost));
         auto load = [&](std::vector<std::string> names) {
             return load_shader_sources(shaders::embedded_file, names, s.shader_dir);
         };
@@ -182,6 +184,7 @@ struct ShadowRenderer::Impl {
         shade_formats[kOutColor] = GL_RGBA8;
         shade_formats[kOutShadow] = GL_R8UI;
         shade_formats[kOutPosition] = GL_RGBA32F;
+        shade_formats[kOutOrigin] = GL_RGBA32F;
         if (s.cost_counters) shade_formats.push_back(GL_RG32UI);  // kOutCost
         shade_fbo.emplace(s.width, s.height, shade_formats, false, prepass || resume.active());
         if (shadowmap) {
@@ -232,6 +235,7 @@ struct ShadowRenderer::Impl {
         shade_fbo->bind();
         std::vector<bool> outputs(shade_fbo->color_count(), true);
         outputs[kOutPosition] = record_positions;
+        outputs[kOutOrigin] = record_positions;
         shade_fbo->set_draw_buffers(outputs);
         positions_recorded = record_positions;
         glDisable(GL_DEPTH_TEST);
@@ -262,7 +266,7 @@ struct ShadowRenderer::Impl {
             p->set("u_ray_corner", rays.corner);
             p->set("u_ray_dx", rays.dx);
             p->set("u_ray_dy", rays.dy);
-            p->set("u_offset_scale", offset_scale_);
+            p->set("u_offset_floor", offset_floor_);
             p->set("u_light", glm::vec4(s.light.value, s.light.directional ? 0.0f : 1.0f));
         }
         glBindVertexArray(empty_vao);
@@ -304,6 +308,7 @@ FrameImages ShadowRenderer::read_back(bool positions) const {
         for (std::size_t i = 0; i < f.triangle.size(); ++i)
             for (std::size_t k = 0; k < 3; ++k)
                 f.position[3 * i + k] = f.triangle[i] < 0 ? NAN : p4[4 * i + k];
+        f.ray = m.shade_fbo->read_color<float>(kOutOrigin);
     }
     if (m.settings.cost_counters) f.cost = m.shade_fbo->read_color<uint32_t>(kOutCost);
     return f;

@@ -76,6 +76,10 @@ struct FrameImages {
     /// resume pass finished it: loop_cap.hpp), 255 none
     std::vector<uint8_t> shadow;
     std::vector<float> position;     ///< W*H*3 world position, NaN where no geometry
+    /// W*H*4: the shadow ray traced from each pixel, origin xyz and t_max (the segment is
+    /// origin + t dir, t in [0, t_max]; dir = light - origin in float for a point light, the
+    /// light's direction for a sun), NaN where no ray was traced. Read with the positions.
+    std::vector<float> ray;
     std::vector<uint32_t> cost;      ///< W*H*2 (cells visited, triangles tested) with counters
 };
 
@@ -88,8 +92,8 @@ public:
     ShadowRenderer& operator=(const ShadowRenderer&) = delete;
 
     /// Renders one frame; returns its GPU time in milliseconds (timer query). With
-    /// `record_positions` the frame also stores each pixel's visible point (what it traced
-    /// from) for read_back(true); frames that are only shown or timed skip that store.
+    /// `record_positions` the frame also stores each pixel's visible point and the shadow ray
+    /// it traced for read_back(true); frames that are only shown or timed skip that store.
     double render(bool record_positions = false);
     /// The last frame's images. `positions` also reads the world positions (for --dump): the
     /// frame must have been rendered with record_positions, else std::logic_error.

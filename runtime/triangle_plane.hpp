@@ -12,7 +12,8 @@
 namespace gridshadow {
 
 /// (n.xyz, w): n the unit normal of `t` (v0, v1, v2 counter-clockwise: cross(v1 - v0, v2 - v0)),
-/// w = dot(n, v0); the plane is dot(n, x) = w. A triangle with no area (the loaders drop them)
+/// w halfway between the vertices' extreme dot(n, v) (v0's exactly, but for n's rounding); the
+/// plane is dot(n, x) = w. A triangle with no area (the loaders drop them)
 /// gets n = 0, w = 0.
 [[nodiscard]] glm::vec4 triangle_plane(const Triangle& t);
 

@@ -1,19 +1,15 @@
-// offset.glsl: ray-origin offset along the normal scaled with the coordinates' magnitude
-// (Waechter & Binder 2019), never a fixed absolute epsilon (docs/design.md §2 C4). Their constants
-// assume a scene of unit size near the origin; `scale` (the scene's extent) carries them to any
-// size, so a scene shrunk by 1e-4 gets offsets shrunk alike. Mirrored by offset_ray_origin() in
+// offset.glsl: the shadow ray's origin, moved from the visible point p (on its triangle's plane,
+// shade.frag) along the unit normal n of its visible side by GS_OFFSET_ULPS float ulps of the
+// largest magnitude the point's arithmetic involved, max(|p|_inf, |w|), plus the scene's floor
+// for its rounded planes (docs/design.md §2 C4): just more than p's own rounding error, so the
+// origin is on the visible side of its triangle and no farther from it than that bound needs.
+// Never a fixed absolute epsilon, never the scene's extent. Mirrored by offset_ray_origin() in
 // runtime/cpu_traverse.cpp.
-vec3 offset_ray_origin(vec3 p, vec3 n, float scale) {
-    // Constants generated from runtime/cpu_traverse.hpp (GS_OFFSET_*: reciprocals for the zones).
-    float origin = scale * (1.0 / GS_OFFSET_ORIGIN_ZONE);
-    float float_scale = scale * (1.0 / GS_OFFSET_NEAR_ORIGIN);
-    const float int_scale = GS_OFFSET_ULPS;
-    ivec3 of_i = ivec3(int_scale * n);
-    vec3 p_i = intBitsToFloat(floatBitsToInt(p) + ivec3(p.x < 0.0 ? -of_i.x : of_i.x,
-                                                         p.y < 0.0 ? -of_i.y : of_i.y,
-                                                         p.z < 0.0 ? -of_i.z : of_i.z));
-    precise vec3 near_origin = p + float_scale * n;
-    return vec3(abs(p.x) < origin ? near_origin.x : p_i.x,
-                abs(p.y) < origin ? near_origin.y : p_i.y,
-                abs(p.z) < origin ? near_origin.z : p_i.z);
+vec3 offset_ray_origin(vec3 p, vec3 n, float w, float plane_floor) {
+    float m = max(max(abs(p.x), abs(p.y)), max(abs(p.z), abs(w)));
+    // The float spacing at m: the power of two of its exponent times 2^-23 (0 for 0 and denormals).
+    float ulp_m = intBitsToFloat(floatBitsToInt(m) & 0x7f800000) * (1.0 / 8388608.0);
+    precise float s = GS_OFFSET_ULPS * ulp_m + plane_floor;
+    precise vec3 o = p + s * n;
+    return o;
 }

@@ -13,7 +13,7 @@ uniform vec3 u_eye;
 // (Camera::pixel_rays, the G-buffer's projection).
 uniform vec3 u_ray_corner, u_ray_dx, u_ray_dy;
 uniform vec4 u_light;  // w = 1: point light at xyz; w = 0: direction towards the light
-uniform float u_offset_scale;  // the scene's extent, for offset_ray_origin
+uniform float u_offset_floor;  // how far a rounded plane texel strays from its triangle (offset.glsl)
 
 #if GS_METHOD_SHADOWMAP
 uniform sampler2D u_shadow_map;
@@ -27,6 +27,10 @@ layout(location = GS_OUT_SHADOW) out uint o_shadow;
 // The visible point, stored only in frames that record positions (its draw buffer is off in the
 // others): what --dump and the checks read, the very point this pass traced from.
 layout(location = GS_OUT_POSITION) out vec4 o_position;
+// In the same frames: the shadow ray this pass traced, origin and t_max (the segment is
+// origin + t dir, t in [0, t_max], dir = light - origin or the light's direction), NaN where no
+// ray was traced: what the checker judges the walk on, apart from the origin's own error.
+layout(location = GS_OUT_ORIGIN) out vec4 o_origin;
 #ifdef GS_COUNTERS
 layout(location = GS_OUT_COST) out uvec2 o_cost;
 #endif
@@ -44,6 +48,7 @@ void main() {
     resume_at(px);
 #endif
     int id = texelFetch(u_gbuffer_triangle, px, 0).x;
+    o_origin = vec4(uintBitsToFloat(0x7fc00000u));
     if (id < 0) {
         o_color = vec4(kBackground, 1.0);
         o_shadow = 255u;
@@ -53,12 +58,15 @@ void main() {
         return;
     }
     // The visible point: where the pixel's view ray meets the triangle's plane (one texel: the
-    // plane, not three vertices), as close to the triangle as an interpolated position.
+    // plane, not three vertices), then one Newton step back onto the plane. The ray's point is
+    // off the plane by the division's and the camera distance's rounding; after the step it is
+    // off by a few ulps of its own coordinates only, the bound offset.glsl adds to.
     // precise: every pass computes the same point.
     vec4 plane = fetch_plane(id);
     vec3 n = plane.xyz;
     precise vec3 d = u_ray_corner + gl_FragCoord.x * u_ray_dx + gl_FragCoord.y * u_ray_dy;
-    precise vec3 p = u_eye + ((plane.w - dot(n, u_eye)) / dot(d, n)) * d;
+    precise vec3 p_ray = u_eye + ((plane.w - dot(n, u_eye)) / dot(d, n)) * d;
+    precise vec3 p = p_ray - (dot(n, p_ray) - plane.w) * n;
     o_position = vec4(p, 1.0);
     if (dot(n, u_eye - p) < 0.0) n = -n;  // the side the camera sees
     bool point = u_light.w != 0.0;
@@ -80,9 +88,10 @@ void main() {
         bool blocked = inside && min(s.z, 1.0) - u_shadow_bias > texture(u_shadow_map, s.xy).x;
         shadow = cos_theta <= 0.0 ? 2u : (blocked ? 1u : 0u);
 #else
-        vec3 o = offset_ray_origin(p, n, u_offset_scale);
+        vec3 o = offset_ray_origin(p, n, plane.w, u_offset_floor);
         vec3 dir = point ? u_light.xyz - o : u_light.xyz;
         float t_max = point ? 1.0 : 3.0e38;
+        o_origin = vec4(o, t_max);
 #ifdef GS_CLASSIFY_PASS
         bool blocked;
         if (shadow_ray_needs_walk(o, dir, t_max, id, blocked)) discard;

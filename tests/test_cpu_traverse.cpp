@@ -14,6 +14,7 @@
 #include "grid_reference.hpp"
 #include "loop_cap.hpp"
 #include "scene.hpp"
+#include "triangle_plane.hpp"
 
 namespace gridshadow {
 namespace {
@@ -442,35 +443,84 @@ TEST(Watertight, RaysThroughSharedEdgesAndVerticesAlwaysHit) {
     EXPECT_EQ(misses, 0) << "of " << rays;
 }
 
-TEST(RayOffset, ScalesWithMagnitude) {
+// The offset is kOffsetUlps ulps of the largest magnitude involved, along the normal: it scales
+// with the coordinates (a point near 1e6 moves by 8 of its ulps, one near 1e-3 by 8 of its own),
+// never with the scene's extent, and a plane that is not exact adds its floor.
+TEST(RayOffset, IsUlpsOfTheLargestMagnitude) {
     const glm::vec3 n(0.0f, 0.0f, 1.0f);
-    const glm::vec3 near = offset_ray_origin(glm::vec3(0.001f, 0.0f, 0.001f), n, 1.0f);
-    EXPECT_GT(near.z, 0.001f);
-    EXPECT_LT(near.z, 0.001f + 1e-4f);
-    for (float mag : {1.0f, 1e3f, 1e6f}) {
-        const glm::vec3 p(mag, -mag, mag);
-        const glm::vec3 q = offset_ray_origin(p, n, 1.0f);
+    for (float mag : {1e-3f, 1.0f, 3.0f, 1e3f, 1e6f}) {
+        const glm::vec3 p(mag, -mag, 0.5f * mag);
+        const glm::vec3 q = offset_ray_origin(p, n, p.z, 0.0f);
+        const float pow2 = std::exp2(std::floor(std::log2(mag)));
+        const float ulp = std::nextafter(pow2, INFINITY) - pow2;
         EXPECT_EQ(q.x, p.x);
-        EXPECT_GT(q.z, p.z);
-        EXPECT_LT((q.z - p.z) / mag, 1e-4f) << mag;  // relative: a few hundred ulps
+        EXPECT_EQ(q.y, p.y);
+        EXPECT_EQ(q.z - p.z, kOffsetUlps * ulp) << mag;
     }
-    // A scene shrunk by 1e-4 gets its near-origin offsets shrunk alike.
-    const glm::vec3 tiny = offset_ray_origin(glm::vec3(1e-5f, 0.0f, 1e-5f), n, 1e-4f);
-    EXPECT_GT(tiny.z, 1e-5f);
-    EXPECT_LT(tiny.z - 1e-5f, 1e-8f);
+    // |w| counts: a point near the origin on a plane far from it moves by ulps of w.
+    const glm::vec3 q = offset_ray_origin(glm::vec3(0.0f), glm::vec3(1.0f, 0.0f, 0.0f), 1024.0f, 0.0f);
+    EXPECT_EQ(q.x, kOffsetUlps * (std::nextafter(1024.0f, INFINITY) - 1024.0f));
+    // The floor adds; a tilted normal splits the offset between the axes.
+    const glm::vec3 f = offset_ray_origin(glm::vec3(1.0f, 1.0f, 1.0f), n, 1.0f, 1e-3f);
+    EXPECT_NEAR(f.z - 1.0f, kOffsetUlps * std::ldexp(1.0f, -23) + 1e-3f, std::ldexp(1.0f, -23));  // o rounded to 1's ulps
+    const glm::vec3 d = glm::normalize(glm::vec3(1.0f, 0.0f, 1.0f));
+    const glm::vec3 g = offset_ray_origin(glm::vec3(2.0f), d, 2.0f, 0.0f);
+    EXPECT_GT(g.x, 2.0f);
+    EXPECT_GT(g.z, 2.0f);
+    EXPECT_EQ(g.y, 2.0f);
 }
 
-// Regression (found by fuzz_gsg under UBSan): the ulp offset of a coordinate just below -0 (bit
-// pattern 0x800000xx) overflowed a signed 32-bit sum, undefined behaviour even though the
-// near-origin branch discards that value. The sum now wraps as in GLSL.
-TEST(RayOffset, NegativeDenormalsDoNotOverflow) {
-    const float tiny_negative = -std::numeric_limits<float>::denorm_min() * 21;  // bits 0x80000015
-    const glm::vec3 p(tiny_negative, -0.0f, tiny_negative);
-    const glm::vec3 q = offset_ray_origin(p, glm::vec3(-1.0f, 0.0f, -1.0f), 1.0f);
-    const float scaled = kOffsetNearOrigin;
-    EXPECT_EQ(q.x, tiny_negative - scaled);
-    EXPECT_EQ(q.y, -0.0f);
-    EXPECT_EQ(q.z, tiny_negative - scaled);
+// The origin lies on the visible side of the triangle's true plane for points rounded onto its
+// plane texel as shade.frag does (a float point of the triangle, one Newton step onto the texel's
+// plane, then the offset): random triangles at magnitudes 1e-3..1e6 and sizes down to 2^-12 of
+// that, both sides, judged in double (the residual is far below an ulp of the float origin).
+// With 2 ulps instead of kOffsetUlps some origins fall below.
+namespace {
+
+float offset_with_ulps(int ulps, glm::vec3 p, glm::vec3 n, float w, float plane_floor) {
+    const glm::vec3 o = offset_ray_origin(p, n, w, plane_floor);
+    const float full = glm::dot(o - p, n);
+    return full * static_cast<float>(ulps) / static_cast<float>(kOffsetUlps);
+}
+
+int origins_below_true_plane(int ulps) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f), b(0.0f, 1.0f);
+    int below = 0;
+    for (float mag : {1e-3f, 1.0f, 1e3f, 1e6f}) {
+        for (int k = 0; k < 20000; ++k) {
+            const glm::vec3 c(mag * u(rng), mag * u(rng), mag * u(rng));
+            const float size = mag * std::exp2(-12.0f * b(rng));
+            const Triangle t{c + size * glm::vec3(u(rng), u(rng), u(rng)), c + size * glm::vec3(u(rng), u(rng), u(rng)),
+                             c + size * glm::vec3(u(rng), u(rng), u(rng))};
+            const glm::vec4 plane = triangle_plane(t);
+            if (plane == glm::vec4(0.0f)) continue;
+            SceneGeometry one;
+            one.triangles = {t};
+            one.caster = {1};
+            const float plane_floor = offset_floor(one);
+            const float b1 = b(rng), b2 = b(rng) * (1.0f - b1);
+            const glm::vec3 p_in = t[0] + b1 * (t[1] - t[0]) + b2 * (t[2] - t[0]);
+            const glm::vec3 n(plane);
+            const float r = (n.x * p_in.x + n.y * p_in.y + n.z * p_in.z) - plane.w;
+            const glm::vec3 p = p_in - r * n;
+            const glm::vec3 side = k % 2 ? n : -n;
+            glm::vec3 o = offset_ray_origin(p, side, plane.w, plane_floor);
+            if (ulps != kOffsetUlps) o = p + offset_with_ulps(ulps, p, side, plane.w, plane_floor) * side;
+            const glm::dvec3 v0(t[0]);
+            const glm::dvec3 exact_n = glm::normalize(glm::cross(glm::dvec3(t[1]) - v0, glm::dvec3(t[2]) - v0));
+            const double towards = glm::dot(exact_n, glm::dvec3(side)) > 0.0 ? 1.0 : -1.0;
+            below += !(towards * glm::dot(exact_n, glm::dvec3(o) - v0) > 0.0);
+        }
+    }
+    return below;
+}
+
+}  // namespace
+
+TEST(RayOffset, OriginIsAboveTheTruePlane) {
+    EXPECT_EQ(origins_below_true_plane(kOffsetUlps), 0);
+    EXPECT_GT(origins_below_true_plane(1), 0) << "the test cannot tell a too small offset";
 }
 
 // Regression (found by fuzz_gsg under UBSan): a walk starting far outside the grid (no clipping)

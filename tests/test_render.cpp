@@ -695,7 +695,7 @@ PositionAudit audit_positions(const PreparedScene& p, const RenderSettings& rs, 
             const double area2 = glm::dot(n, n);
             const double b1 = glm::dot(glm::cross(w, e2), n) / area2, b2 = glm::dot(glm::cross(e1, w), n) / area2;
             const double off_plane = std::abs(glm::dot(w, n)) / std::sqrt(area2);
-            a.inside += b1 >= -1e-3 && b2 >= -1e-3 && b1 + b2 <= 1.0 + 1e-3 && off_plane <= 1e-5 * offset_scale(p.gs.scene);
+            a.inside += b1 >= -1e-3 && b2 >= -1e-3 && b1 + b2 <= 1.0 + 1e-3 && off_plane <= 1e-5 * scene_diagonal(p.gs.scene);
         }
     return a;
 }

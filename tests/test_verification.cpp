@@ -41,8 +41,11 @@ protected:
 };
 
 std::string describe(const CheckReport& r) {
-    return fmt::format("traced {} holes {} (largest cluster {}) acne {} facing-wrong {} unfinished {} ambiguous {}",
-                       r.traced, r.holes, r.largest_hole_cluster, r.acne, r.facing_wrong, r.unfinished, r.ambiguous);
+    return fmt::format("traced {} holes {} (largest cluster {}) acne {} facing-wrong {} unfinished {} ambiguous {}; "
+                       "walk holes {} acne {} (ray band {}); origin holes {} acne {}, wrong side {}, beyond a caster {}",
+                       r.traced, r.holes, r.largest_hole_cluster, r.acne, r.facing_wrong, r.unfinished, r.ambiguous,
+                       r.walk_holes, r.walk_acne, r.walk_ambiguous, r.origin_holes, r.origin_acne, r.origin_wrong_side,
+                       r.origin_beyond_caster);
 }
 
 // The band's share of traced pixels depends on the scene: thin slivers and far offsets put more
@@ -300,6 +303,9 @@ TEST_F(Verification, CatchesAGridThatDropsOneTriangleFromOneCell) {
     std::cout << "[ broken   ] " << ::testing::UnitTest::GetInstance()->current_test_info()->name() << ": "
               << describe(broken) << "\n";
     EXPECT_GT(broken.holes, 0u) << describe(broken);
+    // The walk missed what the traced segments cross: the walk's error, not the origins'.
+    EXPECT_EQ(broken.walk_holes, broken.holes) << describe(broken);
+    EXPECT_EQ(broken.origin_holes, 0u) << describe(broken);
     EXPECT_GT(broken.largest_hole_cluster, 3u) << "a triangle-shaped hole, not a stray pixel";
     EXPECT_FALSE(broken.passed());
 }
@@ -316,10 +322,37 @@ TEST_F(Verification, CatchesAFixedAbsoluteEpsilonAtALargeOffset) {
     std::cout << "[ broken   ] " << ::testing::UnitTest::GetInstance()->current_test_info()->name() << ": "
               << describe(broken) << "\n";
     EXPECT_GT(broken.acne, 0u) << describe(broken);
+    // The walk was right about the segments it was given: the origins made the acne.
+    EXPECT_EQ(broken.walk_holes + broken.walk_acne, 0u) << describe(broken);
+    EXPECT_EQ(broken.origin_acne, broken.acne) << describe(broken);
 }
 
 // The frame's pre-pass answers the pixels whose ray misses the grid box; one that also answers
 // the ground pixels whose ray crosses the box from outside punches holes into the shadow.
+// Every origin lies on the visible side of its own triangle (exactly), even seen from 300 scene
+// sizes away through a narrow lens, where the view ray's point is off its plane by ulps of the
+// camera's distance: the Newton step puts it back before the offset. Without the step origins
+// fall behind their triangles.
+TEST_F(Verification, OriginsAreAboveTheirTrianglesFromAfar) {
+    const SceneGeometry scene = test::verification_scene("teapot");
+    const Bounds b = caster_bounds(scene);
+    VerifyRun run;
+    run.size = 160;
+    Camera c;
+    c.target = b.center();
+    c.eye = b.center() + 300.0f * glm::length(b.hi - b.lo) * glm::normalize(glm::vec3(0.6f, -0.7f, 0.4f));
+    c.fov_y_degrees = 0.25f;
+    run.camera = c;
+    const CheckReport ok = render_and_check(scene, run);
+    expect_exact(ok);
+    EXPECT_EQ(ok.origin_wrong_side, 0u) << describe(ok);
+    run.shader_dir = test::shader_dir_with_patch("shade.frag", kBroken + "shade_no_newton_step.glsl", "no_newton_step");
+    const CheckReport broken = render_and_check(scene, run);
+    std::cout << "[ broken   ] " << ::testing::UnitTest::GetInstance()->current_test_info()->name() << ": "
+              << describe(broken) << "\n";
+    EXPECT_GT(broken.origin_wrong_side, 0u) << describe(broken);
+}
+
 TEST_F(Verification, CatchesAPrepassThatDropsRaysFromOutsideTheGrid) {
     const SceneGeometry scene = test::verification_scene("teapot");
     VerifyRun run;
@@ -451,8 +484,9 @@ TEST_F(Verification, DISABLED_AccuracyTable) {
                                     {"×1e-4", {0, 0, 0}, 1e-4, 0.0},
                                     {"×1e4, rotated 73°", {0, 0, 0}, 1e4, 73.0}};
     const int size = 384;
-    std::cout << "| scene | transform | texture limit | method | traced | holes | acne | facing-rule errors | ambiguous | ambiguous % |\n"
-              << "| --- | --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+    std::cout << "| scene | transform | texture limit | method | traced | holes | acne | facing-rule errors | walk errors | "
+                 "origin errors | ambiguous | ambiguous % | farthest origin, ulps | smallest exact band, ulps |\n"
+              << "| --- | --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
     for (const std::string name : {"teapot", "five_cubes", "slivers", "sheet", "touching", "stadium"}) {
         const SceneGeometry base = test::verification_scene(name);
         const Light l0 = default_light(caster_bounds(base));
@@ -467,9 +501,19 @@ TEST_F(Verification, DISABLED_AccuracyTable) {
                     run.max_texture_size = max_tex;
                     run.light = Light{false, test::transform_point(l0.value, t.translate, t.scale, t.degrees)};
                     const CheckReport r = render_and_check(scene, run);
-                    std::cout << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3f} |\n", name, t.name,
-                                             max_tex ? max_tex : 16384, method_name(m), r.traced, r.holes, r.acne,
-                                             r.facing_wrong, r.ambiguous, 100.0 * r.ambiguous / std::max<std::size_t>(1, r.traced));
+                    // Where the default band leaves errors: the smallest band (of these) that has none.
+                    double smallest = r.passed() ? run.check.surface_ulps : 0.0;
+                    for (double band : {12.0, 16.0, 24.0, 32.0, 48.0, 64.0, 128.0}) {
+                        if (smallest > 0.0) break;
+                        run.check.surface_ulps = band;
+                        if (render_and_check(scene, run).passed()) smallest = band;
+                    }
+                    std::cout << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3f} | {:.1f} | {} |\n",
+                                             name, t.name, max_tex ? max_tex : 16384, method_name(m), r.traced, r.holes,
+                                             r.acne, r.facing_wrong, r.walk_holes + r.walk_acne,
+                                             r.origin_holes + r.origin_acne, r.ambiguous,
+                                             100.0 * r.ambiguous / std::max<std::size_t>(1, r.traced),
+                                             r.origin_distance_max_ulps, smallest > 0.0 ? fmt::format("{:g}", smallest) : "> 128");
                 }
             }
         }

@@ -180,7 +180,7 @@ CheckReport render_and_check(const SceneGeometry& scene, const VerifyRun& run) {
     dump.scene = scene;
     dump.light = rs.light;
     dump.eye = rs.camera.eye;
-    return check_dump(dump);
+    return check_dump(dump, run.check);
 }
 
 std::string shader_dir_with(const std::vector<std::pair<std::string, std::string>>& replacements,

@@ -45,6 +45,7 @@ struct VerifyRun {
     void (*edit_grid)(GridScene&) = nullptr;
     /// Extra textures the replacement shaders need (RenderSettings::extra_bindings).
     std::function<void(const ShaderProgram&, const PackedScene&)> extra_bindings;
+    CheckOptions check;  ///< the bands the frame is judged with
 };
 
 /// Renders `scene` offscreen (a context must be current) and checks the frame exactly.

@@ -30,6 +30,14 @@ WrittenDump write_frame_dump(const std::filesystem::path& dir, const FrameImages
     };
     try {
         write_npy(file("position.npy"), std::span<const float>(f.position), {h, w, 3});
+        // The shadow ray each pixel traced: the origin the shader used and its t_max.
+        std::vector<float> origin(h * w * 3), t_max(h * w);
+        for (std::size_t i = 0; i < h * w; ++i) {
+            for (std::size_t k = 0; k < 3; ++k) origin[3 * i + k] = f.ray[4 * i + k];
+            t_max[i] = f.ray[4 * i + 3];
+        }
+        write_npy(file("ray_origin.npy"), std::span<const float>(origin), {h, w, 3});
+        write_npy(file("ray_t_max.npy"), std::span<const float>(t_max), {h, w});
         write_npy(file("triangle.npy"), std::span<const int32_t>(f.triangle), {h, w});
         write_npy(file("shadow.npy"), std::span<const uint8_t>(f.shadow), {h, w});
         // With --cost: cells visited and triangles tested per pixel, for heat maps and profiling.
@@ -156,6 +164,14 @@ FrameDump read_frame_dump(const std::filesystem::path& dir) {
     const auto H = s_shadow[0], W = s_shadow[1];
     expect(read_npy(dir / "triangle.npy", "<i4", f.triangle), {H, W}, "triangle.npy");
     expect(read_npy(dir / "position.npy", "<f4", f.position), {H, W, 3}, "position.npy");
+    std::vector<float> origin, t_max;
+    expect(read_npy(dir / "ray_origin.npy", "<f4", origin), {H, W, 3}, "ray_origin.npy");
+    expect(read_npy(dir / "ray_t_max.npy", "<f4", t_max), {H, W}, "ray_t_max.npy");
+    f.ray.resize(H * W * 4);
+    for (std::size_t i = 0; i < H * W; ++i) {
+        for (std::size_t k = 0; k < 3; ++k) f.ray[4 * i + k] = origin[3 * i + k];
+        f.ray[4 * i + 3] = t_max[i];
+    }
     std::vector<float> tris;
     const auto s_tris = read_npy(dir / "triangles.npy", "<f4", tris);
     if (s_tris.size() != 3 || s_tris[1] != 3 || s_tris[2] != 3)

@@ -17,7 +17,7 @@ struct WrittenDump {
     std::vector<std::filesystem::path> files;
 };
 
-/// Writes position.npy, triangle.npy, shadow.npy, (with counters) cost.npy, triangles.npy,
+/// Writes position.npy, ray_origin.npy, ray_t_max.npy, triangle.npy, shadow.npy, (with counters) cost.npy, triangles.npy,
 /// caster.npy and meta.json into `dir` (created if missing), each file atomically. Throws
 /// InputError naming the file on failure, after removing what it had written (and `dir` if it
 /// made it): a dump is whole or absent, never a mix of this frame's files and missing ones.

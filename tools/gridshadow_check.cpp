@@ -14,14 +14,22 @@
 using namespace gridshadow;
 
 int main(int argc, char** argv) {
-    CLI::App app{"Checks a --dump's shadows against the exact CGAL reference; exit 2 on holes, acne or unfinished walks."};
+    CLI::App app{"Checks a --dump's shadows against the exact CGAL reference; exit 2 on holes, acne, walk errors or unfinished walks."};
     std::string dir, image;
     bool json = false;
     CheckOptions opt;
     app.add_option("DUMP_DIR", dir, "Directory written by gridshadow-render --dump")->required();
     app.add_flag("--json", json, "Print the metrics as one JSON object");
     app.add_option("--image", image, "Write a PNG of the verdicts (holes red, acne blue, ambiguous yellow, unfinished green)");
-    app.add_option("--band-relative", opt.relative, "Ambiguity band relative to |p|")->capture_default_str();
+    app.add_option("--band-relative", opt.relative, "Surface ambiguity band relative to |p|")->capture_default_str();
+    app.add_option("--band-ulps", opt.surface_ulps,
+                   "Surface ambiguity band in float ulps of the scene's largest coordinate (the widest of the bands applies)")
+        ->capture_default_str();
+    app.add_option("--band-scale", opt.scale_fraction, "Surface ambiguity band as a fraction of the scene's diagonal")
+        ->capture_default_str();
+    app.add_option("--ray-band-ulps", opt.ray_ulps,
+                   "Walk check: how far the traced origin may move (ulps of the scene's largest coordinate) before a wrong answer counts")
+        ->capture_default_str();
     int list = 0;
     app.add_option("--list", list, "Print the first N holes, acne, facing-rule errors and unfinished walks (x, y, triangle, position)");
     if (const auto status = parse_command_line(app, argc, argv)) return *status;
@@ -79,6 +87,10 @@ int main(int argc, char** argv) {
                                      r.facing_wrong, r.ambiguous, r.traced ? 100.0 * r.ambiguous / r.traced : 0.0,
                                      r.recall, r.precision);
             // Only where there are any: scripts parse the line above.
+            std::cout << fmt::format("{}: walk on the traced segments: {} holes, {} acne ({} more within the ray band); "
+                                     "origin: {} holes, {} acne, {} on the wrong side of its triangle, {} beyond a caster\n",
+                                     dir, r.walk_holes, r.walk_acne, r.walk_ambiguous, r.origin_holes, r.origin_acne,
+                                     r.origin_wrong_side, r.origin_beyond_caster);
             if (r.unfinished > 0)
                 std::cout << fmt::format("{}: {} unfinished (a loop cap cut the walk and no resume pass finished it)\n",
                                          dir, r.unfinished);

@@ -44,17 +44,39 @@ std::pair<std::size_t, std::size_t> clusters(const std::vector<PixelClass>& clas
     return {count, largest};
 }
 
+// The surface probes' heights: eps times 4^-k, k = 0..8.
+constexpr double kLowestLift = 1.0 / 65536.0;
+
+// S, the scene's largest |coordinate|: the bands are ulps of it.
+double largest_coordinate(const SceneGeometry& scene) {
+    double s = 0.0;
+    for (const Triangle& t : scene.triangles)
+        for (const glm::vec3& v : t) s = std::max({s, std::abs(double(v.x)), std::abs(double(v.y)), std::abs(double(v.z))});
+    return s;
+}
+
+double float_ulp(double x) {
+    const float f = static_cast<float>(x);
+    return static_cast<double>(std::nextafter(f, INFINITY)) - static_cast<double>(f);
+}
+
 }  // namespace
 
 CheckReport check_dump(const FrameDump& d, const CheckOptions& opt) {
     const auto t0 = std::chrono::steady_clock::now();
     const FrameImages& f = d.frame;
     const ExactShadowReference ref(d.scene, d.light.directional, glm::dvec3(d.light.value));
-    const double scale = offset_scale(d.scene);
+    const double scale = scene_diagonal(d.scene);
     const glm::dvec3 eye(d.eye);
     CheckReport r;
+    r.largest_coordinate = largest_coordinate(d.scene);
+    r.band_ulp = float_ulp(r.largest_coordinate);
+    const double ray_band = opt.ray_ulps * r.band_ulp;
     r.pixels = f.shadow.size();
     r.classes.assign(r.pixels, PixelClass::none);
+    r.rays.assign(r.pixels, RayClass::not_traced);
+    std::vector<uint8_t> wrong_side(r.pixels, 0), beyond(r.pixels, 0);
+    std::vector<double> origin_distance(r.pixels, 0.0);
     tbb::parallel_for(std::size_t{0}, r.pixels, [&](std::size_t i) {
         const int t = f.triangle[i];
         if (t < 0) return;
@@ -66,8 +88,8 @@ CheckReport check_dump(const FrameDump& d, const CheckOptions& opt) {
         }
         const glm::dvec3 p(f.position[3 * i], f.position[3 * i + 1], f.position[3 * i + 2]);
         const Triangle& tri = d.scene.triangles[static_cast<std::size_t>(t)];
-        glm::dvec3 n = glm::normalize(glm::cross(glm::dvec3(tri[1]) - glm::dvec3(tri[0]),
-                                                 glm::dvec3(tri[2]) - glm::dvec3(tri[0])));
+        const glm::dvec3 v0(tri[0]);
+        glm::dvec3 n = glm::normalize(glm::cross(glm::dvec3(tri[1]) - v0, glm::dvec3(tri[2]) - v0));
         if (glm::dot(n, eye - p) < 0.0) n = -n;
         const glm::dvec3 to_light = d.light.directional ? glm::dvec3(d.light.value) : glm::dvec3(d.light.value) - p;
         const double cos_theta = glm::dot(n, glm::normalize(to_light));
@@ -82,27 +104,62 @@ CheckReport check_dump(const FrameDump& d, const CheckOptions& opt) {
             out = grazing ? PixelClass::ambiguous : PixelClass::facing_wrong;
             return;
         }
-        // Traced: the exact answer at p and at points a band-width above it and around it.
+        // The exact surface point the pixel shaded: p projected onto its triangle's plane.
+        const glm::dvec3 ps = p - glm::dot(n, p - v0) * n;
+        // Traced: the exact answer just above p*, where it no longer changes with the height, and
+        // at heights up to the band and around it. The ladder of heights reaches far below any
+        // origin offset, so a flip between the surface and the band's top is never missed.
         const double mag = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
-        const double eps = std::max(opt.relative * mag, opt.scale_fraction * scale);
+        const double eps = std::max({opt.surface_ulps * r.band_ulp, opt.relative * mag, opt.scale_fraction * scale});
         const glm::dvec3 helper = std::abs(n.x) < 0.6 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
         const glm::dvec3 t1 = glm::normalize(glm::cross(n, helper)), t2 = glm::cross(n, t1);
-        const glm::dvec3 up = p + eps * n;
-        // The tracer's own origin, as the shader computes it (the CPU mirror's expressions).
-        const glm::vec3 o = visible_point_ray(tri, t, glm::vec3(p), glm::vec3(eye), d.light.value, d.light.directional,
-                                              static_cast<float>(scale)).origin;
-        // The answer for the surface point is the answer just above it, on the light's side:
-        // p itself may sit an ulp below its triangle, where a neighbour legitimately blocks.
-        const bool answer = ref.blocked(p + 0.25 * eps * n, t);
+        const glm::dvec3 up = ps + eps * n;
+        const bool answer = ref.blocked(ps + kLowestLift * eps * n, t);
         bool stable = !grazing;
-        for (const glm::dvec3& q : {glm::dvec3(o), p + 0.5 * eps * n, p + 0.75 * eps * n, up, up + eps * t1,
-                                    up - eps * t1, up + eps * t2, up - eps * t2}) {
+        for (double lift = 4.0 * kLowestLift; stable && lift <= 1.0; lift *= 4.0) stable = ref.blocked(ps + lift * eps * n, t) == answer;
+        for (const glm::dvec3& q : {up + eps * t1, up - eps * t1, up + eps * t2, up - eps * t2}) {
             if (!stable) break;
             stable = ref.blocked(q, t) == answer;
         }
         if (!stable) out = PixelClass::ambiguous;
         else if (answer) out = ours == 1 ? PixelClass::shadow_ok : PixelClass::hole;
         else out = ours == 0 ? PixelClass::lit_ok : PixelClass::acne;
+
+        // The segment the shader traced, judged exactly: origin + s dir, s in [0, t_max].
+        const glm::vec3 of(f.ray[4 * i], f.ray[4 * i + 1], f.ray[4 * i + 2]);
+        const float t_max = f.ray[4 * i + 3];
+        if (std::isnan(of.x) || std::isnan(t_max)) return;  // no ray (a shadow map's frame)
+        const glm::dvec3 o(of);
+        // The direction as the shader forms it: one float subtraction per axis, or the sun's.
+        const glm::dvec3 dir = d.light.directional ? glm::dvec3(d.light.value) : glm::dvec3(d.light.value - of);
+        auto segment_answer = [&](const glm::dvec3& from) {
+            return d.light.directional ? ref.ray_blocked(from, dir, t)
+                                       : ref.segment_blocked(from, o + static_cast<double>(t_max) * dir, t);
+        };
+        const bool exact = segment_answer(o);
+        const bool blocked_ours = ours == 1;
+        RayClass& ray = r.rays[i];
+        ray = RayClass::walk_ok;
+        if (exact != blocked_ours) {
+            // Stable within the ray band, or not: moved along and across the segment.
+            const glm::dvec3 u = glm::normalize(dir);
+            const glm::dvec3 h2 = std::abs(u.x) < 0.6 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+            const glm::dvec3 s1 = glm::normalize(glm::cross(u, h2)), s2 = glm::cross(u, s1);
+            bool ray_stable = true;
+            for (const glm::dvec3& q : {o + ray_band * u, o - ray_band * u, o + ray_band * s1, o - ray_band * s1,
+                                        o + ray_band * s2, o - ray_band * s2})
+                if (ray_stable) ray_stable = segment_answer(q) == exact;
+            ray = ray_stable ? RayClass::walk_wrong : RayClass::walk_ambiguous;
+        }
+        // The origin itself: on the visible side of its own triangle, nothing between it and p*.
+        wrong_side[i] = ref.side_of_plane(t, o) != ref.side_of_plane(t, eye);
+        beyond[i] = ref.segment_blocked(ps, o, t);
+        origin_distance[i] = glm::length(o - ps) / r.band_ulp;
+        // The origin is a point of the band too when it lies within it: a different exact answer
+        // there shows the answer changes within the band, which the probes' sampling can miss
+        // (a sliver's shadow narrower than the band). An origin beyond the band proves nothing.
+        const bool in_band = glm::length(o - ps) <= eps && !wrong_side[i];
+        if (in_band && exact != answer && out != PixelClass::ambiguous) out = PixelClass::ambiguous;
     });
     std::size_t ours_dark = 0, both_dark = 0;
     for (std::size_t i = 0; i < r.pixels; ++i) {
@@ -111,6 +168,12 @@ CheckReport check_dump(const FrameDump& d, const CheckOptions& opt) {
         ++r.geometry_pixels;
         r.traced += f.shadow[i] <= 1 || f.shadow[i] == 3;
         r.facing_away += f.shadow[i] == 2;
+        r.origin_wrong_side += wrong_side[i];
+        r.origin_beyond_caster += beyond[i];
+        r.origin_distance_max_ulps = std::max(r.origin_distance_max_ulps, origin_distance[i]);
+        const RayClass ray = r.rays[i];
+        if (ray == RayClass::walk_wrong) (f.shadow[i] == 1 ? r.walk_acne : r.walk_holes) += 1;
+        r.walk_ambiguous += ray == RayClass::walk_ambiguous;
         if (c == PixelClass::unfinished) {
             ++r.unfinished;
             continue;
@@ -128,6 +191,11 @@ CheckReport check_dump(const FrameDump& d, const CheckOptions& opt) {
         r.holes += c == PixelClass::hole;
         r.acne += c == PixelClass::acne;
         r.facing_wrong += c == PixelClass::facing_wrong;
+        // A surface error the walk did not make: the segment it was given already answers wrong.
+        if (ray == RayClass::walk_ok || ray == RayClass::walk_ambiguous) {
+            r.origin_holes += c == PixelClass::hole;
+            r.origin_acne += c == PixelClass::acne;
+        }
     }
     r.recall = r.reference_shadowed ? static_cast<double>(both_dark) / r.reference_shadowed : 1.0;
     r.precision = ours_dark ? static_cast<double>(both_dark) / ours_dark : 1.0;
@@ -154,11 +222,24 @@ nlohmann::json check_report_json(const CheckReport& r, const CheckOptions& o) {
             {"facing_rule_wrong", r.facing_wrong},
             {"unfinished", r.unfinished},
             {"ambiguous", r.ambiguous},
+            {"walk_holes", r.walk_holes},
+            {"walk_acne", r.walk_acne},
+            {"walk_ambiguous", r.walk_ambiguous},
+            {"origin_holes", r.origin_holes},
+            {"origin_acne", r.origin_acne},
+            {"origin_wrong_side", r.origin_wrong_side},
+            {"origin_beyond_caster", r.origin_beyond_caster},
+            {"origin_distance_max_ulps", r.origin_distance_max_ulps},
             {"ambiguous_fraction_of_traced", r.traced ? static_cast<double>(r.ambiguous) / r.traced : 0.0},
-            {"band", {{"relative", o.relative}, {"scale_fraction", o.scale_fraction},
-                      {"rule", "eps = max(relative * |p|_inf, scale_fraction * scene diagonal); the reference answer is the "
-                               "exact one at p + eps/4 n (n towards the visible side); ambiguous if it differs at the "
-                               "tracer's ray origin, at p + k/4 eps n (k = 2..4) or at p + eps n +- eps t1, +- eps t2"}}},
+            {"band", {{"surface_ulps", o.surface_ulps}, {"relative", o.relative}, {"scale_fraction", o.scale_fraction},
+                      {"ray_ulps", o.ray_ulps}, {"largest_coordinate", r.largest_coordinate}, {"ulp", r.band_ulp},
+                      {"rule", "surface: eps = max(surface_ulps * ulp, relative * |p|_inf, scale_fraction * scene "
+                               "diagonal), ulp the float spacing at the scene's largest |coordinate|; p* = p projected onto "
+                               "its triangle's plane; the reference answer is the exact one "
+                               "at p* + eps 4^-8 n (n towards the visible side), ambiguous if it differs at p* + eps 4^-k n "
+                               "(k = 0..7) or at p* + eps n +- eps t1, +- eps t2. walk: the traced segment (ray_origin, "
+                               "ray_t_max) judged exactly; a wrong answer is a walk error unless the exact answer changes "
+                               "with the origin moved by ray_ulps * ulp along or across the segment"}}},
             {"passed", r.passed()},
             {"seconds", r.seconds}};
 }

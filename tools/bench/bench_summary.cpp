@@ -52,15 +52,17 @@ std::string summarize_results(const nlohmann::json& r) {
     for (const std::string& s : order) {
         const auto& runs = by_scene[s];
         md += fmt::format("### {} ({} triangles)\n\n", s, runs.front()["triangles"].get<std::size_t>());
-        md += "| method | param | frame ms | Mrays/s | GPU bytes | build s | holes | acne | mismatched % |\n"
-              "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+        md += "| method | param | frame ms | Mrays/s | GPU bytes | build s | holes | acne | ambiguous | walk / origin errors | mismatched % |\n"
+              "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
         const nlohmann::json* best_two = nullptr;
         const nlohmann::json* brute = nullptr;
         for (const auto& x : runs) {
-            md += fmt::format("| {} | {} | {:.1f} | {:.2f} | {} | {:.3f} | {} | {} | {:.4f} |\n", x["method"].get<std::string>(),
-                              x["param"].get<std::string>(), x["frame_ms"].get<double>(), x["rays_per_s"].get<double>() * 1e-6,
-                              x["gpu_bytes"].get<int64_t>(), x["build_s"].get<double>(), x["holes"].get<std::size_t>(),
-                              x["acne"].get<std::size_t>(), x["mismatched_pct"].get<double>());
+            md += fmt::format("| {} | {} | {:.1f} | {:.2f} | {} | {:.3f} | {} | {} | {} | {} / {} | {:.4f} |\n",
+                              x["method"].get<std::string>(), x["param"].get<std::string>(), x["frame_ms"].get<double>(),
+                              x["rays_per_s"].get<double>() * 1e-6, x["gpu_bytes"].get<int64_t>(), x["build_s"].get<double>(),
+                              x["holes"].get<std::size_t>(), x["acne"].get<std::size_t>(), x.value("ambiguous", std::size_t{0}),
+                              x.value("walk_errors", std::size_t{0}), x.value("origin_errors", std::size_t{0}),
+                              x["mismatched_pct"].get<double>());
             if (x["method"] == "twolevel" && (!best_two || x["frame_ms"].get<double>() < (*best_two)["frame_ms"].get<double>()))
                 best_two = &x;
             if (x["method"] == "brute") brute = &x;

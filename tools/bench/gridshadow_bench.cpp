@@ -54,6 +54,9 @@ struct RunRow {
     double build_s = 0, frame_ms = 0, rays_per_s = 0;
     int64_t gpu_bytes = 0;
     std::size_t traced = 0, holes = 0, acne = 0, facing_wrong = 0, ambiguous = 0;
+    /// The check's split: answers the walk got wrong on the segments it traced, and surface
+    /// errors the origins made (shadow_check.hpp).
+    std::size_t walk_errors = 0, origin_errors = 0;
     double mismatched_pct = 0;
     std::size_t unfinished = 0;  ///< pixels no resume pass finished (loop_cap.hpp)
     int resume_passes = 0;       ///< resume passes of the checked frame
@@ -132,6 +135,8 @@ RunRow measure(const BenchScene& s, const GridScene& gs, RenderSettings rs, cons
         row.acne = cr.acne;
         row.facing_wrong = cr.facing_wrong;
         row.ambiguous = cr.ambiguous;
+        row.walk_errors = cr.walk_holes + cr.walk_acne;
+        row.origin_errors = cr.origin_holes + cr.origin_acne;
         row.unfinished = cr.unfinished;
         row.mismatched_pct = 100.0 * static_cast<double>(cr.holes + cr.acne + cr.facing_wrong + cr.unfinished) /
                              std::max<std::size_t>(1, cr.traced);
@@ -187,15 +192,17 @@ nlohmann::json versus_uniform(const BenchScene& s, const std::vector<RunRow>& ro
             {"uniform_bytes", rows[uni->row].gpu_bytes}, {"same_shadow", same}, {"frames", kVersusFrames}};
 }
 
-// The shadow rays of a frame, exactly as the shader builds them (CPU mirror of shade.frag).
-std::vector<ShadowRay> frame_rays(const FrameImages& f, const SceneGeometry& scene, const RenderSettings& rs) {
+// The shadow rays of a frame, exactly as the shader traced them (read back with the positions).
+std::vector<ShadowRay> frame_rays(const FrameImages& f, const RenderSettings& rs) {
     std::vector<ShadowRay> rays;
-    const float scale = offset_scale(scene);
     for (std::size_t i = 0; i < f.shadow.size(); ++i) {
         if (f.shadow[i] > 1) continue;
-        const glm::vec3 p(f.position[3 * i], f.position[3 * i + 1], f.position[3 * i + 2]);
-        rays.push_back(visible_point_ray(scene.triangles[static_cast<std::size_t>(f.triangle[i])], f.triangle[i], p,
-                                         rs.camera.eye, rs.light.value, rs.light.directional, scale));
+        ShadowRay r;
+        r.origin = glm::vec3(f.ray[4 * i], f.ray[4 * i + 1], f.ray[4 * i + 2]);
+        r.t_max = f.ray[4 * i + 3];
+        r.dir = rs.light.directional ? rs.light.value : rs.light.value - r.origin;
+        r.exclude = f.triangle[i];
+        rays.push_back(r);
     }
     return rays;
 }
@@ -215,7 +222,8 @@ nlohmann::json row_json(const RunRow& r) {
             {"build_s", r.build_s}, {"gpu_bytes", r.gpu_bytes}, {"frame_ms", r.frame_ms}, {"rays_per_s", r.rays_per_s},
             {"traced", r.traced}, {"holes", r.holes}, {"acne", r.acne}, {"facing_wrong", r.facing_wrong},
             {"ambiguous", r.ambiguous}, {"mismatched_pct", r.mismatched_pct}, {"unfinished", r.unfinished},
-            {"resume_passes", r.resume_passes}, {"pixels", r.pixels}};
+            {"resume_passes", r.resume_passes}, {"pixels", r.pixels}, {"walk_errors", r.walk_errors},
+            {"origin_errors", r.origin_errors}};
 }
 
 }  // namespace
@@ -381,7 +389,7 @@ int main(int argc, char** argv) {
             forced_jumps.reset();
             if (need_reference) {
                 const RenderSettings rs = settings_for(s, Method::twolevel, c);
-                const auto rays = frame_rays(reference_frame, s.geometry, rs);
+                const auto rays = frame_rays(reference_frame, rs);
                 // Builds interleaved too (ours, Embree's, ...), median of kBuildRounds each: one
                 // build of either side alone moved by 2x between runs.
                 std::vector<double> our_builds{build32_s}, embree_builds;
