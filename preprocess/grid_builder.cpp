@@ -276,7 +276,7 @@ TwoLevelGrid build_grid(const SceneGeometry& scene, const BuildOptions& opt, Bui
         report.seconds = 0.0;
         return grid;
     }
-    const float delta = grid_margin(lo, hi);
+    const float delta = opt.margin_scale * grid_margin(lo, hi);
     grid.delta = delta;
     const float diag = glm::length(hi - lo);
     glm::vec3 extent;

@@ -47,6 +47,9 @@ struct BuildOptions {
     /// Fill in TwoLevelGrid::empty_reach (empty_reach_where_it_pays), which the walk needs and a
     /// .gsg file does not carry (its reader computes it): off for a grid that is only written.
     bool empty_reach = true;
+    /// Scales the margin delta the cell boxes are enlarged by (grid_margin). Tests only: 0 builds
+    /// the grid without margins, the variant the arithmetic-error tests must catch.
+    float margin_scale = 1.0f;
     /// Memory the build may plan for, bytes: the scene, the coarse cells and every candidate
     /// triangle-cell pair are counted before anything is allocated, the sub-grids as they are
     /// built; beyond it build_grid throws MemoryLimitError.

@@ -8,6 +8,7 @@ add_library(gridshadow_format STATIC
   grid_stats.cpp
   texture_layout.cpp
   cpu_traverse.cpp
+  division_error.cpp
   empty_reach.cpp
   focus_box.cpp
   loop_cap.cpp

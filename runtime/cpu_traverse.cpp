@@ -18,9 +18,14 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
+// Call sites of the quotients the walk computes, for DivisionError's scattered mode.
+enum DivisionSite : uint32_t { kSiteInverse = 0, kSiteLocate = 3, kSiteInverseSize = 6, kSiteShear = 9 };
+
 // 1/d with zero components replaced by +-1e-30 first: huge but finite reciprocals keep every t
 // finite and ordered (docs/design.md §2 C2: safe reciprocals).
-float safe_inv(float d) { return 1.0f / (std::abs(d) > 1e-30f ? d : std::copysign(1e-30f, d)); }
+float safe_inv(float d, const DivisionError& division, uint32_t site) {
+    return division.divide(1.0f, std::abs(d) > 1e-30f ? d : std::copysign(1e-30f, d), site);
+}
 
 // Narrows [t0, t1] to where o + t * dir (inv: its safe reciprocals) is inside the box [lo, hi]:
 // the slab expressions of traverse.glsl's box clips (grid box, sub-grid box, focus box).
@@ -54,7 +59,7 @@ struct Walk {
             if (id == ray.exclude) continue;
             if (counters) ++counters->triangle_tests;
             if (intersect_watertight(gs.scene.triangles[static_cast<std::size_t>(id)], ray.origin,
-                                     ray.dir, 0.0f, ray.t_max))
+                                     ray.dir, 0.0f, ray.t_max, sw.division))
                 return true;
         }
         return false;
@@ -81,7 +86,7 @@ struct Walk {
         for (int a = 0; a < 3; ++a) {
             const float scaled = t_begin * ray.dir[a];
             const float p = ray.origin[a] + scaled;
-            const float rel = (p - level.origin[a]) / level.cell_size[a];
+            const float rel = sw.division.divide(p - level.origin[a], level.cell_size[a], kSiteLocate + a);
             // Clamped as a float, as the shader does: converting a float outside int's range
             // is undefined (found by fuzz_gsg under UBSan: a segment far outside the grid).
             // fmax/fmin take NaN to the bound, as GLSL's clamp does on IEEE hardware.
@@ -91,7 +96,8 @@ struct Walk {
         // Exit t from the absolute plane, never by accumulating deltas (no drift).
         for (int a = 0; a < 3; ++a) t_next[a] = step[a] == 0 ? kInf : exit_plane_t(level, a, cell[a]);
         float t = t_begin;
-        const glm::vec3 inv_size = 1.0f / level.cell_size;  // where a jump lands, as advance()
+        glm::vec3 inv_size;  // where a jump lands, as advance()
+        for (int a = 0; a < 3; ++a) inv_size[a] = sw.division.divide(1.0f, level.cell_size[a], kSiteInverseSize + a);
         const int max_steps = res.x + res.y + res.z + 3;
         for (int i = 0; i < max_steps; ++i) {
             if (steps) ++*steps;
@@ -182,12 +188,18 @@ float scene_diagonal(const SceneGeometry& scene) {
 }
 
 bool intersect_watertight(const Triangle& tri, glm::vec3 o, glm::vec3 d, float t_min, float t_max) {
+    return intersect_watertight(tri, o, d, t_min, t_max, DivisionError{});
+}
+
+bool intersect_watertight(const Triangle& tri, glm::vec3 o, glm::vec3 d, float t_min, float t_max,
+                          const DivisionError& division) {
     const glm::vec3 ad = glm::abs(d);
     const int kz = ad.x > ad.y ? (ad.x > ad.z ? 0 : 2) : (ad.y > ad.z ? 1 : 2);
     int kx = kz == 2 ? 0 : kz + 1;
     int ky = kx == 2 ? 0 : kx + 1;
     if (d[kz] < 0.0f) std::swap(kx, ky);  // keep the winding
-    const float sx = d[kx] / d[kz], sy = d[ky] / d[kz], sz = 1.0f / d[kz];
+    const float sx = division.divide(d[kx], d[kz], kSiteShear), sy = division.divide(d[ky], d[kz], kSiteShear + 1),
+                sz = division.divide(1.0f, d[kz], kSiteShear + 2);
     const glm::vec3 a = tri[0] - o, b = tri[1] - o, c = tri[2] - o;
     const float ax = a[kx] - sx * a[kz], ay = a[ky] - sy * a[kz];
     const float bx = b[kx] - sx * b[kz], by = b[ky] - sy * b[kz];
@@ -216,7 +228,7 @@ bool trace_shadow_ray_cpu(const GridScene& gs, const ShadowRay& ray, const Trace
     const TwoLevelGrid& g = gs.grid;
     Walk w{gs, ray, sw, counters, visited, {}, {}};
     for (int a = 0; a < 3; ++a) {
-        w.inv[a] = safe_inv(ray.dir[a]);
+        w.inv[a] = safe_inv(ray.dir[a], sw.division, kSiteInverse + a);
         w.step[a] = ray.dir[a] > 0.0f ? 1 : (ray.dir[a] < 0.0f ? -1 : 0);
     }
     // A scene that is one cell: a plain loop, no walk.
@@ -242,7 +254,8 @@ bool trace_shadow_ray_cpu(const GridScene& gs, const ShadowRay& ray, const Trace
             for (uint32_t id : sw.focus->big) {
                 if (static_cast<int>(id) == ray.exclude) continue;
                 if (counters) ++counters->triangle_tests;
-                blocked = intersect_watertight(gs.scene.triangles[id], ray.origin, ray.dir, 0.0f, ray.t_max) || blocked;
+                blocked = intersect_watertight(gs.scene.triangles[id], ray.origin, ray.dir, 0.0f, ray.t_max, sw.division) ||
+                          blocked;
             }
             return blocked;
         }

@@ -9,6 +9,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "division_error.hpp"
 #include "grid.hpp"
 
 namespace gridshadow {
@@ -35,6 +36,9 @@ struct TraceSwitches {
     /// box: a segment that misses the box is answered by the big casters alone, counted as the
     /// pre-pass counts them. Null: the walk alone (the same answer, more work).
     const FocusBox* focus = nullptr;
+    /// Every quotient of the walk and the triangle test as a driver with inexact division computes
+    /// it (division_error.hpp); the default is correctly rounded, the shader's arithmetic on llvmpipe.
+    DivisionError division;
 };
 
 /// What a walk did, counted as traverse.glsl counts it under GS_COUNTERS: cells visited
@@ -94,6 +98,9 @@ inline constexpr int kOffsetUlps = 8;
 /// Watertight ray/triangle test (Woop, Benthin, Wald 2013) for t in (t_min, t_max).
 [[nodiscard]] bool intersect_watertight(const Triangle& tri, glm::vec3 origin, glm::vec3 dir,
                                         float t_min, float t_max);
+/// The same with every quotient as `division` models it.
+[[nodiscard]] bool intersect_watertight(const Triangle& tri, glm::vec3 origin, glm::vec3 dir,
+                                        float t_min, float t_max, const DivisionError& division);
 
 /// True if a caster other than ray.exclude blocks the ray. `visited` (optional) receives every
 /// cell walked, in order.

@@ -3,6 +3,7 @@
 #include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -182,6 +183,79 @@ TEST(CpuTraverse, GridWalkFindsExactlyWhatBruteForceFinds) {
             EXPECT_GT(jumps, 1000) << "the walk hardly jumps";
         }
     }
+}
+
+// The model itself: every quotient moved by the stated ulps (up, down), or by a fixed amount in
+// [-ulps, ulps] that the operands and the site decide (scattered: the same inputs, the same
+// result, as a deterministic divider gives), correctly rounded with 0 ulps.
+TEST(DivisionError, MovesQuotientsByTheStatedUlps) {
+    const float a = 1.0f, b = 3.0f, q = a / b;
+    EXPECT_EQ(DivisionError{}.divide(a, b, 0), q);
+    EXPECT_EQ(DivisionError({3, DivisionError::Mode::up}).divide(a, b, 0),
+              std::nextafter(std::nextafter(std::nextafter(q, 1.0f), 1.0f), 1.0f));
+    EXPECT_EQ(DivisionError({1, DivisionError::Mode::down}).divide(a, b, 0), std::nextafter(q, 0.0f));
+    const DivisionError s{3, DivisionError::Mode::scattered};
+    int moved = 0;
+    for (uint32_t site = 0; site < 200; ++site) {
+        const float r = s.divide(a, b, site);
+        EXPECT_EQ(r, s.divide(a, b, site));
+        const int ulps = std::abs(static_cast<int>(std::bit_cast<uint32_t>(r)) - static_cast<int>(std::bit_cast<uint32_t>(q)));
+        EXPECT_LE(ulps, 3);
+        moved += ulps > 0;
+    }
+    EXPECT_GT(moved, 100);
+}
+
+// Exact on any driver (docs/design.md §2 C6): with every division and reciprocal of the walk and
+// the watertight test off by up to 3 ulps — all up, all down, or scattered per operation — the
+// grid walk still finds exactly what testing every caster (with the same arithmetic) finds, and
+// its cells cover each segment, on every test grid: delta covers the error. The same grids built
+// without margins are caught at 1 ulp.
+int walk_mismatches(const GridScene& gs, const std::vector<ShadowRay>& rays, const TraceSwitches& sw, bool covering) {
+    int wrong = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        const ShadowRay& r = rays[i];
+        bool expect = false;
+        for (std::size_t t = 0; t < gs.scene.triangles.size() && !expect; ++t)
+            expect = gs.scene.caster[t] && static_cast<int>(t) != r.exclude &&
+                     intersect_watertight(gs.scene.triangles[t], r.origin, r.dir, 0.0f, r.t_max, sw.division);
+        std::vector<VisitedCell> visited;
+        const bool got = trace_shadow_ray_cpu(gs, r, sw, nullptr, &visited);
+        wrong += got != expect;
+        if (covering && !expect && got == expect && gs.grid.cells.size() > 1) expect_covering(gs, r, visited, i);
+    }
+    return wrong;
+}
+
+TEST(DivisionError, WalkCoversUnderThreeUlpsOfDivisionError) {
+    for (const Case& c : cases()) {
+        SCOPED_TRACE(c.name);
+        const GridScene gs = case_grid(c);
+        const auto rays = test::stress_segments(gs, 1000, 17);
+        for (DivisionError::Mode mode : {DivisionError::Mode::up, DivisionError::Mode::down, DivisionError::Mode::scattered}) {
+            TraceSwitches sw;
+            sw.division = {3, mode};
+            EXPECT_EQ(walk_mismatches(gs, rays, sw, true), 0) << "mode " << static_cast<int>(mode);
+        }
+    }
+}
+
+TEST(DivisionError, GridsWithoutMarginsAreCaughtAtOneUlp) {
+    int caught = 0, exact_arithmetic = 0;
+    for (Case c : cases()) {
+        c.opt.margin_scale = 0.0f;
+        const GridScene gs = case_grid(c);
+        const auto rays = test::stress_segments(gs, 1000, 17);
+        exact_arithmetic += walk_mismatches(gs, rays, {}, false);
+        for (DivisionError::Mode mode : {DivisionError::Mode::up, DivisionError::Mode::down, DivisionError::Mode::scattered}) {
+            TraceSwitches sw;
+            sw.division = {1, mode};
+            caught += walk_mismatches(gs, rays, sw, false);
+        }
+    }
+    std::cout << "[ broken   ] no margins: " << caught << " wrong answers at 1 ulp of division error, "
+              << exact_arithmetic << " with correctly rounded division\n";
+    EXPECT_GT(caught, 0);
 }
 
 // The bound that decides where walks may reach a driver's loop cap (loop_cap.hpp) holds: no

@@ -2,6 +2,7 @@
 // thousands of segments, exact methods and texture limits agree pixel for pixel, and the
 // teapot's shadow lies where the light puts it.
 #include <gtest/gtest.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +14,7 @@
 #include "empty_reach.hpp"
 #include "focus_box.hpp"
 #include "gl_context.hpp"
+#include "grid_builder.hpp"
 #include "loop_cap.hpp"
 #include "grid_reference.hpp"
 #include "render_inputs.hpp"
@@ -100,6 +102,45 @@ TEST_F(Render, GpuTraversalEqualsCpuMirrorOnSegments) {
             EXPECT_GT(blocked, rays.size() / 20);
         }
     }
+}
+
+// Exact on a driver whose division is not correctly rounded (docs/design.md §2 C6): with every
+// division and reciprocal of the walk and the watertight test moved by 3 ulps (the model patch
+// tests/broken/inexact_division.glsl; up, down, scattered), the GPU's walk over two-level and
+// uniform grids answers 20,000 stress segments exactly as the GPU's brute force with the same
+// arithmetic does; the same model over grids built without margins is caught at 1 ulp.
+TEST_F(Render, GpuWalkCoversUnderDivisionError) {
+    const PreparedScene p = prepared(kTeapot, Method::twolevel, 8u);
+    auto grid = [&](BuildOptions opt) {
+        BuildReport report;
+        return GridScene{p.gs.scene, build_grid(p.gs.scene, opt, report)};
+    };
+    BuildOptions two8, uni;
+    two8.budget = 8;
+    uni.uniform_resolution = 20;
+    const GridScene brute{p.gs.scene, single_cell_grid(p.gs.scene)};
+    const auto rays = test::stress_segments(p.gs, 20000, 23);
+    auto differ = [&](const GridScene& gs, int ulps, int mode) {
+        const std::string dir = test::shader_dir_with_patches(kBroken + "inexact_division.glsl",
+                                                              fmt::format("segments_division_{}_{}", ulps, mode),
+                                                              {{"@ULPS@", std::to_string(ulps)}, {"@MODE@", std::to_string(mode)}});
+        SegmentTracer walk(gs, query_texture_limits(), {.shader_dir = dir});
+        SegmentTracer all(brute, query_texture_limits(), {.shader_dir = dir});
+        const std::vector<uint8_t> a = walk.trace(rays), b = all.trace(rays);
+        std::size_t n = 0;
+        for (std::size_t i = 0; i < rays.size(); ++i) n += a[i] != b[i];
+        return n;
+    };
+    for (int mode : {0, 1, 2}) {
+        EXPECT_EQ(differ(grid(two8), 3, mode), 0u) << "two-level, mode " << mode;
+        EXPECT_EQ(differ(grid(uni), 3, mode), 0u) << "uniform, mode " << mode;
+    }
+    two8.margin_scale = uni.margin_scale = 0.0f;
+    std::size_t caught = 0;
+    for (int mode : {0, 1, 2}) caught += differ(grid(two8), 1, mode) + differ(grid(uni), 1, mode);
+    std::cout << "[ broken   ] grids without margins at 1 ulp: " << caught << " of " << 6 * rays.size()
+              << " answers differ from brute force\n";
+    EXPECT_GT(caught, 0u);
 }
 
 // The segment passes' timing floor (walk off) answers every segment unblocked, with and without

@@ -327,8 +327,29 @@ TEST_F(Verification, CatchesAFixedAbsoluteEpsilonAtALargeOffset) {
     EXPECT_EQ(broken.origin_acne, broken.acne) << describe(broken);
 }
 
-// The frame's pre-pass answers the pixels whose ray misses the grid box; one that also answers
-// the ground pixels whose ray crosses the box from outside punches holes into the shadow.
+// Exact on a driver whose division is not correctly rounded (docs/design.md §2 C6): every division
+// and reciprocal of the walk, the watertight test and the visible point moved by 3 ulps — all up,
+// all down, or scattered per operation (tests/broken/inexact_division.glsl) — and every scene of
+// the suite still has 0 holes, 0 acne and 0 walk errors on the segments it traced (that the same
+// model catches grids without margins: Render.GpuWalkCoversUnderDivisionError).
+TEST_F(Verification, ExactUnderThreeUlpsOfDivisionError) {
+    auto model = [](int ulps, int mode) {
+        return test::shader_dir_with_patches(kBroken + "inexact_division.glsl", fmt::format("division_{}_{}", ulps, mode),
+                                             {{"@ULPS@", std::to_string(ulps)}, {"@MODE@", std::to_string(mode)}});
+    };
+    for (const std::string name : {"teapot", "five_cubes", "slivers", "sheet", "touching", "stadium"}) {
+        const SceneGeometry scene = test::verification_scene(name);
+        for (int mode : {0, 1, 2}) {
+            SCOPED_TRACE(fmt::format("{} / mode {}", name, mode));
+            VerifyRun run;
+            run.shader_dir = model(3, mode);
+            expect_exact(render_and_check(scene, run));
+            run.light = Light{true, glm::vec3(-0.4f, 0.7f, 1.0f)};
+            expect_exact(render_and_check(scene, run));
+        }
+    }
+}
+
 // Every origin lies on the visible side of its own triangle (exactly), even seen from 300 scene
 // sizes away through a narrow lens, where the view ray's point is off its plane by ulps of the
 // camera's distance: the Newton step puts it back before the offset. Without the step origins
@@ -353,6 +374,8 @@ TEST_F(Verification, OriginsAreAboveTheirTrianglesFromAfar) {
     EXPECT_GT(broken.origin_wrong_side, 0u) << describe(broken);
 }
 
+// The frame's pre-pass answers the pixels whose ray misses the grid box; one that also answers
+// the ground pixels whose ray crosses the box from outside punches holes into the shadow.
 TEST_F(Verification, CatchesAPrepassThatDropsRaysFromOutsideTheGrid) {
     const SceneGeometry scene = test::verification_scene("teapot");
     VerifyRun run;

@@ -149,6 +149,7 @@ Bounds focus_bounds(const SceneGeometry& scene) {
 CheckReport render_and_check(const SceneGeometry& scene, const VerifyRun& run) {
     GridScene gs{scene, {}};
     BuildOptions opt;
+    opt.margin_scale = run.margin_scale;
     BuildReport report;
     switch (run.method) {
         case Method::twolevel:
@@ -194,18 +195,16 @@ std::string shader_dir_with(const std::vector<std::pair<std::string, std::string
     return dir.string();
 }
 
-std::string shader_dir_with_patch(const std::string& name, const std::string& patch, const std::string& tag) {
-    std::ifstream orig_in(kSource / "shaders" / name), patch_in(patch);
-    if (!orig_in || !patch_in) throw std::runtime_error("cannot read " + name + " or " + patch);
+namespace {
+
+// Applies (line of the original, its replacement) edits to shader `name` in `dir`.
+void apply_edits(const std::string& dir, const std::string& name, const std::string& patch,
+                 const std::vector<std::pair<std::string, std::string>>& edits) {
+    std::ifstream orig_in(kSource / "shaders" / name);
+    if (!orig_in) throw std::runtime_error("cannot read " + name);
     std::vector<std::string> lines;
     for (std::string l; std::getline(orig_in, l);) lines.push_back(l);
-    // (line of the original, its replacement)
-    std::vector<std::pair<std::string, std::string>> edits;
-    for (std::string l; std::getline(patch_in, l);) {
-        if (l.rfind("//- ", 0) == 0) edits.emplace_back(l.substr(4), "");
-        else if (!edits.empty()) edits.back().second += l + "\n";
-    }
-    if (edits.empty()) throw std::runtime_error(patch + ": no \"//- \" lines");
+    if (edits.empty()) throw std::runtime_error(patch + ": no \"//- \" lines for " + name);
     for (const auto& [old, replacement] : edits) {
         const auto n = std::count(lines.begin(), lines.end(), old);
         if (n != 1)
@@ -214,8 +213,34 @@ std::string shader_dir_with_patch(const std::string& name, const std::string& pa
     }
     std::string text;
     for (const std::string& l : lines) text += l + "\n";
-    const std::string dir = shader_dir_with({}, tag);
     std::ofstream(std::filesystem::path(dir) / name) << text;
+}
+
+}  // namespace
+
+std::string shader_dir_with_patch(const std::string& name, const std::string& patch, const std::string& tag) {
+    return shader_dir_with_patches(patch, tag, {}, name);
+}
+
+std::string shader_dir_with_patches(const std::string& patch, const std::string& tag,
+                                    const std::vector<std::pair<std::string, std::string>>& substitutions,
+                                    const std::string& first_file) {
+    std::ifstream patch_in(patch);
+    if (!patch_in) throw std::runtime_error("cannot read " + patch);
+    // Per file, (line of the original, its replacement).
+    std::vector<std::pair<std::string, std::vector<std::pair<std::string, std::string>>>> files;
+    if (!first_file.empty()) files.push_back({first_file, {}});
+    for (std::string l; std::getline(patch_in, l);) {
+        for (const auto& [key, value] : substitutions)
+            for (std::size_t at; (at = l.find(key)) != std::string::npos;) l.replace(at, key.size(), value);
+        if (l.rfind("//@ ", 0) == 0) files.push_back({l.substr(4), {}});
+        else if (files.empty()) continue;  // the header comment
+        else if (l.rfind("//- ", 0) == 0) files.back().second.emplace_back(l.substr(4), "");
+        else if (!files.back().second.empty()) files.back().second.back().second += l + "\n";
+    }
+    if (files.empty()) throw std::runtime_error(patch + ": no \"//@ FILE\" lines");
+    const std::string dir = shader_dir_with({}, tag);
+    for (const auto& [name, edits] : files) apply_edits(dir, name, patch, edits);
     return dir;
 }
 

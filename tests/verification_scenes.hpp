@@ -46,6 +46,7 @@ struct VerifyRun {
     /// Extra textures the replacement shaders need (RenderSettings::extra_bindings).
     std::function<void(const ShaderProgram&, const PackedScene&)> extra_bindings;
     CheckOptions check;  ///< the bands the frame is judged with
+    float margin_scale = 1.0f;  ///< BuildOptions::margin_scale (0: a grid without margins)
 };
 
 /// Renders `scene` offscreen (a context must be current) and checks the frame exactly.
@@ -61,5 +62,12 @@ struct VerifyRun {
 /// it. Broken variants so carry only what they break, and fail loudly if the shader changes.
 [[nodiscard]] std::string shader_dir_with_patch(const std::string& name, const std::string& patch,
                                                 const std::string& tag);
+
+/// The same for a patch of several shaders: "//@ FILE" lines pick the shader the edits after them
+/// apply to (`first_file` before any), and every `substitutions` key in the patch is replaced by
+/// its value first (a model's parameters).
+[[nodiscard]] std::string shader_dir_with_patches(const std::string& patch, const std::string& tag,
+                                                  const std::vector<std::pair<std::string, std::string>>& substitutions,
+                                                  const std::string& first_file = "");
 
 }  // namespace gridshadow::test
