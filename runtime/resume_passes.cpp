@@ -16,8 +16,24 @@
 
 namespace gridshadow {
 
+std::string resume_refusal(int passes_needed, int loop_cap, int gl_version) {
+    if (passes_needed == 0 || gl_version >= 45) return {};
+    return fmt::format("this driver ends shader loops after {} iterations and this grid's walks can get that long, "
+                       "but resuming cut walks needs OpenGL 4.5 (image load/store, atomic counters) and the context is "
+                       "{}.{}: cut walks would be holes. Use a smaller --budget or --uniform-res, or a GL 4.5 context",
+                       loop_cap, gl_version / 10, gl_version % 10);
+}
+
 ResumePlan plan_resume(const PackedScene& packed, const TwoLevelGrid& grid, int emulate_loop_cap, bool enabled) {
     ResumePlan plan;
+    if (enabled && emulate_loop_cap == 0) {
+        GLint major = 0, minor = 0;
+        glGetIntegerv(GL_MAJOR_VERSION, &major);
+        glGetIntegerv(GL_MINOR_VERSION, &minor);
+        if (const std::string why = resume_refusal(packed.variant.resume_passes, packed.variant.loop_cap, major * 10 + minor);
+            !why.empty())
+            throw std::runtime_error(why);
+    }
     if (enabled && GLAD_GL_VERSION_4_5)
         plan.max_passes = emulate_loop_cap > 0
                               ? std::max(1, resume_passes_needed(walk_loop_bound(grid), emulate_loop_cap, true))

@@ -42,10 +42,16 @@ struct ResumePlan {
 /// The plan for `packed` (its TraceVariant::resume_passes, from the driver's cap) on `grid`.
 /// `emulate_loop_cap` > 0 (tests): the walk also stops itself after that many iterations per
 /// pixel, with the passes that needs. `enabled` false (ablation, or a method that traces
-/// nothing): no resume code. None either where the context lacks GL 4.5 (image load/store,
-/// atomic counters, texture barriers).
+/// nothing): no resume code. Throws std::runtime_error (resume_refusal) where the driver caps
+/// loops, the grid's walks can reach the cap and the context lacks GL 4.5 (image load/store,
+/// atomic counters, texture barriers): cut walks would come back as holes.
 [[nodiscard]] ResumePlan plan_resume(const PackedScene& packed, const TwoLevelGrid& grid, int emulate_loop_cap,
                                      bool enabled = true);
+
+/// Why a context of GL version `gl_version` (major * 10 + minor) cannot draw a grid whose walks
+/// need `passes_needed` resume passes for the driver's loop cap of `loop_cap` iterations; empty
+/// when it can (no pass needed, or GL 4.5).
+[[nodiscard]] std::string resume_refusal(int passes_needed, int loop_cap, int gl_version);
 
 /// For every program of a frame that traces: binds u_resume_state to its image unit.
 void set_resume_uniforms(const ShaderProgram& program);

@@ -123,6 +123,7 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     p.variant.skip_empty_coarse = wants_skip_empty_coarse(g);
     // The bound walks every cell: only where the driver caps loops at all.
     p.variant.resume_passes = limits.loop_cap > 0 ? resume_passes_needed(walk_loop_bound(g), limits.loop_cap) : 0;
+    p.variant.loop_cap = limits.loop_cap;
     const std::optional<FocusBox> focus = find_focus_box(gs);
     p.variant.focus_big = focus ? static_cast<int>(focus->big.size()) : 0;
     std::size_t ground_begin = gs.scene.triangles.size();

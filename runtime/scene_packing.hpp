@@ -41,6 +41,8 @@ struct TraceVariant {
     /// Resume passes a frame may need where the driver caps loops (loop_cap.hpp): 0 where no
     /// walk can reach the cap, else the shaders record cut walks (GS_RESUMABLE).
     int resume_passes = 0;
+    /// The driver's loop cap those passes are for (TextureLimits::loop_cap; 0: none).
+    int loop_cap = 0;
     /// Big casters the pre-pass tests for rays that miss the focus box (focus_box.hpp); 0: no
     /// focus box, the pre-pass answers only rays that miss the grid box.
     int focus_big = 0;

@@ -61,6 +61,13 @@ if(TARGET gridshadow-bench)
     "rm -rf bench_smoke && '$<TARGET_FILE:gridshadow-bench>' --quick --scenes teapot --out bench_smoke && grep -q '^teapot,' bench_smoke/pareto_front.csv && tail -n 1 bench_smoke/pareto_front.csv | grep -q ',0.00000$' && grep -q '\"cpu_mirror_answers_differ\": 0,' bench_smoke/results.json && ! grep -Eq '\"(cpu_mirror_)?answers_differ\": [1-9]' bench_smoke/results.json${bench_smoke_plots}"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(bench_smoke PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache" TIMEOUT 300)
+  # Rows as JSON lines while the bench runs, and --scene-seconds trimming the sweeps: with a
+  # budget of ~0 every optional row is trimmed and counted, the budget-32 row is still measured
+  # (what a GPU call cut short keeps: tools/device/gpu_bench.sh).
+  add_test(NAME bench_rows_smoke COMMAND sh -c
+    "rm -rf bench_rows && '$<TARGET_FILE:gridshadow-bench>' --quick --scenes teapot --methods twolevel,uniform --no-embree --scene-seconds 1e-9 --out bench_rows && head -n 1 bench_rows/rows.jsonl | grep -q '\"kind\":\"machine\"' && grep -q '\"kind\":\"run\".*\"param\":\"32\"' bench_rows/rows.jsonl && ! grep -q '\"param\":\"8\"' bench_rows/rows.jsonl && grep -q '\"kind\":\"trimmed\".*\"rows\":3' bench_rows/rows.jsonl"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(bench_rows_smoke PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache" TIMEOUT 300)
   # The bench through EGL at a frame that is not square (what tools/device/gpu_bench.sh runs on a
   # GPU): the context is EGL's, every frame read back has 96x64 pixels, the check still finds
   # twolevel exact in every row. Skips (77) only where this machine's EGL gives no context (the

@@ -18,6 +18,7 @@
 #include "loop_cap.hpp"
 #include "grid_reference.hpp"
 #include "render_inputs.hpp"
+#include "resume_passes.hpp"
 #include "scene_packing.hpp"
 #include "scene_textures.hpp"
 #include "segment_tracer.hpp"
@@ -102,6 +103,17 @@ TEST_F(Render, GpuTraversalEqualsCpuMirrorOnSegments) {
             EXPECT_GT(blocked, rays.size() / 20);
         }
     }
+}
+
+// A driver that caps loops, a grid whose walks reach the cap, and a context without GL 4.5 (no
+// way to resume): refused with one clear line naming the cap and the version, never holes.
+TEST(ResumeRefusal, RefusesWhereCutWalksCannotBeResumed) {
+    EXPECT_EQ(resume_refusal(0, 65535, 33), "");
+    EXPECT_EQ(resume_refusal(4, 65535, 45), "");
+    const std::string why = resume_refusal(4, 65535, 43);
+    EXPECT_NE(why.find("65535 iterations"), std::string::npos) << why;
+    EXPECT_NE(why.find("context is 4.3"), std::string::npos) << why;
+    EXPECT_EQ(why.find('\n'), std::string::npos) << why;
 }
 
 // Exact on a driver whose division is not correctly rounded (docs/design.md §2 C6): with every

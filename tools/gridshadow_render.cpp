@@ -321,6 +321,7 @@ int main(int argc, char** argv) {
             j["focus_big_casters"] = renderer.uses_prepass() && rs.focus_prepass ? renderer.packed().variant.focus_big : 0;
             j["backend"] = backend;
             j["renderer"] = ctx->description();
+            j["vendor"] = ctx->vendor();
             const char* threads = std::getenv("LP_NUM_THREADS");
             j["lp_num_threads"] = threads ? threads : "";
             j["triangles"] = prepared.gs.scene.triangles.size();

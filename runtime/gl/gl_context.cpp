@@ -80,6 +80,7 @@ void GlContext::finish_setup(std::string_view prefix, std::string_view detail) {
         throw std::runtime_error(
             fmt::format("{}: got OpenGL '{}', need 3.3 core or newer", prefix, version));
     description_ = fmt::format("{}, OpenGL {} ({})", gl_string(GL_RENDERER), version, detail);
+    vendor_ = gl_string(GL_VENDOR);
 }
 
 std::unique_ptr<GlContext> create_context(const ContextOptions& options) {

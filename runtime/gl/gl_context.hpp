@@ -54,6 +54,8 @@ public:
     /// One line: "GL_RENDERER, OpenGL GL_VERSION (backend detail)", e.g.
     /// "llvmpipe (LLVM 15.0.6, 256 bits), OpenGL 4.5 (Core Profile) Mesa 22.3.6 (OSMesa)".
     [[nodiscard]] const std::string& description() const { return description_; }
+    /// GL_VENDOR: "Mesa", "NVIDIA Corporation", ...
+    [[nodiscard]] const std::string& vendor() const { return vendor_; }
 
     /// Context version as major * 10 + minor (45 for 4.5), from GL_MAJOR/MINOR_VERSION.
     [[nodiscard]] int gl_version() const { return gl_version_; }
@@ -91,6 +93,7 @@ protected:
 private:
     Backend backend_;
     std::string description_;
+    std::string vendor_;
     int gl_version_ = 0;
 };
 

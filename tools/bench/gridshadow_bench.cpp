@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -25,6 +26,7 @@
 #include "gl_context.hpp"
 #include "grid_builder.hpp"
 #include "render_inputs.hpp"
+#include "row_log.hpp"
 #include "scene_packing.hpp"
 #include "scene_textures.hpp"
 #include "segment_tracer.hpp"
@@ -262,6 +264,13 @@ int main(int argc, char** argv) {
                    "Checkout the scenes come from: DIR/meshes/ (a GPU machine's kit)")
         ->check(CLI::ExistingDirectory)
         ->capture_default_str();
+    std::string rows_path;
+    app.add_option("--rows", rows_path, "Also write every row as one JSON line as it finishes (default: OUT/rows.jsonl)");
+    double scene_seconds = 0.0;
+    app.add_option("--scene-seconds", scene_seconds,
+                   "Trim a scene's sweeps once they have run this long (0: never); the budget-32 row and the Embree "
+                   "comparison are always measured, the trimmed rows are counted in rows.jsonl")
+        ->check(CLI::NonNegativeNumber);
     std::string summarize;
     app.add_option("--summarize", summarize, "Only write DIR/summary.md and the plots from DIR/results.json (and the run's CSV files)");
     CLI11_PARSE(app, argc, argv);
@@ -305,55 +314,87 @@ int main(int argc, char** argv) {
         auto ctx = create_context(context_options);
         std::vector<RunRow> rows, ablation;
         nlohmann::json embree_rows = nlohmann::json::array(), versus_rows = nlohmann::json::array();
+        RowLog row_log(rows_path.empty() ? out_dir + "/rows.jsonl" : rows_path);
+        row_log.write("machine", {{"renderer", ctx->description()}, {"vendor", ctx->vendor()}, {"backend", backend}, {"size", c.size},
+                                  {"height", c.height > 0 ? c.height : c.size}, {"checked", c.check}});
+        // Each row kept and logged as it finishes.
+        auto keep = [&](std::vector<RunRow>& into, RunRow row, const char* kind) {
+            row_log.write(kind, row_json(row));
+            into.push_back(std::move(row));
+        };
         for (const std::string& name : scenes) {
             const BenchScene s = make_bench_scene(name, src);
             std::cerr << fmt::format("{}: {} triangles\n", name, s.geometry.triangles.size());
+            // --scene-seconds: once the scene has run that long, its optional rows are skipped.
+            const auto scene_start = std::chrono::steady_clock::now();
+            std::size_t trimmed = 0;
+            auto trim = [&] {
+                const double ran = std::chrono::duration<double>(std::chrono::steady_clock::now() - scene_start).count();
+                const bool over = scene_seconds > 0.0 && ran > scene_seconds;
+                trimmed += over;
+                return over;
+            };
+            // Reported however the scene's iteration ends.
+            struct AtEnd {
+                std::function<void()> f;
+                ~AtEnd() { f(); }
+            } report_trimmed{[&] {
+                if (trimmed == 0) return;
+                std::cerr << fmt::format("{}: {} rows trimmed after {} s (--scene-seconds)\n", name, trimmed, scene_seconds);
+                row_log.write("trimmed", {{"scene", name}, {"rows", trimmed}, {"scene_seconds", scene_seconds}});
+            }};
             FrameImages reference_frame;
             std::vector<Candidate> swept;  // twolevel and uniform rows, for the head-to-head
             double build_s = 0;
             const bool need_reference = wanted("embree") && !no_embree;
             for (int b : budgets) {
                 if (!wanted("twolevel") && !(b == 32 && need_reference)) continue;
+                if (b != 32 && trim()) continue;
                 const GridScene gs = grid_for(s, Method::twolevel, b, &build_s);
-                rows.push_back(measure(s, gs, settings_for(s, Method::twolevel, c), c, "twolevel", std::to_string(b),
-                                       build_s, b == 32 ? &reference_frame : nullptr));
+                keep(rows, measure(s, gs, settings_for(s, Method::twolevel, c), c, "twolevel", std::to_string(b), build_s,
+                                   b == 32 ? &reference_frame : nullptr),
+                     "run");
                 if (wanted("twolevel")) swept.push_back({rows.size() - 1, Method::twolevel, b, {}});
             }
             for (const auto& [cd, fd] : densities) {
                 if (!wanted("density")) break;
+                if (trim()) continue;
                 BuildOptions opt;
                 opt.coarse_density = cd;
                 opt.fine_density = fd;
                 const GridScene gs = grid_for(s, Method::twolevel, 32, &build_s, opt);
                 // "32 c=1/64 f=1": budget, coarse cells per triangle (as 1/k), fine cells per triangle.
                 const std::string param = fmt::format("32 c=1/{:g} f={:g}", 1.0 / cd, fd);
-                rows.push_back(measure(s, gs, settings_for(s, Method::twolevel, c), c, "twolevel", param, build_s));
+                keep(rows, measure(s, gs, settings_for(s, Method::twolevel, c), c, "twolevel", param, build_s), "run");
                 swept.push_back({rows.size() - 1, Method::twolevel, 32, opt});
             }
             for (int u : uniform) {
                 if (!wanted("uniform")) break;
+                if (trim()) continue;
                 const GridScene gs = grid_for(s, Method::uniform, u, &build_s);
-                rows.push_back(measure(s, gs, settings_for(s, Method::uniform, c), c, "uniform", std::to_string(u), build_s));
+                keep(rows, measure(s, gs, settings_for(s, Method::uniform, c), c, "uniform", std::to_string(u), build_s), "run");
                 swept.push_back({rows.size() - 1, Method::uniform, u, {}});
             }
             if (nlohmann::json v = versus_uniform(s, rows, swept, c); !v.is_null()) {
                 std::cerr << v.dump() << "\n";
+                row_log.write("versus_uniform", v);
                 versus_rows.push_back(std::move(v));
             }
-            if (wanted("brute") && s.geometry.triangles.size() <= 10000) {  // brute force only where it finishes
+            if (wanted("brute") && s.geometry.triangles.size() <= 10000 && !trim()) {  // brute force only where it finishes
                 const GridScene gs = grid_for(s, Method::brute, 0, &build_s);
                 Config bc = c;
                 bc.repeat = 1;
-                rows.push_back(measure(s, gs, settings_for(s, Method::brute, c), bc, "brute", "", build_s));
+                keep(rows, measure(s, gs, settings_for(s, Method::brute, c), bc, "brute", "", build_s), "run");
             }
             for (int m : maps)
                 for (float bias : biases) {
                     if (!wanted("shadowmap")) break;
+                    if (trim()) continue;
                     const GridScene gs = grid_for(s, Method::shadowmap, 0, &build_s);
                     RenderSettings rs = settings_for(s, Method::shadowmap, c);
                     rs.shadowmap_size = m;
                     rs.shadowmap_bias = bias;
-                    rows.push_back(measure(s, gs, rs, c, "shadowmap", fmt::format("{}/{}", m, bias), 0.0));
+                    keep(rows, measure(s, gs, rs, c, "shadowmap", fmt::format("{}/{}", m, bias), 0.0), "run");
                 }
             if (!wanted("ablation") && !need_reference) continue;
             // Ablation: each skip switched off in turn, twolevel at budget 32.
@@ -365,6 +406,7 @@ int main(int argc, char** argv) {
             // The last row costs the resume passes where the grid may meet the driver's loop cap
             // (loop_cap.hpp): without them the frame is not exact there, only maybe faster.
             for (int k = 0; k < 10 && wanted("ablation"); ++k) {
+                if (trim()) continue;
                 RenderSettings rs = settings_for(s, Method::twolevel, c);
                 const char* what[] = {"all skips on", "no clip", "no empty-cell skip", "no facing-away skip",
                                       "no specialized variant", "no pre-pass", "no empty-space jumps",
@@ -384,7 +426,7 @@ int main(int argc, char** argv) {
                 }
                 Config ac = c;
                 ac.check = false;
-                ablation.push_back(measure(s, k == 7 ? *forced_jumps : gs32, rs, ac, "twolevel", what[k], build32_s));
+                keep(ablation, measure(s, k == 7 ? *forced_jumps : gs32, rs, ac, "twolevel", what[k], build32_s), "ablation");
             }
             forced_jumps.reset();
             if (need_reference) {
@@ -479,6 +521,7 @@ int main(int argc, char** argv) {
                                        {"cpu_mirror_ratio", rays.size() / (median(mirror_ms) * 1e-3) / embree_rps},
                                        {"cpu_mirror_answers_differ", mirror_differ}, {"simd_model", simd}});
                 std::cerr << embree_rows.back().dump() << "\n";
+                row_log.write("embree", embree_rows.back());
             }
         }
         // Preprocess scaling: 1k .. 4M triangles.
@@ -498,6 +541,7 @@ int main(int argc, char** argv) {
             const double sec = median(t);
             scaling_xy.emplace_back(static_cast<double>(g.triangles.size()), sec);
             scaling.push_back({{"triangles", g.triangles.size()}, {"build_s", sec}});
+            row_log.write("scaling", scaling.back());
             std::cerr << fmt::format("preprocess {} triangles: {:.4f} s\n", g.triangles.size(), sec);
         }
         const double slope = loglog_fit(scaling_xy).slope;

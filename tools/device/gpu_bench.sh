@@ -2,11 +2,13 @@
 # On a GPU machine lent through the device tool: the bench's table for EGL on the GPU, at 1024x1024
 # and 3840x2160, from the kit tools/device/make_kit.sh packed here (.device/kit.tgz). One call:
 #   device.run  command: "bash tools/device/gpu_bench.sh"   carry: [".device"]   timeout_s: 600
-# What comes back ($OUT, at most 8 files): machine.txt, log.txt, summary_1024.md, summary_4k.md
-# and results.tgz (every run's results.json/csv, to redraw with gridshadow-bench --summarize).
-# Each scene is its own bench run under its own limit, and what a run finished is kept as it ends,
-# so a call cut short keeps the runs before it. The limits add up to 350 s, so that with the
-# machine's start a second, shorter call still fits a 15-minute device budget.
+# What comes back ($OUT): machine.txt (GL and EGL first: vendor, renderer, the EGL vendor
+# libraries found and why NVIDIA's would not load), log.txt, rows_NAME.jsonl (every row of every
+# run, written as it finishes), summary_1024.md, summary_4k.md and results.tgz (every finished
+# run's results.json/csv, to redraw with gridshadow-bench --summarize). Each scene is its own bench
+# run under its own limit, which --scene-seconds trims its sweeps to fit, and the rows reach $OUT
+# while it runs, so a call cut short or killed keeps every row measured before. The limits add up
+# to 350 s, inside one 9-minute call with the machine's start.
 # Here, without a GPU: `bash tools/device/gpu_bench.sh quick` (Mesa's EGL device, 10 s);
 # GRIDSHADOW_KIT_GLIBC=1 forces the kit's own glibc, as on a machine whose glibc is too old.
 set -u
@@ -33,12 +35,30 @@ launch=()
 if [ "${GRIDSHADOW_KIT_GLIBC:-0}" = 1 ] || [ -z "$have" ] || [ "${have#*.}" -lt "${need#*.}" ]; then
     launch=("$kit/glibc/ld-linux-x86-64.so.2" --library-path "$kit/glibc:$LD_LIBRARY_PATH")
 fi
+# EGL's vendor libraries (glvnd): the JSON files that name them, and whether each library loads.
+egl_diagnosis() {
+    local found=0
+    for d in ${__EGL_VENDOR_LIBRARY_FILENAMES:+$(dirname "$__EGL_VENDOR_LIBRARY_FILENAMES")} \
+             /usr/local/nvidia/share/glvnd/egl_vendor.d /etc/glvnd/egl_vendor.d /usr/share/glvnd/egl_vendor.d; do
+        for j in "$d"/*.json; do
+            [ -f "$j" ] || continue
+            found=1
+            lib=$(grep -o '"library_path"[^,}]*' "$j" | sed 's/.*: *"\(.*\)"/\1/')
+            where=$(ldconfig -p 2>/dev/null | awk -v n="$lib" '$1 == n {print $NF; exit}')
+            [ -z "$where" ] && for p in ${LD_LIBRARY_PATH//:/ }; do [ -f "$p/$lib" ] && where=$p/$lib && break; done
+            echo "egl vendor: $j -> $lib (${where:-not found on the loader path: EGL cannot use this vendor})"
+        done
+    done
+    [ $found = 1 ] || echo "egl vendor: no glvnd vendor JSON found: EGL has no GPU driver here (NVIDIA's ships 10_nvidia.json and libEGL_nvidia.so.0)"
+}
 {
     date -u
     echo "cores: $(nproc); glibc: ${have:-unknown}, kit needs $need; $([ ${#launch[@]} -gt 0 ] && echo "the kit's glibc" || echo "the machine's glibc")"
+    egl_diagnosis
     nvidia-smi -L 2>&1
     nvidia-smi --query-gpu=name,driver_version,clocks.max.sm,memory.total --format=csv 2>&1
 } >"$out/machine.txt"
+cat "$out/machine.txt" >>"$log"
 
 runs=""
 bench() {  # bench LIMIT_S NAME ARGS...: one bench run into $work/NAME; its summary and results kept
@@ -46,8 +66,9 @@ bench() {  # bench LIMIT_S NAME ARGS...: one bench run into $work/NAME; its summ
     shift 2
     say "== $name: gridshadow-bench $* ($(date -u +%T))"
     # -k: a process stuck in the driver that ignores TERM still ends inside the limit.
+    # The sweeps stop at 60 % of the limit, leaving the rest for the rows every table needs.
     timeout -k 5 "$limit" "${launch[@]}" "$kit/bin/gridshadow-bench" --backend egl --source-dir "$kit/src" \
-        --out "$work/$name" "$@" >>"$log" 2>&1
+        --out "$work/$name" --rows "$out/rows_$name.jsonl" --scene-seconds $((limit * 6 / 10)) "$@" >>"$log" 2>&1
     say "   rc $? ($(date -u +%T))"
     [ -f "$work/$name/results.json" ] || return 0
     case $name in *4k*) f=$out/summary_4k.md ;; *) f=$out/summary_1024.md ;; esac
@@ -64,7 +85,7 @@ if ! timeout -k 5 60 "${launch[@]}" "$kit/bin/gridshadow-render" "$kit/src/meshe
     say "gpu_bench: the first frame failed (above)"
     exit 1
 fi
-grep -e '"renderer"' -e '"frame_ms"' "$work/first.json" | tee -a "$log"
+grep -e '"renderer"' -e '"vendor"' -e '"frame_ms"' "$work/first.json" | tee -a "$log" "$out/machine.txt"
 
 all="twolevel,density,uniform,brute,shadowmap,ablation,embree"
 if [ "$mode" = quick ]; then
