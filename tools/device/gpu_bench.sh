@@ -38,6 +38,7 @@ fi
 # EGL's vendor libraries (glvnd): the JSON files that name them, and whether each library loads.
 egl_diagnosis() {
     local found=0
+    nvidia=0
     for d in ${__EGL_VENDOR_LIBRARY_FILENAMES:+$(dirname "$__EGL_VENDOR_LIBRARY_FILENAMES")} \
              /usr/local/nvidia/share/glvnd/egl_vendor.d /etc/glvnd/egl_vendor.d /usr/share/glvnd/egl_vendor.d; do
         for j in "$d"/*.json; do
@@ -47,16 +48,22 @@ egl_diagnosis() {
             where=$(ldconfig -p 2>/dev/null | awk -v n="$lib" '$1 == n {print $NF; exit}')
             [ -z "$where" ] && for p in ${LD_LIBRARY_PATH//:/ }; do [ -f "$p/$lib" ] && where=$p/$lib && break; done
             echo "egl vendor: $j -> $lib (${where:-not found on the loader path: EGL cannot use this vendor})"
+            case $lib in *nvidia*) [ -n "$where" ] && nvidia=1 ;; esac
         done
     done
-    [ $found = 1 ] || echo "egl vendor: no glvnd vendor JSON found: EGL has no GPU driver here (NVIDIA's ships 10_nvidia.json and libEGL_nvidia.so.0)"
+    [ $found = 1 ] || echo "egl vendor: no glvnd vendor JSON found: EGL has no driver at all here"
+    [ "$nvidia" = 1 ] || echo "egl vendor: none is NVIDIA's (10_nvidia.json naming libEGL_nvidia.so.0): EGL cannot reach an NVIDIA GPU"
 }
 {
     date -u
     echo "cores: $(nproc); glibc: ${have:-unknown}, kit needs $need; $([ ${#launch[@]} -gt 0 ] && echo "the kit's glibc" || echo "the machine's glibc")"
     egl_diagnosis
-    nvidia-smi -L 2>&1
-    nvidia-smi --query-gpu=name,driver_version,clocks.max.sm,memory.total --format=csv 2>&1
+    if command -v nvidia-smi >/dev/null; then
+        nvidia-smi -L 2>&1
+        nvidia-smi --query-gpu=name,driver_version,clocks.max.sm,memory.total --format=csv 2>&1
+    else
+        echo "nvidia-smi: not on this machine"
+    fi
 } >"$out/machine.txt"
 cat "$out/machine.txt" >>"$log"
 
