@@ -76,6 +76,7 @@ ResumePasses::ResumePasses(ShaderProgram resume, ShaderProgram mark, std::size_t
     const GLuint zero = 0;
     glBufferData(GL_ATOMIC_COUNTER_BUFFER, sizeof zero, &zero, GL_DYNAMIC_READ);
     glGenQueries(1, &query_);
+    glGenQueries(1, &count_query_);
     mark_.set("u_code_in", kResumeTextureUnit);
     resume_.set("u_cost_in", kResumeTextureUnit + 1);
     set_resume_uniforms(resume_);
@@ -85,7 +86,8 @@ ResumePasses::ResumePasses(ShaderProgram resume, ShaderProgram mark, std::size_t
 ResumePasses::ResumePasses(ResumePasses&& o) noexcept
     : resume_(std::move(o.resume_)), mark_(std::move(o.mark_)), code_(o.code_), cost_(o.cost_),
       max_passes_(std::exchange(o.max_passes_, 0)), counter_(std::exchange(o.counter_, 0u)),
-      query_(std::exchange(o.query_, 0u)), state_(std::exchange(o.state_, 0u)), state_width_(o.state_width_),
+      query_(std::exchange(o.query_, 0u)), count_query_(std::exchange(o.count_query_, 0u)),
+      state_(std::exchange(o.state_, 0u)), state_width_(o.state_width_),
       state_height_(o.state_height_) {}
 
 ResumePasses& ResumePasses::operator=(ResumePasses&& o) noexcept {
@@ -98,6 +100,7 @@ ResumePasses& ResumePasses::operator=(ResumePasses&& o) noexcept {
         max_passes_ = std::exchange(o.max_passes_, 0);
         counter_ = std::exchange(o.counter_, 0u);
         query_ = std::exchange(o.query_, 0u);
+        count_query_ = std::exchange(o.count_query_, 0u);
         state_ = std::exchange(o.state_, 0u);
         state_width_ = o.state_width_;
         state_height_ = o.state_height_;
@@ -110,8 +113,9 @@ ResumePasses::~ResumePasses() { release(); }
 void ResumePasses::release() noexcept {
     if (counter_) glDeleteBuffers(1, &counter_);
     if (query_) glDeleteQueries(1, &query_);
+    if (count_query_) glDeleteQueries(1, &count_query_);
     if (state_) glDeleteTextures(1, &state_);
-    counter_ = query_ = state_ = 0;
+    counter_ = query_ = count_query_ = state_ = 0;
 }
 
 void ResumePasses::before_trace(const Framebuffer& target) {
@@ -136,6 +140,7 @@ void ResumePasses::before_trace(const Framebuffer& target) {
 }
 
 int ResumePasses::draw(const Framebuffer& target, bool traced_marked) const {
+    unfinished_ = 0;
     if (!active()) return 0;
     GLuint cuts = 0;
     glMemoryBarrier(GL_ATOMIC_COUNTER_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
@@ -152,11 +157,12 @@ int ResumePasses::draw(const Framebuffer& target, bool traced_marked) const {
     if (!traced_marked) target.clear_stencil(1);
     glEnable(GL_STENCIL_TEST);
     glStencilMask(0xFF);
-    int drawn = 0;
+    int drawn = 0, r = 1;
+    bool finished = false;
     // Round r: the pixels still in play have stencil r; the mark pass raises the cut ones to
     // r + 1 and counts them (reading the count waits for the pass: on llvmpipe, the one driver
     // with a cap, every pass is waited for anyway), the resume pass runs on stencil r + 1.
-    for (int r = 1; drawn < std::min(max_passes_, kMaxResumePasses); ++r) {
+    for (; drawn < std::min(max_passes_, kMaxResumePasses); ++r) {
         glTextureBarrier();
         glStencilFunc(GL_EQUAL, r, 0xFF);
         glStencilOp(GL_KEEP, GL_KEEP, GL_INCR);
@@ -168,13 +174,31 @@ int ResumePasses::draw(const Framebuffer& target, bool traced_marked) const {
         glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
         GLuint cut = 0;
         glGetQueryObjectuiv(query_, GL_QUERY_RESULT, &cut);
-        if (cut == 0) break;
+        if (cut == 0) {
+            finished = true;
+            break;
+        }
         glStencilFunc(GL_EQUAL, r + 1, 0xFF);
         glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
         resume_.use();
         glDrawArrays(GL_TRIANGLES, 0, 3);
         glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
         ++drawn;
+    }
+    if (!finished) {
+        // Out of passes: the pixels still cut (stencil r, code 3) counted, for the HUD and JSON.
+        glTextureBarrier();
+        glStencilFunc(GL_EQUAL, r, 0xFF);
+        glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+        glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+        mark_.use();
+        glBeginQuery(GL_SAMPLES_PASSED, count_query_);
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        glEndQuery(GL_SAMPLES_PASSED);
+        glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+        GLuint left = 0;
+        glGetQueryObjectuiv(count_query_, GL_QUERY_RESULT, &left);
+        unfinished_ = left;
     }
     glStencilFunc(GL_EQUAL, 1, 0xFF);
     glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);

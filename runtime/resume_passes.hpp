@@ -89,6 +89,8 @@ public:
     /// pass until no pixel is cut, at most max_passes. Leaves the stencil test as the pre-pass
     /// left it (on, passing stencil 1), or off. Returns the resume passes drawn.
     int draw(const Framebuffer& target, bool traced_marked) const;
+    /// Pixels the last draw() left cut (answer code 3) when it ran out of passes; 0 otherwise.
+    [[nodiscard]] unsigned unfinished() const { return unfinished_; }
 
 private:
     void release() noexcept;
@@ -99,6 +101,8 @@ private:
     int max_passes_ = 0;
     unsigned counter_ = 0;  // GL buffer of one atomic counter
     unsigned query_ = 0;
+    unsigned count_query_ = 0;  // GL_SAMPLES_PASSED: the pixels left cut
+    mutable unsigned unfinished_ = 0;
     unsigned state_ = 0;    // RGBA32UI texture, state_width_ x state_height_
     int state_width_ = 0, state_height_ = 0;
 };

@@ -320,6 +320,8 @@ int ShadowRenderer::last_resume_passes() const { return impl_->last_resume; }
 
 int ShadowRenderer::max_resume_passes() const { return impl_->resume.max_passes(); }
 
+unsigned ShadowRenderer::last_unfinished_pixels() const { return impl_->resume.unfinished(); }
+
 void ShadowRenderer::set_view(const Camera& camera, const Light& light) {
     impl_->settings.camera = camera;
     impl_->settings.light = light;

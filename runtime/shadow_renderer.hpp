@@ -114,6 +114,9 @@ public:
     [[nodiscard]] bool uses_prepass() const;
     /// Resume passes the last frame drew (loop_cap.hpp); 0 where the scene needs none.
     [[nodiscard]] int last_resume_passes() const;
+    /// Pixels of the last frame whose walks a loop cap cut and no resume pass finished (answer
+    /// code 3: unfinished), counted on the GPU; 0 where the shaders are not resumable.
+    [[nodiscard]] unsigned last_unfinished_pixels() const;
     /// The most resume passes a frame may draw (0: the shaders are not resumable).
     [[nodiscard]] int max_resume_passes() const;
     /// Texture pages and bytes of the packed scene (plus the shadow map for that method).

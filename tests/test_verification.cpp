@@ -212,7 +212,10 @@ TEST_F(Verification, CutWalksResumedExactly) {
             run.method = m;
             run.budget = 8;
             run.emulate_loop_cap = 40;
+            unsigned left = 1;
+            run.gpu_unfinished = &left;
             expect_exact(render_and_check(test::verification_scene(name), run));
+            EXPECT_EQ(left, 0u);
         }
     }
     VerifyRun broken_run;
@@ -220,10 +223,14 @@ TEST_F(Verification, CutWalksResumedExactly) {
     broken_run.emulate_loop_cap = 7;
     broken_run.shader_dir = test::shader_dir_with_patch("traverse.glsl", kBroken + "traverse_resume_nothing.glsl",
                                                         "resume_nothing");
+    unsigned counted = 0;
+    broken_run.gpu_unfinished = &counted;
     const CheckReport broken = render_and_check(test::verification_scene("teapot"), broken_run);
     std::cout << "[ broken   ] " << ::testing::UnitTest::GetInstance()->current_test_info()->name() << ": "
               << describe(broken) << "\n";
     EXPECT_GT(broken.unfinished, broken.traced / 20) << describe(broken);
+    // The renderer's own count (the viewer's HUD, --json) is the frame's code-3 pixels.
+    EXPECT_EQ(counted, broken.unfinished);
     EXPECT_FALSE(broken.passed());
 }
 

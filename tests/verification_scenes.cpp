@@ -176,6 +176,7 @@ CheckReport render_and_check(const SceneGeometry& scene, const VerifyRun& run) {
     if (run.max_texture_size) limits = limits.capped(run.max_texture_size);
     ShadowRenderer renderer(gs, limits, rs);
     (void)renderer.render(true);
+    if (run.gpu_unfinished) *run.gpu_unfinished = renderer.last_unfinished_pixels();
     FrameDump dump;
     dump.frame = renderer.read_back(true);
     dump.scene = scene;

@@ -47,6 +47,8 @@ struct VerifyRun {
     std::function<void(const ShaderProgram&, const PackedScene&)> extra_bindings;
     CheckOptions check;  ///< the bands the frame is judged with
     float margin_scale = 1.0f;  ///< BuildOptions::margin_scale (0: a grid without margins)
+    /// Receives ShadowRenderer::last_unfinished_pixels() of the frame, where given.
+    unsigned* gpu_unfinished = nullptr;
 };
 
 /// Renders `scene` offscreen (a context must be current) and checks the frame exactly.

@@ -145,6 +145,11 @@ HudActions Hud::draw(ViewSettings& settings, const HudInfo& info, glm::ivec2 vie
     text(fmt::format("{:.1f} fps ({:.0f} ms/frame), GPU {:.1f} ms", info.fps, info.frame_ms, info.gpu_ms));
     text(fmt::format("{} redraws, {} shadow frames ({})", info.frames_drawn, info.shadow_renders,
                      info.on_demand ? "on demand" : "continuous"));
+    if (info.resume_passes > 0 || info.unfinished_pixels > 0)
+        text(fmt::format("loop cap: {} resume passes, {} pixels unfinished", info.resume_passes, info.unfinished_pixels));
+    if (info.unfinished_pixels > 0)
+        ImGui::TextColored(ImVec4(1.0f, 0.4f, 0.35f, 1.0f), "%u pixels unfinished: their walks were cut (code 3)",
+                           info.unfinished_pixels);
     if (info.busy) {
         text(fmt::format("{}, {:.1f} s", info.job, info.job_seconds));
         ImGui::ProgressBar(static_cast<float>(info.progress), ImVec2(-1.0f, 0.0f));

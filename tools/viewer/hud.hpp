@@ -30,6 +30,9 @@ struct HudInfo {
     double gpu_ms = 0.0;         ///< the same frame's shadow rendering, GPU timer query
     unsigned long frames_drawn = 0;    ///< window redraws so far
     unsigned long shadow_renders = 0;  ///< ShadowRenderer::render calls so far
+    /// Pixels of the last shadow frame a loop cap cut and no resume pass finished (code 3).
+    unsigned unfinished_pixels = 0;
+    int resume_passes = 0;             ///< resume passes the last shadow frame drew
     bool on_demand = true;             ///< false with --continuous
     bool busy = false;                 ///< a load or build is running
     double progress = 0.0;

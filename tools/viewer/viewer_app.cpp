@@ -323,6 +323,10 @@ HudInfo ViewerApp::hud_info() const {
     h.gpu_ms = gpu_ms_;
     h.frames_drawn = frames_drawn_;
     h.shadow_renders = shadow_renders_;
+    if (renderer_) {
+        h.unfinished_pixels = renderer_->last_unfinished_pixels();
+        h.resume_passes = renderer_->last_resume_passes();
+    }
     h.on_demand = !options_.continuous && options_.frames == 0;
     h.busy = job_.running();
     h.progress = job_.progress();
@@ -467,6 +471,7 @@ void ViewerApp::print_scripted_summary() const {
         j["gpu_ms_median"] = median;
         j["gpu_ms_samples"] = scripted_gpu_ms_;
         j["shadow_renders"] = shadow_renders_;
+        j["unfinished_pixels"] = renderer_ ? renderer_->last_unfinished_pixels() : 0u;
         j["renderer"] = context_->description();
         j["lp_num_threads"] = threads ? threads : "";
         j["screenshot"] = options_.screenshot.string();
