@@ -24,7 +24,8 @@ struct BuildOptions {
     int uniform_resolution = 0;
     /// Coarse cells per triangle. Kalojanov et al. 2011 use 1/16 on GPUs; on llvmpipe a coarse
     /// step costs about as much as a fine one and sub-grids hug their triangles, so fewer,
-    /// larger coarse cells win: 1/64 was fastest on every bench scene (docs/performance.md).
+    /// larger coarse cells do: no other density of the bench's sweep is faster beyond the noise
+    /// (docs/performance.md, "Coarse density 1/64").
     double coarse_density = 1.0 / 64.0;
     /// Initial fine cells per triangle of an over-budget cell; refined until the budget is met.
     double fine_density = 1.0;
