@@ -139,6 +139,21 @@ void ResumePasses::before_trace(const Framebuffer& target) {
     glBufferSubData(GL_ATOMIC_COUNTER_BUFFER, 0, sizeof zero, &zero);
 }
 
+unsigned ResumePasses::mark(int stencil, bool raise, unsigned query_target, unsigned query) const {
+    glTextureBarrier();
+    glStencilFunc(GL_EQUAL, stencil, 0xFF);
+    glStencilOp(GL_KEEP, GL_KEEP, raise ? GL_INCR : GL_KEEP);
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    mark_.use();
+    glBeginQuery(query_target, query);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glEndQuery(query_target);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    GLuint passed = 0;
+    glGetQueryObjectuiv(query, GL_QUERY_RESULT, &passed);
+    return passed;
+}
+
 int ResumePasses::draw(const Framebuffer& target, bool traced_marked) const {
     unfinished_ = 0;
     if (!active()) return 0;
@@ -163,18 +178,7 @@ int ResumePasses::draw(const Framebuffer& target, bool traced_marked) const {
     // r + 1 and counts them (reading the count waits for the pass: on llvmpipe, the one driver
     // with a cap, every pass is waited for anyway), the resume pass runs on stencil r + 1.
     for (; drawn < std::min(max_passes_, kMaxResumePasses); ++r) {
-        glTextureBarrier();
-        glStencilFunc(GL_EQUAL, r, 0xFF);
-        glStencilOp(GL_KEEP, GL_KEEP, GL_INCR);
-        glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-        mark_.use();
-        glBeginQuery(GL_ANY_SAMPLES_PASSED, query_);
-        glDrawArrays(GL_TRIANGLES, 0, 3);
-        glEndQuery(GL_ANY_SAMPLES_PASSED);
-        glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-        GLuint cut = 0;
-        glGetQueryObjectuiv(query_, GL_QUERY_RESULT, &cut);
-        if (cut == 0) {
+        if (mark(r, true, GL_ANY_SAMPLES_PASSED, query_) == 0) {
             finished = true;
             break;
         }
@@ -185,21 +189,8 @@ int ResumePasses::draw(const Framebuffer& target, bool traced_marked) const {
         glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
         ++drawn;
     }
-    if (!finished) {
-        // Out of passes: the pixels still cut (stencil r, code 3) counted, for the HUD and JSON.
-        glTextureBarrier();
-        glStencilFunc(GL_EQUAL, r, 0xFF);
-        glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
-        glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-        mark_.use();
-        glBeginQuery(GL_SAMPLES_PASSED, count_query_);
-        glDrawArrays(GL_TRIANGLES, 0, 3);
-        glEndQuery(GL_SAMPLES_PASSED);
-        glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-        GLuint left = 0;
-        glGetQueryObjectuiv(count_query_, GL_QUERY_RESULT, &left);
-        unfinished_ = left;
-    }
+    // Out of passes: the pixels still cut (stencil r, code 3) counted, for the HUD and JSON.
+    if (!finished) unfinished_ = mark(r, false, GL_SAMPLES_PASSED, count_query_);
     glStencilFunc(GL_EQUAL, 1, 0xFF);
     glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
     if (!traced_marked) glDisable(GL_STENCIL_TEST);

@@ -94,6 +94,9 @@ public:
 
 private:
     void release() noexcept;
+    /// One mark pass over the pixels of stencil `stencil`: the cut ones (code 3) pass, raised to
+    /// stencil + 1 when `raise`; returns `query`'s result for `query_target` (any or all samples).
+    unsigned mark(int stencil, bool raise, unsigned query_target, unsigned query) const;
 
     ShaderProgram resume_, mark_;
     std::size_t code_ = 0;
