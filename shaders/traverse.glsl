@@ -110,29 +110,50 @@ Level make_level(vec3 origin, vec3 cell_size, ivec3 res) {
     return Level(origin, cell_size, res, vec3(1.0) / cell_size);
 }
 
+// The walk's per-axis arithmetic is written once per axis, by hand, never as a loop over the three
+// axes: a driver that caps loops counts every loop's iterations, and only the walk's own loops
+// carry the check that notices a cut (docs/design.md §6, "Cut walks and resume passes").
+
+// t where the ray leaves cell k of one axis through the plane it moves towards.
+float exit_t(float origin, float size, int k, float o, float inv, int stp) {
+    precise float p = grid_plane(origin, size, k + (stp > 0 ? 1 : 0));
+    precise float ta = (p - o) * inv;
+    return stp == 0 ? gs_inf() : ta;
+}
+
 // t where the ray leaves cells k (one per axis) through the planes it moves towards, all three
 // axes at once: a component picked by a per-lane axis from a uniform (the coarse level's) would
 // be a gather from llvmpipe's constant buffer, a component of this vector is a select.
 vec3 exit_t3(Level l, ivec3 k, vec3 o, vec3 inv, ivec3 stp) {
-    vec3 t;
-    for (int a = 0; a < 3; ++a) {
-        precise float p = grid_plane(l.origin[a], l.cell_size[a], k[a] + (stp[a] > 0 ? 1 : 0));
-        precise float ta = (p - o[a]) * inv[a];
-        t[a] = stp[a] == 0 ? gs_inf() : ta;
-    }
-    return t;
+    return vec3(exit_t(l.origin.x, l.cell_size.x, k.x, o.x, inv.x, stp.x),
+                exit_t(l.origin.y, l.cell_size.y, k.y, o.y, inv.y, stp.y),
+                exit_t(l.origin.z, l.cell_size.z, k.z, o.z, inv.z, stp.z));
 }
 
-// The cell holding o + t * dir, clamped into the level as a float (int() of a float outside
-// int's range is undefined), and its exit t per axis.
+// The cell of one axis holding o + t * dir, clamped into the level as a float (int() of a float
+// outside int's range is undefined).
+int locate_axis(float origin, float size, int res, float o, float dir, float t) {
+    precise float scaled = t * dir;
+    precise float p = o + scaled;
+    precise float rel = (p - origin) / size;
+    return int(clamp(floor(rel), 0.0, float(res - 1)));
+}
+
+// The cell holding o + t * dir and its exit t per axis.
 void locate(Level l, vec3 o, vec3 dir, vec3 inv, ivec3 stp, float t, out ivec3 cell, out vec3 t_next) {
-    for (int a = 0; a < 3; ++a) {
-        precise float scaled = t * dir[a];
-        precise float p = o[a] + scaled;
-        precise float rel = (p - l.origin[a]) / l.cell_size[a];
-        cell[a] = int(clamp(floor(rel), 0.0, float(l.res[a] - 1)));
-    }
+    cell = ivec3(locate_axis(l.origin.x, l.cell_size.x, l.res.x, o.x, dir.x, t),
+                 locate_axis(l.origin.y, l.cell_size.y, l.res.y, o.y, dir.y, t),
+                 locate_axis(l.origin.z, l.cell_size.z, l.res.z, o.z, dir.z, t));
     t_next = exit_t3(l, cell, o, inv, stp);
+}
+
+// Where a jump lands on one axis: the cell of o + t_leave * dir, kept between the cells it
+// jumped from and to.
+int land_axis(float origin, float inv_size, float o, float dir, float t_leave, int from, int to) {
+    precise float scaled = t_leave * dir;
+    precise float p = o + scaled;
+    precise float rel = (p - origin) * inv_size;
+    return int(clamp(floor(rel), float(min(from, to)), float(max(from, to))));
 }
 
 // Linear index of a cell in a level of resolution res (x fastest), as cell_linear_index().
@@ -165,13 +186,9 @@ bool advance(Level l, vec3 o, vec3 dir, vec3 inv, ivec3 stp, int r, float t_end,
     int a = t_far.x <= t_far.y ? (t_far.x <= t_far.z ? 0 : 2) : (t_far.y <= t_far.z ? 1 : 2);
     t_leave = t_far[a];
     if (min(t_leave, t_end) >= t_end) return false;
-    ivec3 next;
-    for (int k = 0; k < 3; ++k) {
-        precise float scaled = t_leave * dir[k];
-        precise float p = o[k] + scaled;
-        precise float rel = (p - l.origin[k]) * l.inv_cell_size[k];
-        next[k] = int(clamp(floor(rel), float(min(cell[k], far_cell[k])), float(max(cell[k], far_cell[k]))));
-    }
+    ivec3 next = ivec3(land_axis(l.origin.x, l.inv_cell_size.x, o.x, dir.x, t_leave, cell.x, far_cell.x),
+                       land_axis(l.origin.y, l.inv_cell_size.y, o.y, dir.y, t_leave, cell.y, far_cell.y),
+                       land_axis(l.origin.z, l.inv_cell_size.z, o.z, dir.z, t_leave, cell.z, far_cell.z));
     next[a] = far_cell[a] + stp[a];
     // Every axis checked (the others are in range): no per-lane pick from the level's uniforms.
     if (any(lessThan(next, ivec3(0))) || any(greaterThanEqual(next, l.res))) return false;
@@ -222,29 +239,31 @@ vec3 safe_inv3(vec3 d) { return vec3(safe_inv(d.x), safe_inv(d.y), safe_inv(d.z)
 
 // The part [t_enter, t_box_exit] of o + t * dir, t in [0, t_max], inside the grid box (empty
 // when t_enter > t_box_exit); inv = safe_inv3(dir).
+// One axis's slab [lo, hi] narrows [t_in, t_out].
+void clip_slab(float lo, float hi, float o, float inv, inout float t_in, inout float t_out) {
+    precise float t0 = (lo - o) * inv;
+    precise float t1 = (hi - o) * inv;
+    t_in = max(t_in, min(t0, t1));
+    t_out = min(t_out, max(t0, t1));
+}
+
 void grid_box_span(vec3 o, vec3 inv, float t_max, out float t_enter, out float t_box_exit) {
     t_enter = 0.0;
     t_box_exit = t_max;
-    for (int a = 0; a < 3; ++a) {
-        precise float t0 = (u_grid_origin[a] - o[a]) * inv[a];
-        precise float t1 = (grid_plane(u_grid_origin[a], u_grid_cell_size[a], u_grid_res[a]) - o[a]) * inv[a];
-        t_enter = max(t_enter, min(t0, t1));
-        t_box_exit = min(t_box_exit, max(t0, t1));
-    }
+    clip_slab(u_grid_origin.x, grid_plane(u_grid_origin.x, u_grid_cell_size.x, u_grid_res.x), o.x, inv.x, t_enter, t_box_exit);
+    clip_slab(u_grid_origin.y, grid_plane(u_grid_origin.y, u_grid_cell_size.y, u_grid_res.y), o.y, inv.y, t_enter, t_box_exit);
+    clip_slab(u_grid_origin.z, grid_plane(u_grid_origin.z, u_grid_cell_size.z, u_grid_res.z), o.z, inv.z, t_enter, t_box_exit);
 }
 
 // Narrows [t_in, t_out] to where o + t * dir (inv = safe_inv3(dir)) is inside [lo, hi] widened by
 // the fine margin on every side: a float clip then cannot miss what lies near the box's faces (a
 // sub-grid's box, the focus box). Mirrored by clip_to_box() in cpu_traverse.cpp.
 void clip_to_widened_box(vec3 lo, vec3 hi, vec3 o, vec3 inv, inout float t_in, inout float t_out) {
-    for (int a = 0; a < 3; ++a) {
-        precise float l = lo[a] - GS_GRID_DELTA;
-        precise float h = hi[a] + GS_GRID_DELTA;
-        precise float t0 = (l - o[a]) * inv[a];
-        precise float t1 = (h - o[a]) * inv[a];
-        t_in = max(t_in, min(t0, t1));
-        t_out = min(t_out, max(t0, t1));
-    }
+    precise vec3 l = lo - vec3(GS_GRID_DELTA);
+    precise vec3 h = hi + vec3(GS_GRID_DELTA);
+    clip_slab(l.x, h.x, o.x, inv.x, t_in, t_out);
+    clip_slab(l.y, h.y, o.y, inv.y, t_in, t_out);
+    clip_slab(l.z, h.z, o.z, inv.z, t_in, t_out);
 }
 
 /// False only where trace_shadow_ray(o, dir, t_max, ...) is false without walking a cell: with

@@ -32,8 +32,8 @@ float safe_inv(float d) { return gs_inexact(1.0, abs(d) > 1e-30 ? d : (d < 0.0 ?
 //-     return Level(origin, cell_size, res, vec3(1.0) / cell_size);
     return Level(origin, cell_size, res, vec3(gs_inexact(1.0, cell_size.x, 6u), gs_inexact(1.0, cell_size.y, 7u),
                                               gs_inexact(1.0, cell_size.z, 8u)));
-//-         precise float rel = (p - l.origin[a]) / l.cell_size[a];
-        precise float rel = gs_inexact(p - l.origin[a], l.cell_size[a], 3u + uint(a));
+//-     precise float rel = (p - origin) / size;
+    precise float rel = gs_inexact(p - origin, size, 3u);
 //@ shade.frag
 //-     precise vec3 p_ray = u_eye + ((plane.w - dot(n, u_eye)) / dot(d, n)) * d;
     precise vec3 p_ray = u_eye + gs_inexact(plane.w - dot(n, u_eye), dot(d, n), 20u) * d;
