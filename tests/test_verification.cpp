@@ -140,11 +140,29 @@ TEST_F(Verification, NumericalStress) {
                                      t.translate.z, t.scale, t.degrees));
             const SceneGeometry scene = test::transformed(base, t.translate, t.scale, t.degrees);
             VerifyRun run;
+            // The base scene's view and light, transformed with it: every transform sees the
+            // same picture, never the ground's underside.
+            const Camera c0 = frame_camera(test::focus_bounds(base), 1.0f);
+            Camera c = c0;
+            c.eye = test::transform_point(c0.eye, t.translate, t.scale, t.degrees);
+            c.target = test::transform_point(c0.target, t.translate, t.scale, t.degrees);
+            c.up = test::transform_direction(c0.up, t.degrees);
+            run.camera = c;
+            // The band these views need: seen as the base scene is, the teapot ×100 at
+            // (3·10⁵, 10⁵, −2·10⁵) has one origin 8–12 ulps of S from its surface point at a
+            // concave crease (docs/accuracy.md); 12 holds on every transform, GRIDSHADOW_STRESS's too.
+            run.check.surface_ulps = 12.0;
             const Light l0 = default_light(b0);
             run.light = Light{false, test::transform_point(l0.value, t.translate, t.scale, t.degrees)};
             expect_exact(render_and_check(scene, run), 0.05);
-            // Rays parallel to an axis, and a light grazing the ground.
-            run.light = Light{true, test::transform_direction(glm::vec3(0, 0, 1), 0.0)};
+            // Rays parallel to an axis (the one nearest the transformed up), and a light grazing
+            // the ground.
+            const glm::vec3 up = test::transform_direction(glm::vec3(0, 0, 1), t.degrees);
+            glm::vec3 axis(0.0f);
+            const int k = std::abs(up.x) > std::abs(up.y) ? (std::abs(up.x) > std::abs(up.z) ? 0 : 2)
+                                                          : (std::abs(up.y) > std::abs(up.z) ? 1 : 2);
+            axis[k] = up[k] > 0.0f ? 1.0f : -1.0f;
+            run.light = Light{true, axis};
             expect_exact(render_and_check(scene, run), 0.05);
             run.light = Light{true, test::transform_direction(glm::vec3(1.0f, 0.3f, 0.03f), t.degrees)};
             expect_exact(render_and_check(scene, run), 0.05, 100);
