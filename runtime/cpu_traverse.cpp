@@ -163,19 +163,6 @@ float offset_floor(const SceneGeometry& scene) {
     return static_cast<double>(f) >= 2.0 * worst ? f : std::nextafter(f, INFINITY);
 }
 
-ShadowRay visible_point_ray(const Triangle& t, int id, glm::vec3 p, glm::vec3 eye, glm::vec3 light,
-                            bool directional, float plane_floor) {
-    const glm::vec4 plane = triangle_plane(t);
-    glm::vec3 n(plane);
-    if (glm::dot(n, eye - p) < 0.0f) n = -n;
-    ShadowRay r;
-    r.origin = offset_ray_origin(p, n, plane.w, plane_floor);
-    r.dir = directional ? light : light - r.origin;
-    r.t_max = directional ? 3.0e38f : 1.0f;
-    r.exclude = id;
-    return r;
-}
-
 float scene_diagonal(const SceneGeometry& scene) {
     glm::vec3 lo(INFINITY), hi(-INFINITY);
     for (const Triangle& t : scene.triangles)

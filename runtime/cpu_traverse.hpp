@@ -85,13 +85,6 @@ inline constexpr int kOffsetUlps = 8;
 /// plane is exact (axis-aligned planes at float heights).
 [[nodiscard]] float offset_floor(const SceneGeometry& scene);
 
-/// The shadow ray shade.frag traces from visible point `p` of triangle `id` (`t`) seen from `eye`:
-/// the triangle's plane normal (triangle_plane) turned towards the eye, the origin offset along it,
-/// towards the point light at `light` (t_max 1) or along the direction `light` (`directional`).
-/// The one CPU mirror of those expressions (the bench's Embree rays).
-[[nodiscard]] ShadowRay visible_point_ray(const Triangle& t, int id, glm::vec3 p, glm::vec3 eye, glm::vec3 light,
-                                          bool directional, float plane_floor);
-
 /// The scene's bounding-box diagonal (1 if empty).
 [[nodiscard]] float scene_diagonal(const SceneGeometry& scene);
 

@@ -2,8 +2,8 @@
 // The visible triangle's plane, as the shading pass reads it (one RGBA32F texel per triangle of
 // the packed `tris` array, scene_packing.cpp): its unit geometric normal and offset, so a pass
 // needs one fetch instead of three vertices for the pixel's visible point and normal. Computed
-// once here, in double and rounded, and read by visible_point_ray() (cpu_traverse.hpp), the CPU
-// mirror of the shader's rays, so both sides use the same floats.
+// once here, in double and rounded; offset_floor() (cpu_traverse.hpp) bounds how far it strays
+// from its triangle.
 
 #include <glm/vec4.hpp>
 

@@ -22,10 +22,11 @@ namespace {
 
 const std::string kTeapot = std::string(GRIDSHADOW_SOURCE_DIR) + "/meshes/teapot.obj";
 
-bool brute_force(const GridScene& gs, const ShadowRay& r) {
+// Every caster tested, with the walk's arithmetic (`division`: its model of the divider).
+bool brute_force(const GridScene& gs, const ShadowRay& r, const DivisionError& division = {}) {
     for (std::size_t i = 0; i < gs.scene.triangles.size(); ++i)
         if (gs.scene.caster[i] && static_cast<int>(i) != r.exclude &&
-            intersect_watertight(gs.scene.triangles[i], r.origin, r.dir, 0.0f, r.t_max))
+            intersect_watertight(gs.scene.triangles[i], r.origin, r.dir, 0.0f, r.t_max, division))
             return true;
     return false;
 }
@@ -215,10 +216,7 @@ int walk_mismatches(const GridScene& gs, const std::vector<ShadowRay>& rays, con
     int wrong = 0;
     for (std::size_t i = 0; i < rays.size(); ++i) {
         const ShadowRay& r = rays[i];
-        bool expect = false;
-        for (std::size_t t = 0; t < gs.scene.triangles.size() && !expect; ++t)
-            expect = gs.scene.caster[t] && static_cast<int>(t) != r.exclude &&
-                     intersect_watertight(gs.scene.triangles[t], r.origin, r.dir, 0.0f, r.t_max, sw.division);
+        const bool expect = brute_force(gs, r, sw.division);
         std::vector<VisitedCell> visited;
         const bool got = trace_shadow_ray_cpu(gs, r, sw, nullptr, &visited);
         wrong += got != expect;
