@@ -585,6 +585,80 @@ TEST_F(Render, LlvmpipeLoopCapIsResumed) {
     EXPECT_EQ(count(broken.trace(rays), 0), rays.size());
 }
 
+// llvmpipe's own cap on walks of many cells: a column of four cells, each listing 20,000
+// triangles the segments pass beside, the last list ending with a blocker, so only the sum over
+// the cells reaches the cap (no single list does) and the cut falls in the last cell's list:
+// coarse cells, and the fine cells of one coarse cell's sub-grid. The casters are all small, so
+// no focus box answers the segments before the walk. Without resume passes every segment is a
+// hole; with them every one is blocked, as on the CPU.
+TEST_F(Render, LlvmpipeLoopCapIsResumedAcrossCells) {
+    const TextureLimits limits = query_texture_limits();
+    if (limits.loop_cap == 0) GTEST_SKIP() << "this driver caps no loops";
+    constexpr int kCells = 4, kPerCell = 20000;
+    static_assert(kPerCell < kGallivmLoopCap && (kCells - 1) * kPerCell < kGallivmLoopCap &&
+                  kCells * kPerCell > kGallivmLoopCap);
+    for (const bool subgrid : {false, true}) {
+        SCOPED_TRACE(subgrid ? "fine cells of a sub-grid" : "coarse cells");
+        GridScene gs;
+        std::vector<CellRecord> column;
+        for (int c = 0; c < kCells; ++c) {
+            const float z = -1.0f + (static_cast<float>(c) + 0.5f) * 2.0f / kCells;
+            column.push_back({static_cast<uint32_t>(gs.grid.references.size()), uint32_t{kPerCell} + (c + 1 == kCells)});
+            for (int i = 0; i < kPerCell; ++i) {  // beside the segments, inside the cell
+                const float x = 0.5f + 2e-5f * static_cast<float>(i);
+                gs.grid.references.push_back(static_cast<uint32_t>(gs.scene.triangles.size()));
+                gs.scene.triangles.push_back({glm::vec3(x, 0.5f, z), glm::vec3(x + 1e-5f, 0.5f, z), glm::vec3(x, 0.5f + 1e-5f, z)});
+            }
+        }
+        gs.grid.references.push_back(static_cast<uint32_t>(gs.scene.triangles.size()));
+        const float z_block = 1.0f - 1.0f / kCells;
+        gs.scene.triangles.push_back(
+            {glm::vec3(-0.2f, -0.2f, z_block), glm::vec3(0.4f, -0.2f, z_block), glm::vec3(-0.2f, 0.4f, z_block)});
+        gs.scene.caster.assign(gs.scene.triangles.size(), 1);
+        gs.grid.coarse.origin = glm::vec3(-1.0f);
+        if (!subgrid) {
+            gs.grid.coarse.cell_size = glm::vec3(2.0f, 2.0f, 2.0f / kCells);
+            gs.grid.coarse.resolution = glm::ivec3(1, 1, kCells);
+            gs.grid.cells = column;
+        } else {
+            gs.grid.coarse.cell_size = glm::vec3(2.0f);
+            gs.grid.coarse.resolution = glm::ivec3(1);
+            gs.grid.cells.push_back({0, kSubgridFlag});
+            SubgridRecord sg{};
+            sg.origin = glm::vec3(-1.0f);
+            sg.cell_size = glm::vec3(2.0f, 2.0f, 2.0f / kCells);
+            sg.resolution_packed = pack_subgrid_resolution(glm::ivec3(1, 1, kCells));
+            sg.cells_begin = 1;
+            gs.grid.subgrids.push_back(sg);
+            gs.grid.cells.insert(gs.grid.cells.end(), column.begin(), column.end());
+        }
+        std::vector<ShadowRay> rays;
+        for (int i = 0; i < 64; ++i)
+            rays.push_back({glm::vec3(0.01f * static_cast<float>(i % 8), 0.01f * static_cast<float>(i / 8), -0.99f),
+                            glm::vec3(0, 0, 1.98f), 1.0f, -1});
+        for (const ShadowRay& r : rays) {
+            TraceCounters k;
+            ASSERT_TRUE(trace_shadow_ray_cpu(gs, r, {}, &k));
+            ASSERT_EQ(k.triangle_tests, kCells * kPerCell + 1);  // every list on the way, whole
+        }
+        ASSERT_FALSE(find_focus_box(gs).has_value());
+        ASSERT_GT(pack_scene(gs, limits).variant.resume_passes, 0);
+        SegmentTracer gpu(gs, limits);
+        EXPECT_EQ(count(gpu.trace(rays), 1), rays.size());
+        EXPECT_GE(gpu.last_resume_passes(), 1);
+        TextureLimits uncapped = limits;
+        uncapped.loop_cap = 0;
+        SegmentTracer plain(gs, uncapped);
+        EXPECT_EQ(count(plain.trace(rays), 0), rays.size()) << "the cap no longer cuts this walk: the test proves nothing";
+        std::cout << "[ cap      ] " << kCells << (subgrid ? " fine" : " coarse") << " cells of " << kPerCell
+                  << ", the blocker last: " << gpu.last_resume_passes()
+                  << " resume passes; without them every segment is a hole\n";
+        SegmentTracer broken(gs, limits, {.shader_dir = test::shader_dir_with_patch("traverse.glsl", kBroken + "traverse_cut_unnoticed.glsl",
+                                                                                   "cut_unnoticed_cells")});
+        EXPECT_EQ(count(broken.trace(rays), 0), rays.size());
+    }
+}
+
 TEST_F(Render, ExactMethodsAndTextureLimitsAgreePixelForPixel) {
     for (const std::string& input : {kTeapot, kFiveCubes}) {
         for (std::optional<Light> light : {std::optional<Light>{}, std::optional<Light>{Light{true, glm::vec3(-0.4f, 0.7f, 1.0f)}}}) {
