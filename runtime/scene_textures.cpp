@@ -37,7 +37,7 @@ TextureLimits query_texture_limits() {
     const std::string_view name = renderer ? renderer : "";
     const bool gallivm = name.find("llvmpipe") != std::string_view::npos || name.find("softpipe") != std::string_view::npos;
     gl_check("querying texture limits");
-    return {buffer, size, layers, gallivm ? kGallivmLoopCap : 0};
+    return {buffer, size, layers, gallivm ? kGallivmLoopCap : 0, gallivm};
 }
 
 SceneTextures::SceneTextures(const PackedScene& packed) {

@@ -24,6 +24,11 @@ struct TextureLimits {
     /// iterations after which the driver ends a shader invocation's loops (loop_cap.hpp), 0
     /// where none is known.
     int loop_cap = 0;
+    /// The context's `precise` arithmetic is IEEE (correctly rounded division, no contraction):
+    /// llvmpipe and softpipe. There the walk's t values are the CPU mirror's bit for bit, so it
+    /// visits the mirror's cells and tests its triangles; elsewhere (division off by a few ulps)
+    /// only its answers are the mirror's (docs/design.md §2, C5).
+    bool ieee_arithmetic = false;
     /// The limits with a side of at most n texels and a buffer of at most n^2 texels.
     [[nodiscard]] TextureLimits capped(int n) const;
 };

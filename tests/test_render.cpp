@@ -147,6 +147,25 @@ TEST_F(Render, GpuWalkCoversUnderDivisionError) {
         EXPECT_EQ(differ(grid(two8), 3, mode), 0u) << "two-level, mode " << mode;
         EXPECT_EQ(differ(grid(uni), 3, mode), 0u) << "uniform, mode " << mode;
     }
+    // The work, though, moves with the rounding: why GPU = mirror compares only answers on a
+    // driver whose arithmetic is not IEEE (counter_mismatches).
+    {
+        const std::string dir = test::shader_dir_with_patches(kBroken + "inexact_division.glsl", "segments_division_counters",
+                                                              {{"@ULPS@", "3"}, {"@MODE@", "2"}});
+        const GridScene gs = grid(two8);
+        SegmentTracer walk(gs, query_texture_limits(), {.shader_dir = dir, .counters = true});
+        (void)walk.trace(rays);
+        std::size_t moved = 0;
+        for (std::size_t i = 0; i < rays.size(); ++i) {
+            TraceCounters c;
+            (void)trace_shadow_ray_cpu(gs, rays[i], {}, &c);
+            moved += walk.last_counters()[i] !=
+                     glm::uvec2(static_cast<uint32_t>(c.coarse_steps + c.fine_steps), static_cast<uint32_t>(c.triangle_tests));
+        }
+        std::cout << "[ division ] 3 ulps scattered: " << moved << " of " << rays.size()
+                  << " segments' cells or tests differ from the mirror's, every answer as brute force's\n";
+        EXPECT_GT(moved, 0u);
+    }
     two8.margin_scale = uni.margin_scale = 0.0f;
     std::size_t caught = 0;
     for (int mode : {0, 1, 2}) caught += differ(grid(two8), 1, mode) + differ(grid(uni), 1, mode);
@@ -342,22 +361,36 @@ TEST_F(Render, FocusPrepassThatIgnoresTheBigCastersOrShrinksTheBoxIsCaught) {
 }
 
 // The same cells and triangles, not only the same answers: the shader's loops are arranged for
-// llvmpipe's SIMD execution, the CPU mirror's are nested, and both must do the same work.
+// llvmpipe's SIMD execution, the CPU mirror's are nested, and both must do the same work. That
+// holds bit for bit only where the driver's arithmetic is IEEE, as the mirror's is; on another
+// driver the cells a segment visits move with its division's rounding, and the segments' answers
+// are compared instead (TextureLimits::ieee_arithmetic).
 std::size_t counter_mismatches(const PreparedScene& p, const std::vector<ShadowRay>& rays,
                                const std::optional<std::filesystem::path>& shader_dir, int emulate_loop_cap = 0) {
-    SegmentTracer gpu(p.gs, query_texture_limits(),
-                      {.shader_dir = shader_dir, .counters = true, .emulate_loop_cap = emulate_loop_cap});
-    (void)gpu.trace(rays);
+    const TextureLimits limits = query_texture_limits();
+    SegmentTracer gpu(p.gs, limits, {.shader_dir = shader_dir, .counters = true, .emulate_loop_cap = emulate_loop_cap});
+    const std::vector<uint8_t> answers = gpu.trace(rays);
     const auto& got = gpu.last_counters();
     EXPECT_EQ(got.size(), rays.size());
     std::size_t differ = 0;
     for (std::size_t i = 0; i < rays.size() && i < got.size(); ++i) {
         TraceCounters c;
-        (void)trace_shadow_ray_cpu(p.gs, rays[i], {}, &c);
+        const bool blocked = trace_shadow_ray_cpu(p.gs, rays[i], {}, &c);
         const glm::uvec2 want(static_cast<uint32_t>(c.coarse_steps + c.fine_steps), static_cast<uint32_t>(c.triangle_tests));
-        differ += got[i] != want;
+        differ += limits.ieee_arithmetic ? got[i] != want : answers[i] != (blocked ? 1 : 0);
     }
     return differ;
+}
+
+// Broken variants that change only the work, not the answers, show only where the work is
+// compared.
+bool work_is_compared() {
+    static const bool ieee = [] {
+        const bool v = query_texture_limits().ieee_arithmetic;
+        if (!v) std::cout << "[ driver   ] arithmetic not IEEE: GPU = mirror compares answers, not counters\n";
+        return v;
+    }();
+    return ieee;
 }
 
 // The bench's lane-utilization figure: each segment's group value is the most of its group of
@@ -427,7 +460,9 @@ TEST_F(Render, GpuCountersEqualCpuMirror) {
         const std::size_t broken = counter_mismatches(dense, rays, past);
         std::cout << "[ broken   ] coarse skip loop past the segment: " << broken << " of " << rays.size()
                   << " segments' counters differ\n";
-        EXPECT_GT(broken, rays.size() / 100);
+        if (work_is_compared()) {
+            EXPECT_GT(broken, rays.size() / 100);
+        }
     }
     // A fine walk that runs past the segment gives the same answers and must still be caught.
     const PreparedScene p = prepared(kTeapot, Method::twolevel, 8u);
@@ -437,7 +472,9 @@ TEST_F(Render, GpuCountersEqualCpuMirror) {
         "fine_walk_past_segment");
     const std::size_t differ = counter_mismatches(p, rays, broken);
     std::cout << "[ broken   ] fine walk past the segment: " << differ << " of " << rays.size() << " segments' counters differ\n";
-    EXPECT_GT(differ, rays.size() / 100);
+    if (work_is_compared()) {
+        EXPECT_GT(differ, rays.size() / 100);
+    }
 }
 
 // Jumps through empty space (forced on, where the rule would leave them off): the GPU does the
