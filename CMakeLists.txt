@@ -36,12 +36,23 @@ target_compile_options(gridshadow_warnings INTERFACE -ffp-contract=off)
 
 find_package(glm CONFIG REQUIRED)
 find_package(fmt CONFIG REQUIRED)
+include(GNUInstallDirs)
+
+# What the umbrella header <gridshadow/gridshadow.hpp> may include.
+if(GRIDSHADOW_BUILD_PREPROCESS)
+  set(GRIDSHADOW_HAS_PREPROCESS_01 1)
+else()
+  set(GRIDSHADOW_HAS_PREPROCESS_01 0)
+endif()
+configure_file(include/gridshadow/config.hpp.in ${PROJECT_BINARY_DIR}/include/gridshadow/config.hpp @ONLY)
 
 add_subdirectory(runtime)
 if(GRIDSHADOW_BUILD_PREPROCESS)
   add_subdirectory(preprocess)
   add_subdirectory(tools)
 endif()
+
+include(cmake/install.cmake)
 
 if(GRIDSHADOW_BUILD_TESTS AND GRIDSHADOW_BUILD_PREPROCESS AND GRIDSHADOW_OSMESA)
   enable_testing()

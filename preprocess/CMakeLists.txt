@@ -15,9 +15,12 @@ add_library(gridshadow_preprocess STATIC
   mesh_scan.cpp
   refinement_step.cpp
   scene.cpp
+  shadow_grid_build.cpp
   voxelize.cpp
 )
-target_include_directories(gridshadow_preprocess PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(gridshadow_preprocess PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(gridshadow_preprocess
   PUBLIC gridshadow_format nlohmann_json::nlohmann_json
   PRIVATE gridshadow_warnings CGAL::CGAL OpenMeshCore TBB::tbb)
+add_library(gridshadow::preprocess ALIAS gridshadow_preprocess)
+set_target_properties(gridshadow_preprocess PROPERTIES EXPORT_NAME preprocess)

@@ -13,9 +13,14 @@ add_library(gridshadow_format STATIC
   focus_box.cpp
   loop_cap.cpp
   scene_packing.cpp
+  shadow_grid.cpp
   triangle_plane.cpp
+  view.cpp
 )
-target_include_directories(gridshadow_format PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Public headers are <gridshadow/...> (include/); the library's own headers stay in the build tree.
+target_include_directories(gridshadow_format
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(gridshadow_format PUBLIC glm::glm fmt::fmt PRIVATE gridshadow_warnings)
 
 # gridshadow_gl: GL loader, context backends, shader programs, image/array output.
@@ -24,12 +29,13 @@ add_subdirectory(gl)
 # gridshadow_runtime: texture packing upload, the shadow renderer, camera and light. GL, GLM and
 # fmt only; the shaders are embedded so the tools run from any directory (docs/design.md §6).
 add_library(gridshadow_runtime STATIC
+  gpu_grid.cpp
   prepass.cpp
   resume_passes.cpp
   scene_textures.cpp
   segment_tracer.cpp
   shadow_renderer.cpp
-  view.cpp
+
 )
 gridshadow_embed_files(gridshadow_runtime
   NAMESPACE gridshadow::shaders
@@ -39,6 +45,7 @@ gridshadow_embed_files(gridshadow_runtime
     ${PROJECT_SOURCE_DIR}/shaders/fullscreen.vert
     ${PROJECT_SOURCE_DIR}/shaders/gbuffer.frag
     ${PROJECT_SOURCE_DIR}/shaders/gbuffer.vert
+    ${PROJECT_SOURCE_DIR}/shaders/gridshadow_include.glsl
     ${PROJECT_SOURCE_DIR}/shaders/intersect.glsl
     ${PROJECT_SOURCE_DIR}/shaders/offset.glsl
     ${PROJECT_SOURCE_DIR}/shaders/resume_mark.frag
@@ -50,5 +57,8 @@ gridshadow_embed_files(gridshadow_runtime
     ${PROJECT_SOURCE_DIR}/shaders/traverse.glsl
     ${PROJECT_SOURCE_DIR}/shaders/version.glsl
 )
-target_include_directories(gridshadow_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(gridshadow_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(gridshadow_runtime PUBLIC gridshadow_format gridshadow_gl PRIVATE gridshadow_warnings)
+add_library(gridshadow::runtime ALIAS gridshadow_runtime)
+set_target_properties(gridshadow_runtime PROPERTIES EXPORT_NAME runtime)
+set_target_properties(gridshadow_format PROPERTIES EXPORT_NAME format)

@@ -1,5 +1,9 @@
 #include "grid.hpp"
 
+#include <algorithm>
+#include <cmath>
+
+#include <glm/common.hpp>
 #include <glm/vector_relational.hpp>
 
 namespace gridshadow {
@@ -41,6 +45,19 @@ glm::ivec3 unpack_subgrid_resolution(uint32_t packed) {
 
 GridLevel subgrid_level(const SubgridRecord& s) {
     return GridLevel{s.origin, s.cell_size, unpack_subgrid_resolution(s.resolution_packed)};
+}
+
+Bounds caster_bounds(const SceneGeometry& scene) {
+    Bounds b{glm::vec3(INFINITY), glm::vec3(-INFINITY)};
+    bool any = std::find(scene.caster.begin(), scene.caster.end(), 1) != scene.caster.end();
+    for (std::size_t i = 0; i < scene.triangles.size(); ++i) {
+        if (any && !scene.caster[i]) continue;
+        for (const glm::vec3& v : scene.triangles[i]) {
+            b.lo = glm::min(b.lo, v);
+            b.hi = glm::max(b.hi, v);
+        }
+    }
+    return b;
 }
 
 }  // namespace gridshadow

@@ -11,6 +11,8 @@
 
 #include <glm/vec3.hpp>
 
+#include <gridshadow/view.hpp>
+
 namespace gridshadow {
 
 /// One triangle: 3 vertex positions, world units.
@@ -99,6 +101,9 @@ struct GridScene {
     SceneGeometry scene;
     TwoLevelGrid grid;
 };
+
+/// Bounds of the casters (of every triangle where none casts), world units.
+[[nodiscard]] Bounds caster_bounds(const SceneGeometry& scene);
 
 /// Linear index of cell (i, j, k) in a grid of resolution `res`, x fastest.
 [[nodiscard]] inline std::size_t cell_linear_index(glm::ivec3 res, glm::ivec3 ijk) {

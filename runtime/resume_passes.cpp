@@ -34,7 +34,7 @@ ResumePlan plan_resume(const PackedScene& packed, const TwoLevelGrid& grid, int 
             !why.empty())
             throw std::runtime_error(why);
     }
-    if (enabled && GLAD_GL_VERSION_4_5)
+    if (enabled && GRIDSHADOW_GLAD_GL_VERSION_4_5)
         plan.max_passes = emulate_loop_cap > 0
                               ? std::max(1, resume_passes_needed(walk_loop_bound(grid), emulate_loop_cap, true))
                               : packed.variant.resume_passes;

@@ -61,7 +61,8 @@ int PackedScene::pages() const {
 }
 
 std::vector<std::string> trace_shader_files(const std::string& main) {
-    return {"version.glsl", "fetch.glsl", "subgrid.glsl", "intersect.glsl", "offset.glsl", "traverse.glsl", main};
+    return {"version.glsl", "fetch.glsl", "subgrid.glsl", "intersect.glsl", "offset.glsl", "traverse.glsl",
+            "gridshadow_include.glsl", main};
 }
 
 bool wants_skip_empty_coarse(const TwoLevelGrid& g) {

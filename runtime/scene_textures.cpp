@@ -24,7 +24,7 @@ GlFormat gl_format(TexelFormat f) {
     throw std::logic_error("texel format");
 }
 
-constexpr const char* kSamplers[4] = {"u_cells", "u_subgrids", "u_ref_tris", "u_tris"};
+constexpr const char* kSamplers[4] = {"gs_cells", "gs_subgrids", "gs_ref_tris", "gs_tris"};
 
 }  // namespace
 
@@ -40,7 +40,54 @@ TextureLimits query_texture_limits() {
     return {buffer, size, layers, gallivm ? kGallivmLoopCap : 0, gallivm};
 }
 
+namespace {
+
+// The bindings the upload changes, put back as they were: the library may run in a caller's
+// context (GpuGrid), whose state is the caller's.
+class UploadState {
+public:
+    UploadState() {
+        glGetIntegerv(GL_TEXTURE_BINDING_BUFFER, &texture_buffer_);
+        glGetIntegerv(GL_TEXTURE_BINDING_2D_ARRAY, &texture_array_);
+        glGetIntegerv(GL_TEXTURE_BUFFER_BINDING, &buffer_);
+        glGetIntegerv(GL_PIXEL_UNPACK_BUFFER_BINDING, &unpack_buffer_);
+        glGetIntegerv(GL_UNPACK_ALIGNMENT, &alignment_);
+        glGetIntegerv(GL_UNPACK_ROW_LENGTH, &row_length_);
+        glGetIntegerv(GL_UNPACK_IMAGE_HEIGHT, &image_height_);
+        glGetIntegerv(GL_UNPACK_SKIP_PIXELS, &skip_pixels_);
+        glGetIntegerv(GL_UNPACK_SKIP_ROWS, &skip_rows_);
+        glGetIntegerv(GL_UNPACK_SKIP_IMAGES, &skip_images_);
+        // The upload reads from client memory, tightly packed.
+        glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+        for (GLenum e : {GL_UNPACK_ROW_LENGTH, GL_UNPACK_IMAGE_HEIGHT, GL_UNPACK_SKIP_PIXELS, GL_UNPACK_SKIP_ROWS,
+                         GL_UNPACK_SKIP_IMAGES})
+            glPixelStorei(e, 0);
+    }
+    ~UploadState() {
+        glBindTexture(GL_TEXTURE_BUFFER, static_cast<GLuint>(texture_buffer_));
+        glBindTexture(GL_TEXTURE_2D_ARRAY, static_cast<GLuint>(texture_array_));
+        glBindBuffer(GL_TEXTURE_BUFFER, static_cast<GLuint>(buffer_));
+        glBindBuffer(GL_PIXEL_UNPACK_BUFFER, static_cast<GLuint>(unpack_buffer_));
+        glPixelStorei(GL_UNPACK_ALIGNMENT, alignment_);
+        glPixelStorei(GL_UNPACK_ROW_LENGTH, row_length_);
+        glPixelStorei(GL_UNPACK_IMAGE_HEIGHT, image_height_);
+        glPixelStorei(GL_UNPACK_SKIP_PIXELS, skip_pixels_);
+        glPixelStorei(GL_UNPACK_SKIP_ROWS, skip_rows_);
+        glPixelStorei(GL_UNPACK_SKIP_IMAGES, skip_images_);
+    }
+    UploadState(const UploadState&) = delete;
+    UploadState& operator=(const UploadState&) = delete;
+
+private:
+    GLint texture_buffer_ = 0, texture_array_ = 0, buffer_ = 0, unpack_buffer_ = 0;
+    GLint alignment_ = 4, row_length_ = 0, image_height_ = 0, skip_pixels_ = 0, skip_rows_ = 0, skip_images_ = 0;
+};
+
+}  // namespace
+
 SceneTextures::SceneTextures(const PackedScene& packed) {
+    const UploadState keep;
     const PackedArray* arrays[4] = {&packed.cells, &packed.subgrids, &packed.ref_tris, &packed.tris};
     for (int i = 0; i < 4; ++i) {
         const PackedArray& a = *arrays[i];
@@ -62,14 +109,12 @@ SceneTextures::SceneTextures(const PackedScene& packed) {
             glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
             glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
             glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAX_LEVEL, 0);
-            glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
             glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, static_cast<GLint>(f.internal), a.layout.width(),
                          a.layout.height(), a.layout.layers, 0, f.format, f.type, a.words.data());
         }
         gl_check(kSamplers[i]);
+        bytes_ += a.words.size() * 4;
     }
-    glBindTexture(GL_TEXTURE_BUFFER, 0);
-    glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
 }
 
 SceneTextures::~SceneTextures() {
@@ -80,12 +125,22 @@ SceneTextures::~SceneTextures() {
 }
 
 void SceneTextures::bind(const ShaderProgram& program, int first_unit) const {
+    bind_units(first_unit);
+    for (int i = 0; i < 4; ++i) program.set(kSamplers[i], first_unit + i);
+}
+
+void SceneTextures::bind_units(int first_unit) const {
+    GLint active = GL_TEXTURE0;
+    glGetIntegerv(GL_ACTIVE_TEXTURE, &active);
     for (int i = 0; i < 4; ++i) {
         glActiveTexture(static_cast<GLenum>(GL_TEXTURE0 + first_unit + i));
         glBindTexture(textures_[static_cast<std::size_t>(i)].target, textures_[static_cast<std::size_t>(i)].texture);
-        program.set(kSamplers[i], first_unit + i);
     }
-    glActiveTexture(GL_TEXTURE0);
+    glActiveTexture(static_cast<GLenum>(active));
+}
+
+void SceneTextures::point_samplers(GLuint program, int first_unit) {
+    for (int i = 0; i < 4; ++i) glProgramUniform1i(program, glGetUniformLocation(program, kSamplers[i]), first_unit + i);
 }
 
 }  // namespace gridshadow

@@ -27,15 +27,23 @@ class ShaderProgram;
 
 class SceneTextures {
 public:
-    /// Uploads `packed`; requires a current context.
+    /// Uploads `packed`; requires a current context. Every binding the upload changes is restored.
     explicit SceneTextures(const PackedScene& packed);
     ~SceneTextures();
     SceneTextures(const SceneTextures&) = delete;
     SceneTextures& operator=(const SceneTextures&) = delete;
 
     /// Binds the four arrays to texture units first_unit .. first_unit+3 and points the program's
-    /// samplers (u_cells, u_subgrids, u_ref_tris, u_tris) at them.
+    /// samplers (gs_cells, gs_subgrids, gs_ref_tris, gs_tris) at them.
     void bind(const ShaderProgram& program, int first_unit) const;
+    /// Binds the four arrays to texture units first_unit .. first_unit+3; the active texture
+    /// unit is left as it was.
+    void bind_units(int first_unit) const;
+    /// Points `program`'s four samplers at units first_unit .. first_unit+3 (glProgramUniform:
+    /// the program need not be current).
+    static void point_samplers(GLuint program, int first_unit);
+    /// Bytes the arrays take on the GPU.
+    [[nodiscard]] std::size_t bytes() const { return bytes_; }
 
 private:
     struct Texture {
@@ -44,6 +52,7 @@ private:
         GLuint buffer = 0;  // texture buffers only
     };
     std::array<Texture, 4> textures_{};
+    std::size_t bytes_ = 0;
 };
 
 }  // namespace gridshadow

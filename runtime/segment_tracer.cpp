@@ -160,9 +160,9 @@ std::vector<uint8_t> SegmentTracer::trace(const std::vector<ShadowRay>& rays) {
         p->set("u_segments", 0);
         p->set("u_columns", columns);
         p->set("u_count", static_cast<int>(rays.size()));
-        p->set("u_grid_origin", m.coarse.origin);
-        p->set("u_grid_cell_size", m.coarse.cell_size);
-        p->set("u_grid_res", m.coarse.resolution);
+        p->set("gs_grid_origin", m.coarse.origin);
+        p->set("gs_grid_cell_size", m.coarse.cell_size);
+        p->set("gs_grid_res", m.coarse.resolution);
         m.textures.bind(*p, 4);
         if (m.resume.active()) set_resume_uniforms(*p);
     }

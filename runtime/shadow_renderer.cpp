@@ -165,8 +165,7 @@ struct ShadowRenderer::Impl {
                 lo = glm::min(lo, v);
                 hi = glm::max(hi, v);
             }
-        scene_radius = std::max(0.5f * glm::length(hi - lo), 1e-6f) +
-                       glm::length(s.camera.target - 0.5f * (lo + hi));
+        scene_radius = view_radius(s.camera, Bounds{lo, hi});
         vertex_count = static_cast<GLsizei>(scene.triangles.size() * 3);
         glGenVertexArrays(1, &vao);
         glBindVertexArray(vao);
@@ -259,14 +258,14 @@ struct ShadowRenderer::Impl {
             textures->bind(*p, kSceneTextureUnit);
             if (resume.active()) set_resume_uniforms(*p);
             if (s.extra_bindings) s.extra_bindings(*p, packed);
-            p->set("u_grid_origin", packed_grid.origin);
-            p->set("u_grid_cell_size", packed_grid.cell_size);
-            p->set("u_grid_res", packed_grid.resolution);
+            p->set("gs_grid_origin", packed_grid.origin);
+            p->set("gs_grid_cell_size", packed_grid.cell_size);
+            p->set("gs_grid_res", packed_grid.resolution);
             p->set("u_eye", s.camera.eye);
             p->set("u_ray_corner", rays.corner);
             p->set("u_ray_dx", rays.dx);
             p->set("u_ray_dy", rays.dy);
-            p->set("u_offset_floor", offset_floor_);
+            p->set("gs_offset_floor", offset_floor_);
             p->set("u_light", glm::vec4(s.light.value, s.light.directional ? 0.0f : 1.0f));
         }
         glBindVertexArray(empty_vao);

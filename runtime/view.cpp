@@ -33,6 +33,10 @@ PixelRays Camera::pixel_rays(int width, int height) const {
     return r;
 }
 
+float view_radius(const Camera& camera, const Bounds& scene) {
+    return std::max(0.5f * scene.diagonal(), 1e-6f) + glm::length(camera.target - scene.center());
+}
+
 Camera frame_camera(const Bounds& focus, float aspect) {
     Camera c;
     const float radius = std::max(0.5f * focus.diagonal(), 1e-6f);

@@ -11,39 +11,39 @@ ivec3 gs_texel_coord(int i, int xbits, int ybits) {
 
 // Cells: RG32UI, one texel per cell (CellRecord: begin, count | GS_SUBGRID_FLAG).
 #if GS_CELLS_BUFFER
-uniform usamplerBuffer u_cells;
-uvec2 fetch_cell(int i) { return texelFetch(u_cells, i).xy; }
+uniform usamplerBuffer gs_cells;
+uvec2 fetch_cell(int i) { return texelFetch(gs_cells, i).xy; }
 #else
-uniform usampler2DArray u_cells;
-uvec2 fetch_cell(int i) { return texelFetch(u_cells, gs_texel_coord(i, GS_CELLS_XBITS, GS_CELLS_YBITS), 0).xy; }
+uniform usampler2DArray gs_cells;
+uvec2 fetch_cell(int i) { return texelFetch(gs_cells, gs_texel_coord(i, GS_CELLS_XBITS, GS_CELLS_YBITS), 0).xy; }
 #endif
 
 // Sub-grid headers: RGBA32UI, three texels per sub-grid (SubgridRecord).
 #if GS_SUBGRIDS_BUFFER
-uniform usamplerBuffer u_subgrids;
-uvec4 fetch_subgrid_texel(int i) { return texelFetch(u_subgrids, i); }
+uniform usamplerBuffer gs_subgrids;
+uvec4 fetch_subgrid_texel(int i) { return texelFetch(gs_subgrids, i); }
 #else
-uniform usampler2DArray u_subgrids;
-uvec4 fetch_subgrid_texel(int i) { return texelFetch(u_subgrids, gs_texel_coord(i, GS_SUBGRIDS_XBITS, GS_SUBGRIDS_YBITS), 0); }
+uniform usampler2DArray gs_subgrids;
+uvec4 fetch_subgrid_texel(int i) { return texelFetch(gs_subgrids, gs_texel_coord(i, GS_SUBGRIDS_XBITS, GS_SUBGRIDS_YBITS), 0); }
 #endif
 
 // Reference records: RGBA32F, three texels per reference (vertex k of the triangle that
 // reference r names at texel 3r + k; the triangle's id as int bits in texel 3r's w), grouped per
 // leaf cell and shared list, so a cell's triangles are contiguous.
 #if GS_REF_TRIS_BUFFER
-uniform samplerBuffer u_ref_tris;
-vec4 fetch_ref_texel(int i) { return texelFetch(u_ref_tris, i); }
+uniform samplerBuffer gs_ref_tris;
+vec4 fetch_ref_texel(int i) { return texelFetch(gs_ref_tris, i); }
 #else
-uniform sampler2DArray u_ref_tris;
-vec4 fetch_ref_texel(int i) { return texelFetch(u_ref_tris, gs_texel_coord(i, GS_REF_TRIS_XBITS, GS_REF_TRIS_YBITS), 0); }
+uniform sampler2DArray gs_ref_tris;
+vec4 fetch_ref_texel(int i) { return texelFetch(gs_ref_tris, gs_texel_coord(i, GS_REF_TRIS_XBITS, GS_REF_TRIS_YBITS), 0); }
 #endif
 
 // Triangle planes: RGBA32F, one texel per triangle by id (triangle_plane() in
 // runtime/triangle_plane.hpp: unit normal, offset): the visible triangle's normal and plane.
 #if GS_TRIS_BUFFER
-uniform samplerBuffer u_tris;
-vec4 fetch_plane(int t) { return texelFetch(u_tris, t); }
+uniform samplerBuffer gs_tris;
+vec4 fetch_plane(int t) { return texelFetch(gs_tris, t); }
 #else
-uniform sampler2DArray u_tris;
-vec4 fetch_plane(int t) { return texelFetch(u_tris, gs_texel_coord(t, GS_TRIS_XBITS, GS_TRIS_YBITS), 0); }
+uniform sampler2DArray gs_tris;
+vec4 fetch_plane(int t) { return texelFetch(gs_tris, gs_texel_coord(t, GS_TRIS_XBITS, GS_TRIS_YBITS), 0); }
 #endif

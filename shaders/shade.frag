@@ -13,7 +13,6 @@ uniform vec3 u_eye;
 // (Camera::pixel_rays, the G-buffer's projection).
 uniform vec3 u_ray_corner, u_ray_dx, u_ray_dy;
 uniform vec4 u_light;  // w = 1: point light at xyz; w = 0: direction towards the light
-uniform float u_offset_floor;  // how far a rounded plane texel strays from its triangle (offset.glsl)
 
 #if GS_METHOD_SHADOWMAP
 uniform sampler2D u_shadow_map;
@@ -60,18 +59,15 @@ void main() {
     // The visible point: where the pixel's view ray meets the triangle's plane (one texel: the
     // plane, not three vertices), then one Newton step back onto the plane. The ray's point is
     // off the plane by the division's and the camera distance's rounding; after the step it is
-    // off by a few ulps of its own coordinates only, the bound offset.glsl adds to.
-    // precise: every pass computes the same point.
+    // off by a few ulps of its own coordinates only, the bound offset.glsl adds to. The include's
+    // functions (gridshadow_include.glsl), so a caller's gs_shadow answers as this pass does.
     vec4 plane = fetch_plane(id);
-    vec3 n = plane.xyz;
     precise vec3 d = u_ray_corner + gl_FragCoord.x * u_ray_dx + gl_FragCoord.y * u_ray_dy;
-    precise vec3 p_ray = u_eye + ((plane.w - dot(n, u_eye)) / dot(d, n)) * d;
-    precise vec3 p = p_ray - (dot(n, p_ray) - plane.w) * n;
+    vec3 p = gs_project_to_plane(gs_view_ray_point(u_eye, d, id), plane);
     o_position = vec4(p, 1.0);
-    if (dot(n, u_eye - p) < 0.0) n = -n;  // the side the camera sees
     bool point = u_light.w != 0.0;
-    vec3 to_light = point ? u_light.xyz - p : u_light.xyz;
-    float cos_theta = dot(n, normalize(to_light));
+    GsShadowRay ray = gs_shadow_ray(p, plane, u_eye - p, u_light.xyz, !point);  // the side the camera sees
+    float cos_theta = ray.cos_theta;
     uint shadow = 2u;  // the light is behind the visible side: shadowed by rule, not traced
 #ifdef GS_TRACE_FACING_AWAY
     bool trace = true;  // ablation: trace anyway, keep the rule's answer
@@ -88,9 +84,8 @@ void main() {
         bool blocked = inside && min(s.z, 1.0) - u_shadow_bias > texture(u_shadow_map, s.xy).x;
         shadow = cos_theta <= 0.0 ? 2u : (blocked ? 1u : 0u);
 #else
-        vec3 o = offset_ray_origin(p, n, plane.w, u_offset_floor);
-        vec3 dir = point ? u_light.xyz - o : u_light.xyz;
-        float t_max = point ? 1.0 : 3.0e38;
+        vec3 o = ray.origin, dir = ray.dir;
+        float t_max = ray.t_max;
         o_origin = vec4(o, t_max);
 #ifdef GS_CLASSIFY_PASS
         bool blocked;

@@ -13,9 +13,9 @@
 // through empty space, where the grid carries each empty cell's reach), GS_RESUMABLE (the walk
 // notices where a driver's loop cap ended it and a later pass continues it there: loop_cap.hpp).
 
-uniform vec3 u_grid_origin;
-uniform vec3 u_grid_cell_size;
-uniform ivec3 u_grid_res;
+uniform vec3 gs_grid_origin;
+uniform vec3 gs_grid_cell_size;
+uniform ivec3 gs_grid_res;
 
 #ifdef GS_COUNTERS
 int g_cells_visited = 0;
@@ -250,9 +250,9 @@ void clip_slab(float lo, float hi, float o, float inv, inout float t_in, inout f
 void grid_box_span(vec3 o, vec3 inv, float t_max, out float t_enter, out float t_box_exit) {
     t_enter = 0.0;
     t_box_exit = t_max;
-    clip_slab(u_grid_origin.x, grid_plane(u_grid_origin.x, u_grid_cell_size.x, u_grid_res.x), o.x, inv.x, t_enter, t_box_exit);
-    clip_slab(u_grid_origin.y, grid_plane(u_grid_origin.y, u_grid_cell_size.y, u_grid_res.y), o.y, inv.y, t_enter, t_box_exit);
-    clip_slab(u_grid_origin.z, grid_plane(u_grid_origin.z, u_grid_cell_size.z, u_grid_res.z), o.z, inv.z, t_enter, t_box_exit);
+    clip_slab(gs_grid_origin.x, grid_plane(gs_grid_origin.x, gs_grid_cell_size.x, gs_grid_res.x), o.x, inv.x, t_enter, t_box_exit);
+    clip_slab(gs_grid_origin.y, grid_plane(gs_grid_origin.y, gs_grid_cell_size.y, gs_grid_res.y), o.y, inv.y, t_enter, t_box_exit);
+    clip_slab(gs_grid_origin.z, grid_plane(gs_grid_origin.z, gs_grid_cell_size.z, gs_grid_res.z), o.z, inv.z, t_enter, t_box_exit);
 }
 
 // Narrows [t_in, t_out] to where o + t * dir (inv = safe_inv3(dir)) is inside [lo, hi] widened by
@@ -348,7 +348,7 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
     if (t_enter > t_box_exit) return false;
     t_end = t_box_exit;
 #endif
-    Level coarse = make_level(u_grid_origin, u_grid_cell_size, u_grid_res);
+    Level coarse = make_level(gs_grid_origin, gs_grid_cell_size, gs_grid_res);
     ivec3 cell;
     vec3 t_next;
     locate(coarse, o, dir, inv, stp, t_enter, cell, t_next);
@@ -358,7 +358,7 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
     // (the sub-grid's span depends on it) and at the fine cell and reference it had reached.
     int resume_fine = -1, resume_ref = -1;
     if (g_resume.x != kFresh) {
-        cell = cell_of_index(int(g_resume.x), u_grid_res);
+        cell = cell_of_index(int(g_resume.x), gs_grid_res);
         t_next = exit_t3(coarse, cell, o, inv, stp);
         t = uintBitsToFloat(g_resume.w);
         resume_fine = int(g_resume.y) - 1;
@@ -368,7 +368,7 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
 #endif
     }
 #endif
-    int max_steps = u_grid_res.x + u_grid_res.y + u_grid_res.z + 3;
+    int max_steps = gs_grid_res.x + gs_grid_res.y + gs_grid_res.z + 3;
     int i = 0;
     bool walk_ended = false;  // by the walk's own rule (the segment or the grid ends)
     for (; i < max_steps; ++i) {
@@ -376,7 +376,7 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
         ++g_cells_visited;
 #endif
         float t_exit = min(min(t_next.x, t_next.y), min(t_next.z, t_end));
-        int ci = cell_index(cell, u_grid_res);
+        int ci = cell_index(cell, gs_grid_res);
         uvec2 c = fetch_cell(ci);
 #if GS_SKIP_EMPTY && GS_SKIP_EMPTY_COARSE
         // Empty cells are passed in a loop of their own, a DDA step and a record fetch each
@@ -394,7 +394,7 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
 #ifdef GS_COUNTERS
             ++g_cells_visited;
 #endif
-            ci = cell_index(cell, u_grid_res);
+            ci = cell_index(cell, gs_grid_res);
             c = fetch_cell(ci);
             GS_LOOP_END
         }
@@ -535,7 +535,7 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
 #ifdef GS_COUNTERS
         ++g_cells_visited;  // counted by this pass, as every other cut counts its cell
 #endif
-        cut_walk(cell_index(cell, u_grid_res), -1, -1, t);
+        cut_walk(cell_index(cell, gs_grid_res), -1, -1, t);
     }
 #endif
     return false;

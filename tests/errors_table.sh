@@ -332,7 +332,7 @@ refuse "scene beyond the texture capacity (--max-texture-size 64: 8,388,608 texe
   "cube.obj" out.png "$ren" cube.obj -o out.png --size 32x32 --method uniform --uniform-res 210 --max-texture-size 64
 mkdir -p broken_shaders && cp "$src"/shaders/* broken_shaders/
 # A line that every variant compiles, found by its text (the line number moves with edits).
-bad_line=$(grep -n '^uniform ivec3 u_grid_res;$' "$src/shaders/traverse.glsl" | cut -d: -f1)
+bad_line=$(grep -n '^uniform ivec3 gs_grid_res;$' "$src/shaders/traverse.glsl" | cut -d: -f1)
 sed "${bad_line}s/\$/ this is not GLSL/" "$src/shaders/traverse.glsl" >broken_shaders/traverse.glsl
 refuse "shader that fails to compile (--shader-dir)" "broken_shaders/traverse.glsl:$bad_line:" out.png \
   "$ren" cube.obj -o out.png --size 32x32 --shader-dir broken_shaders

@@ -392,7 +392,7 @@ TEST_F(Verification, OriginsAreAboveTheirTrianglesFromAfar) {
     const CheckReport ok = render_and_check(scene, run);
     expect_exact(ok);
     EXPECT_EQ(ok.origin_wrong_side, 0u) << describe(ok);
-    run.shader_dir = test::shader_dir_with_patch("shade.frag", kBroken + "shade_no_newton_step.glsl", "no_newton_step");
+    run.shader_dir = test::shader_dir_with_patch("gridshadow_include.glsl", kBroken + "shade_no_newton_step.glsl", "no_newton_step");
     const CheckReport broken = render_and_check(scene, run);
     std::cout << "[ broken   ] " << ::testing::UnitTest::GetInstance()->current_test_info()->name() << ": "
               << describe(broken) << "\n";

@@ -8,19 +8,6 @@
 
 namespace gridshadow {
 
-Bounds caster_bounds(const SceneGeometry& scene) {
-    Bounds b{glm::vec3(INFINITY), glm::vec3(-INFINITY)};
-    bool any = std::find(scene.caster.begin(), scene.caster.end(), 1) != scene.caster.end();
-    for (std::size_t i = 0; i < scene.triangles.size(); ++i) {
-        if (any && !scene.caster[i]) continue;
-        for (const glm::vec3& v : scene.triangles[i]) {
-            b.lo = glm::min(b.lo, v);
-            b.hi = glm::max(b.hi, v);
-        }
-    }
-    return b;
-}
-
 void rebuild_grid(PreparedScene& p, const GridRequest& r) {
     BuildReport report;
     BuildOptions opt = r.build;

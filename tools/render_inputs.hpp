@@ -29,8 +29,6 @@ struct PreparedScene {
     bool from_gsg = false;
 };
 
-/// Bounds of the triangles flagged as casters (all triangles if none cast).
-[[nodiscard]] Bounds caster_bounds(const SceneGeometry& scene);
 
 /// Loads `input` (.gsg, mesh or scene file) and builds the grid `request.method` traces.
 /// Throws InputError.

@@ -29,13 +29,17 @@ add_custom_command(
   COMMAND ${CMAKE_COMMAND} -E rm -rf ${glad_dir}
   COMMAND ${GRIDSHADOW_GLAD_EXECUTABLE} --reproducible --quiet --api ${GRIDSHADOW_GLAD_API}
           --extensions ${GRIDSHADOW_GLAD_EXTENSIONS} --out-path ${glad_dir} c
-  DEPENDS ${CMAKE_CURRENT_LIST_FILE}
+  COMMAND ${CMAKE_COMMAND} -DGLAD_DIR=${glad_dir} -P ${CMAKE_CURRENT_SOURCE_DIR}/glad_private.cmake
+  DEPENDS ${CMAKE_CURRENT_LIST_FILE} ${CMAKE_CURRENT_SOURCE_DIR}/glad_private.cmake
   COMMENT "Generating the glad GL loader (${GRIDSHADOW_GLAD_API})"
   VERBATIM)
 add_library(gridshadow_glad STATIC ${glad_dir}/src/gl.c)
 set_target_properties(gridshadow_glad PROPERTIES LINKER_LANGUAGE C POSITION_INDEPENDENT_CODE ON)
 # SYSTEM: users see glad's header but not its warnings.
-target_include_directories(gridshadow_glad SYSTEM PUBLIC ${glad_dir}/include)
+# Only in the build tree: an installed gridshadow never puts its (prefixed, private) glad header
+# on a caller's include path.
+target_include_directories(gridshadow_glad SYSTEM PUBLIC $<BUILD_INTERFACE:${glad_dir}/include>)
+set_target_properties(gridshadow_glad PROPERTIES EXPORT_NAME glad)
 
 # --- the runtime GL library -------------------------------------------------------------------
 add_library(gridshadow_gl STATIC
@@ -51,7 +55,9 @@ add_library(gridshadow_gl STATIC
   shader_loader.cpp
   shader_program.cpp
 )
-target_include_directories(gridshadow_gl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(gridshadow_gl PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(gridshadow_gl PROPERTIES EXPORT_NAME gl)
 target_link_libraries(gridshadow_gl
   PUBLIC gridshadow_glad glm::glm fmt::fmt
   PRIVATE gridshadow_format PkgConfig::GRIDSHADOW_EGL

@@ -62,6 +62,6 @@ function(gridshadow_embed_files target)
     COMMENT "Embedding ${names_text} into ${arg_BASENAME}.cpp"
     VERBATIM)
   target_sources(${target} PRIVATE ${source} ${header})
-  target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
   target_compile_features(${target} PUBLIC cxx_std_20)
 endfunction()

@@ -66,7 +66,7 @@ void gl_check(const char* what) {
 }
 
 bool install_gl_debug_output() {
-    if (!(GLAD_GL_VERSION_4_3 || GLAD_GL_KHR_debug) || glDebugMessageCallback == nullptr)
+    if (!(GRIDSHADOW_GLAD_GL_VERSION_4_3 || GRIDSHADOW_GLAD_GL_KHR_debug) || glDebugMessageCallback == nullptr)
         return false;
     glEnable(GL_DEBUG_OUTPUT);
     glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS);

@@ -2,6 +2,8 @@
 
 #include <glad/gl.h>
 
+#include "gl_loader.hpp"
+
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -51,7 +53,7 @@ void GlContext::make_current() {
     if (g_loaded_for != this) {
         // The table is stale from here on until the load succeeds.
         g_loaded_for = nullptr;
-        if (gladLoadGLUserPtr(load_proc, this) == 0)
+        if (gridshadow_gladLoadGLUserPtr(load_proc, this) == 0)
             throw std::runtime_error("glad: cannot load OpenGL entry points for this context");
         g_loaded_for = this;
     }
@@ -81,6 +83,22 @@ void GlContext::finish_setup(std::string_view prefix, std::string_view detail) {
             fmt::format("{}: got OpenGL '{}', need 3.3 core or newer", prefix, version));
     description_ = fmt::format("{}, OpenGL {} ({})", gl_string(GL_RENDERER), version, detail);
     vendor_ = gl_string(GL_VENDOR);
+}
+
+void load_gl_entry_points(const GetProcAddress& get_proc_address, int min_version) {
+    if (!get_proc_address) throw std::runtime_error("GL: no getProcAddress function given");
+    g_loaded_for = nullptr;  // whatever the table held, it is the caller's now
+    const auto load = [](void* user, const char* name) -> GLADapiproc {
+        return reinterpret_cast<GLADapiproc>((*static_cast<const GetProcAddress*>(user))(name));
+    };
+    if (gridshadow_gladLoadGLUserPtr(load, const_cast<GetProcAddress*>(&get_proc_address)) == 0)
+        throw std::runtime_error("GL: the getProcAddress function gives no OpenGL entry points (is a context current?)");
+    GLint major = 0, minor = 0;
+    glGetIntegerv(GL_MAJOR_VERSION, &major);
+    glGetIntegerv(GL_MINOR_VERSION, &minor);
+    if (major * 10 + minor < min_version)
+        throw std::runtime_error(fmt::format("GL: the current context is OpenGL {}.{}; gridshadow needs {}.{} or newer",
+                                             major, minor, min_version / 10, min_version % 10));
 }
 
 std::unique_ptr<GlContext> create_context(const ContextOptions& options) {

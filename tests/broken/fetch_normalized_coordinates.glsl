@@ -19,9 +19,9 @@ vec3 gs_normalized_coord(int i, int xbits, int ybits, int layers) {
 }
 
 ivec3 gs_texel_coord(int i, int xbits, int ybits) {
-//- uvec2 fetch_cell(int i) { return texelFetch(u_cells, gs_texel_coord(i, GS_CELLS_XBITS, GS_CELLS_YBITS), 0).xy; }
-uvec2 fetch_cell(int i) { return texture(u_cells, gs_normalized_coord(i, GS_CELLS_XBITS, GS_CELLS_YBITS, textureSize(u_cells, 0).z)).xy; }
-//- vec4 fetch_ref_texel(int i) { return texelFetch(u_ref_tris, gs_texel_coord(i, GS_REF_TRIS_XBITS, GS_REF_TRIS_YBITS), 0); }
-vec4 fetch_ref_texel(int i) { return texture(u_ref_tris, gs_normalized_coord(i, GS_REF_TRIS_XBITS, GS_REF_TRIS_YBITS, textureSize(u_ref_tris, 0).z)); }
-//- vec4 fetch_plane(int t) { return texelFetch(u_tris, gs_texel_coord(t, GS_TRIS_XBITS, GS_TRIS_YBITS), 0); }
-vec4 fetch_plane(int t) { return texture(u_tris, gs_normalized_coord(t, GS_TRIS_XBITS, GS_TRIS_YBITS, textureSize(u_tris, 0).z)); }
+//- uvec2 fetch_cell(int i) { return texelFetch(gs_cells, gs_texel_coord(i, GS_CELLS_XBITS, GS_CELLS_YBITS), 0).xy; }
+uvec2 fetch_cell(int i) { return texture(gs_cells, gs_normalized_coord(i, GS_CELLS_XBITS, GS_CELLS_YBITS, textureSize(gs_cells, 0).z)).xy; }
+//- vec4 fetch_ref_texel(int i) { return texelFetch(gs_ref_tris, gs_texel_coord(i, GS_REF_TRIS_XBITS, GS_REF_TRIS_YBITS), 0); }
+vec4 fetch_ref_texel(int i) { return texture(gs_ref_tris, gs_normalized_coord(i, GS_REF_TRIS_XBITS, GS_REF_TRIS_YBITS, textureSize(gs_ref_tris, 0).z)); }
+//- vec4 fetch_plane(int t) { return texelFetch(gs_tris, gs_texel_coord(t, GS_TRIS_XBITS, GS_TRIS_YBITS), 0); }
+vec4 fetch_plane(int t) { return texture(gs_tris, gs_normalized_coord(t, GS_TRIS_XBITS, GS_TRIS_YBITS, textureSize(gs_tris, 0).z)); }

@@ -1,8 +1,9 @@
-// Arithmetic model (patch of intersect.glsl, traverse.glsl and shade.frag; "//@ FILE" picks the
-// file, test::shader_dir_with_patches fills in @ULPS@ and @MODE@): every division and reciprocal
-// of the walk, the watertight test and the visible point moved by @ULPS@ float ulps — up (mode
-// 0), down (1), or scattered by a hash of its operands and site (2) — as a driver whose division
-// is not correctly rounded gives them. The CPU mirror's model is runtime/division_error.hpp.
+// Arithmetic model (patch of intersect.glsl, traverse.glsl and gridshadow_include.glsl; "//@ FILE"
+// picks the file, test::shader_dir_with_patches fills in @ULPS@ and @MODE@): every division and
+// reciprocal of the walk, the watertight test and the visible point moved by @ULPS@ float ulps — up
+// (mode 0), down (1), or scattered by a hash of its operands and site (2) — as a driver whose
+// division is not correctly rounded gives them. The CPU mirror's model is
+// runtime/division_error.hpp.
 //@ intersect.glsl
 //- // intersect.glsl: watertight ray/triangle test (Woop, Benthin, Wald 2013), mirrored by
 float gs_inexact(float a, float b, uint site) {
@@ -34,6 +35,6 @@ float safe_inv(float d) { return gs_inexact(1.0, abs(d) > 1e-30 ? d : (d < 0.0 ?
                                               gs_inexact(1.0, cell_size.z, 8u)));
 //-     precise float rel = (p - origin) / size;
     precise float rel = gs_inexact(p - origin, size, 3u);
-//@ shade.frag
-//-     precise vec3 p_ray = u_eye + ((plane.w - dot(n, u_eye)) / dot(d, n)) * d;
-    precise vec3 p_ray = u_eye + gs_inexact(plane.w - dot(n, u_eye), dot(d, n), 20u) * d;
+//@ gridshadow_include.glsl
+//-     precise vec3 p = eye + ((plane.w - dot(plane.xyz, eye)) / dot(view_dir, plane.xyz)) * view_dir;
+    precise vec3 p = eye + gs_inexact(plane.w - dot(plane.xyz, eye), dot(view_dir, plane.xyz), 20u) * view_dir;

@@ -38,7 +38,7 @@ make_cut() {  # make_cut NAME 'exact line' 'replacement line'
 make_cut fixed 'bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {' \
     'bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) { return false;'
 make_cut skipped 'bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {' \
-    'bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) { if (u_grid_res.x > 0) return false;'
+    'bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) { if (gs_grid_res.x > 0) return false;'
 make_cut nofine '            walking = f_begin <= f_end;' '            walking = false;'
 make_cut walk '    int begin = int(cell.x);' '    return cell.x == 0xFFFFFFFFu; int begin = int(cell.x);'
 mkdir -p "$work/full" && cp "$src"/* "$work/full/"

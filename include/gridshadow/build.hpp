@@ -1,0 +1,55 @@
+#pragma once
+/// \file
+/// Building a ShadowGrid from triangles in memory or from a mesh or scene file. Component
+/// `gridshadow::preprocess` (CGAL's exact triangle-box test, OpenMesh for files).
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <span>
+
+#include <gridshadow/shadow_grid.hpp>
+
+namespace gridshadow {
+
+/// Triangles in the caller's own buffers, not copied beyond the build.
+struct MeshView {
+    /// x, y, z per vertex, world units (a multiple of 3 floats).
+    std::span<const float> positions;
+    /// Three vertex indices per triangle; triangle i (indices 3i .. 3i+2) gets id i.
+    std::span<const uint32_t> indices;
+    /// Per triangle: non-zero casts shadows. Empty: every triangle casts. Triangles that do
+    /// not cast still receive shadows and keep their id.
+    std::span<const uint8_t> casters;
+};
+
+/// How the grid is built.
+struct BuildSettings {
+    /// Most triangles a leaf cell should hold; a coarse cell over it gets its own fine sub-grid.
+    uint32_t budget = 32;
+    /// > 0: a single-level uniform grid of this many cells per axis instead (a baseline).
+    int uniform_resolution = 0;
+    /// Called with the fraction done, from any thread.
+    std::function<void(double)> progress;
+};
+
+/// Builds the grid over the casters of `mesh`. Throws InputError("mesh: reason") for an index
+/// out of range, a non-finite coordinate or one beyond 2^60, sizes that are not multiples of 3,
+/// or a caster span of the wrong length; nothing is built then.
+[[nodiscard]] ShadowGrid build_shadow_grid(const MeshView& mesh, const BuildSettings& settings = {});
+
+/// How a mesh file becomes a scene (a `.json` scene file says it itself).
+struct FileSettings {
+    /// The mesh's up axis is y (turned into the project's z-up).
+    bool y_up = false;
+    /// A square ground plane under the mesh that receives its shadow (ids after the mesh's).
+    bool ground = true;
+};
+
+/// Loads a mesh (OBJ, OFF, PLY, STL) or a scene file (`.json`) and builds its grid, as
+/// `gridshadow-preprocess` does. Exactly degenerate triangles of a file are dropped, so ids
+/// count the file's remaining triangles. Throws InputError("path: reason").
+[[nodiscard]] ShadowGrid build_shadow_grid(const std::filesystem::path& input, const FileSettings& file = {},
+                                           const BuildSettings& settings = {});
+
+}  // namespace gridshadow

@@ -1,0 +1,21 @@
+#pragma once
+/// \file
+/// The whole public API of gridshadow: pixel-exact ray-traced shadows for an OpenGL renderer.
+///
+/// - <gridshadow/shadow_grid.hpp>: a preprocessed scene (load, save, the CPU reference walk).
+/// - <gridshadow/build.hpp>: building one from triangles in memory or from a file (component
+///   `preprocess`, where it was built: GRIDSHADOW_HAS_PREPROCESS).
+/// - <gridshadow/gpu_grid.hpp>: the grid in the caller's GL context, the shader include.
+/// - <gridshadow/gl_context.hpp>: offscreen or windowed contexts for callers that have none.
+/// - <gridshadow/error.hpp>: InputError.
+///
+/// docs/api.md walks through adding the shadows to an existing renderer.
+
+#include <gridshadow/config.hpp>
+#include <gridshadow/error.hpp>
+#include <gridshadow/gl_context.hpp>
+#include <gridshadow/gpu_grid.hpp>
+#include <gridshadow/shadow_grid.hpp>
+#if GRIDSHADOW_HAS_PREPROCESS
+#include <gridshadow/build.hpp>
+#endif

@@ -1,0 +1,56 @@
+#pragma once
+/// \file
+/// A preprocessed scene: its triangles and the adaptive two-level grid over the casters, as a
+/// `.gsg` file holds them. Component `gridshadow::runtime` (no GL, no CGAL); building one is
+/// `gridshadow::preprocess` (<gridshadow/build.hpp>).
+
+#include <cstddef>
+#include <filesystem>
+#include <memory>
+
+#include <glm/vec3.hpp>
+
+#include <gridshadow/view.hpp>
+
+namespace gridshadow {
+
+struct GridScene;
+
+/// An immutable grid over a scene's casters. Copies share the data.
+///
+/// **Triangle ids are the caller's**: triangle i of the scene is the i-th triangle of the index
+/// buffer it was built from (every triangle keeps its id; degenerate ones and non-casters are
+/// simply never listed in a cell). The id a shadow ray excludes is therefore the caller's
+/// `gl_PrimitiveID` plus the draw's first triangle in that buffer.
+class ShadowGrid {
+public:
+    /// Reads and validates a `.gsg` file. Throws InputError("path: reason").
+    [[nodiscard]] static ShadowGrid load(const std::filesystem::path& path);
+    /// Writes the grid as a `.gsg` file, atomically (a temporary file, then a rename). Throws
+    /// InputError("path: reason").
+    void save(const std::filesystem::path& path) const;
+
+    /// Triangles of the scene: ids are 0 .. triangle_count() - 1.
+    [[nodiscard]] std::size_t triangle_count() const;
+    /// Triangles that cast shadows (listed in the grid).
+    [[nodiscard]] std::size_t caster_count() const;
+    /// Bounds of every triangle, world units (what view_radius needs).
+    [[nodiscard]] Bounds bounds() const;
+    /// Bounds of the casters (what frame_camera and default_light frame).
+    [[nodiscard]] Bounds caster_bounds() const;
+
+    /// The CPU reference walk (the shader's walk, float for float): true where a caster other
+    /// than `exclude_id` meets origin + t * dir for some t in (0, t_max). A point light at L is
+    /// dir = L - origin, t_max = 1; a directional light is dir = towards the light, t_max = 3e38.
+    [[nodiscard]] bool occluded(glm::vec3 origin, glm::vec3 dir, float t_max, int exclude_id) const;
+
+    /// The library's own view of the data (internal headers), for its tools.
+    [[nodiscard]] const GridScene& data() const { return *data_; }
+    /// Wraps data built by the library (build_shadow_grid, load).
+    explicit ShadowGrid(std::shared_ptr<const GridScene> data);
+
+private:
+    std::shared_ptr<const GridScene> data_;
+};
+
+}  // namespace gridshadow

@@ -1,0 +1,52 @@
+#pragma once
+/// \file
+/// Camera and light: what the renderer looks from and shines from, as gridshadow's tools compute
+/// them (a caller that uses the same values rasterizes the same pixels). The world is Z-up.
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+namespace gridshadow {
+
+/// The view rays of a frame: the ray through window coordinates (x, y) (gl_FragCoord: pixel
+/// centres at half-integers) leaves the eye along corner + x * dx + y * dy (not normalized).
+struct PixelRays {
+    glm::vec3 corner{0.0f}, dx{0.0f}, dy{0.0f};
+};
+
+struct Camera {
+    glm::vec3 eye{3.0f, -5.0f, 3.0f};
+    glm::vec3 target{0.0f};
+    glm::vec3 up{0.0f, 0.0f, 1.0f};
+    float fov_y_degrees = 40.0f;
+    /// Clip-space transform for an image of aspect width / height; near and far enclose
+    /// everything within `scene_radius` of `target`.
+    [[nodiscard]] glm::mat4 clip_from_world(float aspect, float scene_radius) const;
+    /// The rays of a `width` x `height` frame, the same projection as clip_from_world.
+    [[nodiscard]] PixelRays pixel_rays(int width, int height) const;
+};
+
+struct Light {
+    bool directional = false;
+    /// Point light: its position. Directional: the direction from the scene towards the light.
+    glm::vec3 value{0.0f, 0.0f, 10.0f};
+};
+
+/// Axis-aligned bounds, world units.
+struct Bounds {
+    glm::vec3 lo{0.0f}, hi{0.0f};
+    [[nodiscard]] glm::vec3 center() const { return 0.5f * (lo + hi); }
+    [[nodiscard]] float diagonal() const;
+};
+
+/// The scene_radius for Camera::clip_from_world that keeps everything within `scene` between the
+/// near and far planes of `camera`.
+[[nodiscard]] float view_radius(const Camera& camera, const Bounds& scene);
+
+/// A view of `focus` (the casters) from above and in front, its shadow in view.
+[[nodiscard]] Camera frame_camera(const Bounds& focus, float aspect);
+
+/// A point light above and to the side of `focus`.
+[[nodiscard]] Light default_light(const Bounds& focus);
+
+}  // namespace gridshadow

@@ -1,0 +1,76 @@
+#include <gridshadow/build.hpp>
+
+#include <cmath>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "degenerate.hpp"
+#include "error.hpp"
+#include "grid.hpp"
+#include "grid_builder.hpp"
+#include "scene.hpp"
+
+namespace gridshadow {
+
+namespace {
+
+BuildOptions build_options(const BuildSettings& s) {
+    if (s.budget < 1) throw InputError("mesh: the triangle budget must be at least 1");
+    if (s.uniform_resolution < 0) throw InputError("mesh: the uniform resolution must not be negative");
+    BuildOptions opt;
+    opt.budget = s.budget;
+    opt.uniform_resolution = s.uniform_resolution;
+    opt.progress = s.progress;
+    return opt;
+}
+
+ShadowGrid build(GridScene gs, const BuildSettings& settings) {
+    BuildReport report;
+    gs.grid = build_grid(gs.scene, build_options(settings), report);
+    return ShadowGrid(std::make_shared<const GridScene>(std::move(gs)));
+}
+
+}  // namespace
+
+ShadowGrid build_shadow_grid(const MeshView& mesh, const BuildSettings& settings) {
+    if (mesh.positions.size() % 3 != 0)
+        throw InputError(fmt::format("mesh: {} position floats is not a multiple of 3", mesh.positions.size()));
+    if (mesh.indices.size() % 3 != 0)
+        throw InputError(fmt::format("mesh: {} indices is not a multiple of 3", mesh.indices.size()));
+    const std::size_t vertices = mesh.positions.size() / 3, triangles = mesh.indices.size() / 3;
+    if (!mesh.casters.empty() && mesh.casters.size() != triangles)
+        throw InputError(fmt::format("mesh: {} caster flags for {} triangles", mesh.casters.size(), triangles));
+    for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+        const float c = mesh.positions[i];
+        if (!std::isfinite(c) || std::abs(c) > kMaxCoordinate)
+            throw InputError(fmt::format("mesh: vertex {} has coordinate {} (must be finite, at most 2^60 in magnitude)",
+                                         i / 3, c));
+    }
+    GridScene gs;
+    gs.scene.triangles.resize(triangles);
+    gs.scene.caster.resize(triangles);
+    for (std::size_t t = 0; t < triangles; ++t) {
+        for (int k = 0; k < 3; ++k) {
+            const uint32_t v = mesh.indices[3 * t + static_cast<std::size_t>(k)];
+            if (v >= vertices)
+                throw InputError(fmt::format("mesh: triangle {} uses vertex {}, but there are {} vertices", t, v, vertices));
+            gs.scene.triangles[t][k] = glm::vec3(mesh.positions[3 * v], mesh.positions[3 * v + 1], mesh.positions[3 * v + 2]);
+        }
+        // A degenerate triangle keeps its id (the caller's) and is never listed: it blocks no ray.
+        const bool casts = mesh.casters.empty() || mesh.casters[t] != 0;
+        gs.scene.caster[t] = casts && !is_exactly_degenerate(gs.scene.triangles[t]) ? 1 : 0;
+    }
+    return build(std::move(gs), settings);
+}
+
+ShadowGrid build_shadow_grid(const std::filesystem::path& input, const FileSettings& file, const BuildSettings& settings) {
+    MeshSceneOptions options;
+    options.up = file.y_up ? UpAxis::y : UpAxis::z;
+    options.ground = file.ground;
+    GridScene gs;
+    gs.scene = load_scene_input(input, options).geometry;
+    return build(std::move(gs), settings);
+}
+
+}  // namespace gridshadow

@@ -1,0 +1,108 @@
+#include <gridshadow/gpu_grid.hpp>
+
+#include <glad/gl.h>
+
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <gridshadow/shadow_grid.hpp>
+
+#include "cpu_traverse.hpp"
+#include "embedded_shaders.hpp"
+#include "gl_check.hpp"
+#include "gl_loader.hpp"
+#include "scene_packing.hpp"
+#include "scene_textures.hpp"
+#include "shader_loader.hpp"
+
+namespace gridshadow {
+
+namespace {
+
+// glProgramUniform: the caller's program is set without being made current.
+constexpr int kMinGlVersion = 41;
+
+// The include: the walk's files without version.glsl (the caller's shader has its own #version)
+// and without a main, then the two public functions.
+std::string include_text(const PackedScene& packed) {
+    std::string text = "// gridshadow shader include (generated for one grid and one context)\n";
+    text += packed.defines;
+    text += "#define GS_CLIP 1\n#define GS_SKIP_EMPTY 1\n#define GS_METHOD_SHADOWMAP 0\n";
+    std::vector<std::string> files = trace_shader_files("");
+    files.erase(files.begin());  // version.glsl
+    files.pop_back();            // no main
+    for (const std::string& f : files) {
+        text += load_shader_text(shaders::embedded_file, f, std::nullopt);
+        if (!text.ends_with('\n')) text += '\n';
+    }
+    return text;
+}
+
+}  // namespace
+
+struct GpuGrid::Impl {
+    PackedScene packed;
+    SceneTextures textures;
+    std::string glsl;
+    GridLevel coarse;
+    float plane_floor = 0.0f;
+    int first_unit = 0;
+
+    Impl(const GridScene& gs, const PackedScene& p, int unit)
+        : packed(p), textures(packed), glsl(include_text(packed)), coarse(gs.grid.coarse),
+          plane_floor(offset_floor(gs.scene)), first_unit(unit) {}
+};
+
+namespace {
+
+PackedScene pack_for_include(const GridScene& gs, const GpuGridOptions& o) {
+    TextureLimits limits = query_texture_limits();
+    if (o.max_texture_size > 0) limits = limits.capped(o.max_texture_size);
+    PackedScene packed = pack_scene(gs, limits);
+    if (packed.variant.resume_passes > 0)
+        throw std::runtime_error(fmt::format(
+            "gridshadow: this grid's walks can reach the driver's loop cap ({} iterations), and a shader include "
+            "cannot resume a cut walk; build it with a smaller budget or a finer uniform grid",
+            packed.variant.loop_cap));
+    return packed;
+}
+
+}  // namespace
+
+GpuGrid::GpuGrid(const ShadowGrid& grid, const GetProcAddress& get_proc_address, const GpuGridOptions& options) {
+    load_gl_entry_points(get_proc_address, kMinGlVersion);
+    GLint units = 0;
+    glGetIntegerv(GL_MAX_COMBINED_TEXTURE_IMAGE_UNITS, &units);
+    if (options.first_texture_unit < 0 || options.first_texture_unit + kTextureUnits > units)
+        throw std::runtime_error(fmt::format("gridshadow: texture units {}..{} are out of range: the context has {}",
+                                             options.first_texture_unit, options.first_texture_unit + kTextureUnits - 1,
+                                             units));
+    const GridScene& gs = grid.data();
+    impl_ = std::make_unique<Impl>(gs, pack_for_include(gs, options), options.first_texture_unit);
+    gl_check("uploading the grid");
+}
+
+GpuGrid::~GpuGrid() = default;
+GpuGrid::GpuGrid(GpuGrid&&) noexcept = default;
+GpuGrid& GpuGrid::operator=(GpuGrid&&) noexcept = default;
+
+const std::string& GpuGrid::glsl() const { return impl_->glsl; }
+
+int GpuGrid::first_texture_unit() const { return impl_->first_unit; }
+
+std::size_t GpuGrid::gpu_bytes() const { return impl_->textures.bytes(); }
+
+void GpuGrid::bind(unsigned program) const {
+    const Impl& m = *impl_;
+    m.textures.bind_units(m.first_unit);
+    SceneTextures::point_samplers(program, m.first_unit);
+    glProgramUniform3fv(program, glGetUniformLocation(program, "gs_grid_origin"), 1, glm::value_ptr(m.coarse.origin));
+    glProgramUniform3fv(program, glGetUniformLocation(program, "gs_grid_cell_size"), 1,
+                        glm::value_ptr(m.coarse.cell_size));
+    glProgramUniform3iv(program, glGetUniformLocation(program, "gs_grid_res"), 1, glm::value_ptr(m.coarse.resolution));
+    glProgramUniform1f(program, glGetUniformLocation(program, "gs_offset_floor"), m.plane_floor);
+}
+
+}  // namespace gridshadow

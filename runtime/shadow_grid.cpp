@@ -1,0 +1,41 @@
+#include <gridshadow/shadow_grid.hpp>
+
+#include <algorithm>
+
+#include <glm/common.hpp>
+
+#include "cpu_traverse.hpp"
+#include "grid.hpp"
+#include "grid_file.hpp"
+
+
+namespace gridshadow {
+
+ShadowGrid::ShadowGrid(std::shared_ptr<const GridScene> data) : data_(std::move(data)) {}
+
+ShadowGrid ShadowGrid::load(const std::filesystem::path& path) {
+    return ShadowGrid(std::make_shared<const GridScene>(read_grid_file(path)));
+}
+
+void ShadowGrid::save(const std::filesystem::path& path) const { (void)write_grid_file(path, *data_); }
+
+std::size_t ShadowGrid::triangle_count() const { return data_->scene.triangles.size(); }
+
+std::size_t ShadowGrid::caster_count() const {
+    return static_cast<std::size_t>(std::count(data_->scene.caster.begin(), data_->scene.caster.end(), uint8_t{1}));
+}
+
+Bounds ShadowGrid::bounds() const {
+    Bounds b{glm::vec3(INFINITY), glm::vec3(-INFINITY)};
+    for (const Triangle& t : data_->scene.triangles)
+        for (const glm::vec3& v : t) b = {glm::min(b.lo, v), glm::max(b.hi, v)};
+    return data_->scene.triangles.empty() ? Bounds{} : b;
+}
+
+Bounds ShadowGrid::caster_bounds() const { return gridshadow::caster_bounds(data_->scene); }
+
+bool ShadowGrid::occluded(glm::vec3 origin, glm::vec3 dir, float t_max, int exclude_id) const {
+    return trace_shadow_ray_cpu(*data_, ShadowRay{origin, dir, t_max, exclude_id});
+}
+
+}  // namespace gridshadow
