@@ -13,6 +13,7 @@ option(GRIDSHADOW_BUILD_TESTS "Build the test suite (top-level builds only)" ${P
 # OFF leaves Mesa's OSMesa (and the 100 MB of LLVM it loads) out of every binary, for a GPU
 # machine that renders through EGL only (tools/device/); the tests need OSMesa, so OFF skips them.
 option(GRIDSHADOW_OSMESA "Build the OSMesa backend (the default GL backend, and the tests' one)" ON)
+option(GRIDSHADOW_BUILD_EXAMPLES "Build examples/ in the tree (the tests also build them against the installed package)" ${PROJECT_IS_TOP_LEVEL})
 option(GRIDSHADOW_FUZZ "Build the libFuzzer targets in tests/fuzz with ASan and UBSan (clang only; use a separate build directory)" OFF)
 
 if(GRIDSHADOW_FUZZ)
@@ -53,6 +54,10 @@ if(GRIDSHADOW_BUILD_PREPROCESS)
 endif()
 
 include(cmake/install.cmake)
+
+if(GRIDSHADOW_BUILD_EXAMPLES AND GRIDSHADOW_BUILD_PREPROCESS)
+  add_subdirectory(examples/embed)
+endif()
 
 if(GRIDSHADOW_BUILD_TESTS AND GRIDSHADOW_BUILD_PREPROCESS AND GRIDSHADOW_OSMESA)
   enable_testing()

@@ -26,7 +26,8 @@ gtest_discover_tests(gridshadow_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABEL
 add_subdirectory(gl)
 
 # OSMesa image tests of the runtime (CPU-only, llvmpipe).
-add_executable(gridshadow_render_tests test_render.cpp test_view.cpp test_cost_heatmap.cpp grid_reference.cpp verification_scenes.cpp)
+add_executable(gridshadow_render_tests test_render.cpp test_view.cpp test_cost_heatmap.cpp test_public_api.cpp grid_reference.cpp
+  verification_scenes.cpp)
 target_link_libraries(gridshadow_render_tests PRIVATE gridshadow_tools GTest::gtest_main gridshadow_warnings)
 target_compile_definitions(gridshadow_render_tests PRIVATE GRIDSHADOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(gridshadow_render_tests DISCOVERY_TIMEOUT 60
@@ -43,6 +44,9 @@ target_link_libraries(gridshadow_verify_tests PRIVATE gridshadow_tools GTest::gt
 target_compile_definitions(gridshadow_verify_tests PRIVATE GRIDSHADOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(gridshadow_verify_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache" TIMEOUT 600)
+
+# The examples built against the installed package, their shadows against gridshadow-render's.
+add_subdirectory(examples)
 
 # gridshadow-view under Xvfb (screenshots judged by a C++ checker), no-display message, idle CPU.
 add_subdirectory(viewer)
