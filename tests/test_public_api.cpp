@@ -9,6 +9,8 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <regex>
+#include <set>
 #include <sstream>
 
 #include <gridshadow/gridshadow.hpp>
@@ -307,6 +309,31 @@ TEST_F(PublicApiGl, RefusesWhatAnIncludeCannotDo) {
         EXPECT_NE(std::string(e.what()).find("loop cap (65535 iterations)"), std::string::npos) << e.what();
         EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
     }
+}
+
+// The names the include defines outside gs_/GS_/Gs (in its disabled #if blocks too) are the ones
+// docs/api.md lists as reserved, so a caller knows every name it must avoid.
+TEST_F(PublicApiGl, IncludeNamesAreTheDocumentedOnes) {
+    const ShadowGrid grid = build_shadow_grid(kFiveCubes);
+    const GpuGrid gpu(grid, loader());
+    std::ifstream doc_file(std::string(GRIDSHADOW_SOURCE_DIR) + "/docs/api.md");
+    const std::string doc((std::istreambuf_iterator<char>(doc_file)), std::istreambuf_iterator<char>());
+    const std::size_t begin = doc.find("<!-- reserved -->"), end = doc.find("<!-- /reserved -->");
+    ASSERT_NE(begin, std::string::npos);
+    ASSERT_NE(end, std::string::npos);
+    const std::string reserved = doc.substr(begin, end - begin);
+    const std::regex definition(R"(^(?:struct\s+(\w+)|(?:const\s+)?\w+\s+(\w+)\s*(?:\(|=|;)))");
+    std::set<std::string> names;
+    std::istringstream text(gpu.glsl());
+    for (std::string line; std::getline(text, line);) {
+        std::smatch m;
+        if (line.starts_with("uniform") || line.starts_with("return") || !std::regex_search(line, m, definition)) continue;
+        const std::string name = m[1].matched ? m[1].str() : m[2].str();
+        if (name.starts_with("gs_") || name.starts_with("GS_") || name.starts_with("Gs")) continue;
+        names.insert(name);
+    }
+    EXPECT_GT(names.size(), 20u);
+    for (const std::string& n : names) EXPECT_NE(reserved.find("`" + n + "`"), std::string::npos) << n << " is not listed";
 }
 
 }  // namespace
