@@ -34,6 +34,7 @@ add_library(gridshadow_runtime STATIC
   resume_passes.cpp
   scene_textures.cpp
   segment_tracer.cpp
+  shadow_mask.cpp
   shadow_renderer.cpp
 
 )
@@ -47,6 +48,7 @@ gridshadow_embed_files(gridshadow_runtime
     ${PROJECT_SOURCE_DIR}/shaders/gbuffer.vert
     ${PROJECT_SOURCE_DIR}/shaders/gridshadow_include.glsl
     ${PROJECT_SOURCE_DIR}/shaders/intersect.glsl
+    ${PROJECT_SOURCE_DIR}/shaders/mask_resolve.frag
     ${PROJECT_SOURCE_DIR}/shaders/offset.glsl
     ${PROJECT_SOURCE_DIR}/shaders/resume_mark.frag
     ${PROJECT_SOURCE_DIR}/shaders/segments.frag

@@ -132,6 +132,9 @@ struct ShadowRenderer::Impl {
         const bool focus = s.focus_prepass && packed.variant.focus_big > 0;
         if (!focus) defines += "#undef GS_FOCUS_BIG\n#define GS_FOCUS_BIG 0\n";
         if (s.cost_counters) defines += "#define GS_COUNTERS 1\n";
+        const bool from_depth = s.external && s.external->triangle_texture == 0;
+        defines += fmt::format("#define GS_DEPTH_ONLY {}\n#define GS_DEPTH_NORMALS {}\n", from_depth ? 1 : 0,
+                               from_depth && s.external->normal_texture != 0 ? 1 : 0);
         if (!s.trace_rays) defines += "#define GS_NO_WALK 1\n";
         const ResumePlan resume_plan = plan_resume(packed, gs.grid, s.emulate_loop_cap, !shadowmap && s.trace_rays && s.resume_cut_walks);
         defines += resume_plan.defines;
@@ -220,16 +223,18 @@ struct ShadowRenderer::Impl {
                 }
             }
         }
-        // Only what is read where nothing is drawn: ids (-1 = no geometry) and depth.
-        gbuffer_fbo->clear_color(0, glm::ivec4(-1));
-        gbuffer_fbo->clear_depth(1.0f);
-        glEnable(GL_DEPTH_TEST);
-        glDepthFunc(GL_LESS);
-        gbuffer.use();
-        gbuffer.set("u_clip_from_world",
-                    s.camera.clip_from_world(static_cast<float>(s.width) / s.height, scene_radius));
-        glBindVertexArray(vao);
-        glDrawArrays(GL_TRIANGLES, 0, vertex_count);
+        if (!s.external) {
+            // Only what is read where nothing is drawn: ids (-1 = no geometry) and depth.
+            gbuffer_fbo->clear_color(0, glm::ivec4(-1));
+            gbuffer_fbo->clear_depth(1.0f);
+            glEnable(GL_DEPTH_TEST);
+            glDepthFunc(GL_LESS);
+            gbuffer.use();
+            gbuffer.set("u_clip_from_world",
+                        s.camera.clip_from_world(static_cast<float>(s.width) / s.height, scene_radius));
+            glBindVertexArray(vao);
+            glDrawArrays(GL_TRIANGLES, 0, vertex_count);
+        }
 
         shade_fbo->bind();
         std::vector<bool> outputs(shade_fbo->color_count(), true);
@@ -238,18 +243,34 @@ struct ShadowRenderer::Impl {
         shade_fbo->set_draw_buffers(outputs);
         positions_recorded = record_positions;
         glDisable(GL_DEPTH_TEST);
+        const ExternalFrame* ext = s.external ? &*s.external : nullptr;
+        const bool depth_only = ext && ext->triangle_texture == 0;
         glActiveTexture(GL_TEXTURE0);
-        glBindTexture(GL_TEXTURE_2D, gbuffer_fbo->color_texture(0));
+        glBindTexture(GL_TEXTURE_2D, !ext ? gbuffer_fbo->color_texture(0) : depth_only ? ext->depth_texture : ext->triangle_texture);
+        if (depth_only && ext->normal_texture) {
+            glActiveTexture(GL_TEXTURE1);
+            glBindTexture(GL_TEXTURE_2D, ext->normal_texture);
+        }
         if (s.method == Method::shadowmap) {
             glActiveTexture(GL_TEXTURE2);
             glBindTexture(GL_TEXTURE_2D, map_fbo->depth_texture());
             glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
         }
-        const PixelRays rays = s.camera.pixel_rays(s.width, s.height);
+        const ViewRays view = ext ? view_rays(ext->world_from_clip, s.width, s.height)
+                                  : ViewRays{s.camera.eye, s.camera.pixel_rays(s.width, s.height)};
+        const PixelRays& rays = view.rays;
         for (const ShaderProgram* p : std::initializer_list<const ShaderProgram*>{&classify, &shade, &resume.program()}) {
             if ((p == &classify && !prepass) || (p == &resume.program() && !resume.active())) continue;
             p->use();
-            p->set("u_gbuffer_triangle", 0);
+            if (depth_only) {
+                p->set("u_depth", 0);
+                p->set("u_normals", 1);
+                p->set("u_world_from_clip", ext->world_from_clip);
+                p->set("u_viewport", glm::vec2(static_cast<float>(s.width), static_cast<float>(s.height)));
+                p->set("u_depth_quantum", ext->depth_quantum);
+            } else {
+                p->set("u_gbuffer_triangle", 0);
+            }
             if (s.method == Method::shadowmap) {
                 p->set("u_shadow_map", 2);
                 p->set("u_light_clip_from_world", light_clip);
@@ -261,7 +282,7 @@ struct ShadowRenderer::Impl {
             p->set("gs_grid_origin", packed_grid.origin);
             p->set("gs_grid_cell_size", packed_grid.cell_size);
             p->set("gs_grid_res", packed_grid.resolution);
-            p->set("u_eye", s.camera.eye);
+            p->set("u_eye", view.eye);
             p->set("u_ray_corner", rays.corner);
             p->set("u_ray_dx", rays.dx);
             p->set("u_ray_dy", rays.dy);
@@ -283,6 +304,27 @@ struct ShadowRenderer::Impl {
     }
 };
 
+namespace {
+
+// A caller's R32I texture, row 0 the top row as every FrameImages image.
+std::vector<int32_t> read_triangle_texture(GLuint texture, int width, int height) {
+    std::vector<int32_t> bottom_up(static_cast<std::size_t>(width) * height), top_down(bottom_up.size());
+    GLint previous = 0;
+    glGetIntegerv(GL_TEXTURE_BINDING_2D, &previous);
+    glBindTexture(GL_TEXTURE_2D, texture);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glGetTexImage(GL_TEXTURE_2D, 0, GL_RED_INTEGER, GL_INT, bottom_up.data());
+    glBindTexture(GL_TEXTURE_2D, static_cast<GLuint>(previous));
+    const auto w = static_cast<std::size_t>(width);
+    for (std::size_t y = 0; y < static_cast<std::size_t>(height); ++y)
+        std::copy_n(bottom_up.begin() + static_cast<std::ptrdiff_t>((height - 1 - y) * w), w,
+                    top_down.begin() + static_cast<std::ptrdiff_t>(y * w));
+    gl_check("reading the caller's triangle ids");
+    return top_down;
+}
+
+}  // namespace
+
 ShadowRenderer::ShadowRenderer(const GridScene& gs, const TextureLimits& limits, const RenderSettings& settings)
     : impl_(std::make_unique<Impl>(gs, limits, settings)) {}
 
@@ -298,7 +340,15 @@ FrameImages ShadowRenderer::read_back(bool positions) const {
     // Integers come back through their integer attachments (docs/design.md §8), never recomputed.
     f.rgba = m.shade_fbo->read_color<uint8_t>(kOutColor);
     f.shadow = m.shade_fbo->read_color<uint8_t>(kOutShadow);
-    f.triangle = m.gbuffer_fbo->read_color<int32_t>(0);
+    if (!m.settings.external) {
+        f.triangle = m.gbuffer_fbo->read_color<int32_t>(0);
+    } else if (m.settings.external->triangle_texture != 0) {
+        f.triangle = read_triangle_texture(m.settings.external->triangle_texture, f.width, f.height);
+    } else {
+        // The depth alone names no triangle: 0 wherever there is geometry.
+        f.triangle.resize(f.shadow.size());
+        for (std::size_t i = 0; i < f.shadow.size(); ++i) f.triangle[i] = f.shadow[i] == 255 ? -1 : 0;
+    }
     if (positions) {
         if (!m.positions_recorded)
             throw std::logic_error("ShadowRenderer::read_back: the last frame recorded no positions (render(true))");
@@ -327,12 +377,24 @@ void ShadowRenderer::set_view(const Camera& camera, const Light& light) {
     if (impl_->settings.method == Method::shadowmap) impl_->light_clip = light_clip_from_world(light, impl_->scene);
 }
 
+void ShadowRenderer::set_external(const ExternalFrame& frame, const Light& light) {
+    std::optional<ExternalFrame>& e = impl_->settings.external;
+    if (!e || (e->triangle_texture == 0) != (frame.triangle_texture == 0) ||
+        (e->normal_texture == 0) != (frame.normal_texture == 0))
+        throw std::logic_error("ShadowRenderer::set_external: another kind of frame than the renderer was built for");
+    e = frame;
+    impl_->settings.light = light;
+}
+
 bool ShadowRenderer::uses_prepass() const { return impl_->prepass; }
 
 const RenderSettings& ShadowRenderer::settings() const { return impl_->settings; }
 
 unsigned ShadowRenderer::color_texture() const { return impl_->shade_fbo->color_texture(kOutColor); }
 unsigned ShadowRenderer::shadow_texture() const { return impl_->shade_fbo->color_texture(kOutShadow); }
+unsigned ShadowRenderer::triangle_texture() const { return impl_->gbuffer_fbo->color_texture(0); }
+unsigned ShadowRenderer::depth_texture() const { return impl_->gbuffer_fbo->depth_texture(); }
+
 unsigned ShadowRenderer::cost_texture() const {
     return impl_->settings.cost_counters ? impl_->shade_fbo->color_texture(kOutCost) : 0u;
 }

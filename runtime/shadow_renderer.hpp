@@ -29,6 +29,16 @@ enum class Method { twolevel, uniform, brute, shadowmap };
 /// Throws std::invalid_argument naming the valid methods.
 [[nodiscard]] Method parse_method(const std::string& name);
 
+/// A caller's frame in place of the G-buffer pass (ShadowMask): the view as the caller's matrix,
+/// the surface as the caller's textures (GL_TEXTURE_2D, width x height).
+struct ExternalFrame {
+    glm::mat4 world_from_clip{1.0f};  ///< inverse of the caller's view-projection (perspective)
+    unsigned triangle_texture = 0;    ///< R32I grid ids, -1 where none; 0: the depth alone
+    unsigned depth_texture = 0;       ///< window depth in [0, 1]; read only without ids
+    unsigned normal_texture = 0;      ///< optional, with the depth alone: geometric normals
+    float depth_quantum = 0.0f;       ///< the depth texture's step (2^-24 for 24 bits); 0: float
+};
+
 struct RenderSettings {
     int width = 1024;
     int height = 1024;
@@ -65,6 +75,9 @@ struct RenderSettings {
     /// Called with the shading program bound, after the scene's textures, before each draw:
     /// binds what replacement shaders from shader_dir need (tests' variants).
     std::function<void(const ShaderProgram&, const PackedScene&)> extra_bindings;
+    /// The caller's frame instead of the G-buffer pass; `camera` is then ignored and the view
+    /// comes from its matrix (view_rays).
+    std::optional<ExternalFrame> external;
 };
 
 /// Read-back of one frame; every image is row-major with row 0 the TOP row.
@@ -101,6 +114,9 @@ public:
 
     /// Camera and light can change between frames without rebuilding anything.
     void set_view(const Camera& camera, const Light& light);
+    /// The caller's frame for the next render(), of the kind (ids, depth alone, normals) the
+    /// renderer was built for (std::logic_error otherwise).
+    void set_external(const ExternalFrame& frame, const Light& light);
     [[nodiscard]] const RenderSettings& settings() const;
 
     /// The last frame's targets (GL_TEXTURE_2D), for display: RGBA8 colour, R8UI shadow code,
@@ -108,6 +124,10 @@ public:
     [[nodiscard]] unsigned color_texture() const;
     [[nodiscard]] unsigned shadow_texture() const;
     [[nodiscard]] unsigned cost_texture() const;
+    /// The G-buffer of the last frame: R32I triangle ids and DEPTH32F depth (what a caller's
+    /// deferred renderer would hold; the tests hand them to ShadowMask).
+    [[nodiscard]] unsigned triangle_texture() const;
+    [[nodiscard]] unsigned depth_texture() const;
 
     [[nodiscard]] const PackedScene& packed() const;
     /// Whether frames draw the pre-pass (prepass.hpp) before the tracing pass.

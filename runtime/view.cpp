@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -31,6 +32,28 @@ PixelRays Camera::pixel_rays(int width, int height) const {
     r.dy = true_up * (2.0f * half_y / static_cast<float>(height));
     r.corner = forward - right * half_x - true_up * half_y;
     return r;
+}
+
+ViewRays view_rays(const glm::mat4& world_from_clip, int width, int height) {
+    const glm::dmat4 m(world_from_clip);
+    // The eye is the point clip space sees at w = 0 in the view direction: (0, 0, 1, 0).
+    const glm::dvec4 eye_h = m * glm::dvec4(0.0, 0.0, 1.0, 0.0);
+    const double scale = std::max({std::abs(eye_h.x), std::abs(eye_h.y), std::abs(eye_h.z)});
+    if (!(std::abs(eye_h.w) > 1e-12 * scale))
+        throw std::invalid_argument("the view has no eye point (an orthographic or singular projection)");
+    const glm::dvec3 eye = glm::dvec3(eye_h) / eye_h.w;
+    // Through window point (x, y) on the far plane; affine in (x, y) for a perspective view.
+    auto dir = [&](double x, double y) {
+        const glm::dvec4 f = m * glm::dvec4(2.0 * x / width - 1.0, 2.0 * y / height - 1.0, 1.0, 1.0);
+        return glm::dvec3(f) / f.w - eye;
+    };
+    const glm::dvec3 d00 = dir(0.0, 0.0);
+    ViewRays v;
+    v.eye = glm::vec3(eye);
+    v.rays.corner = glm::vec3(d00);
+    v.rays.dx = glm::vec3(dir(1.0, 0.0) - d00);
+    v.rays.dy = glm::vec3(dir(0.0, 1.0) - d00);
+    return v;
 }
 
 float view_radius(const Camera& camera, const Bounds& scene) {

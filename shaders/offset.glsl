@@ -5,11 +5,12 @@
 // origin is on the visible side of its triangle and no farther from it than that bound needs.
 // Never a fixed absolute epsilon, never the scene's extent. Mirrored by offset_ray_origin() in
 // runtime/cpu_traverse.cpp.
+// The float spacing at m >= 0: the power of two of its exponent times 2^-23 (0 for 0 and denormals).
+float gs_ulp(float m) { return intBitsToFloat(floatBitsToInt(m) & 0x7f800000) * (1.0 / 8388608.0); }
+
 vec3 offset_ray_origin(vec3 p, vec3 n, float w, float plane_floor) {
     float m = max(max(abs(p.x), abs(p.y)), max(abs(p.z), abs(w)));
-    // The float spacing at m: the power of two of its exponent times 2^-23 (0 for 0 and denormals).
-    float ulp_m = intBitsToFloat(floatBitsToInt(m) & 0x7f800000) * (1.0 / 8388608.0);
-    precise float s = GS_OFFSET_ULPS * ulp_m + plane_floor;
+    precise float s = GS_OFFSET_ULPS * gs_ulp(m) + plane_floor;
     precise vec3 o = p + s * n;
     return o;
 }

@@ -7,7 +7,23 @@
 // geometry, facing away, a ray that needs no walk: shadow_ray_needs_walk) and discards the others, which keep
 // stencil 1 for the tracing pass (shadow_renderer.cpp).
 
+#if GS_DEPTH_ONLY
+// A caller's depth alone (ShadowMask without ids): window depth in [0, 1], unprojected.
+uniform sampler2D u_depth;
+uniform mat4 u_world_from_clip;
+uniform vec2 u_viewport;
+uniform float u_depth_quantum;  // the depth texture's step; 0: a float depth (its ulp)
+#if GS_DEPTH_NORMALS
+uniform sampler2D u_normals;  // the caller's geometric normals, any sign
+#endif
+vec3 unproject(vec2 window, float depth) {
+    precise vec4 h = u_world_from_clip * vec4(window / u_viewport * 2.0 - 1.0, depth * 2.0 - 1.0, 1.0);
+    precise vec3 p = h.xyz / h.w;
+    return p;
+}
+#else
 uniform isampler2D u_gbuffer_triangle;
+#endif
 uniform vec3 u_eye;
 // The view ray through gl_FragCoord.xy leaves u_eye along u_ray_corner + x u_ray_dx + y u_ray_dy
 // (Camera::pixel_rays, the G-buffer's projection).
@@ -46,7 +62,12 @@ void main() {
 #ifdef GS_RESUME_PASS
     resume_at(px);
 #endif
+#if GS_DEPTH_ONLY
+    float depth = texelFetch(u_depth, px, 0).x;
+    int id = depth < 1.0 ? 0 : -1;  // without ids only "geometry or none"
+#else
     int id = texelFetch(u_gbuffer_triangle, px, 0).x;
+#endif
     o_origin = vec4(uintBitsToFloat(0x7fc00000u));
     if (id < 0) {
         o_color = vec4(kBackground, 1.0);
@@ -56,6 +77,28 @@ void main() {
 #endif
         return;
     }
+    bool point = u_light.w != 0.0;
+#if GS_DEPTH_ONLY
+    // The point the depth says, and how far along the view ray the true surface may be from it:
+    // the depth's step (or ulp) four times either side, reprojected, plus the unprojection's own
+    // rounding. The point moves that far towards the eye, onto the visible side of whatever
+    // surface the depth came from; no triangle is excluded (none is known), and without normals
+    // there is no facing rule (a surface turned away shadows itself along the ray).
+    vec3 p_depth = unproject(gl_FragCoord.xy, depth);
+    float q = 4.0 * max(u_depth_quantum, gs_ulp(depth));
+    float reach = length(unproject(gl_FragCoord.xy, min(depth + q, 1.0)) - unproject(gl_FragCoord.xy, max(depth - q, 0.0)));
+    float m = max(max(max(abs(p_depth.x), abs(p_depth.y)), abs(p_depth.z)), max(max(abs(u_eye.x), abs(u_eye.y)), abs(u_eye.z)));
+    vec3 to_eye = normalize(u_eye - p_depth);
+    precise vec3 p = p_depth + (reach + 32.0 * gs_ulp(m)) * to_eye;
+#if GS_DEPTH_NORMALS
+    vec3 n_surface = normalize(texelFetch(u_normals, px, 0).xyz);
+#else
+    vec3 n_surface = to_eye;
+#endif
+    vec4 plane = vec4(n_surface, dot(n_surface, p));
+    int exclude = -1;
+    o_position = vec4(p_depth, 1.0);
+#else
     // The visible point: where the pixel's view ray meets the triangle's plane (one texel: the
     // plane, not three vertices), then one Newton step back onto the plane. The ray's point is
     // off the plane by the division's and the camera distance's rounding; after the step it is
@@ -64,10 +107,14 @@ void main() {
     vec4 plane = fetch_plane(id);
     precise vec3 d = u_ray_corner + gl_FragCoord.x * u_ray_dx + gl_FragCoord.y * u_ray_dy;
     vec3 p = gs_project_to_plane(gs_view_ray_point(u_eye, d, id), plane);
+    int exclude = id;
     o_position = vec4(p, 1.0);
-    bool point = u_light.w != 0.0;
+#endif
     GsShadowRay ray = gs_shadow_ray(p, plane, u_eye - p, u_light.xyz, !point);  // the side the camera sees
     float cos_theta = ray.cos_theta;
+#if GS_DEPTH_ONLY && !GS_DEPTH_NORMALS
+    cos_theta = 1.0;
+#endif
     uint shadow = 2u;  // the light is behind the visible side: shadowed by rule, not traced
 #ifdef GS_TRACE_FACING_AWAY
     bool trace = true;  // ablation: trace anyway, keep the rule's answer
@@ -89,13 +136,13 @@ void main() {
         o_origin = vec4(o, t_max);
 #ifdef GS_CLASSIFY_PASS
         bool blocked;
-        if (shadow_ray_needs_walk(o, dir, t_max, id, blocked)) discard;
+        if (shadow_ray_needs_walk(o, dir, t_max, exclude, blocked)) discard;
 #elif defined(GS_NO_WALK)
         // Timing floor (RenderSettings::trace_rays): the walk compiled out, the ray it would
         // trace still made (never true: t_max > 0).
         bool blocked = t_max <= 0.0 && o.x == dir.x;
 #else
-        bool blocked = trace_shadow_ray(o, dir, t_max, id);
+        bool blocked = trace_shadow_ray(o, dir, t_max, exclude);
 #endif
         shadow = cos_theta <= 0.0 ? 2u : (blocked ? 1u : 0u);
 #if GS_RESUMABLE

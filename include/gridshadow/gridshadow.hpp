@@ -6,6 +6,8 @@
 /// - <gridshadow/build.hpp>: building one from triangles in memory or from a file (component
 ///   `preprocess`, where it was built: GRIDSHADOW_HAS_PREPROCESS).
 /// - <gridshadow/gpu_grid.hpp>: the grid in the caller's GL context, the shader include.
+/// - <gridshadow/shadow_mask.hpp>: the shadow-mask pass for deferred renderers.
+/// - <gridshadow/view.hpp>: the tools' camera and light, and view rays from a caller's matrix.
 /// - <gridshadow/gl_context.hpp>: offscreen or windowed contexts for callers that have none.
 /// - <gridshadow/error.hpp>: InputError.
 ///
@@ -16,6 +18,8 @@
 #include <gridshadow/gl_context.hpp>
 #include <gridshadow/gpu_grid.hpp>
 #include <gridshadow/shadow_grid.hpp>
+#include <gridshadow/shadow_mask.hpp>
+#include <gridshadow/view.hpp>
 #if GRIDSHADOW_HAS_PREPROCESS
 #include <gridshadow/build.hpp>
 #endif

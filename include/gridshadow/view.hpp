@@ -14,6 +14,17 @@ struct PixelRays {
     glm::vec3 corner{0.0f}, dx{0.0f}, dy{0.0f};
 };
 
+/// A view given as the caller's matrices rather than a Camera: the eye and the pixel rays.
+struct ViewRays {
+    glm::vec3 eye{0.0f};
+    PixelRays rays;
+};
+
+/// The eye and view rays of a perspective `world_from_clip` (the inverse of the caller's
+/// view-projection) for a `width` x `height` frame, computed in double. Throws
+/// std::invalid_argument for a projection without an eye (orthographic) or a singular matrix.
+[[nodiscard]] ViewRays view_rays(const glm::mat4& world_from_clip, int width, int height);
+
 struct Camera {
     glm::vec3 eye{3.0f, -5.0f, 3.0f};
     glm::vec3 target{0.0f};
