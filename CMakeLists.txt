@@ -57,6 +57,7 @@ include(cmake/install.cmake)
 
 if(GRIDSHADOW_BUILD_EXAMPLES AND GRIDSHADOW_BUILD_PREPROCESS)
   add_subdirectory(examples/embed)
+  add_subdirectory(examples/deferred)
 endif()
 
 if(GRIDSHADOW_BUILD_TESTS AND GRIDSHADOW_BUILD_PREPROCESS AND GRIDSHADOW_OSMESA)

@@ -125,7 +125,7 @@ void ShadowMask::render(const MaskInputs& in, const Light& light, unsigned mask_
     if (mask_texture == 0) throw std::runtime_error("gridshadow: no mask texture to write");
     const SavedState keep;
     ExternalFrame frame{in.world_from_clip, in.triangle_texture, in.depth_texture,
-                        in.triangle_texture ? 0u : in.normal_texture, depth_quantum(in.depth_bits)};
+                        in.triangle_texture ? 0u : in.normal_texture, depth_quantum(in.depth_bits), in.rays};
     const bool ids = in.triangle_texture != 0, normals = !ids && in.normal_texture != 0;
     if (!m.renderer || m.width != in.width || m.height != in.height || m.ids != ids || m.normals != normals) {
         RenderSettings s;

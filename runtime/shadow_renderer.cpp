@@ -256,8 +256,9 @@ struct ShadowRenderer::Impl {
             glBindTexture(GL_TEXTURE_2D, map_fbo->depth_texture());
             glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
         }
-        const ViewRays view = ext ? view_rays(ext->world_from_clip, s.width, s.height)
-                                  : ViewRays{s.camera.eye, s.camera.pixel_rays(s.width, s.height)};
+        const ViewRays view = !ext          ? ViewRays{s.camera.eye, s.camera.pixel_rays(s.width, s.height)}
+                              : ext->rays ? *ext->rays
+                                          : view_rays(ext->world_from_clip, s.width, s.height);
         const PixelRays& rays = view.rays;
         for (const ShaderProgram* p : std::initializer_list<const ShaderProgram*>{&classify, &shade, &resume.program()}) {
             if ((p == &classify && !prepass) || (p == &resume.program() && !resume.active())) continue;

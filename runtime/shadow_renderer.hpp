@@ -37,6 +37,8 @@ struct ExternalFrame {
     unsigned depth_texture = 0;       ///< window depth in [0, 1]; read only without ids
     unsigned normal_texture = 0;      ///< optional, with the depth alone: geometric normals
     float depth_quantum = 0.0f;       ///< the depth texture's step (2^-24 for 24 bits); 0: float
+    /// The view rays, where the caller has them; default view_rays(world_from_clip, ...).
+    std::optional<ViewRays> rays;
 };
 
 struct RenderSettings {

@@ -91,13 +91,13 @@ std::vector<uint8_t> read_r8(GLuint texture) {
 }
 
 // With ids: exact (0 holes, 0 acne, 0 walk errors) on three scenes, and the public pass's mask is
-// that frame's answers exactly.
+// that frame's answers exactly; given the Camera's rays, the tools' frame's.
 TEST_F(ShadowMaskPass, WithTriangleIdsIsExactAndTheToolsFrame) {
     for (const std::string& input : {kTeapot, kFiveCubes, kStadium}) {
         SCOPED_TRACE(input);
         const Deferred d = deferred(input);
         FrameImages external;
-        const CheckReport r = judge(d, {d.world_from_clip, d.tools->triangle_texture(), 0, 0, 0.0f}, &external);
+        const CheckReport r = judge(d, {d.world_from_clip, d.tools->triangle_texture(), 0, 0, 0.0f, {}}, &external);
         std::cout << "[ mask ids ] " << input.substr(input.rfind('/') + 1) << ": " << r.traced << " traced, " << r.holes
                   << " holes, " << r.acne << " acne, " << r.ambiguous << " ambiguous, " << r.walk_holes + r.walk_acne
                   << " walk errors\n";
@@ -133,6 +133,17 @@ TEST_F(ShadowMaskPass, WithTriangleIdsIsExactAndTheToolsFrame) {
         EXPECT_EQ(differ, 0u);
         EXPECT_LT(from_tools, static_cast<std::size_t>(kSize * kSize / 1000));
         EXPECT_GT(dark, 200u);
+        // Given the Camera's own rays, the mask is the tools' frame bit for bit.
+        const Camera& camera = d.tools->settings().camera;
+        in.rays = ViewRays{camera.eye, camera.pixel_rays(kSize, kSize)};
+        pass.render(in, d.tools->settings().light, mask);
+        const std::vector<uint8_t> same = read_r8(mask);
+        std::size_t differ_camera = 0;
+        for (int y = 0; y < kSize; ++y)
+            for (int x = 0; x < kSize; ++x)
+                differ_camera += same[static_cast<std::size_t>(y) * kSize + x] !=
+                                 expected(d.frame.shadow[static_cast<std::size_t>(kSize - 1 - y) * kSize + x]);
+        EXPECT_EQ(differ_camera, 0u);
         glDeleteTextures(1, &mask);
     }
 }
@@ -150,7 +161,7 @@ TEST_F(ShadowMaskPass, FromDepthAloneHasTheErrorTheCheckerCounts) {
     for (const std::string& input : {kTeapot, kFiveCubes, kStadium}) {
         SCOPED_TRACE(input);
         const Deferred d = deferred(input);
-        const ExternalFrame depth{d.world_from_clip, 0, d.tools->depth_texture(), 0, 0.0f};
+        const ExternalFrame depth{d.world_from_clip, 0, d.tools->depth_texture(), 0, 0.0f, {}};
         const CheckReport r = judge(d, depth);
         const std::size_t self = r.walk_holes + r.walk_acne;
         std::cout << "[ mask z   ] " << input.substr(input.rfind('/') + 1) << ": " << r.traced << " traced, " << r.holes
@@ -169,8 +180,8 @@ TEST_F(ShadowMaskPass, FromDepthAloneHasTheErrorTheCheckerCounts) {
 TEST_F(ShadowMaskPass, ResumesCutWalks) {
     const Deferred d = deferred(kTeapot);
     FrameImages capped, plain;
-    (void)judge(d, {d.world_from_clip, d.tools->triangle_texture(), 0, 0, 0.0f}, &plain);
-    const CheckReport r = judge(d, {d.world_from_clip, d.tools->triangle_texture(), 0, 0, 0.0f}, &capped, 5);
+    (void)judge(d, {d.world_from_clip, d.tools->triangle_texture(), 0, 0, 0.0f, {}}, &plain);
+    const CheckReport r = judge(d, {d.world_from_clip, d.tools->triangle_texture(), 0, 0, 0.0f, {}}, &capped, 5);
     EXPECT_TRUE(r.passed());
     EXPECT_EQ(capped.shadow, plain.shadow);
 }

@@ -6,10 +6,8 @@
 //   gridshadow-embed [--meshes DIR] [--size WxH]                      a window
 //   gridshadow-embed --offscreen OUT.png [--backend osmesa|egl] [--mask MASK.png] [--save-grid G.gsg]
 
+#include <cstdint>
 #include <cstdio>
-#include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -18,76 +16,12 @@
 #include <GLFW/glfw3.h>
 #include <glm/glm.hpp>
 #include <glm/gtc/type_ptr.hpp>
-#define STB_IMAGE_WRITE_STATIC
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#include <stb_image_write.h>
 
 #include <gridshadow/gridshadow.hpp>
 
-#include "gl_functions.hpp"
+#include "example_scene.hpp"
 
 namespace {
-
-// The application's scene: meshes in one vertex and index buffer, drawn one draw call each.
-struct Draw {
-    unsigned first_triangle, triangles;
-    glm::vec3 albedo;
-};
-struct Scene {
-    std::vector<float> positions, normals;
-    std::vector<uint32_t> indices;
-    std::vector<uint8_t> casters;
-    std::vector<Draw> draws;
-};
-
-// Vertices and triangles of an OBJ file ("v x y z", "f a b c"), placed by scale and offset.
-void add_obj(Scene& s, const std::string& path, float scale, glm::vec3 offset, glm::vec3 albedo) {
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error(path + ": cannot open");
-    const auto base = static_cast<uint32_t>(s.positions.size() / 3);
-    Draw d{static_cast<unsigned>(s.indices.size() / 3), 0, albedo};
-    for (std::string line; std::getline(in, line);) {
-        std::istringstream l(line);
-        std::string tag;
-        l >> tag;
-        if (tag == "v") {
-            glm::vec3 v;
-            l >> v.x >> v.y >> v.z;
-            v = v * scale + offset;
-            s.positions.insert(s.positions.end(), {v.x, v.y, v.z});
-        } else if (tag == "f") {
-            uint32_t a, b, c;
-            if (!(l >> a >> b >> c)) throw std::runtime_error(path + ": only plain triangle faces are read");
-            s.indices.insert(s.indices.end(), {base + a - 1, base + b - 1, base + c - 1});
-            ++d.triangles;
-        }
-    }
-    s.casters.resize(s.indices.size() / 3, 1);
-    s.draws.push_back(d);
-}
-
-// A ground that receives shadows but casts none, and area-weighted vertex normals for shading.
-void finish(Scene& s) {
-    glm::vec3 lo(1e30f), hi(-1e30f);
-    for (std::size_t i = 0; i < s.positions.size(); i += 3) {
-        lo = glm::min(lo, glm::vec3(s.positions[i], s.positions[i + 1], s.positions[i + 2]));
-        hi = glm::max(hi, glm::vec3(s.positions[i], s.positions[i + 1], s.positions[i + 2]));
-    }
-    const glm::vec3 c = 0.5f * (lo + hi);
-    const float r = 1.5f * glm::length(hi - lo), z = lo.z - 0.01f;
-    const auto base = static_cast<uint32_t>(s.positions.size() / 3);
-    s.positions.insert(s.positions.end(), {c.x - r, c.y - r, z, c.x + r, c.y - r, z, c.x + r, c.y + r, z, c.x - r, c.y + r, z});
-    s.draws.push_back({static_cast<unsigned>(s.indices.size() / 3), 2, glm::vec3(0.78f, 0.80f, 0.83f)});
-    s.indices.insert(s.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
-    s.casters.insert(s.casters.end(), {0, 0});
-    s.normals.assign(s.positions.size(), 0.0f);
-    auto vertex = [&](uint32_t i) { return glm::make_vec3(&s.positions[3 * i]); };
-    for (std::size_t t = 0; t < s.indices.size(); t += 3) {
-        const glm::vec3 n = glm::cross(vertex(s.indices[t + 1]) - vertex(s.indices[t]), vertex(s.indices[t + 2]) - vertex(s.indices[t]));
-        for (int k = 0; k < 3; ++k)
-            for (int a = 0; a < 3; ++a) s.normals[3 * s.indices[t + k] + a] += n[a];
-    }
-}
 
 const char* kVertex = R"(#version 450 core
 layout(location = 0) in vec3 a_position;
@@ -121,45 +55,13 @@ void main() {
 }
 )";
 
-GLuint compile(const Gl& gl, GLenum stage, const std::string& text) {
-    const GLuint s = gl.glCreateShader(stage);
-    const char* src = text.c_str();
-    gl.glShaderSource(s, 1, &src, nullptr);
-    gl.glCompileShader(s);
-    GLint ok = 0;
-    gl.glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-        char log[4096];
-        gl.glGetShaderInfoLog(s, sizeof log, nullptr, log);
-        throw std::runtime_error(std::string("shader: ") + log);
-    }
-    return s;
-}
-
-void write_png(const std::string& path, std::vector<uint8_t> px, int w, int h, int comps) {
-    stbi_flip_vertically_on_write(1);
-    if (!stbi_write_png(path.c_str(), w, h, comps, px.data(), w * comps)) throw std::runtime_error(path + ": cannot write");
-}
-
 }  // namespace
 
 int main(int argc, char** argv) try {
-    std::string meshes = GRIDSHADOW_EMBED_MESHES, offscreen, mask, save_grid, backend = "osmesa";
-    int width = 800, height = 600;
-    for (int i = 1; i + 1 < argc; i += 2) {
-        const std::string a = argv[i], v = argv[i + 1];
-        if (a == "--meshes") meshes = v;
-        else if (a == "--offscreen") offscreen = v;
-        else if (a == "--mask") mask = v;
-        else if (a == "--save-grid") save_grid = v;
-        else if (a == "--backend") backend = v;
-        else if (a == "--size" && std::sscanf(v.c_str(), "%dx%d", &width, &height) == 2) {}
-        else throw std::runtime_error("unknown option " + a + " (see the comment at the top of main.cpp)");
-    }
-    Scene scene;
-    add_obj(scene, meshes + "/teapot.obj", 1.0f, glm::vec3(0.0f), glm::vec3(0.85f, 0.55f, 0.32f));
-    add_obj(scene, meshes + "/cube.obj", 1.1f, glm::vec3(2.7f, 0.5f, 0.0f), glm::vec3(0.35f, 0.55f, 0.80f));
-    finish(scene);
+    const ExampleOptions opt = parse_example_options(argc, argv, GRIDSHADOW_EXAMPLE_MESHES);
+    int width = opt.width, height = opt.height;
+    const std::string &offscreen = opt.offscreen, &mask = opt.mask, &save_grid = opt.save_grid;
+    const ExampleScene scene = load_example_scene(opt.meshes);
     // 1. The grid, from the application's own buffers: triangle i of `indices` has id i.
     const gridshadow::ShadowGrid grid = gridshadow::build_shadow_grid({scene.positions, scene.indices, scene.casters});
     if (!save_grid.empty()) grid.save(save_grid);
@@ -169,7 +71,7 @@ int main(int argc, char** argv) try {
     GLFWwindow* window = nullptr;
     gridshadow::GetProcAddress loader;
     if (!offscreen.empty()) {
-        context = gridshadow::create_context({gridshadow::parse_backend(backend), width, height});
+        context = gridshadow::create_context({gridshadow::parse_backend(opt.backend), width, height});
         loader = [&](const char* name) { return context->proc_address(name); };
     } else {
         if (!glfwInit()) throw std::runtime_error("GLFW: cannot initialise (no display?); try --offscreen OUT.png");
@@ -185,27 +87,8 @@ int main(int argc, char** argv) try {
 
     // 3. The grid on the GPU, and the include in the application's own fragment shader.
     const gridshadow::GpuGrid gpu(grid, loader, {.first_texture_unit = 4});
-    const GLuint program = gl.glCreateProgram();
-    gl.glAttachShader(program, compile(gl, GL_VERTEX_SHADER, kVertex));
-    gl.glAttachShader(program, compile(gl, GL_FRAGMENT_SHADER, "#version 450 core\n" + gpu.glsl() + kFragment));
-    gl.glLinkProgram(program);
-    GLint linked = 0;
-    gl.glGetProgramiv(program, GL_LINK_STATUS, &linked);
-    if (!linked) throw std::runtime_error("program does not link");
-
-    GLuint vao, buffers[3];
-    gl.glGenVertexArrays(1, &vao);
-    gl.glBindVertexArray(vao);
-    gl.glGenBuffers(3, buffers);
-    for (int a = 0; a < 2; ++a) {
-        const std::vector<float>& data = a == 0 ? scene.positions : scene.normals;
-        gl.glBindBuffer(GL_ARRAY_BUFFER, buffers[a]);
-        gl.glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * 4), data.data(), GL_STATIC_DRAW);
-        gl.glVertexAttribPointer(static_cast<GLuint>(a), 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-        gl.glEnableVertexAttribArray(static_cast<GLuint>(a));
-    }
-    gl.glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffers[2]);
-    gl.glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(scene.indices.size() * 4), scene.indices.data(), GL_STATIC_DRAW);
+    const GLuint program = link_program(gl, kVertex, "#version 450 core\n" + gpu.glsl() + kFragment);
+    const GLuint vao = upload_scene(gl, scene);
 
     // The view gridshadow-render would choose for this grid, so the two can be compared.
     const float aspect = static_cast<float>(width) / static_cast<float>(height);
@@ -239,6 +122,7 @@ int main(int argc, char** argv) try {
         if (fbo) gl.glClearBufferfv(GL_COLOR, 1, no_mask);
         gl.glClearBufferfv(GL_DEPTH, 0, &far);
         gl.glUseProgram(program);
+        gl.glBindVertexArray(vao);
         gpu.bind(program);  // 4. before each draw: gridshadow's textures and uniforms
         gl.glUniformMatrix4fv(gl.glGetUniformLocation(program, "u_clip_from_world"), 1, GL_FALSE, glm::value_ptr(clip));
         gl.glUniform3fv(gl.glGetUniformLocation(program, "u_eye"), 1, glm::value_ptr(camera.eye));

@@ -6,6 +6,7 @@
 /// driver's loop cap cut (docs/design.md §6). Component `gridshadow::runtime`.
 
 #include <memory>
+#include <optional>
 
 #include <glm/mat4x4.hpp>
 
@@ -17,11 +18,18 @@ namespace gridshadow {
 class ShadowGrid;
 class ShadowRenderer;
 
-/// The caller's frame: GL_TEXTURE_2D textures of width x height in the caller's context.
+/// The caller's frame: GL_TEXTURE_2D textures of width x height in the caller's context, each
+/// complete (a render target without mipmaps needs a GL_NEAREST or GL_LINEAR min filter: an
+/// incomplete texture reads as zeros).
 struct MaskInputs {
     int width = 0, height = 0;
     /// Inverse of the caller's view-projection (a perspective view).
     glm::mat4 world_from_clip{1.0f};
+    /// The view rays to shade along, where the caller has them from gridshadow's Camera
+    /// (`{camera.eye, camera.pixel_rays(width, height)}`): the answers are then
+    /// gridshadow-render's bit for bit. Default: view_rays(world_from_clip, width, height),
+    /// the same view rounded differently.
+    std::optional<ViewRays> rays;
     /// R32I: each pixel's triangle id in the grid (the caller's gl_PrimitiveID plus the draw's
     /// first triangle), -1 where no geometry. With it the mask is exact, as gridshadow-render.
     /// 0: the depth alone.

@@ -9,6 +9,11 @@ target_link_libraries(gridshadow_compare_shadow_mask PRIVATE gridshadow_tools Pk
 target_compile_definitions(gridshadow_compare_shadow_mask PRIVATE STB_IMAGE_IMPLEMENTATION STB_IMAGE_STATIC)
 
 set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
+add_test(NAME example_deferred_package COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/example_package.sh
+  ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} deferred ${work}/deferred $<TARGET_FILE:gridshadow-render>
+  $<TARGET_FILE:gridshadow_compare_shadow_mask> ${CMAKE_GENERATOR})
+set_tests_properties(example_deferred_package PROPERTIES TIMEOUT 600
+  ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
 add_test(NAME example_embed_package COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/example_package.sh
   ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} embed ${work}/embed $<TARGET_FILE:gridshadow-render>
   $<TARGET_FILE:gridshadow_compare_shadow_mask> ${CMAKE_GENERATOR})
