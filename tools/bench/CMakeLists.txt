@@ -9,7 +9,8 @@ target_link_libraries(gridshadow_bench_report PUBLIC gridshadow_format nlohmann_
 find_package(embree 3 CONFIG)
 find_package(benchmark CONFIG)
 if(embree_FOUND)
-  add_executable(gridshadow-bench gridshadow_bench.cpp bench_scenes.cpp embree_anchor.cpp cpu_mirror_anchor.cpp row_log.cpp)
+  add_executable(gridshadow-bench gridshadow_bench.cpp bench_scenes.cpp embree_anchor.cpp cpu_mirror_anchor.cpp library_paths.cpp
+    row_log.cpp)
   target_link_libraries(gridshadow-bench PRIVATE gridshadow_bench_report gridshadow_tools gridshadow_teapot embree CLI11::CLI11 TBB::tbb gridshadow_warnings)
   target_compile_definitions(gridshadow-bench PRIVATE GRIDSHADOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 else()

@@ -103,6 +103,23 @@ std::string summarize_results(const nlohmann::json& r) {
                           v["uniform_bytes"].get<int64_t>(), v["same_shadow"].get<bool>() ? "yes" : "**no**");
     }
     md += "\n";
+    if (const auto lib = r.value("library", nlohmann::json::array()); !lib.empty()) {
+        md += "### The library's paths beside the tools' frame (twolevel, budget 32; all alive, frames alternating)\n\n"
+              "embed: a caller's forward renderer, a depth pre-pass and one shading draw calling gs_shadow; mask: a "
+              "caller's G-buffer draw of ids and depth, then ShadowMask. Each time covers the whole path, rasterization "
+              "included; differ: pixels whose lit-or-not differs from the tools' frame.\n\n"
+              "| scene | tools ms | embed ms | embed / tools | mask ms | mask / tools | embed differ | mask differ |\n"
+              "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+        for (const auto& l : lib) {
+            const bool embed = l.contains("embed_ms");
+            md += fmt::format("| {} | {:.1f} | {} | {} | {:.1f} | {:.2f} | {} | {} |\n", l["scene"].get<std::string>(),
+                              l["tools_ms"].get<double>(), embed ? fmt::format("{:.1f}", l["embed_ms"].get<double>()) : "refused",
+                              embed ? fmt::format("{:.2f}", l["embed_ratio"].get<double>()) : "—",
+                              l["mask_ms"].get<double>(), l["mask_ratio"].get<double>(),
+                              embed ? std::to_string(l["embed_differ"].get<std::size_t>()) : "—", l["mask_differ"].get<std::size_t>());
+        }
+        md += "\n";
+    }
     md += "### Ablation (twolevel, budget 32): frame ms with one skip switched off\n\n| scene | switch | frame ms |\n| --- | --- | ---: |\n";
     for (const auto& a : r["ablation"])
         md += fmt::format("| {} | {} | {:.1f} |\n", a["scene"].get<std::string>(), a["param"].get<std::string>(), a["frame_ms"].get<double>());

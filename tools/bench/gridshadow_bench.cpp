@@ -21,6 +21,7 @@
 #include "bench_summary.hpp"
 #include "cpu_mirror_anchor.hpp"
 #include "embree_anchor.hpp"
+#include "library_paths.hpp"
 #include "empty_reach.hpp"
 #include "focus_box.hpp"
 #include "gl_context.hpp"
@@ -251,7 +252,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> methods;
     app.add_option("--methods", methods, "Comma-separated subset (default: all)")
         ->delimiter(',')
-        ->check(CLI::IsMember({"twolevel", "density", "uniform", "brute", "shadowmap", "ablation", "embree", "scaling"}));
+        ->check(CLI::IsMember({"twolevel", "density", "uniform", "brute", "shadowmap", "ablation", "embree", "scaling", "library"}));
     std::string shader_dir;
     app.add_option("--shader-dir", shader_dir, "Read the shaders from DIR instead of the embedded copies (A/B experiments)")
         ->check(CLI::ExistingDirectory);
@@ -313,7 +314,8 @@ int main(int argc, char** argv) {
         context_options.backend = parse_backend(backend);
         auto ctx = create_context(context_options);
         std::vector<RunRow> rows, ablation;
-        nlohmann::json embree_rows = nlohmann::json::array(), versus_rows = nlohmann::json::array();
+        nlohmann::json embree_rows = nlohmann::json::array(), versus_rows = nlohmann::json::array(),
+                       library_rows = nlohmann::json::array();
         RowLog row_log(rows_path.empty() ? out_dir + "/rows.jsonl" : rows_path);
         row_log.write("machine", {{"renderer", ctx->description()}, {"vendor", ctx->vendor()}, {"backend", backend}, {"size", c.size},
                                   {"height", c.height > 0 ? c.height : c.size}, {"checked", c.check}});
@@ -379,6 +381,16 @@ int main(int argc, char** argv) {
                 std::cerr << v.dump() << "\n";
                 row_log.write("versus_uniform", v);
                 versus_rows.push_back(std::move(v));
+            }
+            if (wanted("library") && !trim()) {
+                // The library's paths (the include, the mask pass) beside the tools' frame, budget 32.
+                nlohmann::json l = library_paths(grid_for(s, Method::twolevel, 32, &build_s),
+                                                 settings_for(s, Method::twolevel, c), kVersusFrames,
+                                                 [&](const char* name) { return ctx->proc_address(name); });
+                l["scene"] = s.name;
+                std::cerr << l.dump() << "\n";
+                row_log.write("library", l);
+                library_rows.push_back(std::move(l));
             }
             if (wanted("brute") && s.geometry.triangles.size() <= 10000 && !trim()) {  // brute force only where it finishes
                 const GridScene gs = grid_for(s, Method::brute, 0, &build_s);
@@ -565,6 +577,7 @@ int main(int argc, char** argv) {
         for (const RunRow& r : ablation) all["ablation"].push_back(row_json(r));
         all["embree"] = embree_rows;
         all["versus_uniform"] = versus_rows;
+        all["library"] = library_rows;
         all["preprocess_scaling"] = {{"points", scaling}, {"loglog_slope", slope}};
         std::ofstream(out_dir + "/results.json") << all.dump(2) << "\n";
         std::ofstream(out_dir + "/summary.md") << summarize_results(all);
