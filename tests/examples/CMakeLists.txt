@@ -24,3 +24,20 @@ add_test(NAME example_embed_compare_bites COMMAND sh -c
   "$<TARGET_FILE:gridshadow-render> ${work}/embed/scene.gsg -o ${work}/embed/moved.png --size 320x240 --light $(cat ${work}/embed/moved_light) --dump ${work}/embed/moved >/dev/null && $<TARGET_FILE:gridshadow_compare_shadow_mask> ${work}/embed/mask.png ${work}/embed/moved")
 set_tests_properties(example_embed_compare_bites PROPERTIES WILL_FAIL TRUE DEPENDS example_embed_package
   ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
+
+# The runtime component alone: configured with -DGRIDSHADOW_BUILD_PREPROCESS=OFF, built, installed,
+# and used by a consumer that only loads a .gsg (no CGAL, OpenMesh or TBB anywhere).
+add_test(NAME package_runtime_only COMMAND sh -c
+  "set -e; rm -rf ${work}/runtime_only; \
+   cmake -S ${PROJECT_SOURCE_DIR} -B ${work}/runtime_only/build -G '${CMAKE_GENERATOR}' -DCMAKE_BUILD_TYPE=Release \
+     -DGRIDSHADOW_BUILD_PREPROCESS=OFF >${work}/runtime_only.log; \
+   cmake --build ${work}/runtime_only/build >>${work}/runtime_only.log; \
+   cmake --install ${work}/runtime_only/build --prefix ${work}/runtime_only/prefix >>${work}/runtime_only.log; \
+   test ! -e ${work}/runtime_only/prefix/include/gridshadow/build.hpp; \
+   cmake -S ${CMAKE_CURRENT_SOURCE_DIR}/runtime_consumer -B ${work}/runtime_only/consumer -G '${CMAKE_GENERATOR}' \
+     -DCMAKE_PREFIX_PATH=${work}/runtime_only/prefix >>${work}/runtime_only.log; \
+   cmake --build ${work}/runtime_only/consumer >>${work}/runtime_only.log; \
+   $<TARGET_FILE:gridshadow-preprocess> ${PROJECT_SOURCE_DIR}/meshes/teapot.obj -o ${work}/runtime_only/teapot.gsg >/dev/null; \
+   ${work}/runtime_only/consumer/runtime_consumer ${work}/runtime_only/teapot.gsg")
+set_tests_properties(package_runtime_only PROPERTIES TIMEOUT 900 LABELS package
+  ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
