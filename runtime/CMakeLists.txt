@@ -35,6 +35,7 @@ add_library(gridshadow_runtime STATIC
   scene_textures.cpp
   segment_tracer.cpp
   shadow_mask.cpp
+  walk_variant.cpp
   shadow_renderer.cpp
 
 )

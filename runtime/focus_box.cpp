@@ -60,9 +60,8 @@ std::optional<FocusBox> find_focus_box(const GridScene& gs) {
 }
 
 std::string focus_defines(const std::optional<FocusBox>& focus, const SceneGeometry& scene) {
-    if (!focus) return "#define GS_FOCUS_BIG 0\n";
-    std::string d = fmt::format("#define GS_FOCUS_BIG {}\n#define GS_FOCUS_LO {}\n#define GS_FOCUS_HI {}\n",
-                                focus->big.size(), vec3_bits(focus->lo), vec3_bits(focus->hi));
+    if (!focus) return {};
+    std::string d = fmt::format("#define GS_FOCUS_LO {}\n#define GS_FOCUS_HI {}\n", vec3_bits(focus->lo), vec3_bits(focus->hi));
     std::string ids, vertices;
     for (uint32_t id : focus->big) {
         ids += fmt::format("{}{}", ids.empty() ? "" : ", ", id);

@@ -40,7 +40,8 @@ struct FocusBox {
 /// Empty otherwise.
 [[nodiscard]] std::optional<FocusBox> find_focus_box(const GridScene& gs);
 
-/// The shader's constants for `focus` (or GS_FOCUS_BIG 0 without one), every float as its bits.
+/// The shader's constants for `focus` (none without one), every float as its bits. How many big
+/// casters the pre-pass tests, GS_FOCUS_BIG, is the walk variant's (walk_variant.hpp).
 [[nodiscard]] std::string focus_defines(const std::optional<FocusBox>& focus, const SceneGeometry& scene);
 
 }  // namespace gridshadow

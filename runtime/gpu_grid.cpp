@@ -16,6 +16,7 @@
 #include "scene_packing.hpp"
 #include "scene_textures.hpp"
 #include "shader_loader.hpp"
+#include "walk_variant.hpp"
 
 namespace gridshadow {
 
@@ -26,10 +27,12 @@ constexpr int kMinGlVersion = 41;
 
 // The include: the walk's files without version.glsl (the caller's shader has its own #version)
 // and without a main, then the two public functions.
-std::string include_text(const PackedScene& packed) {
+std::string include_text(const PackedScene& packed, const TwoLevelGrid& grid) {
     std::string text = "// gridshadow shader include (generated for one grid and one context)\n";
-    text += packed.defines;
-    text += "#define GS_CLIP 1\n#define GS_SKIP_EMPTY 1\n#define GS_METHOD_SHADOWMAP 0\n";
+    WalkRequest request;
+    request.resume = false;  // refused before (pack_for_include): an include cannot resume
+    text += packed.defines + decide_walk(packed, grid, request).defines();
+    text += "#define GS_METHOD_SHADOWMAP 0\n";
     std::vector<std::string> files = trace_shader_files("");
     files.erase(files.begin());  // version.glsl
     files.pop_back();            // no main
@@ -51,7 +54,7 @@ struct GpuGrid::Impl {
     int first_unit = 0;
 
     Impl(const GridScene& gs, const PackedScene& p, int unit)
-        : packed(p), textures(packed), glsl(include_text(packed)), coarse(gs.grid.coarse),
+        : packed(p), textures(packed), glsl(include_text(packed, gs.grid)), coarse(gs.grid.coarse),
           plane_floor(offset_floor(gs.scene)), first_unit(unit) {}
 };
 

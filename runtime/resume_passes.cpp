@@ -24,38 +24,12 @@ std::string resume_refusal(int passes_needed, int loop_cap, int gl_version) {
                        loop_cap, gl_version / 10, gl_version % 10);
 }
 
-ResumePlan plan_resume(const PackedScene& packed, const TwoLevelGrid& grid, int emulate_loop_cap, bool enabled) {
-    ResumePlan plan;
-    if (enabled && emulate_loop_cap == 0) {
-        GLint major = 0, minor = 0;
-        glGetIntegerv(GL_MAJOR_VERSION, &major);
-        glGetIntegerv(GL_MINOR_VERSION, &minor);
-        if (const std::string why = resume_refusal(packed.variant.resume_passes, packed.variant.loop_cap, major * 10 + minor);
-            !why.empty())
-            throw std::runtime_error(why);
-    }
-    if (enabled && GRIDSHADOW_GLAD_GL_VERSION_4_5)
-        plan.max_passes = emulate_loop_cap > 0
-                              ? std::max(1, resume_passes_needed(walk_loop_bound(grid), emulate_loop_cap, true))
-                              : packed.variant.resume_passes;
-    if (plan.max_passes == 0) {
-        plan.defines = "#undef GS_RESUMABLE\n#define GS_RESUMABLE 0\n";
-        return plan;
-    }
-    plan.defines = fmt::format("#undef GS_RESUMABLE\n#define GS_RESUMABLE 1\n#define GS_CUT_COUNTER_BINDING {}\n"
-                               "#define GS_CODE_UNFINISHED {}u\n#extension GL_ARB_shader_atomic_counters : require\n"
-                               "#extension GL_ARB_shader_image_load_store : require\n",
-                               kCutCounterBinding, kCodeUnfinished);
-    if (emulate_loop_cap > 0) plan.defines += fmt::format("#define GS_EMULATE_LOOP_CAP {}\n", emulate_loop_cap);
-    return plan;
-}
-
 void set_resume_uniforms(const ShaderProgram& program) { program.set("u_resume_state", kResumeImageUnit); }
 
 ResumePasses ResumePasses::build(const std::string& label, const std::string& main, const std::string& defines,
                                  const std::optional<std::filesystem::path>& shader_dir, std::size_t code,
-                                 std::optional<std::size_t> cost, const ResumePlan& plan) {
-    if (plan.max_passes == 0) return {};
+                                 std::optional<std::size_t> cost, int max_passes) {
+    if (max_passes == 0) return {};
     auto load = [&](std::vector<std::string> names) {
         return load_shader_sources(shaders::embedded_file, names, shader_dir);
     };
@@ -64,7 +38,7 @@ ResumePasses ResumePasses::build(const std::string& label, const std::string& ma
                                                      defines + "#define GS_RESUME_PASS 1\n"}),
                         ShaderProgram(ProgramSources{"resume mark", load({"fullscreen.vert"}),
                                                      load({"version.glsl", "resume_mark.frag"}), {}, defines}),
-                        code, cost, plan.max_passes);
+                        code, cost, max_passes);
 }
 
 ResumePasses::ResumePasses(ShaderProgram resume, ShaderProgram mark, std::size_t code, std::optional<std::size_t> cost,

@@ -34,20 +34,6 @@ inline constexpr unsigned kCodeUnfinished = 3;
 /// How the tracing programs of a packed scene treat cut walks: the resume passes a frame may draw
 /// (0: none, and the shaders carry no resume code) and the #define (and #extension) lines that
 /// say so, to append to the scene's defines.
-struct ResumePlan {
-    int max_passes = 0;
-    std::string defines;
-};
-
-/// The plan for `packed` (its TraceVariant::resume_passes, from the driver's cap) on `grid`.
-/// `emulate_loop_cap` > 0 (tests): the walk also stops itself after that many iterations per
-/// pixel, with the passes that needs. `enabled` false (ablation, or a method that traces
-/// nothing): no resume code. Throws std::runtime_error (resume_refusal) where the driver caps
-/// loops, the grid's walks can reach the cap and the context lacks GL 4.5 (image load/store,
-/// atomic counters, texture barriers): cut walks would come back as holes.
-[[nodiscard]] ResumePlan plan_resume(const PackedScene& packed, const TwoLevelGrid& grid, int emulate_loop_cap,
-                                     bool enabled = true);
-
 /// Why a context of GL version `gl_version` (major * 10 + minor) cannot draw a grid whose walks
 /// need `passes_needed` resume passes for the driver's loop cap of `loop_cap` iterations; empty
 /// when it can (no pass needed, or GL 4.5).
@@ -70,11 +56,11 @@ public:
     ~ResumePasses();
 
     /// The resume and mark programs for tracing stage `main` (e.g. "shade.frag") built with
-    /// `defines` (which include plan.defines), shaders from `shader_dir` or the embedded ones;
-    /// inactive where plan.max_passes is 0.
+    /// `defines` (the walk variant's among them: walk_variant.hpp), shaders from `shader_dir` or
+    /// the embedded ones; inactive where `max_passes` (WalkVariant::max_resume_passes) is 0.
     static ResumePasses build(const std::string& label, const std::string& main, const std::string& defines,
                               const std::optional<std::filesystem::path>& shader_dir, std::size_t code,
-                              std::optional<std::size_t> cost, const ResumePlan& plan);
+                              std::optional<std::size_t> cost, int max_passes);
 
     [[nodiscard]] bool active() const { return max_passes_ > 0; }
     [[nodiscard]] int max_passes() const { return max_passes_; }

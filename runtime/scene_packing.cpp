@@ -133,12 +133,8 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
         p.defines += glsl_layout_defines(a->name, a->layout);
     p.defines += fmt::format("#define GS_SUBGRID_FLAG {}u\n#define GS_SUBGRID_RES_BITS {}\n",
                              kSubgridFlag, kSubgridResBits);
-    p.defines += fmt::format("#define GS_SINGLE_CELL {}\n#define GS_HAS_FINE {}\n#define GS_SKIP_EMPTY_COARSE {}\n"
-                             "#define GS_JUMP_EMPTY {}\n",
-                             p.variant.single_cell ? 1 : 0, p.variant.has_fine ? 1 : 0,
-                             p.variant.skip_empty_coarse ? 1 : 0, p.variant.jump_empty ? 1 : 0);
-    p.defines += fmt::format("#define GS_RESUMABLE {}\n#define GS_RESUME_FRESH {}u\n", p.variant.resume_passes > 0 ? 1 : 0,
-                             kResumeFresh);
+    // The variant's defines come from decide_walk() (walk_variant.hpp), not from here.
+    p.defines += fmt::format("#define GS_RESUME_FRESH {}u\n", kResumeFresh);
     p.defines += fmt::format("#define GS_GROUND_BEGIN {}\n", ground_begin);
     // The fine margin as its exact bit pattern (a decimal literal could round differently).
     p.defines += fmt::format("#define GS_GRID_DELTA uintBitsToFloat({}u)\n", bits(g.delta));

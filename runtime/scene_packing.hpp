@@ -55,7 +55,8 @@ struct PackedScene {
     /// plane by id (triangle_plane(): one texel), for the visible point and normal.
     PackedArray cells, subgrids, ref_tris, tris;
     TraceVariant variant;
-    /// #define lines for the shaders (layouts, shared constants).
+    /// #define lines for the shaders: layouts and shared constants. The walk's variant defines
+    /// come from decide_walk() (walk_variant.hpp), which reads `variant`.
     std::string defines;
     [[nodiscard]] int64_t bytes() const;
     [[nodiscard]] int pages() const;

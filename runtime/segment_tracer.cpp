@@ -18,6 +18,7 @@
 #include "scene_textures.hpp"
 #include "shader_loader.hpp"
 #include "shader_program.hpp"
+#include "walk_variant.hpp"
 
 namespace gridshadow {
 
@@ -39,6 +40,7 @@ glm::ivec2 segment_pixel(std::size_t i, int columns) {
 
 struct SegmentTracer::Impl {
     PackedScene packed;
+    WalkVariant walk;
     SceneTextures textures;
     ShaderProgram classify, program;
     ResumePasses resume;
@@ -55,14 +57,15 @@ struct SegmentTracer::Impl {
 
     Impl(const GridScene& gs, const TextureLimits& limits, const SegmentTracerOptions& o)
         : packed(pack_scene(gs, limits)), textures(packed), coarse(gs.grid.coarse), counters(o.counters) {
-        prepass = use_prepass(o.prepass, gs, packed.variant.single_cell, packed.variant.focus_big > 0);
-        const ResumePlan resume_plan = plan_resume(packed, gs.grid, o.emulate_loop_cap, o.walk);
+        WalkRequest request;
+        request.counters = counters;
+        request.trace = o.walk;
+        request.emulate_loop_cap = o.emulate_loop_cap;
+        walk = decide_walk(packed, gs.grid, request);
+        prepass = use_prepass(o.prepass, gs, walk.single_cell, walk.focus_big > 0);
         const auto& dir = o.shader_dir;
-        const std::string defines = packed.defines +
-                                    "#define GS_CLIP 1\n#define GS_SKIP_EMPTY 1\n#define GS_METHOD_SHADOWMAP 0\n" +
-                                    fmt::format("#define GS_SEGMENT_BLOCK {}\n", kBlock) +
-                                    (counters ? "#define GS_COUNTERS 1\n" : "") + (o.walk ? "" : "#define GS_NO_WALK 1\n") +
-                                    resume_plan.defines;
+        const std::string defines = packed.defines + walk.defines() + "#define GS_METHOD_SHADOWMAP 0\n" +
+                                    fmt::format("#define GS_SEGMENT_BLOCK {}\n", kBlock);
         auto load = [&](std::vector<std::string> names) {
             return load_shader_sources(shaders::embedded_file, names, dir);
         };
@@ -74,7 +77,7 @@ struct SegmentTracer::Impl {
             "segments", load({"fullscreen.vert"}),
             load(trace_shader_files("segments.frag")), {}, defines});
         resume = ResumePasses::build("segments", "segments.frag", defines, dir, 0,
-                                     counters ? std::optional<std::size_t>(1) : std::nullopt, resume_plan);
+                                     counters ? std::optional<std::size_t>(1) : std::nullopt, walk.max_resume_passes);
         glGenVertexArrays(1, &vao);
     }
     ~Impl() { glDeleteVertexArrays(1, &vao); }
@@ -88,6 +91,8 @@ SegmentTracer::~SegmentTracer() = default;
 double SegmentTracer::last_ms() const { return impl_->ms; }
 
 bool SegmentTracer::uses_prepass() const { return impl_->prepass; }
+
+const WalkVariant& SegmentTracer::walk() const { return impl_->walk; }
 
 const std::vector<glm::uvec2>& SegmentTracer::last_counters() const { return impl_->last_counters; }
 

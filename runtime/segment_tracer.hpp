@@ -32,6 +32,8 @@ struct SegmentTracerOptions {
     bool walk = true;
 };
 
+struct WalkVariant;
+
 class SegmentTracer {
 public:
     /// Needs a current GL context.
@@ -44,6 +46,8 @@ public:
     /// and no resume pass finished it: loop_cap.hpp), in input order.
     [[nodiscard]] std::vector<uint8_t> trace(const std::vector<ShadowRay>& rays);
     /// Whether trace() runs the pre-pass.
+    /// The walk's variant the passes were built with (its switches(): the CPU mirror's).
+    [[nodiscard]] const WalkVariant& walk() const;
     [[nodiscard]] bool uses_prepass() const;
     /// Milliseconds of the last trace()'s passes (wall clock between glFinish calls, which on
     /// llvmpipe is the GPU's time: see segment_tracer.cpp).

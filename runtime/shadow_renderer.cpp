@@ -18,6 +18,7 @@
 #include "resume_passes.hpp"
 #include "scene_packing.hpp"
 #include "scene_textures.hpp"
+#include "walk_variant.hpp"
 #include "shader_loader.hpp"
 #include "shader_program.hpp"
 
@@ -98,6 +99,7 @@ struct ShadowRenderer::Impl {
     RenderSettings settings;
     const SceneGeometry& scene;
     PackedScene packed;
+    WalkVariant walk;
     std::unique_ptr<SceneTextures> textures;
     ShaderProgram gbuffer, shade, classify, depth_only;
     ResumePasses resume;
@@ -119,25 +121,14 @@ struct ShadowRenderer::Impl {
         : settings(s), scene(gs.scene), packed(pack_scene(gs, limits)), packed_grid(gs.grid.coarse) {
         textures = std::make_unique<SceneTextures>(packed);
         offset_floor_ = offset_floor(gs.scene);
-        std::string defines = packed.defines;
         const bool shadowmap = s.method == Method::shadowmap;
-        if (!s.specialize_variant) {
-            // Walk the general two-level code even where the scene would not need it.
-            defines += "#undef GS_SINGLE_CELL\n#define GS_SINGLE_CELL 0\n#undef GS_HAS_FINE\n#define GS_HAS_FINE 1\n";
-        }
-        defines += fmt::format("#define GS_CLIP {}\n#define GS_SKIP_EMPTY {}\n#define GS_METHOD_SHADOWMAP {}\n",
-                               s.clip_to_grid ? 1 : 0, s.skip_empty_cells ? 1 : 0, shadowmap ? 1 : 0);
+        walk = decide_walk(packed, gs.grid, walk_request(s));
+        std::string defines = packed.defines + walk.defines();
+        defines += fmt::format("#define GS_METHOD_SHADOWMAP {}\n", shadowmap ? 1 : 0);
         if (!s.skip_facing_away) defines += "#define GS_TRACE_FACING_AWAY 1\n";
-        if (!s.jump_empty_space) defines += "#undef GS_JUMP_EMPTY\n#define GS_JUMP_EMPTY 0\n";
-        const bool focus = s.focus_prepass && packed.variant.focus_big > 0;
-        if (!focus) defines += "#undef GS_FOCUS_BIG\n#define GS_FOCUS_BIG 0\n";
-        if (s.cost_counters) defines += "#define GS_COUNTERS 1\n";
         const bool from_depth = s.external && s.external->triangle_texture == 0;
         defines += fmt::format("#define GS_DEPTH_ONLY {}\n#define GS_DEPTH_NORMALS {}\n", from_depth ? 1 : 0,
                                from_depth && s.external->normal_texture != 0 ? 1 : 0);
-        if (!s.trace_rays) defines += "#define GS_NO_WALK 1\n";
-        const ResumePlan resume_plan = plan_resume(packed, gs.grid, s.emulate_loop_cap, !shadowmap && s.trace_rays && s.resume_cut_walks);
-        defines += resume_plan.defines;
         defines += fmt::format(
             "#define GS_OUT_COLOR {}\n#define GS_OUT_SHADOW {}\n#define GS_OUT_POSITION {}\n#define GS_OUT_ORIGIN {}\n"
             "#define GS_OUT_COST {}\n",
@@ -149,13 +140,14 @@ struct ShadowRenderer::Impl {
         gbuffer = ShaderProgram(ProgramSources{"gbuffer", load({"gbuffer.vert"}), load({"gbuffer.frag"}), {}, ""});
         shade = ShaderProgram(ProgramSources{"shade", load({"fullscreen.vert"}),
                                load(trace_shader_files("shade.frag")), {}, defines});
-        prepass = !shadowmap && use_prepass(s.prepass, gs, packed.variant.single_cell && s.specialize_variant, focus);
+        prepass = !shadowmap && use_prepass(s.prepass, gs, walk.single_cell, walk.focus_big > 0);
         if (prepass)
             classify = ShaderProgram(ProgramSources{"shade (pre-pass)", load({"fullscreen.vert"}),
                                                     load(trace_shader_files("shade.frag")), {},
                                                     defines + "#define GS_CLASSIFY_PASS 1\n"});
         resume = ResumePasses::build("shade", "shade.frag", defines, s.shader_dir, kOutShadow,
-                                     s.cost_counters ? std::optional<std::size_t>(kOutCost) : std::nullopt, resume_plan);
+                                     s.cost_counters ? std::optional<std::size_t>(kOutCost) : std::nullopt,
+                                     walk.max_resume_passes);
         if (shadowmap)
             depth_only = ShaderProgram(ProgramSources{"shadowmap", load({"shadowmap.vert"}), load({"shadowmap.frag"}), {}, ""});
 
@@ -326,6 +318,20 @@ std::vector<int32_t> read_triangle_texture(GLuint texture, int width, int height
 
 }  // namespace
 
+WalkRequest walk_request(const RenderSettings& s) {
+    WalkRequest r;
+    r.clip_to_grid = s.clip_to_grid;
+    r.skip_empty_cells = s.skip_empty_cells;
+    r.jump_empty_space = s.jump_empty_space;
+    r.specialize = s.specialize_variant;
+    r.focus = s.focus_prepass;
+    r.resume = s.method != Method::shadowmap && s.resume_cut_walks;
+    r.counters = s.cost_counters;
+    r.trace = s.trace_rays;
+    r.emulate_loop_cap = s.emulate_loop_cap;
+    return r;
+}
+
 ShadowRenderer::ShadowRenderer(const GridScene& gs, const TextureLimits& limits, const RenderSettings& settings)
     : impl_(std::make_unique<Impl>(gs, limits, settings)) {}
 
@@ -365,6 +371,8 @@ FrameImages ShadowRenderer::read_back(bool positions) const {
 }
 
 const PackedScene& ShadowRenderer::packed() const { return impl_->packed; }
+
+const WalkVariant& ShadowRenderer::walk() const { return impl_->walk; }
 
 int ShadowRenderer::last_resume_passes() const { return impl_->last_resume; }
 

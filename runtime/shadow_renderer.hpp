@@ -16,6 +16,7 @@
 #include "prepass.hpp"
 #include "scene_packing.hpp"
 #include "view.hpp"
+#include "walk_variant.hpp"
 
 namespace gridshadow {
 
@@ -132,6 +133,8 @@ public:
     [[nodiscard]] unsigned depth_texture() const;
 
     [[nodiscard]] const PackedScene& packed() const;
+    /// The walk's variant the frame's shaders were built with (its switches(): the CPU mirror's).
+    [[nodiscard]] const WalkVariant& walk() const;
     /// Whether frames draw the pre-pass (prepass.hpp) before the tracing pass.
     [[nodiscard]] bool uses_prepass() const;
     /// Resume passes the last frame drew (loop_cap.hpp); 0 where the scene needs none.
@@ -149,6 +152,9 @@ private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };
+
+/// The walk a frame of `settings` asks for (walk_variant.hpp).
+[[nodiscard]] WalkRequest walk_request(const RenderSettings& settings);
 
 /// A grid of one cell listing every caster: what `brute` traces (a plain loop, no walk).
 [[nodiscard]] TwoLevelGrid single_cell_grid(const SceneGeometry& scene);

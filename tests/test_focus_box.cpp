@@ -117,11 +117,12 @@ TEST(FocusBox, DefinesCarryTheExactBits) {
     const std::optional<FocusBox> f = find_focus_box(gs);
     ASSERT_TRUE(f);
     const std::string d = focus_defines(f, gs.scene);
-    EXPECT_NE(d.find("#define GS_FOCUS_BIG 4\n"), std::string::npos);
+    EXPECT_NE(d.find(fmt::format("#define GS_FOCUS_BIG_IDS int[]({}, {}, {}, {})\n", f->big[0], f->big[1], f->big[2], f->big[3])),
+              std::string::npos);
     EXPECT_NE(d.find(fmt::format("uintBitsToFloat({}u)", std::bit_cast<uint32_t>(f->lo.x))), std::string::npos);
     const Triangle& t = gs.scene.triangles[f->big[3]];
     EXPECT_NE(d.find(fmt::format("uintBitsToFloat({}u)", std::bit_cast<uint32_t>(t[2].z))), std::string::npos);
-    EXPECT_EQ(focus_defines(std::nullopt, gs.scene), "#define GS_FOCUS_BIG 0\n");
+    EXPECT_EQ(focus_defines(std::nullopt, gs.scene), "");
 }
 
 }  // namespace

@@ -24,6 +24,7 @@
 #include "segment_tracer.hpp"
 #include "shadow_renderer.hpp"
 #include "verification_scenes.hpp"
+#include "walk_variant.hpp"
 
 namespace gridshadow {
 namespace {
@@ -375,7 +376,7 @@ std::size_t counter_mismatches(const PreparedScene& p, const std::vector<ShadowR
     std::size_t differ = 0;
     for (std::size_t i = 0; i < rays.size() && i < got.size(); ++i) {
         TraceCounters c;
-        const bool blocked = trace_shadow_ray_cpu(p.gs, rays[i], {}, &c);
+        const bool blocked = trace_shadow_ray_cpu(p.gs, rays[i], gpu.walk().switches(), &c);  // the same variant
         const glm::uvec2 want(static_cast<uint32_t>(c.coarse_steps + c.fine_steps), static_cast<uint32_t>(c.triangle_tests));
         differ += limits.ieee_arithmetic ? got[i] != want : answers[i] != (blocked ? 1 : 0);
     }
@@ -403,6 +404,38 @@ std::size_t group_mismatches(const std::vector<glm::uvec2>& own, const std::vect
         differ += group[i] != m;
     }
     return differ;
+}
+
+// The walk's variant is one value: each GS_ variant define written once (no #undef anywhere), the
+// request's ablations in both the defines and the CPU mirror's switches, the grid's own variant
+// kept or given up as asked.
+TEST_F(Render, WalkVariantIsDecidedOnce) {
+    const PreparedScene brute = prepared(kTeapot, Method::brute);
+    const PackedScene packed = pack_scene(brute.gs, query_texture_limits());
+    ASSERT_TRUE(packed.variant.single_cell);
+    EXPECT_EQ(packed.defines.find("GS_SINGLE_CELL"), std::string::npos) << "the packer decides no variant";
+    WalkRequest plain, general;
+    general.specialize = false;
+    general.clip_to_grid = false;
+    general.jump_empty_space = false;
+    const WalkVariant a = decide_walk(packed, brute.gs.grid, plain), b = decide_walk(packed, brute.gs.grid, general);
+    EXPECT_TRUE(a.single_cell);
+    EXPECT_FALSE(b.single_cell);
+    EXPECT_TRUE(b.has_fine);
+    for (const WalkVariant* v : {&a, &b}) {
+        const std::string d = v->defines();
+        EXPECT_EQ(d.find("#undef"), std::string::npos);
+        for (const char* name : {"GS_SINGLE_CELL ", "GS_HAS_FINE ", "GS_SKIP_EMPTY_COARSE ", "GS_JUMP_EMPTY ", "GS_CLIP ",
+                                 "GS_SKIP_EMPTY ", "GS_FOCUS_BIG ", "GS_RESUMABLE "}) {
+            const std::size_t at = d.find(std::string("#define ") + name);
+            EXPECT_NE(at, std::string::npos) << name;
+            EXPECT_EQ(d.find(std::string("#define ") + name, at + 1), std::string::npos) << name << " twice";
+        }
+    }
+    EXPECT_NE(b.defines().find("#define GS_CLIP 0\n"), std::string::npos);
+    EXPECT_FALSE(b.switches().clip_to_grid);
+    EXPECT_FALSE(b.switches().jump_empty);
+    EXPECT_TRUE(a.switches().clip_to_grid);
 }
 
 TEST_F(Render, GroupCountersAreTheMostOfEachSimdGroup) {

@@ -107,16 +107,24 @@ std::string summarize_results(const nlohmann::json& r) {
         md += "### The library's paths beside the tools' frame (twolevel, budget 32; all alive, frames alternating)\n\n"
               "embed: a caller's forward renderer, a depth pre-pass and one shading draw calling gs_shadow; mask: a "
               "caller's G-buffer draw of ids and depth, then ShadowMask. Each time covers the whole path, rasterization "
-              "included; differ: pixels whose lit-or-not differs from the tools' frame.\n\n"
-              "| scene | tools ms | embed ms | embed / tools | mask ms | mask / tools | embed differ | mask differ |\n"
-              "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+              "included; differ: pixels whose lit-or-not differs from the tools' frame. From depth alone: the mask "
+              "without ids, judged exactly against the true triangles (holes / acne / rays stopped by their own "
+              "triangle, of the traced pixels).\n\n"
+              "| scene | tools ms | embed ms | embed / tools | mask ms | mask / tools | embed differ | mask differ | from depth alone |\n"
+              "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |\n";
         for (const auto& l : lib) {
             const bool embed = l.contains("embed_ms");
-            md += fmt::format("| {} | {:.1f} | {} | {} | {:.1f} | {:.2f} | {} | {} |\n", l["scene"].get<std::string>(),
+            const std::string depth = l.contains("depth_traced")
+                                          ? fmt::format("{} / {} / {} of {}", l["depth_holes"].get<std::size_t>(),
+                                                        l["depth_acne"].get<std::size_t>(), l["depth_self_hits"].get<std::size_t>(),
+                                                        l["depth_traced"].get<std::size_t>())
+                                          : std::string("—");
+            md += fmt::format("| {} | {:.1f} | {} | {} | {:.1f} | {:.2f} | {} | {} | {} |\n", l["scene"].get<std::string>(),
                               l["tools_ms"].get<double>(), embed ? fmt::format("{:.1f}", l["embed_ms"].get<double>()) : "refused",
                               embed ? fmt::format("{:.2f}", l["embed_ratio"].get<double>()) : "—",
                               l["mask_ms"].get<double>(), l["mask_ratio"].get<double>(),
-                              embed ? std::to_string(l["embed_differ"].get<std::size_t>()) : "—", l["mask_differ"].get<std::size_t>());
+                              embed ? std::to_string(l["embed_differ"].get<std::size_t>()) : "—", l["mask_differ"].get<std::size_t>(),
+                              depth);
         }
         md += "\n";
     }

@@ -17,7 +17,9 @@
 #include "framebuffer.hpp"
 #include "gl_check.hpp"
 #include "scene_textures.hpp"
+#include "frame_dump.hpp"
 #include "shader_program.hpp"
+#include "shadow_check.hpp"
 
 namespace gridshadow {
 
@@ -191,6 +193,15 @@ nlohmann::json library_paths(const GridScene& gs, const RenderSettings& settings
         const std::size_t bottom = (static_cast<std::size_t>(h) - 1 - i / width) * width + i % width;
         mask_differ += (masked[bottom] == 255) != want;
     }
+    // The mask from the depth alone (the tools' float depth, no ids, no normals), judged exactly
+    // against the true triangles: what reconstructing the point costs (docs/api.md).
+    RenderSettings from_depth = settings;
+    from_depth.external = ExternalFrame{in.world_from_clip, 0, tools.depth_texture(), 0, 0.0f, in.rays};
+    ShadowRenderer depth_mask(gs, query_texture_limits(), from_depth);
+    (void)depth_mask.render(true);
+    FrameImages depth_frame = depth_mask.read_back(true);
+    depth_frame.triangle = tools.read_back(false).triangle;
+    const CheckReport z = check_dump(FrameDump{depth_frame, gs.scene, settings.light, settings.camera.eye, "twolevel", 0});
     glDeleteTextures(1, &mask_texture);
     glDeleteBuffers(1, &vbo);
     glDeleteVertexArrays(1, &vao);
@@ -199,7 +210,9 @@ nlohmann::json library_paths(const GridScene& gs, const RenderSettings& settings
     const double t = median(ms_tools), e = median(ms_embed), m = median(ms_mask);
     nlohmann::json row = {{"tools_ms", t}, {"mask_ms", m}, {"mask_ratio", m / t}, {"mask_differ", mask_differ},
                           {"mask_resume_passes", mask.last_resume_passes()}, {"tools_resume_passes", tools.last_resume_passes()},
-                          {"frames", frames}, {"pixels", codes.size()}};
+                          {"frames", frames}, {"pixels", codes.size()}, {"depth_traced", z.traced},
+                          {"depth_holes", z.holes}, {"depth_acne", z.acne}, {"depth_self_hits", z.walk_holes + z.walk_acne},
+                          {"depth_ambiguous", z.ambiguous}};
     if (gpu) {
         row["embed_ms"] = e;
         row["embed_ratio"] = e / t;

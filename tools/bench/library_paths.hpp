@@ -17,6 +17,8 @@ namespace gridshadow {
 /// "mask" (a caller's G-buffer draw of ids and depth, then ShadowMask::render with the Camera's
 /// rays). Each time is the wall clock of the whole path, rasterization included, the GPU finished
 /// before and after; each shadow is compared with the tools' frame pixel by pixel (lit or not).
+/// Also the mask from the depth alone judged by the exact checker against the true triangles
+/// (`depth_holes`, `depth_acne`, `depth_self_hits`: rays stopped by their own triangle).
 [[nodiscard]] nlohmann::json library_paths(const GridScene& gs, const RenderSettings& settings, int frames,
                                            const GetProcAddress& get_proc_address);
 
