@@ -24,10 +24,10 @@ struct SegmentTracerOptions {
     bool counters = false;
     /// prepass.hpp: answer the segments that miss the grid box in a pass of their own.
     Prepass prepass = Prepass::automatic;
-    /// Tests: RenderSettings::emulate_loop_cap.
+    /// Tests: WalkRequest::emulate_loop_cap.
     int emulate_loop_cap = 0;
     /// Timing only: false compiles the walk out (every segment unblocked; nothing to resume),
-    /// the rest of the passes unchanged (RenderSettings::trace_rays): what no traversal can
+    /// the rest of the passes unchanged (WalkRequest::trace): what no traversal can
     /// make faster.
     bool walk = true;
 };

@@ -146,7 +146,7 @@ struct ShadowRenderer::Impl {
                                                     load(trace_shader_files("shade.frag")), {},
                                                     defines + "#define GS_CLASSIFY_PASS 1\n"});
         resume = ResumePasses::build("shade", "shade.frag", defines, s.shader_dir, kOutShadow,
-                                     s.cost_counters ? std::optional<std::size_t>(kOutCost) : std::nullopt,
+                                     s.walk.counters ? std::optional<std::size_t>(kOutCost) : std::nullopt,
                                      walk.max_resume_passes);
         if (shadowmap)
             depth_only = ShaderProgram(ProgramSources{"shadowmap", load({"shadowmap.vert"}), load({"shadowmap.frag"}), {}, ""});
@@ -179,7 +179,7 @@ struct ShadowRenderer::Impl {
         shade_formats[kOutShadow] = GL_R8UI;
         shade_formats[kOutPosition] = GL_RGBA32F;
         shade_formats[kOutOrigin] = GL_RGBA32F;
-        if (s.cost_counters) shade_formats.push_back(GL_RG32UI);  // kOutCost
+        if (s.walk.counters) shade_formats.push_back(GL_RG32UI);  // kOutCost
         shade_fbo.emplace(s.width, s.height, shade_formats, false, prepass || resume.active());
         if (shadowmap) {
             map_fbo.emplace(s.shadowmap_size, s.shadowmap_size, std::vector<GLenum>{}, true);
@@ -319,16 +319,8 @@ std::vector<int32_t> read_triangle_texture(GLuint texture, int width, int height
 }  // namespace
 
 WalkRequest walk_request(const RenderSettings& s) {
-    WalkRequest r;
-    r.clip_to_grid = s.clip_to_grid;
-    r.skip_empty_cells = s.skip_empty_cells;
-    r.jump_empty_space = s.jump_empty_space;
-    r.specialize = s.specialize_variant;
-    r.focus = s.focus_prepass;
-    r.resume = s.method != Method::shadowmap && s.resume_cut_walks;
-    r.counters = s.cost_counters;
-    r.trace = s.trace_rays;
-    r.emulate_loop_cap = s.emulate_loop_cap;
+    WalkRequest r = s.walk;
+    r.resume = r.resume && s.method != Method::shadowmap;  // a shadow map traces no walk to resume
     return r;
 }
 
@@ -366,7 +358,7 @@ FrameImages ShadowRenderer::read_back(bool positions) const {
                 f.position[3 * i + k] = f.triangle[i] < 0 ? NAN : p4[4 * i + k];
         f.ray = m.shade_fbo->read_color<float>(kOutOrigin);
     }
-    if (m.settings.cost_counters) f.cost = m.shade_fbo->read_color<uint32_t>(kOutCost);
+    if (m.settings.walk.counters) f.cost = m.shade_fbo->read_color<uint32_t>(kOutCost);
     return f;
 }
 
@@ -405,7 +397,7 @@ unsigned ShadowRenderer::triangle_texture() const { return impl_->gbuffer_fbo->c
 unsigned ShadowRenderer::depth_texture() const { return impl_->gbuffer_fbo->depth_texture(); }
 
 unsigned ShadowRenderer::cost_texture() const {
-    return impl_->settings.cost_counters ? impl_->shade_fbo->color_texture(kOutCost) : 0u;
+    return impl_->settings.walk.counters ? impl_->shade_fbo->color_texture(kOutCost) : 0u;
 }
 
 int ShadowRenderer::texture_pages() const {

@@ -51,28 +51,16 @@ struct RenderSettings {
     int shadowmap_size = 2048;
     /// Depth bias of the shadow map, in [0,1] depth units.
     float shadowmap_bias = 0.002f;
-    // "Skip what the scene does not need"; each can be switched off for the ablation.
-    bool clip_to_grid = true;        ///< rays stop where they leave the grid box
-    bool skip_empty_cells = true;    ///< empty cells fetch no references
-    bool jump_empty_space = true;    ///< jump through empty space where the grid's variant does
-    bool skip_facing_away = true;    ///< pixels facing away from the light trace no ray
-    bool specialize_variant = true;  ///< no fine-level code without sub-grids, plain loop for one cell
-    /// Where the driver caps loops and a walk may reach the cap, the tracing pass notices cut
-    /// walks and resume passes finish them (loop_cap.hpp); off (ablation), cut walks are holes.
-    bool resume_cut_walks = true;
+    /// The walk: "skip what the scene does not need" (each switch off only for the ablation),
+    /// resuming cut walks where the driver caps loops (off: cut walks are holes), per-pixel cost
+    /// counters, the timing floor (trace off: every shadow ray untraced, the rest of the frame as
+    /// it is), the tests' emulated loop cap. Decided into the frame's variant by decide_walk().
+    WalkRequest walk;
+    bool skip_facing_away = true;  ///< pixels facing away from the light trace no ray
     /// A pre-pass answers the pixels that need no walk (no geometry, facing away, a ray that
-    /// misses the grid box) and the tracing pass runs only on the rest (stencil test).
+    /// misses the grid box or, with walk.focus, the focus box) and the tracing pass runs only on
+    /// the rest (stencil test).
     Prepass prepass = Prepass::automatic;
-    /// Where the scene has a focus box (focus_box.hpp: a few big casters, the rest in a small
-    /// box), the pre-pass also answers rays that miss it, by testing the big casters alone.
-    bool focus_prepass = true;
-    bool cost_counters = false;      ///< per-pixel cells visited / triangles tested
-    /// Timing only: false leaves every shadow ray untraced (lit; nothing to resume), the rest of
-    /// the frame as it is (G-buffer, pre-pass, shading): the part no traversal can make faster.
-    bool trace_rays = true;
-    /// Tests only: a per-pixel stand-in for a driver's loop cap of this many iterations
-    /// (traverse.glsl's GS_EMULATE_LOOP_CAP), with the resume passes it needs; 0: the driver's.
-    int emulate_loop_cap = 0;
     /// Read shaders from here instead of the embedded copies (viewer reload).
     std::optional<std::filesystem::path> shader_dir;
     /// Called with the shading program bound, after the scene's textures, before each draw:
@@ -123,7 +111,7 @@ public:
     [[nodiscard]] const RenderSettings& settings() const;
 
     /// The last frame's targets (GL_TEXTURE_2D), for display: RGBA8 colour, R8UI shadow code,
-    /// RG32UI cost (0 without cost_counters).
+    /// RG32UI cost (0 without walk.counters).
     [[nodiscard]] unsigned color_texture() const;
     [[nodiscard]] unsigned shadow_texture() const;
     [[nodiscard]] unsigned cost_texture() const;

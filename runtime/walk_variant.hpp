@@ -20,7 +20,9 @@ struct WalkRequest {
     /// The grid's own variant (no fine code without sub-grids, a plain loop for one cell); false:
     /// the general two-level code everywhere.
     bool specialize = true;
-    bool focus = true;   ///< the pre-pass's focus test, where the scene has a focus box
+    /// The pre-pass's focus test, where the scene has a focus box (focus_box.hpp: a few big
+    /// casters, the rest in a small box): rays that miss it are answered by the big casters alone.
+    bool focus = true;
     bool resume = true;  ///< resume passes where the driver's loop cap can cut walks
     bool counters = false;
     bool trace = true;  ///< false: the walk compiled out (the timing floor)

@@ -318,7 +318,7 @@ TEST_F(Render, FocusPrepassAnswersAsTheWalkWould) {
     const FrameImages with = render(p, Method::twolevel, 128, 0, light, false, under_roof);
     const FrameImages without = render(p, Method::twolevel, 128, 0, light, false, +[](RenderSettings& s) {
         under_roof(s);
-        s.focus_prepass = false;
+        s.walk.focus = false;
     });
     EXPECT_EQ(with.shadow, without.shadow);
     EXPECT_GT(count(with.shadow, 1), with.shadow.size() / 20);
@@ -605,13 +605,13 @@ TEST_F(Render, CutWalksResumeExactly) {
     // A frame: the same shadow as without a cap, and the same work per pixel counted across the
     // passes (cost.npy).
     const PreparedScene p = prepared(kTeapot, Method::twolevel, 8u);
-    const FrameImages ref = render(p, Method::twolevel, 96, 0, {}, false, +[](RenderSettings& s) { s.cost_counters = true; });
+    const FrameImages ref = render(p, Method::twolevel, 96, 0, {}, false, +[](RenderSettings& s) { s.walk.counters = true; });
     RenderSettings rs;
     rs.width = rs.height = 96;
     rs.camera = frame_camera(p.casters, 1.0f);
     rs.light = default_light(p.casters);
-    rs.emulate_loop_cap = 5;
-    rs.cost_counters = true;
+    rs.walk.emulate_loop_cap = 5;
+    rs.walk.counters = true;
     ShadowRenderer capped(p.gs, query_texture_limits(), rs);
     (void)capped.render();
     EXPECT_GE(capped.last_resume_passes(), 3);
@@ -750,20 +750,20 @@ TEST_F(Render, ExactMethodsAndTextureLimitsAgreePixelForPixel) {
 TEST_F(Render, SkipSwitchesDoNotChangeTheShadow) {
     const PreparedScene p = prepared(kTeapot, Method::twolevel, 8u);
     const FrameImages ref = render(p, Method::twolevel, 128, 0);
-    for (auto tweak : {+[](RenderSettings& s) { s.clip_to_grid = false; },
-                       +[](RenderSettings& s) { s.skip_empty_cells = false; },
+    for (auto tweak : {+[](RenderSettings& s) { s.walk.clip_to_grid = false; },
+                       +[](RenderSettings& s) { s.walk.skip_empty_cells = false; },
                        +[](RenderSettings& s) { s.skip_facing_away = false; },
-                       +[](RenderSettings& s) { s.specialize_variant = false; },
+                       +[](RenderSettings& s) { s.walk.specialize = false; },
                        +[](RenderSettings& s) { s.prepass = Prepass::never; }}) {
         EXPECT_EQ(render(p, Method::twolevel, 128, 0, {}, false, tweak).shadow, ref.shadow);
     }
     // The unspecialised shader walks a one-cell grid as a grid: still the same answer.
     const PreparedScene one = prepared(kTeapot, Method::brute);
-    EXPECT_EQ(render(one, Method::brute, 96, 0, {}, false, +[](RenderSettings& s) { s.specialize_variant = false; }).shadow,
+    EXPECT_EQ(render(one, Method::brute, 96, 0, {}, false, +[](RenderSettings& s) { s.walk.specialize = false; }).shadow,
               render(one, Method::brute, 96, 0).shadow);
 }
 
-// The timing floor (trace_rays off) is the same frame without its walk: every pixel the real
+// The timing floor (walk.trace off) is the same frame without its walk: every pixel the real
 // frame traced (lit or shadowed) is lit, every other code and the visible triangles are the
 // same. A floor that still traced, or one that dropped the pre-pass's answers, fails.
 TEST_F(Render, FrameWithoutShadowRaysKeepsEverythingButTheWalk) {
@@ -776,7 +776,7 @@ TEST_F(Render, FrameWithoutShadowRaysKeepsEverythingButTheWalk) {
         rs.light = default_light(p.casters);
         rs.prepass = pre;
         ShadowRenderer traced(p.gs, query_texture_limits(), rs);
-        rs.trace_rays = false;
+        rs.walk.trace = false;
         ShadowRenderer floor(p.gs, query_texture_limits(), rs);
         (void)traced.render();
         (void)floor.render();

@@ -71,7 +71,7 @@ CheckReport judge(const Deferred& d, const ExternalFrame& e, FrameImages* out = 
                   std::optional<std::string> shader_dir = {}) {
     RenderSettings s = d.tools->settings();
     s.external = e;
-    s.emulate_loop_cap = emulate_cap;
+    s.walk.emulate_loop_cap = emulate_cap;
     s.shader_dir = shader_dir;
     ShadowRenderer mask(d.scene.gs, query_texture_limits(), s);
     (void)mask.render(true);

@@ -170,7 +170,7 @@ CheckReport render_and_check(const SceneGeometry& scene, const VerifyRun& run) {
     rs.camera = run.camera ? *run.camera : frame_camera(casters, 1.0f);
     rs.light = run.light ? *run.light : default_light(casters);
     if (run.shader_dir) rs.shader_dir = *run.shader_dir;
-    rs.emulate_loop_cap = run.emulate_loop_cap;
+    rs.walk.emulate_loop_cap = run.emulate_loop_cap;
     rs.extra_bindings = run.extra_bindings;
     TextureLimits limits = query_texture_limits();
     if (run.max_texture_size) limits = limits.capped(run.max_texture_size);

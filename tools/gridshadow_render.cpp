@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
                  "Ablation: the pre-pass does not answer rays that miss the focus box (by testing the few big casters)");
     app.add_flag("--no-trace", no_trace,
                  "Timing only: trace no shadow ray (every traced pixel lit), to time the rest of the frame");
-    app.add_flag("--cost", rs.cost_counters, "Count cells visited and triangles tested per pixel");
+    app.add_flag("--cost", rs.walk.counters, "Count cells visited and triangles tested per pixel");
     std::string heatmap, cost_channel = "triangles";
     float cost_max = 0.0f;
     bool cost_linear = false, cost_group = false;
@@ -152,7 +152,7 @@ int main(int argc, char** argv) {
         if (max_texture_size != 0 && max_texture_size < 64)
             throw InputError(fmt::format("--max-texture-size: {} is below the minimum of 64", max_texture_size));
         if (!light.empty() && !sun.empty()) throw InputError("--light and --sun: give one light, not both");
-        if (!heatmap.empty()) rs.cost_counters = true;
+        if (!heatmap.empty()) rs.walk.counters = true;
         if (cost_max != 0.0f && !(cost_max >= 1.0f && std::isfinite(cost_max)))
             throw InputError(fmt::format("--cost-max: {} is not a count of at least 1", cost_max));
         if (no_trace && !heatmap.empty())
@@ -174,15 +174,15 @@ int main(int argc, char** argv) {
         rs.method = req.method;
         if (!heatmap.empty() && req.method == Method::shadowmap)
             throw InputError("--heatmap and --method shadowmap: a shadow map traces no rays, there is no traversal cost to show");
-        rs.clip_to_grid = !no_clip;
-        rs.skip_empty_cells = !no_skip_empty;
-        rs.jump_empty_space = !no_jump;
-        rs.resume_cut_walks = !no_resume;
+        rs.walk.clip_to_grid = !no_clip;
+        rs.walk.skip_empty_cells = !no_skip_empty;
+        rs.walk.jump_empty_space = !no_jump;
+        rs.walk.resume = !no_resume;
         rs.skip_facing_away = !no_skip_facing;
-        rs.specialize_variant = !no_specialize;
+        rs.walk.specialize = !no_specialize;
         if (no_prepass) rs.prepass = Prepass::never;
-        rs.focus_prepass = !no_focus;
-        rs.trace_rays = !no_trace;
+        rs.walk.focus = !no_focus;
+        rs.walk.trace = !no_trace;
         if (!shader_dir.empty()) rs.shader_dir = shader_dir;
         Backend be;
         try {
@@ -203,7 +203,7 @@ int main(int argc, char** argv) {
         if (!dump.empty()) check_dump_dir(dump);
         // The frame's attachments (G-buffer, depth, shading, cost) and what is read back of them.
         // With counters, the group figures and the heatmap: 12 more (cost_heatmap.hpp).
-        const uint64_t kFrameBytesPerPixel = rs.cost_counters ? 60 : 48;
+        const uint64_t kFrameBytesPerPixel = rs.walk.counters ? 60 : 48;
         try {
             check_memory_limit(fmt::format("--size {}x{}", rs.width, rs.height),
                                uint64_t(rs.width) * uint64_t(rs.height) * kFrameBytesPerPixel,
@@ -273,7 +273,7 @@ int main(int argc, char** argv) {
                                      "resume passes did not finish them (their shadow is unknown)\n",
                                      input, unfinished, renderer.last_resume_passes());
         // The group figures are llvmpipe's (cost_heatmap.hpp); another driver groups otherwise.
-        const bool simd_groups = rs.cost_counters && (json || cost_group) && has_simd_groups_of_4x2(ctx->description());
+        const bool simd_groups = rs.walk.counters && (json || cost_group) && has_simd_groups_of_4x2(ctx->description());
         const std::vector<uint32_t> group_cost = simd_groups ? simd_group_cost(frame) : std::vector<uint32_t>{};
         // The dump, the heatmap, then the image: whichever fails, the ones before it are removed,
         // so a refused run leaves no output behind.
@@ -311,14 +311,14 @@ int main(int argc, char** argv) {
             j["lit_pixels"] = lit;
             j["facing_away_pixels"] = facing;
             j["unfinished_pixels"] = unfinished;
-            j["shadow_rays_traced"] = rs.trace_rays;
+            j["shadow_rays_traced"] = rs.walk.trace;
             j["resume_passes"] = renderer.last_resume_passes();
             j["max_resume_passes"] = renderer.max_resume_passes();
             j["texture_pages"] = renderer.texture_pages();
             j["texture_bytes"] = renderer.texture_bytes();
             j["prepass"] = renderer.uses_prepass();
             // Big casters the pre-pass tests for rays that miss the focus box (0: none).
-            j["focus_big_casters"] = renderer.uses_prepass() && rs.focus_prepass ? renderer.packed().variant.focus_big : 0;
+            j["focus_big_casters"] = renderer.uses_prepass() && rs.walk.focus ? renderer.packed().variant.focus_big : 0;
             j["backend"] = backend;
             j["renderer"] = ctx->description();
             j["vendor"] = ctx->vendor();
@@ -330,7 +330,7 @@ int main(int argc, char** argv) {
             j["subgrids"] = prepared.gs.grid.subgrids.size();
             j["build_seconds"] = prepared.build_seconds;
             j["output"] = output;
-            if (rs.cost_counters) {
+            if (rs.walk.counters) {
                 double cells = 0, tris = 0, group_cells = 0, group_tris = 0;
                 std::size_t traced = 0;
                 for (std::size_t i = 0; i < frame.shadow.size(); ++i) {
@@ -355,7 +355,7 @@ int main(int argc, char** argv) {
         } else {
             std::cout << fmt::format("{}: {}x{} {} on {}: {:.2f} ms/frame, {} lit, {} shadowed, {} facing away{}\n",
                                      output, rs.width, rs.height, method, ctx->description(), median, lit,
-                                     shadowed, facing, rs.trace_rays ? "" : " (--no-trace: no shadow ray traced)");
+                                     shadowed, facing, rs.walk.trace ? "" : " (--no-trace: no shadow ray traced)");
         }
         return 0;
     });

@@ -152,7 +152,7 @@ RunRow measure(const BenchScene& s, const GridScene& gs, RenderSettings rs, cons
 // fastest twolevel row of the sweep against the fastest uniform row that needs no more GPU memory,
 // both renderers alive, frames alternating (one row of the sweep alone moves with the machine's
 // load by more than the differences it compares). A third renderer in the same rotation times the
-// frame without its walk (RenderSettings::trace_rays): G-buffer, pre-pass and shading, which every
+// frame without its walk (WalkRequest::trace): G-buffer, pre-pass and shading, which every
 // traversal pays, so uniform / floor bounds the speed-up any traversal could give, and the tracing
 // parts (frame - floor) compare the walks alone. Null where no uniform grid fits.
 nlohmann::json versus_uniform(const BenchScene& s, const std::vector<RunRow>& rows, const std::vector<Candidate>& swept,
@@ -173,7 +173,7 @@ nlohmann::json versus_uniform(const BenchScene& s, const std::vector<RunRow>& ro
     ShadowRenderer r_two(g_two, query_texture_limits(), settings_for(s, Method::twolevel, c));
     ShadowRenderer r_uni(g_uni, query_texture_limits(), settings_for(s, Method::uniform, c));
     RenderSettings floor_settings = settings_for(s, Method::twolevel, c);
-    floor_settings.trace_rays = false;
+    floor_settings.walk.trace = false;
     ShadowRenderer r_floor(g_two, query_texture_limits(), floor_settings);
     (void)r_two.render();
     (void)r_uni.render();
@@ -424,14 +424,14 @@ int main(int argc, char** argv) {
                                       "no specialized variant", "no pre-pass", "no empty-space jumps",
                                       "empty-space jumps forced", "no resume passes (loop cap ignored)",
                                       "no focus pre-pass"};
-                if (k == 1) rs.clip_to_grid = false;
-                if (k == 2) rs.skip_empty_cells = false;
+                if (k == 1) rs.walk.clip_to_grid = false;
+                if (k == 2) rs.walk.skip_empty_cells = false;
                 if (k == 3) rs.skip_facing_away = false;
-                if (k == 4) rs.specialize_variant = false;
+                if (k == 4) rs.walk.specialize = false;
                 if (k == 5) rs.prepass = Prepass::never;
-                if (k == 6) rs.jump_empty_space = false;
-                if (k == 8) rs.resume_cut_walks = false;
-                if (k == 9) rs.focus_prepass = false;
+                if (k == 6) rs.walk.jump_empty_space = false;
+                if (k == 8) rs.walk.resume = false;
+                if (k == 9) rs.walk.focus = false;
                 if (k == 7) {
                     forced_jumps.emplace(gs32);
                     forced_jumps->grid.empty_reach = compute_empty_reach(forced_jumps->grid);

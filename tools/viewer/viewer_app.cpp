@@ -261,7 +261,7 @@ void ViewerApp::sync_renderer() {
     rs.method = want.method;
     rs.shadowmap_size = want.shadowmap_size;
     rs.shadowmap_bias = want.shadowmap_bias;
-    rs.cost_counters = want.cost_counters;
+    rs.walk.counters = want.cost_counters;
     rs.shader_dir = want.shader_dir;
     try {
         auto fresh = std::make_unique<ShadowRenderer>(scene_->gs, query_texture_limits(), rs);
