@@ -24,6 +24,9 @@ if(GRIDSHADOW_BUILD_PREPROCESS)
   install(EXPORT gridshadow-preprocess-targets NAMESPACE gridshadow:: DESTINATION ${GRIDSHADOW_CMAKE_DIR})
   install(TARGETS gridshadow-preprocess gridshadow-render gridshadow-check gridshadow-view gridshadow-teapot
           RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  if(TARGET gridshadow-bench)  # where Embree was found
+    install(TARGETS gridshadow-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
 endif()
 
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/gridshadowConfig.cmake.in
