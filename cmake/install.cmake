@@ -15,7 +15,8 @@ install(FILES ${PROJECT_BINARY_DIR}/include/gridshadow/config.hpp DESTINATION ${
 # The shaders are embedded in the library; the files are for reading and for --shader-dir.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/shaders/ DESTINATION ${CMAKE_INSTALL_DATADIR}/gridshadow/shaders)
 
-install(TARGETS gridshadow_warnings gridshadow_format gridshadow_glad gridshadow_gl gridshadow_runtime
+install(TARGETS gridshadow_warnings gridshadow_base gridshadow_format gridshadow_trace gridshadow_glad gridshadow_gl
+        gridshadow_runtime
         EXPORT gridshadow-runtime-targets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT gridshadow-runtime-targets NAMESPACE gridshadow:: DESTINATION ${GRIDSHADOW_CMAKE_DIR})

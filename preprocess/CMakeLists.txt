@@ -20,7 +20,7 @@ add_library(gridshadow_preprocess STATIC
 )
 target_include_directories(gridshadow_preprocess PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(gridshadow_preprocess
-  PUBLIC gridshadow_format nlohmann_json::nlohmann_json
+  PUBLIC gridshadow_trace nlohmann_json::nlohmann_json
   PRIVATE gridshadow_warnings CGAL::CGAL OpenMeshCore TBB::tbb)
 add_library(gridshadow::preprocess ALIAS gridshadow_preprocess)
 set_target_properties(gridshadow_preprocess PROPERTIES EXPORT_NAME preprocess)

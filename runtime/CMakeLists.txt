@@ -1,44 +1,39 @@
-# gridshadow_format: the grid data model and the .gsg file. Shared by preprocess/ and the GL
-# runtime; depends on GLM and fmt only (docs/design.md §1: no CGAL below runtime/).
-add_library(gridshadow_format STATIC
-  atomic_file.cpp
-  crc32.cpp
-  grid.cpp
-  grid_file.cpp
-  grid_stats.cpp
-  texture_layout.cpp
-  cpu_traverse.cpp
-  division_error.cpp
-  empty_reach.cpp
-  focus_box.cpp
-  loop_cap.cpp
-  scene_packing.cpp
-  shadow_grid.cpp
-  triangle_plane.cpp
-  view.cpp
-)
+# The runtime's layers, each a folder and a static library, each depending only on the ones above
+# it (docs/design.md §1); none uses CGAL or OpenMesh.
+#   base    files, errors, checksums, .npy and PNG writers
+#   format  the grid data model, the .gsg file, the view
+#   trace   texture packing, the CPU mirror of the walk, focus box, loop cap
+#   gl      GL loader, contexts, shader programs, framebuffers (gl/)
+#   render  the grid in GL, the renderer, the segment tracer, the mask pass, the include
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GRIDSHADOW_STB REQUIRED IMPORTED_TARGET stb)
+
 # Public headers are <gridshadow/...> (include/); the library's own headers stay in the build tree.
-target_include_directories(gridshadow_format
+add_library(gridshadow_base STATIC base/atomic_file.cpp base/crc32.cpp base/image_io.cpp base/npy.cpp)
+target_include_directories(gridshadow_base
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
-         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
-target_link_libraries(gridshadow_format PUBLIC glm::glm fmt::fmt PRIVATE gridshadow_warnings)
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/base>)
+target_link_libraries(gridshadow_base PUBLIC glm::glm fmt::fmt PRIVATE PkgConfig::GRIDSHADOW_STB gridshadow_warnings)
+
+add_library(gridshadow_format STATIC format/grid.cpp format/grid_file.cpp format/grid_stats.cpp format/empty_reach.cpp
+  format/view.cpp)
+target_include_directories(gridshadow_format PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/format>)
+target_link_libraries(gridshadow_format PUBLIC gridshadow_base PRIVATE gridshadow_warnings)
+
+add_library(gridshadow_trace STATIC trace/texture_layout.cpp trace/cpu_traverse.cpp trace/division_error.cpp
+  trace/focus_box.cpp trace/loop_cap.cpp trace/scene_packing.cpp trace/shadow_grid.cpp trace/triangle_plane.cpp)
+target_include_directories(gridshadow_trace PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/trace>)
+target_link_libraries(gridshadow_trace PUBLIC gridshadow_format PRIVATE gridshadow_warnings)
 
 # gridshadow_gl: GL loader, context backends, shader programs, image/array output.
 add_subdirectory(gl)
 
-# gridshadow_runtime: texture packing upload, the shadow renderer, camera and light. GL, GLM and
-# fmt only; the shaders are embedded so the tools run from any directory (docs/design.md §6).
-add_library(gridshadow_runtime STATIC
-  gpu_grid.cpp
-  prepass.cpp
-  resume_passes.cpp
-  scene_textures.cpp
-  segment_tracer.cpp
-  shadow_mask.cpp
-  walk_variant.cpp
-  shadow_renderer.cpp
-
-)
+# gridshadow_runtime (the render layer): texture upload, the passes, the renderer, the segment
+# tracer, the mask pass and the include; the shaders are embedded so the tools run from any
+# directory (docs/design.md §6).
+add_library(gridshadow_runtime STATIC render/gpu_grid.cpp render/prepass.cpp render/resume_passes.cpp
+  render/scene_textures.cpp render/segment_tracer.cpp render/shadow_mask.cpp render/shadow_renderer.cpp
+  render/walk_variant.cpp)
 gridshadow_embed_files(gridshadow_runtime
   NAMESPACE gridshadow::shaders
   BASENAME embedded_shaders
@@ -60,8 +55,10 @@ gridshadow_embed_files(gridshadow_runtime
     ${PROJECT_SOURCE_DIR}/shaders/traverse.glsl
     ${PROJECT_SOURCE_DIR}/shaders/version.glsl
 )
-target_include_directories(gridshadow_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
-target_link_libraries(gridshadow_runtime PUBLIC gridshadow_format gridshadow_gl PRIVATE gridshadow_warnings)
+target_include_directories(gridshadow_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/render>)
+target_link_libraries(gridshadow_runtime PUBLIC gridshadow_trace gridshadow_gl PRIVATE gridshadow_warnings)
 add_library(gridshadow::runtime ALIAS gridshadow_runtime)
 set_target_properties(gridshadow_runtime PROPERTIES EXPORT_NAME runtime)
 set_target_properties(gridshadow_format PROPERTIES EXPORT_NAME format)
+set_target_properties(gridshadow_base PROPERTIES EXPORT_NAME base)
+set_target_properties(gridshadow_trace PROPERTIES EXPORT_NAME trace)

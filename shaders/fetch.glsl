@@ -1,6 +1,6 @@
 // fetch.glsl: integer-addressed access to the packed scene (docs/design.md §5). Each array is
 // either one texture buffer or a 2D texture array whose layers are the pages; gs_texel_coord
-// mirrors the C++ texel_coord() (runtime/texture_layout.hpp). The GS_* layout defines are generated
+// mirrors the C++ texel_coord() (runtime/trace/texture_layout.hpp). The GS_* layout defines are generated
 // from C++.
 // Never a sampler array indexed per pixel: llvmpipe silently returns wrong texels
 // (docs/design.md §8).
@@ -39,7 +39,7 @@ vec4 fetch_ref_texel(int i) { return texelFetch(gs_ref_tris, gs_texel_coord(i, G
 #endif
 
 // Triangle planes: RGBA32F, one texel per triangle by id (triangle_plane() in
-// runtime/triangle_plane.hpp: unit normal, offset): the visible triangle's normal and plane.
+// runtime/trace/triangle_plane.hpp: unit normal, offset): the visible triangle's normal and plane.
 #if GS_TRIS_BUFFER
 uniform samplerBuffer gs_tris;
 vec4 fetch_plane(int t) { return texelFetch(gs_tris, t); }

@@ -1,5 +1,5 @@
 // intersect.glsl: watertight ray/triangle test (Woop, Benthin, Wald 2013), mirrored by
-// intersect_watertight() in runtime/cpu_traverse.cpp. `precise` keeps the compiler from fusing
+// intersect_watertight() in runtime/trace/cpu_traverse.cpp. `precise` keeps the compiler from fusing
 // the edge functions into FMAs differently per triangle: a shared edge must give exactly opposite
 // values in both triangles, so a ray through it is inside at least one (docs/design.md §2 C3).
 

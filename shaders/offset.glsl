@@ -4,7 +4,7 @@
 // for its rounded planes (docs/design.md §2 C4): just more than p's own rounding error, so the
 // origin is on the visible side of its triangle and no farther from it than that bound needs.
 // Never a fixed absolute epsilon, never the scene's extent. Mirrored by offset_ray_origin() in
-// runtime/cpu_traverse.cpp.
+// runtime/trace/cpu_traverse.cpp.
 // The float spacing at m >= 0: the power of two of its exponent times 2^-23 (0 for 0 and denormals).
 float gs_ulp(float m) { return intBitsToFloat(floatBitsToInt(m) & 0x7f800000) * (1.0 / 8388608.0); }
 

@@ -1,6 +1,6 @@
 // segments.frag: traces arbitrary segments for tests and benchmarks. Segment i is texels 2i
 // (origin.xyz, exclude id as int bits in w) and 2i + 1 (dir.xyz, t_max) of u_segments; its
-// answer goes to the pixel that segment_pixel() in runtime/segment_tracer.cpp gives it (runs of
+// answer goes to the pixel that segment_pixel() in runtime/render/segment_tracer.cpp gives it (runs of
 // 16 in 4x4 blocks, so one SIMD group holds neighbouring rays): 1 if blocked, 0 if not, 3 if
 // unfinished (shade.frag) (and, with GS_COUNTERS, what the walk did).
 uniform samplerBuffer u_segments;

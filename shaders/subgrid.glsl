@@ -1,4 +1,4 @@
-// subgrid.glsl: a sub-grid header (SubgridRecord in runtime/grid.hpp) decoded from its three
+// subgrid.glsl: a sub-grid header (SubgridRecord in runtime/format/grid.hpp) decoded from its three
 // RGBA32UI texels, fetched through fetch.glsl's fetch_subgrid_texel.
 
 struct Subgrid {

@@ -1,7 +1,7 @@
 // traverse.glsl: the shadow ray walks the coarse grid with a 3D-DDA and, in a cell that has one,
 // the cell's shared list and then its fine sub-grid's box; every listed triangle is tested
 // against the whole segment, so any hit ends the walk. Mirrored by trace_shadow_ray_cpu() in
-// runtime/cpu_traverse.cpp: the same cells and triangles in the same order, the same float
+// runtime/trace/cpu_traverse.cpp: the same cells and triangles in the same order, the same float
 // expressions (the loops are arranged differently, for llvmpipe's SIMD execution).
 // docs/design.md §2 C2: safe reciprocals, exit t recomputed from absolute planes (no drift),
 // indices clamped, loops bounded by nx+ny+nz+3 steps per level; a jump passes over empty

@@ -8,7 +8,6 @@ if(GRIDSHADOW_OSMESA)
 endif()
 pkg_check_modules(GRIDSHADOW_EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(GRIDSHADOW_GLFW REQUIRED IMPORTED_TARGET glfw3)
-pkg_check_modules(GRIDSHADOW_STB REQUIRED IMPORTED_TARGET stb)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/embed_files.cmake)
 
@@ -50,8 +49,6 @@ add_library(gridshadow_gl STATIC
   gl_check.cpp
   gl_context.cpp
   gpu_timer.cpp
-  image_io.cpp
-  npy.cpp
   shader_loader.cpp
   shader_program.cpp
 )
@@ -59,9 +56,8 @@ target_include_directories(gridshadow_gl PUBLIC $<BUILD_INTERFACE:${CMAKE_CURREN
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(gridshadow_gl PROPERTIES EXPORT_NAME gl)
 target_link_libraries(gridshadow_gl
-  PUBLIC gridshadow_glad glm::glm fmt::fmt
-  PRIVATE gridshadow_format PkgConfig::GRIDSHADOW_EGL
-          PkgConfig::GRIDSHADOW_GLFW PkgConfig::GRIDSHADOW_STB gridshadow_warnings)
+  PUBLIC gridshadow_base gridshadow_glad
+  PRIVATE PkgConfig::GRIDSHADOW_EGL PkgConfig::GRIDSHADOW_GLFW gridshadow_warnings)
 if(GRIDSHADOW_OSMESA)
   target_link_libraries(gridshadow_gl PRIVATE PkgConfig::GRIDSHADOW_OSMESA)
 endif()

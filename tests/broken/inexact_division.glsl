@@ -3,7 +3,7 @@
 // reciprocal of the walk, the watertight test and the visible point moved by @ULPS@ float ulps — up
 // (mode 0), down (1), or scattered by a hash of its operands and site (2) — as a driver whose
 // division is not correctly rounded gives them. The CPU mirror's model is
-// runtime/division_error.hpp.
+// runtime/trace/division_error.hpp.
 //@ intersect.glsl
 //- // intersect.glsl: watertight ray/triangle test (Woop, Benthin, Wald 2013), mirrored by
 float gs_inexact(float a, float b, uint site) {

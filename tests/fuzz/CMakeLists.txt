@@ -28,4 +28,4 @@ foreach(format IN LISTS GRIDSHADOW_FUZZ_MESH_FORMATS)
   gridshadow_add_fuzz_target(${format} SOURCES fuzz_mesh.cpp LIBRARIES gridshadow_preprocess
                              DEFINITIONS GRIDSHADOW_FUZZ_FORMAT=${format})
 endforeach()
-gridshadow_add_fuzz_target(gsg SOURCES fuzz_gsg.cpp LIBRARIES gridshadow_format)
+gridshadow_add_fuzz_target(gsg SOURCES fuzz_gsg.cpp LIBRARIES gridshadow_trace)

@@ -23,7 +23,7 @@ namespace {
 
 using namespace gridshadow;
 
-// Layout offsets (runtime/grid_file.hpp): magic 8, version 4, field bytes 4, fields 84,
+// Layout offsets (runtime/format/grid_file.hpp): magic 8, version 4, field bytes 4, fields 84,
 // section count 4, 5 entries of 36 bytes (name 16, offset 8, size 8, crc 4), header crc 4.
 constexpr std::size_t kTableAt = 8 + 4 + 4 + 84 + 4;
 constexpr std::size_t kEntryBytes = 16 + 8 + 8 + 4;

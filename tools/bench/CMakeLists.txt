@@ -1,10 +1,10 @@
 # gridshadow-bench and the micro benchmarks. Embree 3 is a benchmark-only dependency.
 # The bench's report (summary tables, plots): no GL, no Embree, so its tests build everywhere.
 find_package(nlohmann_json CONFIG REQUIRED)
-# The SIMD model replays the CPU mirror (gridshadow_format: no GL either).
+# The SIMD model replays the CPU mirror (gridshadow_trace: no GL either).
 add_library(gridshadow_bench_report STATIC bench_summary.cpp bench_plots.cpp simd_model.cpp)
 target_include_directories(gridshadow_bench_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gridshadow_bench_report PUBLIC gridshadow_format nlohmann_json::nlohmann_json fmt::fmt PRIVATE gridshadow_warnings)
+target_link_libraries(gridshadow_bench_report PUBLIC gridshadow_trace nlohmann_json::nlohmann_json fmt::fmt PRIVATE gridshadow_warnings)
 
 find_package(embree 3 CONFIG)
 find_package(benchmark CONFIG)
