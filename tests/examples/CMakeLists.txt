@@ -41,3 +41,13 @@ add_test(NAME package_runtime_only COMMAND sh -c
    ${work}/runtime_only/consumer/runtime_consumer ${work}/runtime_only/teapot.gsg")
 set_tests_properties(package_runtime_only PROPERTIES TIMEOUT 900 LABELS package
   ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
+
+# An application with its own, unprefixed glad links and runs beside the installed gridshadow.
+add_test(NAME package_own_glad COMMAND sh -c
+  "set -e; rm -rf ${work}/own_glad; \
+   cmake -S ${CMAKE_CURRENT_SOURCE_DIR}/own_glad -B ${work}/own_glad -G '${CMAKE_GENERATOR}' \
+     -DCMAKE_PREFIX_PATH=${work}/embed/prefix >${work}/own_glad.log; \
+   cmake --build ${work}/own_glad >>${work}/own_glad.log; \
+   ${work}/own_glad/own_glad ${PROJECT_SOURCE_DIR}/meshes/cube.obj")
+set_tests_properties(package_own_glad PROPERTIES TIMEOUT 300 DEPENDS example_embed_package LABELS package
+  ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
