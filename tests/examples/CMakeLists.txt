@@ -17,12 +17,12 @@ set_tests_properties(example_deferred_package PROPERTIES TIMEOUT 600
 add_test(NAME example_embed_package COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/example_package.sh
   ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} embed ${work}/embed $<TARGET_FILE:gridshadow-render>
   $<TARGET_FILE:gridshadow_compare_shadow_mask> ${CMAKE_GENERATOR})
-set_tests_properties(example_embed_package PROPERTIES TIMEOUT 600
+set_tests_properties(example_embed_package PROPERTIES TIMEOUT 600 FIXTURES_SETUP installed_package
   ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
 # The comparison bites: the same mask against a frame lit from slightly elsewhere must fail.
 add_test(NAME example_embed_compare_bites COMMAND sh -c
   "$<TARGET_FILE:gridshadow-render> ${work}/embed/scene.gsg -o ${work}/embed/moved.png --size 320x240 --light $(cat ${work}/embed/moved_light) --dump ${work}/embed/moved >/dev/null && $<TARGET_FILE:gridshadow_compare_shadow_mask> ${work}/embed/mask.png ${work}/embed/moved")
-set_tests_properties(example_embed_compare_bites PROPERTIES WILL_FAIL TRUE DEPENDS example_embed_package
+set_tests_properties(example_embed_compare_bites PROPERTIES WILL_FAIL TRUE FIXTURES_REQUIRED installed_package
   ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
 
 # The runtime component alone: configured with -DGRIDSHADOW_BUILD_PREPROCESS=OFF, built, installed,
@@ -49,5 +49,5 @@ add_test(NAME package_own_glad COMMAND sh -c
      -DCMAKE_PREFIX_PATH=${work}/embed/prefix >${work}/own_glad.log; \
    cmake --build ${work}/own_glad >>${work}/own_glad.log; \
    ${work}/own_glad/own_glad ${PROJECT_SOURCE_DIR}/meshes/cube.obj")
-set_tests_properties(package_own_glad PROPERTIES TIMEOUT 300 DEPENDS example_embed_package LABELS package
+set_tests_properties(package_own_glad PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED installed_package LABELS package
   ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
