@@ -202,6 +202,9 @@ TEST_F(ShadowMaskPass, LeavesTheCallersStateAlone) {
     glViewport(3, 4, 50, 60);
     glEnable(GL_BLEND);
     glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_GEQUAL);
+    glStencilFunc(GL_NOTEQUAL, 3, 0x0F);
+    glStencilMask(0x3C);
     glActiveTexture(GL_TEXTURE5);
     glBindTexture(GL_TEXTURE_2D, mine[0]);
     glActiveTexture(GL_TEXTURE0);
@@ -212,7 +215,9 @@ TEST_F(ShadowMaskPass, LeavesTheCallersStateAlone) {
         glGetIntegerv(e, v);
         return std::vector<GLint>(v, v + (e == GL_VIEWPORT ? 4 : 1));
     };
-    const std::vector<GLenum> state = {GL_DRAW_FRAMEBUFFER_BINDING, GL_VERTEX_ARRAY_BINDING, GL_VIEWPORT, GL_ACTIVE_TEXTURE};
+    const std::vector<GLenum> state = {GL_DRAW_FRAMEBUFFER_BINDING, GL_VERTEX_ARRAY_BINDING, GL_VIEWPORT, GL_ACTIVE_TEXTURE,
+                                       GL_DEPTH_FUNC, GL_STENCIL_FUNC, GL_STENCIL_REF, GL_STENCIL_VALUE_MASK,
+                                       GL_STENCIL_WRITEMASK};
     std::vector<std::vector<GLint>> before;
     for (GLenum e : state) before.push_back(get(e));
     MaskInputs in;
@@ -228,6 +233,9 @@ TEST_F(ShadowMaskPass, LeavesTheCallersStateAlone) {
     glActiveTexture(GL_TEXTURE0);
     EXPECT_EQ(get(GL_TEXTURE_BINDING_2D)[0], static_cast<GLint>(mine[1]));
     glDisable(GL_BLEND);
+    glDepthFunc(GL_LESS);
+    glStencilFunc(GL_ALWAYS, 0, 0xFF);
+    glStencilMask(0xFF);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glBindVertexArray(0);
     glDeleteFramebuffers(1, &fbo);

@@ -46,9 +46,10 @@ struct MaskInputs {
 
 /// A mask pass for one grid in the caller's context (current whenever a member is called).
 /// GL state: render() restores the framebuffer bindings, viewport, current program, vertex array,
-/// active texture unit, the texture bindings of units 0..7 and the depth, stencil, blend,
-/// scissor and cull enables; where walks are resumed it also uses image unit 0 and atomic counter
-/// binding 0.
+/// active texture unit, the texture bindings of units 0..7, the depth, stencil, blend, scissor
+/// and cull enables, the stencil function, operations and write mask (front face, set back for
+/// both), the depth function and write mask and the colour mask; where walks are resumed it also
+/// uses image unit 0 and atomic counter binding 0.
 class ShadowMask {
 public:
     /// Throws std::runtime_error where the context is older than 4.5.

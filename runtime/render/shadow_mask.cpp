@@ -40,6 +40,10 @@ public:
             for (std::size_t t = 0; t < kTargets.size(); ++t) glGetIntegerv(kBindings[t], &textures_[u][t]);
         }
         for (std::size_t c = 0; c < kCaps.size(); ++c) caps_[c] = glIsEnabled(kCaps[c]);
+        for (std::size_t i = 0; i < kStencil.size(); ++i) glGetIntegerv(kStencil[i], &stencil_[i]);
+        glGetIntegerv(GL_DEPTH_FUNC, &depth_func_);
+        glGetBooleanv(GL_DEPTH_WRITEMASK, &depth_mask_);
+        glGetBooleanv(GL_COLOR_WRITEMASK, color_mask_.data());
     }
     // A name saved here may have been deleted meanwhile (a program flagged for deletion while
     // current is freed once another is used): such a binding is restored as 0, not as an error.
@@ -51,6 +55,12 @@ public:
         }
         glActiveTexture(static_cast<GLenum>(active_));
         for (std::size_t c = 0; c < kCaps.size(); ++c) (caps_[c] ? glEnable : glDisable)(kCaps[c]);
+        glStencilFunc(static_cast<GLenum>(stencil_[0]), stencil_[1], static_cast<GLuint>(stencil_[2]));
+        glStencilOp(static_cast<GLenum>(stencil_[3]), static_cast<GLenum>(stencil_[4]), static_cast<GLenum>(stencil_[5]));
+        glStencilMask(static_cast<GLuint>(stencil_[6]));
+        glDepthFunc(static_cast<GLenum>(depth_func_));
+        glDepthMask(depth_mask_);
+        glColorMask(color_mask_[0], color_mask_[1], color_mask_[2], color_mask_[3]);
         glBindFramebuffer(GL_DRAW_FRAMEBUFFER, alive(glIsFramebuffer, draw_fbo_));
         glBindFramebuffer(GL_READ_FRAMEBUFFER, alive(glIsFramebuffer, read_fbo_));
         glViewport(viewport_[0], viewport_[1], viewport_[2], viewport_[3]);
@@ -69,10 +79,18 @@ private:
     static constexpr std::array<GLenum, 3> kBindings = {GL_TEXTURE_BINDING_2D, GL_TEXTURE_BINDING_BUFFER,
                                                         GL_TEXTURE_BINDING_2D_ARRAY};
     static constexpr std::array<GLenum, 5> kCaps = {GL_DEPTH_TEST, GL_STENCIL_TEST, GL_BLEND, GL_SCISSOR_TEST, GL_CULL_FACE};
+    // Front-face state, put back for both faces (the passes set both alike).
+    static constexpr std::array<GLenum, 7> kStencil = {GL_STENCIL_FUNC, GL_STENCIL_REF, GL_STENCIL_VALUE_MASK,
+                                                       GL_STENCIL_FAIL, GL_STENCIL_PASS_DEPTH_FAIL,
+                                                       GL_STENCIL_PASS_DEPTH_PASS, GL_STENCIL_WRITEMASK};
     GLint draw_fbo_ = 0, read_fbo_ = 0, program_ = 0, vao_ = 0, active_ = GL_TEXTURE0;
     std::array<GLint, 4> viewport_{};
     std::array<std::array<GLint, 3>, kUnitsUsed> textures_{};
     std::array<GLboolean, 5> caps_{};
+    std::array<GLint, 7> stencil_{};
+    GLint depth_func_ = GL_LESS;
+    GLboolean depth_mask_ = GL_TRUE;
+    std::array<GLboolean, 4> color_mask_{};
 };
 
 float depth_quantum(int bits) {
