@@ -205,6 +205,11 @@ TEST_F(ShadowMaskPass, LeavesTheCallersStateAlone) {
     glDepthFunc(GL_GEQUAL);
     glStencilFunc(GL_NOTEQUAL, 3, 0x0F);
     glStencilMask(0x3C);
+    GLuint image = 0;
+    glGenTextures(1, &image);
+    glBindTexture(GL_TEXTURE_2D, image);
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32UI, 4, 4);
+    glBindImageTexture(0, image, 0, GL_FALSE, 0, GL_READ_ONLY, GL_RGBA32UI);
     glActiveTexture(GL_TEXTURE5);
     glBindTexture(GL_TEXTURE_2D, mine[0]);
     glActiveTexture(GL_TEXTURE0);
@@ -227,6 +232,9 @@ TEST_F(ShadowMaskPass, LeavesTheCallersStateAlone) {
     pass.render(in, d.tools->settings().light, mask);
     for (std::size_t i = 0; i < state.size(); ++i) EXPECT_EQ(get(state[i]), before[i]) << "state " << i;
     EXPECT_TRUE(glIsEnabled(GL_BLEND));
+    GLint image_bound = 0;
+    glGetIntegeri_v(GL_IMAGE_BINDING_NAME, 0, &image_bound);
+    EXPECT_EQ(image_bound, static_cast<GLint>(image));
     EXPECT_TRUE(glIsEnabled(GL_DEPTH_TEST));
     glActiveTexture(GL_TEXTURE5);
     EXPECT_EQ(get(GL_TEXTURE_BINDING_2D)[0], static_cast<GLint>(mine[0]));
@@ -242,6 +250,8 @@ TEST_F(ShadowMaskPass, LeavesTheCallersStateAlone) {
     glDeleteVertexArrays(1, &vao);
     glDeleteTextures(2, mine);
     glDeleteTextures(1, &mask);
+    glBindImageTexture(0, 0, 0, GL_FALSE, 0, GL_READ_ONLY, GL_R8);
+    glDeleteTextures(1, &image);
 }
 
 }  // namespace

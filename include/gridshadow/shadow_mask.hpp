@@ -48,8 +48,8 @@ struct MaskInputs {
 /// GL state: render() restores the framebuffer bindings, viewport, current program, vertex array,
 /// active texture unit, the texture bindings of units 0..7, the depth, stencil, blend, scissor
 /// and cull enables, the stencil function, operations and write mask (front face, set back for
-/// both), the depth function and write mask and the colour mask; where walks are resumed it also
-/// uses image unit 0 and atomic counter binding 0.
+/// both), the depth function and write mask, the colour mask, and image unit 0 and atomic
+/// counter binding 0 (which the resume passes use).
 class ShadowMask {
 public:
     /// Throws std::runtime_error where the context is older than 4.5.

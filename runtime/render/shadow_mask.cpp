@@ -11,6 +11,7 @@
 #include "embedded_shaders.hpp"
 #include "gl_check.hpp"
 #include "gl_loader.hpp"
+#include "resume_passes.hpp"
 #include "scene_textures.hpp"
 #include "shader_loader.hpp"
 #include "shader_program.hpp"
@@ -44,6 +45,17 @@ public:
         glGetIntegerv(GL_DEPTH_FUNC, &depth_func_);
         glGetBooleanv(GL_DEPTH_WRITEMASK, &depth_mask_);
         glGetBooleanv(GL_COLOR_WRITEMASK, color_mask_.data());
+        // What the resume passes bind (resume_passes.hpp): image unit 0, atomic counter binding 0.
+        glGetIntegeri_v(GL_IMAGE_BINDING_NAME, kResumeImageUnit, &image_.name);
+        glGetIntegeri_v(GL_IMAGE_BINDING_LEVEL, kResumeImageUnit, &image_.level);
+        glGetIntegeri_v(GL_IMAGE_BINDING_LAYERED, kResumeImageUnit, &image_.layered);
+        glGetIntegeri_v(GL_IMAGE_BINDING_LAYER, kResumeImageUnit, &image_.layer);
+        glGetIntegeri_v(GL_IMAGE_BINDING_ACCESS, kResumeImageUnit, &image_.access);
+        glGetIntegeri_v(GL_IMAGE_BINDING_FORMAT, kResumeImageUnit, &image_.format);
+        glGetIntegeri_v(GL_ATOMIC_COUNTER_BUFFER_BINDING, kCutCounterBinding, &counter_.name);
+        glGetInteger64i_v(GL_ATOMIC_COUNTER_BUFFER_START, kCutCounterBinding, &counter_.start);
+        glGetInteger64i_v(GL_ATOMIC_COUNTER_BUFFER_SIZE, kCutCounterBinding, &counter_.size);
+        glGetIntegerv(GL_ATOMIC_COUNTER_BUFFER_BINDING, &counter_.generic);
     }
     // A name saved here may have been deleted meanwhile (a program flagged for deletion while
     // current is freed once another is used): such a binding is restored as 0, not as an error.
@@ -61,6 +73,15 @@ public:
         glDepthFunc(static_cast<GLenum>(depth_func_));
         glDepthMask(depth_mask_);
         glColorMask(color_mask_[0], color_mask_[1], color_mask_[2], color_mask_[3]);
+        glBindImageTexture(kResumeImageUnit, alive(glIsTexture, image_.name), image_.level,
+                           static_cast<GLboolean>(image_.layered), image_.layer, static_cast<GLenum>(image_.access),
+                           static_cast<GLenum>(image_.format == 0 ? GL_R8 : image_.format));
+        const GLuint counter = alive(glIsBuffer, counter_.name);
+        if (counter != 0 && counter_.size > 0)
+            glBindBufferRange(GL_ATOMIC_COUNTER_BUFFER, kCutCounterBinding, counter, counter_.start, counter_.size);
+        else
+            glBindBufferBase(GL_ATOMIC_COUNTER_BUFFER, kCutCounterBinding, counter);
+        glBindBuffer(GL_ATOMIC_COUNTER_BUFFER, alive(glIsBuffer, counter_.generic));
         glBindFramebuffer(GL_DRAW_FRAMEBUFFER, alive(glIsFramebuffer, draw_fbo_));
         glBindFramebuffer(GL_READ_FRAMEBUFFER, alive(glIsFramebuffer, read_fbo_));
         glViewport(viewport_[0], viewport_[1], viewport_[2], viewport_[3]);
@@ -91,6 +112,13 @@ private:
     GLint depth_func_ = GL_LESS;
     GLboolean depth_mask_ = GL_TRUE;
     std::array<GLboolean, 4> color_mask_{};
+    struct {
+        GLint name = 0, level = 0, layered = 0, layer = 0, access = GL_READ_ONLY, format = GL_R8;
+    } image_;
+    struct {
+        GLint name = 0, generic = 0;
+        GLint64 start = 0, size = 0;
+    } counter_;
 };
 
 float depth_quantum(int bits) {

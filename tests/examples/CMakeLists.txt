@@ -51,3 +51,14 @@ add_test(NAME package_own_glad COMMAND sh -c
    ${work}/own_glad/own_glad ${PROJECT_SOURCE_DIR}/meshes/cube.obj")
 set_tests_properties(package_own_glad PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED installed_package LABELS package
   ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
+
+# The same consumer with gridshadow's source tree inside it (add_subdirectory, runtime only).
+add_test(NAME package_add_subdirectory COMMAND sh -c
+  "set -e; rm -rf ${work}/add_subdirectory; \
+   cmake -S ${CMAKE_CURRENT_SOURCE_DIR}/runtime_consumer -B ${work}/add_subdirectory -G '${CMAKE_GENERATOR}' \
+     -DCMAKE_BUILD_TYPE=Release -DGRIDSHADOW_SOURCE=${PROJECT_SOURCE_DIR} >${work}/add_subdirectory.log; \
+   cmake --build ${work}/add_subdirectory --target runtime_consumer >>${work}/add_subdirectory.log; \
+   $<TARGET_FILE:gridshadow-preprocess> ${PROJECT_SOURCE_DIR}/meshes/cube.obj -o ${work}/add_subdirectory/cube.gsg >/dev/null; \
+   ${work}/add_subdirectory/runtime_consumer ${work}/add_subdirectory/cube.gsg")
+set_tests_properties(package_add_subdirectory PROPERTIES TIMEOUT 900 LABELS package
+  ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
