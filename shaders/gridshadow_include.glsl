@@ -45,13 +45,27 @@ GsShadowRay gs_shadow_ray(vec3 q, vec4 plane, vec3 side, vec3 light, bool direct
     return r;
 }
 
-/// True where a caster other than triangle `exclude_id` meets origin + t * dir for some t in
-/// (0, t_max): a point light at L is dir = L - origin, t_max = 1; a directional light is
-/// dir = towards the light, t_max = 3.0e38. exclude_id -1 excludes nothing.
-bool gs_occluded(vec3 origin, vec3 dir, float t_max, int exclude_id) {
+/// 1 where a caster other than triangle `exclude_id` meets origin + t * dir for some t in
+/// (0, t_max), 0 where none does, -1 where the driver's loop cap ended the walk before it knew
+/// (llvmpipe: 65,535 iterations; only where GpuGrid::may_cut_walks()). A point light at L is
+/// dir = L - origin, t_max = 1; a directional light is dir = towards the light, t_max = 3.0e38.
+/// exclude_id -1 excludes nothing.
+int gs_occlusion(vec3 origin, vec3 dir, float t_max, int exclude_id) {
     bool blocked;
-    if (!shadow_ray_needs_walk(origin, dir, t_max, exclude_id, blocked)) return blocked;
-    return trace_shadow_ray(origin, dir, t_max, exclude_id);
+    if (!shadow_ray_needs_walk(origin, dir, t_max, exclude_id, blocked)) return blocked ? 1 : 0;
+#if GS_RESUMABLE
+    g_cut = false;
+#endif
+    if (trace_shadow_ray(origin, dir, t_max, exclude_id)) return 1;
+#if GS_RESUMABLE
+    if (g_cut) return -1;
+#endif
+    return 0;
+}
+
+/// gs_occlusion(...) != 0: a walk the loop cap cut counts as occluded (a shadow, never a hole).
+bool gs_occluded(vec3 origin, vec3 dir, float t_max, int exclude_id) {
+    return gs_occlusion(origin, dir, t_max, exclude_id) != 0;
 }
 
 /// 1.0 where the light reaches point p of triangle `triangle_id` (its id in the grid: the
@@ -59,10 +73,12 @@ bool gs_occluded(vec3 origin, vec3 dir, float t_max, int exclude_id) {
 /// by the facing rule (the side of the triangle that `geometric_normal` points to faces away
 /// from the light). p need only be near the triangle's plane (an interpolated position, or
 /// gs_view_ray_point for answers bit for bit as the tools'). `light` is the light's position,
-/// or with `directional` the direction towards it.
+/// or with `directional` the direction towards it. 0.5 where the loop cap cut the walk
+/// (gs_occlusion -1).
 float gs_shadow(vec3 p, vec3 geometric_normal, int triangle_id, vec3 light, bool directional) {
     vec4 plane = fetch_plane(triangle_id);
     GsShadowRay r = gs_shadow_ray(gs_project_to_plane(p, plane), plane, geometric_normal, light, directional);
     if (r.cos_theta <= 0.0) return 0.0;
-    return gs_occluded(r.origin, r.dir, r.t_max, triangle_id) ? 0.0 : 1.0;
+    int o = gs_occlusion(r.origin, r.dir, r.t_max, triangle_id);
+    return o == 0 ? 1.0 : (o > 0 ? 0.0 : 0.5);
 }

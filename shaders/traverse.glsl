@@ -34,6 +34,9 @@ const uint kFresh = GS_RESUME_FRESH;
 uvec4 g_resume = uvec4(kFresh);
 bool g_cut = false;
 uvec4 g_cut_state = uvec4(kFresh);
+// GS_CUT_NOTICE_ONLY (the shader include, which cannot resume): the cut is noticed (g_cut) and
+// nothing is recorded.
+#if !GS_CUT_NOTICE_ONLY
 // One texel per pixel, written only where a walk was cut: no output every pixel pays for.
 layout(rgba32ui) uniform uimage2D u_resume_state;
 #ifndef GS_CLASSIFY_PASS
@@ -47,16 +50,19 @@ layout(early_fragment_tests) in;
 // Cut walks of the tracing pass: where there are none, no resume work at all (resume_passes.hpp).
 layout(binding = GS_CUT_COUNTER_BINDING, offset = 0) uniform atomic_uint u_cuts;
 #endif
+#endif
 void cut_walk(int coarse_cell, int fine_cell, int ref, float t) {
     g_cut = true;
     g_cut_state = uvec4(uint(coarse_cell), uint(fine_cell + 1), uint(ref), floatBitsToUint(t));
-#ifndef GS_RESUME_PASS
+#if !GS_CUT_NOTICE_ONLY && !defined(GS_RESUME_PASS)
     atomicCounterIncrement(u_cuts);
 #endif
 }
+#if !GS_CUT_NOTICE_ONLY
 void store_cut(ivec2 px) {
     if (g_cut) imageStore(u_resume_state, px, g_cut_state);
 }
+#endif
 // The rest of a list from reference `ref` on (the list itself where ref < 0).
 uvec2 list_from(uvec2 list, int ref) { return ref < 0 ? list : uvec2(uint(ref), list.x + list.y - uint(ref)); }
 ivec3 cell_of_index(int i, ivec3 res) { return ivec3(i % res.x, (i / res.x) % res.y, i / (res.x * res.y)); }

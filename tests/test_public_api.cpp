@@ -127,7 +127,8 @@ TEST(PublicApi, BadBuffersAreOneLineErrors) {
 // segment texture on unit 0, its own target; one segment per pixel, answered by gs_occluded.
 class CallerProgram {
 public:
-    CallerProgram(const GpuGrid& gpu, const std::vector<ShadowRay>& rays) : count_(static_cast<int>(rays.size())) {
+    CallerProgram(const GpuGrid& gpu, const std::vector<ShadowRay>& rays, const std::string* include = nullptr)
+        : count_(static_cast<int>(rays.size())) {
         std::vector<float> texels;
         for (const ShadowRay& r : rays)
             texels.insert(texels.end(), {r.origin.x, r.origin.y, r.origin.z, r.t_max, r.dir.x, r.dir.y, r.dir.z,
@@ -138,15 +139,15 @@ public:
         glGenTextures(1, &texture_);
         glBindTexture(GL_TEXTURE_BUFFER, texture_);
         glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, buffer_);
-        const std::string fragment = "#version 450 core\n" + gpu.glsl() + R"(
+        const std::string fragment = "#version 450 core\n" + (include ? *include : gpu.glsl()) + R"(
 uniform samplerBuffer u_my_segments;
 uniform int u_columns, u_count;
-out uint o_blocked;
+out uint o_answer;  // gs_occlusion + 1: 0 unknown, 1 clear, 2 blocked
 void main() {
     int i = int(gl_FragCoord.y) * u_columns + int(gl_FragCoord.x);
-    if (i >= u_count) { o_blocked = 2u; return; }
+    if (i >= u_count) { o_answer = 3u; return; }
     vec4 a = texelFetch(u_my_segments, 2 * i), b = texelFetch(u_my_segments, 2 * i + 1);
-    o_blocked = gs_occluded(a.xyz, b.xyz, a.w, int(b.w)) ? 1u : 0u;
+    o_answer = uint(gs_occlusion(a.xyz, b.xyz, a.w, int(b.w)) + 1);
 }
 )";
         const std::string vertex = "#version 450 core\nvoid main() { vec2 p = vec2((gl_VertexID & 1) * 4 - 1, (gl_VertexID & 2) * 2 - 1); gl_Position = vec4(p, 0.0, 1.0); }\n";
@@ -195,10 +196,18 @@ protected:
     static inline std::unique_ptr<GlContext> context_;
 };
 
-std::size_t mismatches(const std::vector<uint8_t>& got, const ShadowGrid& grid, const std::vector<ShadowRay>& rays) {
+// Answers (gs_occlusion + 1) that are not the CPU walk's; unknown ones (0) count as wrong unless
+// `unknown` collects them.
+std::size_t mismatches(const std::vector<uint8_t>& got, const ShadowGrid& grid, const std::vector<ShadowRay>& rays,
+                       std::size_t* unknown = nullptr) {
     std::size_t n = 0;
-    for (std::size_t i = 0; i < rays.size(); ++i)
-        n += got[i] != (grid.occluded(rays[i].origin, rays[i].dir, rays[i].t_max, rays[i].exclude) ? 1 : 0);
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        if (unknown && got[i] == 0) {
+            ++*unknown;
+            continue;
+        }
+        n += got[i] != (grid.occluded(rays[i].origin, rays[i].dir, rays[i].t_max, rays[i].exclude) ? 2 : 1);
+    }
     return n;
 }
 
@@ -220,7 +229,8 @@ TEST_F(PublicApiGl, IncludeAnswersAsTheReferenceWalkForTwoGridsInOneContext) {
             EXPECT_EQ(mismatches(program_b.trace(gpu_b), b, rays_b), 0u);
         }
         const std::vector<uint8_t> blocked = program_a.trace(gpu_a);
-        EXPECT_GT(std::count(blocked.begin(), blocked.end(), 1), 600);
+        EXPECT_GT(std::count(blocked.begin(), blocked.end(), 2), 600);
+        EXPECT_FALSE(gpu_a.may_cut_walks());
         // The teapot's program given the cubes' textures (same layout only at 64: skip the other).
         if (max_size == 0) continue;
         const std::size_t wrong = mismatches(program_a.trace(gpu_b), a, rays_a);
@@ -279,19 +289,47 @@ TEST_F(PublicApiGl, UploadAndBindLeaveTheCallersStateAlone) {
     glDeleteBuffers(1, &tbo);
 }
 
-// What an include cannot do is refused in one line: texture units beyond the context's, and a
-// grid whose walks can reach llvmpipe's loop cap (no resume passes through an include).
-TEST_F(PublicApiGl, RefusesWhatAnIncludeCannotDo) {
-    const ShadowGrid grid = build_shadow_grid(kFiveCubes);
+// What an include cannot do: texture units beyond the context's are refused in one line; walks a
+// loop cap cuts cannot be resumed, so they answer "unknown" (-1), never a silent hole: on
+// llvmpipe's own cap (one cell of 70,000 triangles the segments pass beside: every walk is cut),
+// and under an emulated cap on the teapot, where every known answer is the CPU walk's. Without
+// the notice (the broken variant) the cut walks come back clear: holes.
+TEST_F(PublicApiGl, CutWalksAnswerUnknownNeverAHole) {
+    const ShadowGrid cubes = build_shadow_grid(kFiveCubes);
     GLint units = 0;
     glGetIntegerv(GL_MAX_COMBINED_TEXTURE_IMAGE_UNITS, &units);
     try {
-        const GpuGrid gpu(grid, loader(), {.first_texture_unit = units - 2});
+        const GpuGrid gpu(cubes, loader(), {.first_texture_unit = units - 2});
         ADD_FAILURE() << "no error";
     } catch (const std::runtime_error& e) {
         EXPECT_NE(std::string(e.what()).find("out of range"), std::string::npos) << e.what();
     }
-    if (!query_texture_limits().ieee_arithmetic) return;  // llvmpipe's cap
+    const Buffers teapot = read_obj(kTeapotObj);
+    const ShadowGrid grid = build_shadow_grid({teapot.positions, teapot.indices, {}});
+    const auto rays = test::stress_segments(grid.data(), 6000, 17);
+    const GpuGrid capped(grid, loader(), {.emulate_loop_cap = 40});
+    EXPECT_TRUE(capped.may_cut_walks());
+    const CallerProgram program(capped, rays);
+    std::size_t unknown = 0;
+    EXPECT_EQ(mismatches(program.trace(capped), grid, rays, &unknown), 0u);
+    std::cout << "[ cut      ] emulated cap of 40: " << unknown << " of " << rays.size() << " answers unknown, every other the CPU walk's\n";
+    EXPECT_GT(unknown, rays.size() / 50);
+    std::vector<ShadowRay> blocked_rays;
+    for (const ShadowRay& r : rays)
+        if (grid.occluded(r.origin, r.dir, r.t_max, r.exclude)) blocked_rays.push_back(r);
+    // The notice removed: a cut walk answers clear.
+    const std::string source = capped.glsl();
+    const std::string notice = "    if (g_cut) return -1;\n";
+    ASSERT_NE(source.find(notice), std::string::npos);
+    std::string broken = source;
+    broken.erase(broken.find(notice), notice.size());
+    const CallerProgram holes(capped, blocked_rays, &broken);
+    std::size_t unknown_blocked = 0;
+    const std::size_t wrong = mismatches(holes.trace(capped), grid, blocked_rays, &unknown_blocked);
+    std::cout << "[ broken   ] without the notice: " << wrong << " of " << blocked_rays.size() << " blocked segments clear\n";
+    EXPECT_GT(wrong, 0u);
+
+    if (!query_texture_limits().ieee_arithmetic) return;  // llvmpipe's own cap
     std::vector<float> p;
     std::vector<uint32_t> idx;
     for (int i = 0; i < 70000; ++i) {
@@ -302,13 +340,14 @@ TEST_F(PublicApiGl, RefusesWhatAnIncludeCannotDo) {
     BuildSettings one_cell;
     one_cell.uniform_resolution = 1;
     const ShadowGrid dense = build_shadow_grid({p, idx, {}}, one_cell);
-    try {
-        const GpuGrid gpu(dense, loader());
-        ADD_FAILURE() << "no error";
-    } catch (const std::runtime_error& e) {
-        EXPECT_NE(std::string(e.what()).find("loop cap (65535 iterations)"), std::string::npos) << e.what();
-        EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
-    }
+    const GpuGrid gpu(dense, loader());
+    EXPECT_TRUE(gpu.may_cut_walks());
+    std::vector<ShadowRay> beside;
+    for (int i = 0; i < 64; ++i)
+        beside.push_back({glm::vec3(-0.5f + 0.01f * static_cast<float>(i % 8), 0.5f, -0.5f), glm::vec3(0, 0, 1), 1.0f, -1});
+    const CallerProgram cut(gpu, beside);
+    const std::vector<uint8_t> answers = cut.trace(gpu);
+    EXPECT_EQ(std::count(answers.begin(), answers.end(), 0), 64) << "llvmpipe's cap no longer cuts these walks";
 }
 
 // The names the include defines outside gs_/GS_/Gs (in its disabled #if blocks too) are the ones

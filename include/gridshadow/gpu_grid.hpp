@@ -8,6 +8,7 @@
 /// calls, from any fragment or compute stage:
 ///
 ///     bool  gs_occluded(vec3 origin, vec3 dir, float t_max, int exclude_id);
+///     int   gs_occlusion(vec3 origin, vec3 dir, float t_max, int exclude_id);  // 1, 0, -1 unknown
 ///     float gs_shadow(vec3 p, vec3 geometric_normal, int triangle_id, vec3 light, bool directional);
 ///
 /// before each draw that uses them, `bind(program)`. docs/api.md has the walkthrough, the id
@@ -35,6 +36,9 @@ struct GpuGridOptions {
     /// Largest texture side the packing may use (0: the context's GL_MAX_TEXTURE_SIZE): the
     /// arrays are split into pages that fit.
     int max_texture_size = 0;
+    /// > 0: every walk stops after this many loop iterations, as a driver's loop cap would
+    /// stop it, so a renderer can test how it shows "unknown" answers on any driver.
+    int emulate_loop_cap = 0;
 };
 
 /// The grid's textures in the context current at construction (it must stay current, or be
@@ -47,8 +51,7 @@ struct GpuGridOptions {
 class GpuGrid {
 public:
     /// Uploads `grid`. Throws std::runtime_error with one line where the context is older than
-    /// 4.1, the texture units are out of range, or the grid cannot be traced through an include
-    /// on this driver (walks that can reach a loop cap need resume passes).
+    /// 4.1 or the texture units are out of range.
     GpuGrid(const ShadowGrid& grid, const GetProcAddress& get_proc_address, const GpuGridOptions& options = {});
     ~GpuGrid();
     GpuGrid(GpuGrid&&) noexcept;
@@ -66,6 +69,11 @@ public:
     void bind(unsigned program) const;
 
     [[nodiscard]] int first_texture_unit() const;
+    /// True where this driver caps shader loops (llvmpipe: 65,535 iterations) and the grid's
+    /// walks can get that long: an include cannot resume a cut walk, so there gs_occlusion answers
+    /// -1 (unknown), gs_occluded true and gs_shadow 0.5 — never a silent hole. The mask pass
+    /// (shadow_mask.hpp) resumes such walks instead.
+    [[nodiscard]] bool may_cut_walks() const;
     /// Texture units used, from first_texture_unit().
     static constexpr int kTextureUnits = 4;
     /// Bytes of GPU memory the grid's textures take.

@@ -27,11 +27,18 @@ constexpr int kMinGlVersion = 41;
 
 // The include: the walk's files without version.glsl (the caller's shader has its own #version)
 // and without a main, then the two public functions.
-std::string include_text(const PackedScene& packed, const TwoLevelGrid& grid) {
-    std::string text = "// gridshadow shader include (generated for one grid and one context)\n";
+// An include cannot resume a cut walk (no passes of its own), but notices one.
+WalkVariant include_walk(const PackedScene& packed, const TwoLevelGrid& grid, int emulate_loop_cap) {
     WalkRequest request;
-    request.resume = false;  // refused before (pack_for_include): an include cannot resume
-    text += packed.defines + decide_walk(packed, grid, request).defines();
+    request.resume = false;
+    request.notice_cuts = true;
+    request.emulate_loop_cap = emulate_loop_cap;
+    return decide_walk(packed, grid, request);
+}
+
+std::string include_text(const PackedScene& packed, const WalkVariant& walk) {
+    std::string text = "// gridshadow shader include (generated for one grid and one context)\n";
+    text += packed.defines + walk.defines();
     text += "#define GS_METHOD_SHADOWMAP 0\n";
     std::vector<std::string> files = trace_shader_files("");
     files.erase(files.begin());  // version.glsl
@@ -53,9 +60,13 @@ struct GpuGrid::Impl {
     float plane_floor = 0.0f;
     int first_unit = 0;
 
-    Impl(const GridScene& gs, const PackedScene& p, int unit)
-        : packed(p), textures(packed), glsl(include_text(packed, gs.grid)), coarse(gs.grid.coarse),
-          plane_floor(offset_floor(gs.scene)), first_unit(unit) {}
+    WalkVariant walk;
+
+    Impl(const GridScene& gs, const PackedScene& p, int unit, int emulate_loop_cap)
+        : packed(p), textures(packed), coarse(gs.grid.coarse), plane_floor(offset_floor(gs.scene)), first_unit(unit),
+          walk(include_walk(packed, gs.grid, emulate_loop_cap)) {
+        glsl = include_text(packed, walk);
+    }
 };
 
 namespace {
@@ -63,13 +74,7 @@ namespace {
 PackedScene pack_for_include(const GridScene& gs, const GpuGridOptions& o) {
     TextureLimits limits = query_texture_limits();
     if (o.max_texture_size > 0) limits = limits.capped(o.max_texture_size);
-    PackedScene packed = pack_scene(gs, limits);
-    if (packed.variant.resume_passes > 0)
-        throw std::runtime_error(fmt::format(
-            "gridshadow: this grid's walks can reach the driver's loop cap ({} iterations), and a shader include "
-            "cannot resume a cut walk; build it with a smaller budget or a finer uniform grid",
-            packed.variant.loop_cap));
-    return packed;
+    return pack_scene(gs, limits);
 }
 
 }  // namespace
@@ -83,7 +88,7 @@ GpuGrid::GpuGrid(const ShadowGrid& grid, const GetProcAddress& get_proc_address,
                                              options.first_texture_unit, options.first_texture_unit + kTextureUnits - 1,
                                              units));
     const GridScene& gs = grid.data();
-    impl_ = std::make_unique<Impl>(gs, pack_for_include(gs, options), options.first_texture_unit);
+    impl_ = std::make_unique<Impl>(gs, pack_for_include(gs, options), options.first_texture_unit, options.emulate_loop_cap);
     gl_check("uploading the grid");
 }
 
@@ -94,6 +99,8 @@ GpuGrid& GpuGrid::operator=(GpuGrid&&) noexcept = default;
 const std::string& GpuGrid::glsl() const { return impl_->glsl; }
 
 int GpuGrid::first_texture_unit() const { return impl_->first_unit; }
+
+bool GpuGrid::may_cut_walks() const { return impl_->walk.notice_cuts_only; }
 
 std::size_t GpuGrid::gpu_bytes() const { return impl_->textures.bytes(); }
 

@@ -37,15 +37,18 @@ WalkVariant decide_walk(const PackedScene& packed, const TwoLevelGrid& grid, con
         v.max_resume_passes = request.emulate_loop_cap > 0
                                   ? std::max(1, resume_passes_needed(walk_loop_bound(grid), request.emulate_loop_cap, true))
                                   : t.resume_passes;
+    v.notice_cuts_only = v.max_resume_passes == 0 && request.notice_cuts && request.trace &&
+                         (t.resume_passes > 0 || request.emulate_loop_cap > 0);
     return v;
 }
 
 std::string WalkVariant::defines() const {
     std::string d = fmt::format(
         "#define GS_SINGLE_CELL {}\n#define GS_HAS_FINE {}\n#define GS_SKIP_EMPTY_COARSE {}\n#define GS_JUMP_EMPTY {}\n"
-        "#define GS_CLIP {}\n#define GS_SKIP_EMPTY {}\n#define GS_FOCUS_BIG {}\n#define GS_RESUMABLE {}\n",
+        "#define GS_CLIP {}\n#define GS_SKIP_EMPTY {}\n#define GS_FOCUS_BIG {}\n#define GS_RESUMABLE {}\n"
+        "#define GS_CUT_NOTICE_ONLY {}\n",
         single_cell ? 1 : 0, has_fine ? 1 : 0, skip_empty_coarse ? 1 : 0, jump_empty ? 1 : 0, clip ? 1 : 0,
-        skip_empty ? 1 : 0, focus_big, max_resume_passes > 0 ? 1 : 0);
+        skip_empty ? 1 : 0, focus_big, max_resume_passes > 0 || notice_cuts_only ? 1 : 0, notice_cuts_only ? 1 : 0);
     if (max_resume_passes > 0)
         d += fmt::format("#define GS_CUT_COUNTER_BINDING {}\n#define GS_CODE_UNFINISHED {}u\n"
                          "#extension GL_ARB_shader_atomic_counters : require\n"

@@ -24,6 +24,9 @@ struct WalkRequest {
     /// casters, the rest in a small box): rays that miss it are answered by the big casters alone.
     bool focus = true;
     bool resume = true;  ///< resume passes where the driver's loop cap can cut walks
+    /// Without resuming (the shader include): walks the cap can cut still notice it, and the
+    /// include answers "unknown" there instead of a silent hole.
+    bool notice_cuts = false;
     bool counters = false;
     bool trace = true;  ///< false: the walk compiled out (the timing floor)
     /// Tests: a per-pixel stand-in for a loop cap of this many iterations (GS_EMULATE_LOOP_CAP).
@@ -40,6 +43,9 @@ struct WalkVariant {
     int focus_big = 0;               ///< GS_FOCUS_BIG: big casters the pre-pass tests; 0: no focus test
     /// Resume passes a frame may draw; 0: no resume code (GS_RESUMABLE 0).
     int max_resume_passes = 0;
+    /// Cuts noticed but not resumed (GS_RESUMABLE 1 with GS_CUT_NOTICE_ONLY 1: no image, no
+    /// counter): where walks can reach the cap and nothing can resume them.
+    bool notice_cuts_only = false;
     int emulate_loop_cap = 0;  ///< GS_EMULATE_LOOP_CAP where > 0
     bool counters = false;     ///< GS_COUNTERS
     bool trace = true;         ///< false: GS_NO_WALK

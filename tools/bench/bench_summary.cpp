@@ -107,7 +107,8 @@ std::string summarize_results(const nlohmann::json& r) {
         md += "### The library's paths beside the tools' frame (twolevel, budget 32; all alive, frames alternating)\n\n"
               "embed: a caller's forward renderer, a depth pre-pass and one shading draw calling gs_shadow; mask: a "
               "caller's G-buffer draw of ids and depth, then ShadowMask. Each time covers the whole path, rasterization "
-              "included; differ: pixels whose lit-or-not differs from the tools' frame. From depth alone: the mask "
+              "included; differ: pixels whose lit-or-not differs from the tools' frame (unknown: the include's pixels whose walk "
+              "llvmpipe's loop cap cut, where its walks can be cut). From depth alone: the mask "
               "without ids, judged exactly against the true triangles (holes / acne / rays stopped by their own "
               "triangle, of the traced pixels).\n\n"
               "| scene | tools ms | embed ms | embed / tools | mask ms | mask / tools | embed differ | mask differ | from depth alone |\n"
@@ -123,7 +124,12 @@ std::string summarize_results(const nlohmann::json& r) {
                               l["tools_ms"].get<double>(), embed ? fmt::format("{:.1f}", l["embed_ms"].get<double>()) : "refused",
                               embed ? fmt::format("{:.2f}", l["embed_ratio"].get<double>()) : "—",
                               l["mask_ms"].get<double>(), l["mask_ratio"].get<double>(),
-                              embed ? std::to_string(l["embed_differ"].get<std::size_t>()) : "—", l["mask_differ"].get<std::size_t>(),
+                              embed ? fmt::format("{}{}", l["embed_differ"].get<std::size_t>(),
+                                                  l.value("embed_may_cut", false)
+                                                      ? fmt::format(" ({} unknown)", l.value("embed_unknown", std::size_t{0}))
+                                                      : std::string())
+                                    : "—",
+                              l["mask_differ"].get<std::size_t>(),
                               depth);
         }
         md += "\n";

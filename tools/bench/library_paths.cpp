@@ -51,7 +51,7 @@ void main() {
     vec3 p = gs_view_ray_point(u_eye, d, id);
     float lit = gs_shadow(p, u_eye - p, id, u_light.xyz, u_light.w == 0.0);
     o_color = vec4(vec3(0.18 + 0.82 * lit), 1.0);
-    o_lit = uint(lit);
+    o_lit = lit == 0.5 ? 2u : uint(lit);  // 2: a walk the loop cap cut (unknown)
 }
 )";
 
@@ -67,8 +67,7 @@ nlohmann::json library_paths(const GridScene& gs, const RenderSettings& settings
     const int w = settings.width, h = settings.height;
     ShadowRenderer tools(gs, query_texture_limits(), settings);
     const ShadowGrid grid(std::make_shared<const GridScene>(gs));
-    // The include refuses grids whose walks can reach the driver's loop cap: then only the mask
-    // pass (which resumes them) is timed.
+    // Should the include refuse the grid (texture units), only the mask pass is timed.
     std::optional<GpuGrid> gpu;
     std::string refused;
     try {
@@ -168,14 +167,28 @@ nlohmann::json library_paths(const GridScene& gs, const RenderSettings& settings
         mask.render(in, settings.light, mask_texture);
     };
     auto draw_tools = [&] { (void)tools.render(); };
+    // The embed path's first draw alone: the geometry's cost, which the forward path pays twice.
+    auto draw_depth = [&] {
+        forward.bind();
+        forward.clear_depth(1.0f);
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_LESS);
+        glBindVertexArray(vao);
+        glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+        depth_only.use();
+        depth_only.set("u_clip_from_world", clip);
+        glDrawArrays(GL_TRIANGLES, 0, count);
+        glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    };
     (void)timed(draw_tools);
     if (gpu) (void)timed(draw_embed);
     (void)timed(draw_mask);
-    std::vector<double> ms_tools, ms_embed, ms_mask;
+    std::vector<double> ms_tools, ms_embed, ms_mask, ms_depth;
     for (int i = 0; i < frames; ++i) {
         ms_tools.push_back(timed(draw_tools));
         if (gpu) ms_embed.push_back(timed(draw_embed));
         ms_mask.push_back(timed(draw_mask));
+        ms_depth.push_back(timed(draw_depth));
     }
     // The same shadows: lit (code 0, or no geometry) or not, pixel for pixel.
     const std::vector<uint8_t> codes = tools.read_back(false).shadow;  // row 0 = top
@@ -184,12 +197,13 @@ nlohmann::json library_paths(const GridScene& gs, const RenderSettings& settings
     glBindTexture(GL_TEXTURE_2D, mask_texture);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glGetTexImage(GL_TEXTURE_2D, 0, GL_RED, GL_UNSIGNED_BYTE, masked.data());  // row 0 = bottom
-    std::size_t embed_differ = 0, mask_differ = 0;
+    std::size_t embed_differ = 0, mask_differ = 0, embed_unknown = 0;
     const auto width = static_cast<std::size_t>(w);
     for (std::size_t i = 0; i < codes.size(); ++i) {
         const bool want = codes[i] == 0 || codes[i] == 255;
         const bool geometry = codes[i] != 255;
-        embed_differ += gpu && geometry && (lit[i] == 1) != want;
+        embed_unknown += gpu && geometry && lit[i] == 2;
+        embed_differ += gpu && geometry && lit[i] != 2 && (lit[i] == 1) != want;
         const std::size_t bottom = (static_cast<std::size_t>(h) - 1 - i / width) * width + i % width;
         mask_differ += (masked[bottom] == 255) != want;
     }
@@ -215,8 +229,11 @@ nlohmann::json library_paths(const GridScene& gs, const RenderSettings& settings
                           {"depth_ambiguous", z.ambiguous}};
     if (gpu) {
         row["embed_ms"] = e;
+        row["embed_depth_pass_ms"] = median(ms_depth);
         row["embed_ratio"] = e / t;
         row["embed_differ"] = embed_differ;
+        row["embed_unknown"] = embed_unknown;
+        row["embed_may_cut"] = gpu->may_cut_walks();
     } else {
         row["embed_refused"] = refused;
     }

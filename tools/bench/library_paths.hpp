@@ -18,7 +18,9 @@ namespace gridshadow {
 /// rays). Each time is the wall clock of the whole path, rasterization included, the GPU finished
 /// before and after; each shadow is compared with the tools' frame pixel by pixel (lit or not).
 /// Also the mask from the depth alone judged by the exact checker against the true triangles
-/// (`depth_holes`, `depth_acne`, `depth_self_hits`: rays stopped by their own triangle).
+/// (`depth_holes`, `depth_acne`, `depth_self_hits`: rays stopped by their own triangle), and the
+/// include's pixels whose walk the loop cap cut (`embed_unknown`, gs_shadow's 0.5; only where
+/// `embed_may_cut`).
 [[nodiscard]] nlohmann::json library_paths(const GridScene& gs, const RenderSettings& settings, int frames,
                                            const GetProcAddress& get_proc_address);
 
