@@ -126,20 +126,24 @@ nlohmann::json library_paths(const GridScene& gs, const RenderSettings& settings
         glFinish();
         return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     };
-    auto draw_embed = [&] {
+    // The embed path's first draw, depth only: the shading draw then runs gs_shadow once per pixel,
+    // not once per layer. Timed alone too: the geometry's cost, which the forward path pays twice.
+    auto draw_depth = [&] {
         forward.bind();
         forward.clear_color(0, glm::vec4(0.0f));
         forward.clear_color(1, glm::uvec4(1u));
         forward.clear_depth(1.0f);
         glEnable(GL_DEPTH_TEST);
-        glBindVertexArray(vao);
-        // Depth first, so the shading draw runs gs_shadow once per pixel, not once per layer.
         glDepthFunc(GL_LESS);
+        glBindVertexArray(vao);
         glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
         depth_only.use();
         depth_only.set("u_clip_from_world", clip);
         glDrawArrays(GL_TRIANGLES, 0, count);
         glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    };
+    auto draw_embed = [&] {
+        draw_depth();
         glDepthFunc(GL_EQUAL);
         glDepthMask(GL_FALSE);
         embed.use();
@@ -167,28 +171,15 @@ nlohmann::json library_paths(const GridScene& gs, const RenderSettings& settings
         mask.render(in, settings.light, mask_texture);
     };
     auto draw_tools = [&] { (void)tools.render(); };
-    // The embed path's first draw alone: the geometry's cost, which the forward path pays twice.
-    auto draw_depth = [&] {
-        forward.bind();
-        forward.clear_depth(1.0f);
-        glEnable(GL_DEPTH_TEST);
-        glDepthFunc(GL_LESS);
-        glBindVertexArray(vao);
-        glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-        depth_only.use();
-        depth_only.set("u_clip_from_world", clip);
-        glDrawArrays(GL_TRIANGLES, 0, count);
-        glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    };
     (void)timed(draw_tools);
     if (gpu) (void)timed(draw_embed);
     (void)timed(draw_mask);
     std::vector<double> ms_tools, ms_embed, ms_mask, ms_depth;
     for (int i = 0; i < frames; ++i) {
         ms_tools.push_back(timed(draw_tools));
+        ms_depth.push_back(timed(draw_depth));  // before the embed frame, whose answers are read back
         if (gpu) ms_embed.push_back(timed(draw_embed));
         ms_mask.push_back(timed(draw_mask));
-        ms_depth.push_back(timed(draw_depth));
     }
     // The same shadows: lit (code 0, or no geometry) or not, pixel for pixel.
     const std::vector<uint8_t> codes = tools.read_back(false).shadow;  // row 0 = top
