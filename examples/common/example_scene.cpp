@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
 #include <glm/glm.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #define STB_IMAGE_WRITE_STATIC
@@ -143,4 +145,50 @@ void write_png(const std::string& path, const std::vector<uint8_t>& pixels, int 
     stbi_flip_vertically_on_write(1);
     if (!stbi_write_png(path.c_str(), width, height, components, pixels.data(), width * components))
         throw std::runtime_error(path + ": cannot write");
+}
+
+ExampleContext::~ExampleContext() {
+    if (window) glfwTerminate();
+}
+
+std::unique_ptr<ExampleContext> open_example_context(const ExampleOptions& o, const char* title) {
+    auto c = std::make_unique<ExampleContext>();
+    if (!o.offscreen.empty()) {
+        c->offscreen = gridshadow::create_context({gridshadow::parse_backend(o.backend), o.width, o.height});
+        c->loader = [context = c->offscreen.get()](const char* name) { return context->proc_address(name); };
+        return c;
+    }
+    if (!glfwInit()) throw std::runtime_error("GLFW: cannot initialise (no display?); try --offscreen OUT.png");
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);  // the frame's targets have the window's size
+    c->window = glfwCreateWindow(o.width, o.height, title, nullptr, nullptr);
+    if (!c->window) {
+        glfwTerminate();
+        throw std::runtime_error("GLFW: cannot open a 4.5 core window");
+    }
+    glfwMakeContextCurrent(c->window);
+    c->loader = glfwGetProcAddress;
+    return c;
+}
+
+void run_window(const ExampleContext& context, const std::function<void()>& draw_frame) {
+    while (!glfwWindowShouldClose(context.window)) {
+        draw_frame();
+        glfwSwapBuffers(context.window);
+        glfwPollEvents();
+    }
+}
+
+void write_offscreen(const Gl& gl, const ExampleOptions& o) {
+    gl.glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    const auto pixels = static_cast<std::size_t>(o.width) * static_cast<std::size_t>(o.height);
+    std::vector<uint8_t> rgba(pixels * 4), shadow(pixels);
+    gl.glReadBuffer(GL_COLOR_ATTACHMENT0);
+    gl.glReadPixels(0, 0, o.width, o.height, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+    gl.glReadBuffer(GL_COLOR_ATTACHMENT1);
+    gl.glReadPixels(0, 0, o.width, o.height, GL_RED, GL_UNSIGNED_BYTE, shadow.data());
+    write_png(o.offscreen, rgba, o.width, o.height, 4);
+    if (!o.mask.empty()) write_png(o.mask, shadow, o.width, o.height, 1);
 }

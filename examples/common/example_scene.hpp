@@ -4,10 +4,14 @@
 // one draw call each, and the small GL and PNG chores of any renderer.
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <glm/vec3.hpp>
+
+#include <gridshadow/gl_context.hpp>
 
 #include "gl_functions.hpp"
 
@@ -42,3 +46,23 @@ struct ExampleOptions {
 
 /// Writes `pixels` (bottom row first, as glReadPixels gives them) as a PNG, top row first.
 void write_png(const std::string& path, const std::vector<uint8_t>& pixels, int width, int height, int components);
+
+/// The application's GL context: its own GLFW window (4.5 core), or with --offscreen one of
+/// gridshadow's offscreen contexts (OSMesa, EGL); `loader` is its getProcAddress either way.
+struct ExampleContext {
+    std::unique_ptr<gridshadow::GlContext> offscreen;
+    GLFWwindow* window = nullptr;
+    gridshadow::GetProcAddress loader;
+    ExampleContext() = default;
+    ExampleContext(const ExampleContext&) = delete;
+    ExampleContext& operator=(const ExampleContext&) = delete;
+    ~ExampleContext();
+};
+[[nodiscard]] std::unique_ptr<ExampleContext> open_example_context(const ExampleOptions& options, const char* title);
+
+/// Draws frames into the window until it is closed.
+void run_window(const ExampleContext& context, const std::function<void()>& draw_frame);
+
+/// Reads colour attachments 0 (RGBA) and 1 (the shadow mask, R) of the bound framebuffer and
+/// writes them to --offscreen and --mask.
+void write_offscreen(const Gl& gl, const ExampleOptions& options);

@@ -12,8 +12,6 @@
 #include <string>
 #include <vector>
 
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
 #include <glm/glm.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
@@ -98,23 +96,8 @@ int main(int argc, char** argv) try {
     const gridshadow::ShadowGrid grid = gridshadow::build_shadow_grid({scene.positions, scene.indices, scene.casters});
     if (!opt.save_grid.empty()) grid.save(opt.save_grid);
 
-    std::unique_ptr<gridshadow::GlContext> context;
-    GLFWwindow* window = nullptr;
-    gridshadow::GetProcAddress loader;
-    if (!opt.offscreen.empty()) {
-        context = gridshadow::create_context({gridshadow::parse_backend(opt.backend), width, height});
-        loader = [&](const char* name) { return context->proc_address(name); };
-    } else {
-        if (!glfwInit()) throw std::runtime_error("GLFW: cannot initialise (no display?); try --offscreen OUT.png");
-        glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
-        glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
-        glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-        glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);
-        window = glfwCreateWindow(width, height, "gridshadow-deferred", nullptr, nullptr);
-        if (!window) throw std::runtime_error("GLFW: cannot open a 4.5 core window");
-        glfwMakeContextCurrent(window);
-        loader = glfwGetProcAddress;
-    }
+    const auto context = open_example_context(opt, "gridshadow-deferred");
+    const gridshadow::GetProcAddress& loader = context->loader;
     const Gl gl(loader);
     gridshadow::ShadowMask mask_pass(grid, loader);
 
@@ -183,7 +166,7 @@ int main(int argc, char** argv) try {
         in.triangle_texture = ids;
         mask_pass.render(in, light, mask);
         // 3. The application's lighting.
-        gl.glBindFramebuffer(GL_FRAMEBUFFER, window ? 0 : fbos[1]);
+        gl.glBindFramebuffer(GL_FRAMEBUFFER, context->window ? 0 : fbos[1]);
         gl.glDisable(GL_DEPTH_TEST);
         gl.glUseProgram(lighting);
         const GLuint inputs[5] = {ids, normals, albedo, depth, mask};
@@ -201,24 +184,12 @@ int main(int argc, char** argv) try {
         gl.glDrawArrays(GL_TRIANGLES, 0, 3);
     };
     if (opt.offscreen.empty()) {
-        while (!glfwWindowShouldClose(window)) {
-            draw_frame();
-            glfwSwapBuffers(window);
-            glfwPollEvents();
-        }
-        glfwTerminate();
+        run_window(*context, draw_frame);
         return 0;
     }
     draw_frame();
     gl.glBindFramebuffer(GL_FRAMEBUFFER, fbos[1]);
-    gl.glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    std::vector<uint8_t> rgba(static_cast<std::size_t>(width) * height * 4), shadow(static_cast<std::size_t>(width) * height);
-    gl.glReadBuffer(GL_COLOR_ATTACHMENT0);
-    gl.glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
-    gl.glReadBuffer(GL_COLOR_ATTACHMENT1);
-    gl.glReadPixels(0, 0, width, height, GL_RED, GL_UNSIGNED_BYTE, shadow.data());
-    write_png(opt.offscreen, rgba, width, height, 4);
-    if (!opt.mask.empty()) write_png(opt.mask, shadow, width, height, 1);
+    write_offscreen(gl, opt);
     std::printf("%s: %dx%d, %zu triangles (%zu casters), mask from triangle ids\n", opt.offscreen.c_str(), width, height,
                 grid.triangle_count(), grid.caster_count());
     return 0;

@@ -12,8 +12,6 @@
 #include <string>
 #include <vector>
 
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
 #include <glm/glm.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
@@ -59,30 +57,16 @@ void main() {
 
 int main(int argc, char** argv) try {
     const ExampleOptions opt = parse_example_options(argc, argv, GRIDSHADOW_EXAMPLE_MESHES);
-    int width = opt.width, height = opt.height;
-    const std::string &offscreen = opt.offscreen, &mask = opt.mask, &save_grid = opt.save_grid;
+    const int width = opt.width, height = opt.height;
+    const std::string &offscreen = opt.offscreen, &save_grid = opt.save_grid;
     const ExampleScene scene = load_example_scene(opt.meshes);
     // 1. The grid, from the application's own buffers: triangle i of `indices` has id i.
     const gridshadow::ShadowGrid grid = gridshadow::build_shadow_grid({scene.positions, scene.indices, scene.casters});
     if (!save_grid.empty()) grid.save(save_grid);
 
     // 2. A context and the application's own GL loader.
-    std::unique_ptr<gridshadow::GlContext> context;
-    GLFWwindow* window = nullptr;
-    gridshadow::GetProcAddress loader;
-    if (!offscreen.empty()) {
-        context = gridshadow::create_context({gridshadow::parse_backend(opt.backend), width, height});
-        loader = [&](const char* name) { return context->proc_address(name); };
-    } else {
-        if (!glfwInit()) throw std::runtime_error("GLFW: cannot initialise (no display?); try --offscreen OUT.png");
-        glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
-        glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
-        glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-        window = glfwCreateWindow(width, height, "gridshadow-embed", nullptr, nullptr);
-        if (!window) throw std::runtime_error("GLFW: cannot open a 4.5 core window");
-        glfwMakeContextCurrent(window);
-        loader = [](const char* name) { return reinterpret_cast<gridshadow::GlProc>(glfwGetProcAddress(name)); };
-    }
+    const auto context = open_example_context(opt, "gridshadow-embed");
+    const gridshadow::GetProcAddress& loader = context->loader;
     const Gl gl(loader);
 
     // 3. The grid on the GPU, and the include in the application's own fragment shader.
@@ -138,24 +122,11 @@ int main(int argc, char** argv) try {
         }
     };
     if (offscreen.empty()) {
-        while (!glfwWindowShouldClose(window)) {
-            glfwGetFramebufferSize(window, &width, &height);
-            draw_frame();
-            glfwSwapBuffers(window);
-            glfwPollEvents();
-        }
-        glfwTerminate();
+        run_window(*context, draw_frame);
         return 0;
     }
     draw_frame();
-    gl.glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    std::vector<uint8_t> rgba(static_cast<std::size_t>(width) * height * 4), shadow(static_cast<std::size_t>(width) * height);
-    gl.glReadBuffer(GL_COLOR_ATTACHMENT0);
-    gl.glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
-    gl.glReadBuffer(GL_COLOR_ATTACHMENT1);
-    gl.glReadPixels(0, 0, width, height, GL_RED, GL_UNSIGNED_BYTE, shadow.data());
-    write_png(offscreen, rgba, width, height, 4);
-    if (!mask.empty()) write_png(mask, shadow, width, height, 1);
+    write_offscreen(gl, opt);
     std::printf("%s: %dx%d, %zu triangles (%zu casters), %zu bytes of grid textures\n", offscreen.c_str(), width, height,
                 grid.triangle_count(), grid.caster_count(), gpu.gpu_bytes());
     return 0;
