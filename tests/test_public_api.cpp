@@ -15,6 +15,7 @@
 
 #include <gridshadow/gridshadow.hpp>
 
+#include "caller_context.hpp"
 #include "framebuffer.hpp"
 #include "grid.hpp"
 #include "grid_reference.hpp"
@@ -186,15 +187,7 @@ private:
     ShaderProgram program_;
 };
 
-class PublicApiGl : public ::testing::Test {
-protected:
-    static void SetUpTestSuite() { context_ = create_context({}); }
-    static void TearDownTestSuite() { context_.reset(); }
-    static GetProcAddress loader() {
-        return [](const char* name) { return context_->proc_address(name); };
-    }
-    static inline std::unique_ptr<GlContext> context_;
-};
+class PublicApiGl : public test::CallerContext {};
 
 // Answers (gs_occlusion + 1) that are not the CPU walk's; unknown ones (0) count as wrong unless
 // `unknown` collects them.

@@ -13,6 +13,7 @@
 #include <gridshadow/gridshadow.hpp>
 #include <gridshadow/shadow_mask.hpp>
 
+#include "caller_context.hpp"
 #include "frame_dump.hpp"
 #include "render_inputs.hpp"
 #include "scene_textures.hpp"
@@ -27,15 +28,7 @@ const std::string kTeapot = std::string(GRIDSHADOW_SOURCE_DIR) + "/meshes/teapot
 const std::string kFiveCubes = std::string(GRIDSHADOW_SOURCE_DIR) + "/meshes/five_cubes.json";
 const std::string kStadium = std::string(GRIDSHADOW_SOURCE_DIR) + "/tests/scenes/roof_stadium.json";
 
-class ShadowMaskPass : public ::testing::Test {
-protected:
-    static void SetUpTestSuite() { context_ = create_context({}); }
-    static void TearDownTestSuite() { context_.reset(); }
-    static GetProcAddress loader() {
-        return [](const char* name) { return context_->proc_address(name); };
-    }
-    static inline std::unique_ptr<GlContext> context_;
-};
+class ShadowMaskPass : public test::CallerContext {};
 
 constexpr int kSize = 256;
 
