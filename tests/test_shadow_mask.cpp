@@ -179,6 +179,49 @@ TEST_F(ShadowMaskPass, ResumesCutWalks) {
     EXPECT_EQ(capped.shadow, plain.shadow);
 }
 
+// Inputs that are not what MaskInputs promises get one line naming the field: a wrong size, a
+// wrong format, something that is not a texture.
+TEST_F(ShadowMaskPass, BadInputsAreOneLineErrors) {
+    const Deferred d = deferred(kFiveCubes);
+    ShadowMask pass(ShadowGrid(std::make_shared<const GridScene>(d.scene.gs)), loader());
+    GLuint small = 0, rgba = 0, mask = 0;
+    glGenTextures(1, &small);
+    glBindTexture(GL_TEXTURE_2D, small);
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_R8, kSize / 2, kSize);
+    glGenTextures(1, &rgba);
+    glBindTexture(GL_TEXTURE_2D, rgba);
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA8, kSize, kSize);
+    glGenTextures(1, &mask);
+    glBindTexture(GL_TEXTURE_2D, mask);
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_R8, kSize, kSize);
+    auto message = [&](MaskInputs in, GLuint target) {
+        in.width = in.height = kSize;
+        in.world_from_clip = d.world_from_clip;
+        try {
+            pass.render(in, d.tools->settings().light, target);
+        } catch (const std::runtime_error& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    MaskInputs ids;
+    ids.triangle_texture = d.tools->triangle_texture();
+    MaskInputs wrong_ids;
+    wrong_ids.triangle_texture = rgba;
+    MaskInputs not_a_texture;
+    not_a_texture.triangle_texture = 987654;
+    EXPECT_EQ(message(ids, mask), "");
+    EXPECT_EQ(message(ids, small), "gridshadow: the mask texture is 128x256, the frame 256x256");
+    EXPECT_EQ(message(ids, rgba), "gridshadow: the mask texture has internal format 0x8058, not one the mask pass reads");
+    EXPECT_EQ(message(wrong_ids, mask),
+              "gridshadow: MaskInputs::triangle_texture has internal format 0x8058, not one the mask pass reads");
+    EXPECT_EQ(message(not_a_texture, mask), "gridshadow: MaskInputs::triangle_texture 987654 is not a texture");
+    EXPECT_EQ(message(MaskInputs{}, mask), "gridshadow: MaskInputs needs a triangle id texture or a depth texture");
+    glDeleteTextures(1, &small);
+    glDeleteTextures(1, &rgba);
+    glDeleteTextures(1, &mask);
+}
+
 // The caller's state survives a mask frame: the bindings and enables render() promises to restore.
 TEST_F(ShadowMaskPass, LeavesTheCallersStateAlone) {
     const Deferred d = deferred(kFiveCubes);

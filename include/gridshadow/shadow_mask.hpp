@@ -62,7 +62,9 @@ public:
 
     /// Writes `mask_texture` (GL_TEXTURE_2D, R8, width x height): 1 lit (and where there is no
     /// geometry), 0 shadowed or facing away from the light, 0.5 where a walk stayed unfinished
-    /// (last_unfinished_pixels()). Throws std::runtime_error for missing textures.
+    /// (last_unfinished_pixels()). Throws std::runtime_error with one line naming the field for a
+    /// missing texture, one that is not a GL_TEXTURE_2D of width x height, or one of another
+    /// format (ids R32I; depth a depth format; normals RGB(A)16F/32F; the mask R8).
     void render(const MaskInputs& inputs, const Light& light, unsigned mask_texture);
 
     /// Resume passes and unfinished pixels of the last render().

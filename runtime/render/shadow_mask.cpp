@@ -2,11 +2,15 @@
 
 #include <glad/gl.h>
 
+#include <algorithm>
 #include <array>
+#include <initializer_list>
 #include <cmath>
 #include <stdexcept>
 
 #include <gridshadow/shadow_grid.hpp>
+
+#include <fmt/format.h>
 
 #include "embedded_shaders.hpp"
 #include "gl_check.hpp"
@@ -121,6 +125,22 @@ private:
     } counter_;
 };
 
+// A caller's texture as MaskInputs promises it: a GL_TEXTURE_2D of the frame's size and of one of
+// `formats`; otherwise one line naming the field and what it is instead.
+void check_texture(unsigned texture, const char* what, int width, int height, std::initializer_list<GLenum> formats) {
+    if (!glIsTexture(texture)) throw std::runtime_error(fmt::format("gridshadow: {} {} is not a texture", what, texture));
+    GLint target = 0, w = 0, h = 0, format = 0;
+    glGetTextureParameteriv(texture, GL_TEXTURE_TARGET, &target);
+    if (target != GL_TEXTURE_2D) throw std::runtime_error(fmt::format("gridshadow: {} {} is not a GL_TEXTURE_2D", what, texture));
+    glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_WIDTH, &w);
+    glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_HEIGHT, &h);
+    glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_INTERNAL_FORMAT, &format);
+    if (w != width || h != height)
+        throw std::runtime_error(fmt::format("gridshadow: {} is {}x{}, the frame {}x{}", what, w, h, width, height));
+    if (std::find(formats.begin(), formats.end(), static_cast<GLenum>(format)) == formats.end())
+        throw std::runtime_error(fmt::format("gridshadow: {} has internal format 0x{:04X}, not one the mask pass reads", what, format));
+}
+
 float depth_quantum(int bits) {
     if (bits < 0 || bits > 32) throw std::runtime_error("gridshadow: MaskInputs::depth_bits must be 0 or 1..32");
     return bits == 0 ? 0.0f : std::ldexp(1.0f, -bits);
@@ -169,6 +189,16 @@ void ShadowMask::render(const MaskInputs& in, const Light& light, unsigned mask_
     if (in.triangle_texture == 0 && in.depth_texture == 0)
         throw std::runtime_error("gridshadow: MaskInputs needs a triangle id texture or a depth texture");
     if (mask_texture == 0) throw std::runtime_error("gridshadow: no mask texture to write");
+    if (in.triangle_texture) check_texture(in.triangle_texture, "MaskInputs::triangle_texture", in.width, in.height, {GL_R32I});
+    if (!in.triangle_texture) {
+        check_texture(in.depth_texture, "MaskInputs::depth_texture", in.width, in.height,
+                      {GL_DEPTH_COMPONENT16, GL_DEPTH_COMPONENT24, GL_DEPTH_COMPONENT32, GL_DEPTH_COMPONENT32F,
+                       GL_DEPTH24_STENCIL8, GL_DEPTH32F_STENCIL8});
+        if (in.normal_texture)
+            check_texture(in.normal_texture, "MaskInputs::normal_texture", in.width, in.height,
+                          {GL_RGB16F, GL_RGBA16F, GL_RGB32F, GL_RGBA32F});
+    }
+    check_texture(mask_texture, "the mask texture", in.width, in.height, {GL_R8});
     const SavedState keep;
     ExternalFrame frame{in.world_from_clip, in.triangle_texture, in.depth_texture,
                         in.triangle_texture ? 0u : in.normal_texture, depth_quantum(in.depth_bits), in.rays};
