@@ -297,6 +297,12 @@ TEST_F(PublicApiGl, CutWalksAnswerUnknownNeverAHole) {
     } catch (const std::runtime_error& e) {
         EXPECT_NE(std::string(e.what()).find("out of range"), std::string::npos) << e.what();
     }
+    try {
+        GpuGrid(cubes, loader()).bind(4242);
+        ADD_FAILURE() << "no error";
+    } catch (const std::runtime_error& e) {
+        EXPECT_EQ(std::string(e.what()), "gridshadow: bind(4242): not a program");
+    }
     const Buffers teapot = read_obj(kTeapotObj);
     const ShadowGrid grid = build_shadow_grid({teapot.positions, teapot.indices, {}});
     const auto rays = test::stress_segments(grid.data(), 6000, 17);

@@ -65,7 +65,8 @@ public:
     [[nodiscard]] const std::string& glsl() const;
 
     /// Binds the textures to their units and sets the include's uniforms on `program` (a program
-    /// linked from a shader that includes glsl(); it need not be current).
+    /// linked from a shader that includes glsl(); it need not be current). Throws
+    /// std::runtime_error where `program` is not a program.
     void bind(unsigned program) const;
 
     [[nodiscard]] int first_texture_unit() const;

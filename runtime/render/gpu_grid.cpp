@@ -106,6 +106,7 @@ std::size_t GpuGrid::gpu_bytes() const { return impl_->textures.bytes(); }
 
 void GpuGrid::bind(unsigned program) const {
     const Impl& m = *impl_;
+    if (!glIsProgram(program)) throw std::runtime_error(fmt::format("gridshadow: bind({}): not a program", program));
     m.textures.bind_units(m.first_unit);
     SceneTextures::point_samplers(program, m.first_unit);
     glProgramUniform3fv(program, glGetUniformLocation(program, "gs_grid_origin"), 1, glm::value_ptr(m.coarse.origin));
