@@ -25,8 +25,6 @@ namespace {
 // glProgramUniform: the caller's program is set without being made current.
 constexpr int kMinGlVersion = 41;
 
-// The include: the walk's files without version.glsl (the caller's shader has its own #version)
-// and without a main, then the two public functions.
 // An include cannot resume a cut walk (no passes of its own), but notices one.
 WalkVariant include_walk(const PackedScene& packed, const TwoLevelGrid& grid, int emulate_loop_cap) {
     WalkRequest request;
@@ -36,6 +34,8 @@ WalkVariant include_walk(const PackedScene& packed, const TwoLevelGrid& grid, in
     return decide_walk(packed, grid, request);
 }
 
+// The include: the walk's files without version.glsl (the caller's shader has its own #version)
+// and without a main; gridshadow_include.glsl, the public functions, is the last of them.
 std::string include_text(const PackedScene& packed, const WalkVariant& walk) {
     std::string text = "// gridshadow shader include (generated for one grid and one context)\n";
     text += packed.defines + walk.defines();
