@@ -169,6 +169,42 @@ TEST_F(ShadowMaskPass, FromDepthAloneHasTheErrorTheCheckerCounts) {
     }
 }
 
+// From the depth with the caller's geometric normals: the facing rule comes back (pixels facing
+// away are shadowed by rule, as in the tools' frame), the errors stay within the same bound.
+TEST_F(ShadowMaskPass, FromDepthWithNormalsKeepsTheFacingRule) {
+    const Deferred d = deferred(kTeapot);
+    // The caller's normal buffer: each pixel's face normal, rows bottom-up as GL stores them.
+    std::vector<float> normals(static_cast<std::size_t>(kSize) * kSize * 4, 0.0f);
+    for (int y = 0; y < kSize; ++y)
+        for (int x = 0; x < kSize; ++x) {
+            const int t = d.frame.triangle[static_cast<std::size_t>(y) * kSize + x];
+            if (t < 0) continue;
+            const Triangle& tri = d.scene.gs.scene.triangles[static_cast<std::size_t>(t)];
+            const glm::vec3 n = glm::normalize(glm::cross(tri[1] - tri[0], tri[2] - tri[0]));
+            const std::size_t at = (static_cast<std::size_t>(kSize - 1 - y) * kSize + x) * 4;
+            normals[at] = n.x;
+            normals[at + 1] = n.y;
+            normals[at + 2] = n.z;
+        }
+    GLuint normal_texture = 0;
+    glGenTextures(1, &normal_texture);
+    glBindTexture(GL_TEXTURE_2D, normal_texture);
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, kSize, kSize);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, kSize, kSize, GL_RGBA, GL_FLOAT, normals.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    FrameImages with, without;
+    const CheckReport r = judge(d, {d.world_from_clip, 0, d.tools->depth_texture(), normal_texture, 0.0f, {}}, &with);
+    (void)judge(d, {d.world_from_clip, 0, d.tools->depth_texture(), 0, 0.0f, {}}, &without);
+    const auto facing = [](const FrameImages& f) { return std::count(f.shadow.begin(), f.shadow.end(), uint8_t{2}); };
+    std::cout << "[ mask z+n ] teapot: " << r.traced << " traced, " << r.holes << " holes, " << r.acne << " acne, "
+              << facing(with) << " facing away (the tools' frame: " << facing(d.frame) << ", without normals: "
+              << facing(without) << ")\n";
+    EXPECT_EQ(facing(without), 0);
+    EXPECT_GT(facing(with), facing(d.frame) * 9 / 10);
+    EXPECT_LE(static_cast<double>(r.holes + r.acne + r.facing_wrong), 0.0025 * static_cast<double>(r.traced));
+    glDeleteTextures(1, &normal_texture);
+}
+
 // Walks cut by an emulated loop cap are resumed in the mask pass as in the tools' frame.
 TEST_F(ShadowMaskPass, ResumesCutWalks) {
     const Deferred d = deferred(kTeapot);
