@@ -620,6 +620,24 @@ TEST_F(Render, CutWalksResumeExactly) {
     EXPECT_EQ(got.cost, ref.cost);
 }
 
+// The real cap's proof on `gs`, whose walks for `rays` (all blocked) reach llvmpipe's cap: the
+// resumed walks find every blocker; without resume passes, or with the cut left unnoticed
+// (tests/broken/traverse_cut_unnoticed.glsl), every segment comes back clear. Returns the passes.
+int expect_real_cap_resumed(const GridScene& gs, const std::vector<ShadowRay>& rays, const std::string& tag) {
+    const TextureLimits limits = query_texture_limits();
+    EXPECT_GT(pack_scene(gs, limits).variant.resume_passes, 0);
+    SegmentTracer gpu(gs, limits);
+    EXPECT_EQ(count(gpu.trace(rays), 1), rays.size());
+    EXPECT_GE(gpu.last_resume_passes(), 1);
+    TextureLimits uncapped = limits;
+    uncapped.loop_cap = 0;
+    SegmentTracer plain(gs, uncapped);
+    EXPECT_EQ(count(plain.trace(rays), 0), rays.size()) << "the cap no longer cuts this walk: the test proves nothing";
+    SegmentTracer broken(gs, limits, {.shader_dir = test::shader_dir_with_patch("traverse.glsl", kBroken + "traverse_cut_unnoticed.glsl", tag)});
+    EXPECT_EQ(count(broken.trace(rays), 0), rays.size());
+    return gpu.last_resume_passes();
+}
+
 // llvmpipe's own cap: one cell of 70,000 triangles that do not block, then one that does. Every
 // segment's walk reaches the blocker only after the cap; without resume passes (a context
 // without a known cap) all of them come back unblocked, with them all blocked.
@@ -640,19 +658,9 @@ TEST_F(Render, LlvmpipeLoopCapIsResumed) {
         rays.push_back({glm::vec3(0.01f * static_cast<float>(i % 8), 0.01f * static_cast<float>(i / 8), 0.0f),
                         glm::vec3(0, 0, 1), 1.0f, -1});
     for (const ShadowRay& r : rays) ASSERT_TRUE(trace_shadow_ray_cpu(gs, r));
-    ASSERT_GT(pack_scene(gs, limits).variant.resume_passes, 0);
-    SegmentTracer gpu(gs, limits);
-    EXPECT_EQ(count(gpu.trace(rays), 1), rays.size());
-    EXPECT_GE(gpu.last_resume_passes(), 1);
-    TextureLimits uncapped = limits;
-    uncapped.loop_cap = 0;
-    SegmentTracer plain(gs, uncapped);
-    EXPECT_EQ(count(plain.trace(rays), 0), rays.size()) << "the cap no longer cuts this walk: the test proves nothing";
-    std::cout << "[ cap      ] " << n + 1 << " triangles in one cell: " << gpu.last_resume_passes()
+    const int passes = expect_real_cap_resumed(gs, rays, "cut_unnoticed_real_cap");
+    std::cout << "[ cap      ] " << n + 1 << " triangles in one cell: " << passes
               << " resume passes; without them every segment is a hole\n";
-    SegmentTracer broken(gs, limits, {.shader_dir = test::shader_dir_with_patch("traverse.glsl", kBroken + "traverse_cut_unnoticed.glsl",
-                                                                               "cut_unnoticed_real_cap")});
-    EXPECT_EQ(count(broken.trace(rays), 0), rays.size());
 }
 
 // llvmpipe's own cap on walks of many cells: a column of four cells, each listing 20,000
@@ -712,20 +720,9 @@ TEST_F(Render, LlvmpipeLoopCapIsResumedAcrossCells) {
             ASSERT_EQ(k.triangle_tests, kCells * kPerCell + 1);  // every list on the way, whole
         }
         ASSERT_FALSE(find_focus_box(gs).has_value());
-        ASSERT_GT(pack_scene(gs, limits).variant.resume_passes, 0);
-        SegmentTracer gpu(gs, limits);
-        EXPECT_EQ(count(gpu.trace(rays), 1), rays.size());
-        EXPECT_GE(gpu.last_resume_passes(), 1);
-        TextureLimits uncapped = limits;
-        uncapped.loop_cap = 0;
-        SegmentTracer plain(gs, uncapped);
-        EXPECT_EQ(count(plain.trace(rays), 0), rays.size()) << "the cap no longer cuts this walk: the test proves nothing";
+        const int passes = expect_real_cap_resumed(gs, rays, "cut_unnoticed_cells");
         std::cout << "[ cap      ] " << kCells << (subgrid ? " fine" : " coarse") << " cells of " << kPerCell
-                  << ", the blocker last: " << gpu.last_resume_passes()
-                  << " resume passes; without them every segment is a hole\n";
-        SegmentTracer broken(gs, limits, {.shader_dir = test::shader_dir_with_patch("traverse.glsl", kBroken + "traverse_cut_unnoticed.glsl",
-                                                                                   "cut_unnoticed_cells")});
-        EXPECT_EQ(count(broken.trace(rays), 0), rays.size());
+                  << ", the blocker last: " << passes << " resume passes; without them every segment is a hole\n";
     }
 }
 

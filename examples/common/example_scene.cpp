@@ -105,6 +105,17 @@ GLuint compile(const Gl& gl, GLenum stage, const std::string& text) {
 }
 }  // namespace
 
+const char* const kSceneVertexShader = R"(#version 450 core
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+uniform mat4 u_clip_from_world;
+out vec3 v_normal;
+void main() {
+    v_normal = a_normal;
+    gl_Position = u_clip_from_world * vec4(a_position, 1.0);
+}
+)";
+
 GLuint link_program(const Gl& gl, const std::string& vertex, const std::string& fragment) {
     const GLuint program = gl.glCreateProgram();
     const GLuint vs = compile(gl, GL_VERTEX_SHADER, vertex), fs = compile(gl, GL_FRAGMENT_SHADER, fragment);

@@ -38,6 +38,10 @@ struct ExampleOptions {
 };
 [[nodiscard]] ExampleOptions parse_example_options(int argc, char** argv, const std::string& default_meshes);
 
+/// The vertex shader both examples draw the scene with: positions (attribute 0) through
+/// u_clip_from_world, normals (attribute 1) passed on as v_normal.
+extern const char* const kSceneVertexShader;
+
 /// Compiles and links a program; throws std::runtime_error with the driver's log.
 [[nodiscard]] GLuint link_program(const Gl& gl, const std::string& vertex, const std::string& fragment);
 

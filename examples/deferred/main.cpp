@@ -21,17 +21,6 @@
 
 namespace {
 
-const char* kGbufferVertex = R"(#version 450 core
-layout(location = 0) in vec3 a_position;
-layout(location = 1) in vec3 a_normal;
-uniform mat4 u_clip_from_world;
-out vec3 v_normal;
-void main() {
-    v_normal = a_normal;
-    gl_Position = u_clip_from_world * vec4(a_position, 1.0);
-}
-)";
-
 const char* kGbufferFragment = R"(#version 450 core
 in vec3 v_normal;
 uniform int u_first_triangle;
@@ -101,7 +90,7 @@ int main(int argc, char** argv) try {
     const Gl gl(loader);
     gridshadow::ShadowMask mask_pass(grid, loader);
 
-    const GLuint gbuffer = link_program(gl, kGbufferVertex, kGbufferFragment);
+    const GLuint gbuffer = link_program(gl, kSceneVertexShader, kGbufferFragment);
     const GLuint lighting = link_program(gl, kFullscreen, kLighting);
     const GLuint vao = upload_scene(gl, scene);
     GLuint empty_vao;

@@ -21,17 +21,6 @@
 
 namespace {
 
-const char* kVertex = R"(#version 450 core
-layout(location = 0) in vec3 a_position;
-layout(location = 1) in vec3 a_normal;
-uniform mat4 u_clip_from_world;
-out vec3 v_normal;
-void main() {
-    v_normal = a_normal;
-    gl_Position = u_clip_from_world * vec4(a_position, 1.0);
-}
-)";
-
 // After the include: the view ray of the pixel (Camera::pixel_rays), the id rule, gs_shadow.
 const char* kFragment = R"(
 in vec3 v_normal;
@@ -71,7 +60,7 @@ int main(int argc, char** argv) try {
 
     // 3. The grid on the GPU, and the include in the application's own fragment shader.
     const gridshadow::GpuGrid gpu(grid, loader, {.first_texture_unit = 4});
-    const GLuint program = link_program(gl, kVertex, "#version 450 core\n" + gpu.glsl() + kFragment);
+    const GLuint program = link_program(gl, kSceneVertexShader, "#version 450 core\n" + gpu.glsl() + kFragment);
     const GLuint vao = upload_scene(gl, scene);
 
     // The view gridshadow-render would choose for this grid, so the two can be compared.
