@@ -21,14 +21,25 @@ BuildOptions build_options(const BuildSettings& s) {
     BuildOptions opt;
     opt.budget = s.budget;
     opt.uniform_resolution = s.uniform_resolution;
+    if (s.coarse_density) {
+        if (!(*s.coarse_density > 0.0) || !std::isfinite(*s.coarse_density))
+            throw InputError(fmt::format("mesh: the coarse density {} is not a positive number", *s.coarse_density));
+        opt.coarse_density = *s.coarse_density;
+    }
+    if (s.max_memory_bytes > 0) opt.max_memory_bytes = s.max_memory_bytes;
     opt.progress = s.progress;
     return opt;
 }
 
 ShadowGrid build(GridScene gs, const BuildSettings& settings) {
+    const BuildOptions options = build_options(settings);
+    if (settings.single_cell) {
+        gs.grid = single_cell_grid(gs.scene);
+        return ShadowGrid(std::make_shared<const GridScene>(std::move(gs)));
+    }
     BuildReport report;
-    gs.grid = build_grid(gs.scene, build_options(settings), report);
-    return ShadowGrid(std::make_shared<const GridScene>(std::move(gs)));
+    gs.grid = build_grid(gs.scene, options, report);
+    return ShadowGrid(std::make_shared<const GridScene>(std::move(gs)), report.seconds);
 }
 
 }  // namespace
@@ -68,8 +79,15 @@ ShadowGrid build_shadow_grid(const std::filesystem::path& input, const FileSetti
     MeshSceneOptions options;
     options.up = file.y_up ? UpAxis::y : UpAxis::z;
     options.ground = file.ground;
+    if (settings.max_memory_bytes > 0) options.max_memory_bytes = settings.max_memory_bytes;
     GridScene gs;
     gs.scene = load_scene_input(input, options).geometry;
+    return build(std::move(gs), settings);
+}
+
+ShadowGrid rebuild_shadow_grid(const ShadowGrid& grid, const BuildSettings& settings) {
+    GridScene gs;
+    gs.scene = grid.data().scene;
     return build(std::move(gs), settings);
 }
 

@@ -60,12 +60,12 @@ FrameImages render(const PreparedScene& p, Method method, int size, int max_text
     RenderSettings rs;
     rs.width = rs.height = size;
     rs.method = method;
-    rs.camera = frame_camera(p.casters, 1.0f);
-    rs.light = light ? *light : default_light(p.casters);
+    rs.camera = frame_camera(p.grid.caster_bounds(), 1.0f);
+    rs.light = light ? *light : default_light(p.grid.caster_bounds());
     if (tweak) tweak(rs);
     const TextureLimits l = max_texture_size ? query_texture_limits().capped(max_texture_size)
                                              : query_texture_limits();
-    ShadowRenderer r(p.gs, l, rs);
+    ShadowRenderer r(p.gs(), l, rs);
     (void)r.render(positions);
     return r.read_back(positions);
 }
@@ -86,16 +86,16 @@ TEST_F(Render, GpuTraversalEqualsCpuMirrorOnSegments) {
         SCOPED_TRACE(::testing::Message() << method_name(c.method) << " budget "
                                           << (c.budget ? *c.budget : 0) << " max " << c.max_texture_size);
         const PreparedScene p = prepared(kTeapot, c.method, c.budget);
-        const auto rays = test::stress_segments(p.gs, c.method == Method::brute ? 3000 : 20000, 17);
+        const auto rays = test::stress_segments(p.gs(), c.method == Method::brute ? 3000 : 20000, 17);
         // With and without the pre-pass that answers the segments missing the grid box.
         for (const Prepass pre : {Prepass::always, Prepass::never}) {
             SCOPED_TRACE(pre == Prepass::always ? "pre-pass" : "one pass");
-            SegmentTracer gpu(p.gs, limits(c.max_texture_size), {.prepass = pre});
+            SegmentTracer gpu(p.gs(), limits(c.max_texture_size), {.prepass = pre});
             const std::vector<uint8_t> got = gpu.trace(rays);
             ASSERT_EQ(got.size(), rays.size());
             std::size_t blocked = 0, differ = 0;
             for (std::size_t i = 0; i < rays.size(); ++i) {
-                const bool cpu = trace_shadow_ray_cpu(p.gs, rays[i]);
+                const bool cpu = trace_shadow_ray_cpu(p.gs(), rays[i]);
                 blocked += cpu;
                 if (got[i] != (cpu ? 1 : 0) && differ++ < 5)
                     ADD_FAILURE() << "segment " << i << ": gpu " << int(got[i]) << " cpu " << cpu;
@@ -126,13 +126,13 @@ TEST_F(Render, GpuWalkCoversUnderDivisionError) {
     const PreparedScene p = prepared(kTeapot, Method::twolevel, 8u);
     auto grid = [&](BuildOptions opt) {
         BuildReport report;
-        return GridScene{p.gs.scene, build_grid(p.gs.scene, opt, report)};
+        return GridScene{p.gs().scene, build_grid(p.gs().scene, opt, report)};
     };
     BuildOptions two8, uni;
     two8.budget = 8;
     uni.uniform_resolution = 20;
-    const GridScene brute{p.gs.scene, single_cell_grid(p.gs.scene)};
-    const auto rays = test::stress_segments(p.gs, 20000, 23);
+    const GridScene brute{p.gs().scene, single_cell_grid(p.gs().scene)};
+    const auto rays = test::stress_segments(p.gs(), 20000, 23);
     auto differ = [&](const GridScene& gs, int ulps, int mode) {
         const std::string dir = test::shader_dir_with_patches(kBroken + "inexact_division.glsl",
                                                               fmt::format("segments_division_{}_{}", ulps, mode),
@@ -179,13 +179,13 @@ TEST_F(Render, GpuWalkCoversUnderDivisionError) {
 // the pre-pass, where the real passes block many: a floor that still walked would not.
 TEST_F(Render, SegmentPassesWithoutTheWalkAnswerUnblocked) {
     const PreparedScene p = prepared(kTeapot, Method::twolevel, 32u);
-    const auto rays = test::stress_segments(p.gs, 4000, 31);
+    const auto rays = test::stress_segments(p.gs(), 4000, 31);
     for (const Prepass pre : {Prepass::always, Prepass::never}) {
         SegmentTracerOptions o;
         o.prepass = pre;
-        SegmentTracer gpu(p.gs, query_texture_limits(), o);
+        SegmentTracer gpu(p.gs(), query_texture_limits(), o);
         o.walk = false;
-        SegmentTracer floor(p.gs, query_texture_limits(), o);
+        SegmentTracer floor(p.gs(), query_texture_limits(), o);
         EXPECT_GT(count(gpu.trace(rays), 1), rays.size() / 20);
         EXPECT_EQ(count(floor.trace(rays), 0), rays.size());
     }
@@ -195,16 +195,16 @@ TEST_F(Render, SegmentPassesWithoutTheWalkAnswerUnblocked) {
 // segments crossing the grid box from outside must be caught by the mirror comparison.
 TEST_F(Render, PrepassThatDropsSegmentsFromOutsideIsCaught) {
     const PreparedScene p = prepared(kTeapot, Method::twolevel, 32u);
-    ASSERT_TRUE(geometry_beyond_grid(p.gs));  // the ground reaches beyond the casters' box
-    const auto rays = test::stress_segments(p.gs, 20000, 29);
+    ASSERT_TRUE(geometry_beyond_grid(p.gs()));  // the ground reaches beyond the casters' box
+    const auto rays = test::stress_segments(p.gs(), 20000, 29);
     const std::string broken = test::shader_dir_with_patch(
         "traverse.glsl", std::string(GRIDSHADOW_SOURCE_DIR) + "/tests/broken/traverse_prepass_origin_only.glsl",
         "prepass_origin_only_segments");
-    SegmentTracer gpu(p.gs, query_texture_limits(), {.shader_dir = broken});
+    SegmentTracer gpu(p.gs(), query_texture_limits(), {.shader_dir = broken});
     ASSERT_TRUE(gpu.uses_prepass());
     const std::vector<uint8_t> got = gpu.trace(rays);
     std::size_t differ = 0;
-    for (std::size_t i = 0; i < rays.size(); ++i) differ += got[i] != (trace_shadow_ray_cpu(p.gs, rays[i]) ? 1 : 0);
+    for (std::size_t i = 0; i < rays.size(); ++i) differ += got[i] != (trace_shadow_ray_cpu(p.gs(), rays[i]) ? 1 : 0);
     std::cout << "[ broken   ] pre-pass keeps only segments starting in the box: " << differ << " of "
               << rays.size() << " answers differ\n";
     EXPECT_GT(differ, rays.size() / 100);
@@ -273,12 +273,12 @@ void under_roof(RenderSettings& s) {
 // graze the box; and the same work as the CPU mirror that models the pre-pass, segment by segment.
 TEST_F(Render, FocusPrepassAnswersAsTheWalkWould) {
     const PreparedScene p = prepared(kRoofStadium, Method::twolevel, 32u);
-    const std::optional<FocusBox> focus = find_focus_box(p.gs);
+    const std::optional<FocusBox> focus = find_focus_box(p.gs());
     ASSERT_TRUE(focus);
     ASSERT_EQ(focus->big.size(), 4u);
-    ASSERT_FALSE(geometry_beyond_grid(p.gs));  // without the focus box no pre-pass would run
-    auto rays = test::stress_segments(p.gs, 20000, 41);
-    const auto grazing = focus_grazing_segments(p.gs, *focus);
+    ASSERT_FALSE(geometry_beyond_grid(p.gs()));  // without the focus box no pre-pass would run
+    auto rays = test::stress_segments(p.gs(), 20000, 41);
+    const auto grazing = focus_grazing_segments(p.gs(), *focus);
     ASSERT_GT(grazing.size(), 3000u);
     rays.insert(rays.end(), grazing.begin(), grazing.end());
     TraceSwitches with_focus;
@@ -286,28 +286,28 @@ TEST_F(Render, FocusPrepassAnswersAsTheWalkWould) {
     std::size_t outside_blocked = 0;  // stress segments the pre-pass answers blocked
     for (std::size_t i = 0; i < rays.size(); ++i) {
         TraceCounters c;
-        const bool blocked = trace_shadow_ray_cpu(p.gs, rays[i], with_focus, &c);
-        EXPECT_EQ(blocked, trace_shadow_ray_cpu(p.gs, rays[i])) << "segment " << i;
+        const bool blocked = trace_shadow_ray_cpu(p.gs(), rays[i], with_focus, &c);
+        EXPECT_EQ(blocked, trace_shadow_ray_cpu(p.gs(), rays[i])) << "segment " << i;
         outside_blocked += i < 20000 && c.coarse_steps == 0 && blocked;
     }
     EXPECT_GT(outside_blocked, 1000u);
     for (const Prepass pre : {Prepass::automatic, Prepass::never}) {
         SCOPED_TRACE(pre == Prepass::automatic ? "pre-pass" : "one pass");
-        SegmentTracer gpu(p.gs, query_texture_limits(), {.prepass = pre});
+        SegmentTracer gpu(p.gs(), query_texture_limits(), {.prepass = pre});
         EXPECT_EQ(gpu.uses_prepass(), pre == Prepass::automatic);
         const std::vector<uint8_t> got = gpu.trace(rays);
         std::size_t differ = 0;
         for (std::size_t i = 0; i < rays.size(); ++i)
-            if (got[i] != (trace_shadow_ray_cpu(p.gs, rays[i]) ? 1 : 0) && differ++ < 5)
+            if (got[i] != (trace_shadow_ray_cpu(p.gs(), rays[i]) ? 1 : 0) && differ++ < 5)
                 ADD_FAILURE() << "segment " << i << ": gpu " << int(got[i]);
         EXPECT_EQ(differ, 0u);
     }
-    SegmentTracer counting(p.gs, query_texture_limits(), {.counters = true});
+    SegmentTracer counting(p.gs(), query_texture_limits(), {.counters = true});
     (void)counting.trace(rays);
     std::size_t work_differs = 0;
     for (std::size_t i = 0; i < rays.size(); ++i) {
         TraceCounters c;
-        (void)trace_shadow_ray_cpu(p.gs, rays[i], with_focus, &c);
+        (void)trace_shadow_ray_cpu(p.gs(), rays[i], with_focus, &c);
         work_differs += counting.last_counters()[i] !=
                         glm::uvec2(static_cast<uint32_t>(c.coarse_steps + c.fine_steps), static_cast<uint32_t>(c.triangle_tests));
     }
@@ -331,14 +331,14 @@ TEST_F(Render, FocusPrepassAnswersAsTheWalkWould) {
 // the float clip rounds a few grazing segments out).
 TEST_F(Render, FocusPrepassThatIgnoresTheBigCastersOrShrinksTheBoxIsCaught) {
     const PreparedScene p = prepared(kRoofStadium, Method::twolevel, 32u);
-    const std::optional<FocusBox> focus = find_focus_box(p.gs);
+    const std::optional<FocusBox> focus = find_focus_box(p.gs());
     ASSERT_TRUE(focus);
-    auto rays = test::stress_segments(p.gs, 20000, 43);
+    auto rays = test::stress_segments(p.gs(), 20000, 43);
     const std::size_t stress = rays.size();
-    const auto grazing = focus_grazing_segments(p.gs, *focus);
+    const auto grazing = focus_grazing_segments(p.gs(), *focus);
     rays.insert(rays.end(), grazing.begin(), grazing.end());
     std::vector<uint8_t> want(rays.size());
-    for (std::size_t i = 0; i < rays.size(); ++i) want[i] = trace_shadow_ray_cpu(p.gs, rays[i]) ? 1 : 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) want[i] = trace_shadow_ray_cpu(p.gs(), rays[i]) ? 1 : 0;
     struct Broken {
         const char* patch;
         const char* what;
@@ -350,7 +350,7 @@ TEST_F(Render, FocusPrepassThatIgnoresTheBigCastersOrShrinksTheBoxIsCaught) {
                             Broken{"traverse_focus_box_no_margin.glsl", "box without its margin", false, 0}}) {
         const std::string broken = test::shader_dir_with_patch(
             "traverse.glsl", std::string(GRIDSHADOW_SOURCE_DIR) + "/tests/broken/" + b.patch, b.patch);
-        SegmentTracer gpu(p.gs, query_texture_limits(), {.shader_dir = broken});
+        SegmentTracer gpu(p.gs(), query_texture_limits(), {.shader_dir = broken});
         ASSERT_TRUE(gpu.uses_prepass());
         const std::vector<uint8_t> got = gpu.trace(rays);
         std::size_t differ_stress = 0, differ_grazing = 0;
@@ -369,14 +369,14 @@ TEST_F(Render, FocusPrepassThatIgnoresTheBigCastersOrShrinksTheBoxIsCaught) {
 std::size_t counter_mismatches(const PreparedScene& p, const std::vector<ShadowRay>& rays,
                                const std::optional<std::filesystem::path>& shader_dir, int emulate_loop_cap = 0) {
     const TextureLimits limits = query_texture_limits();
-    SegmentTracer gpu(p.gs, limits, {.shader_dir = shader_dir, .counters = true, .emulate_loop_cap = emulate_loop_cap});
+    SegmentTracer gpu(p.gs(), limits, {.shader_dir = shader_dir, .counters = true, .emulate_loop_cap = emulate_loop_cap});
     const std::vector<uint8_t> answers = gpu.trace(rays);
     const auto& got = gpu.last_counters();
     EXPECT_EQ(got.size(), rays.size());
     std::size_t differ = 0;
     for (std::size_t i = 0; i < rays.size() && i < got.size(); ++i) {
         TraceCounters c;
-        const bool blocked = trace_shadow_ray_cpu(p.gs, rays[i], gpu.walk().switches(), &c);  // the same variant
+        const bool blocked = trace_shadow_ray_cpu(p.gs(), rays[i], gpu.walk().switches(), &c);  // the same variant
         const glm::uvec2 want(static_cast<uint32_t>(c.coarse_steps + c.fine_steps), static_cast<uint32_t>(c.triangle_tests));
         differ += limits.ieee_arithmetic ? got[i] != want : answers[i] != (blocked ? 1 : 0);
     }
@@ -411,14 +411,14 @@ std::size_t group_mismatches(const std::vector<glm::uvec2>& own, const std::vect
 // kept or given up as asked.
 TEST_F(Render, WalkVariantIsDecidedOnce) {
     const PreparedScene brute = prepared(kTeapot, Method::brute);
-    const PackedScene packed = pack_scene(brute.gs, query_texture_limits());
+    const PackedScene packed = pack_scene(brute.gs(), query_texture_limits());
     ASSERT_TRUE(packed.variant.single_cell);
     EXPECT_EQ(packed.defines.find("GS_SINGLE_CELL"), std::string::npos) << "the packer decides no variant";
     WalkRequest plain, general;
     general.specialize = false;
     general.clip_to_grid = false;
     general.jump_empty_space = false;
-    const WalkVariant a = decide_walk(packed, brute.gs.grid, plain), b = decide_walk(packed, brute.gs.grid, general);
+    const WalkVariant a = decide_walk(packed, brute.gs().grid, plain), b = decide_walk(packed, brute.gs().grid, general);
     EXPECT_TRUE(a.single_cell);
     EXPECT_FALSE(b.single_cell);
     EXPECT_TRUE(b.has_fine);
@@ -440,8 +440,8 @@ TEST_F(Render, WalkVariantIsDecidedOnce) {
 
 TEST_F(Render, GroupCountersAreTheMostOfEachSimdGroup) {
     const PreparedScene p = prepared(kTeapot, Method::twolevel, 32u);
-    const auto rays = test::stress_segments(p.gs, 2003, 37);  // 250 groups and a short one
-    SegmentTracer gpu(p.gs, query_texture_limits(), {.counters = true});
+    const auto rays = test::stress_segments(p.gs(), 2003, 37);  // 250 groups and a short one
+    SegmentTracer gpu(p.gs(), query_texture_limits(), {.counters = true});
     (void)gpu.trace(rays);
     const std::vector<glm::uvec2> group = gpu.last_group_counters();
     ASSERT_EQ(group.size(), rays.size());
@@ -464,7 +464,7 @@ TEST_F(Render, GpuCountersEqualCpuMirror) {
                                          std::pair{Method::uniform, 0u}, std::pair{Method::brute, 0u}}) {
         SCOPED_TRACE(::testing::Message() << method_name(method) << " budget " << budget);
         const PreparedScene p = prepared(kTeapot, method, budget ? std::optional<uint32_t>(budget) : std::nullopt);
-        const auto rays = test::stress_segments(p.gs, method == Method::brute ? 2000 : 20000, 23);
+        const auto rays = test::stress_segments(p.gs(), method == Method::brute ? 2000 : 20000, 23);
         EXPECT_EQ(counter_mismatches(p, rays, std::nullopt), 0u);
     }
     // A coarse grid mostly empty (dense coarse cells around the teapot) with sub-grids: the
@@ -476,15 +476,15 @@ TEST_F(Render, GpuCountersEqualCpuMirror) {
         r.budget = 8u;
         r.build.coarse_density = 1.0;
         const PreparedScene dense = prepare_scene(kTeapot, r);
-        const PackedScene packed = pack_scene(dense.gs, query_texture_limits());
+        const PackedScene packed = pack_scene(dense.gs(), query_texture_limits());
         ASSERT_TRUE(packed.variant.has_fine);
         ASSERT_TRUE(packed.variant.skip_empty_coarse);
-        const auto rays = test::stress_segments(dense.gs, 20000, 31);
+        const auto rays = test::stress_segments(dense.gs(), 20000, 31);
         EXPECT_EQ(counter_mismatches(dense, rays, std::nullopt), 0u);
-        SegmentTracer gpu(dense.gs, query_texture_limits());
+        SegmentTracer gpu(dense.gs(), query_texture_limits());
         const std::vector<uint8_t> got = gpu.trace(rays);
         std::size_t differ = 0;
-        for (std::size_t i = 0; i < rays.size(); ++i) differ += got[i] != (trace_shadow_ray_cpu(dense.gs, rays[i]) ? 1 : 0);
+        for (std::size_t i = 0; i < rays.size(); ++i) differ += got[i] != (trace_shadow_ray_cpu(dense.gs(), rays[i]) ? 1 : 0);
         EXPECT_EQ(differ, 0u);
         // The loop's own walk is checked too: one that runs past the segment must be caught.
         const std::string past = test::shader_dir_with_patch(
@@ -499,7 +499,7 @@ TEST_F(Render, GpuCountersEqualCpuMirror) {
     }
     // A fine walk that runs past the segment gives the same answers and must still be caught.
     const PreparedScene p = prepared(kTeapot, Method::twolevel, 8u);
-    const auto rays = test::stress_segments(p.gs, 20000, 23);
+    const auto rays = test::stress_segments(p.gs(), 20000, 23);
     const std::string broken = test::shader_dir_with_patch(
         "traverse.glsl", std::string(GRIDSHADOW_SOURCE_DIR) + "/tests/broken/traverse_fine_walk_past_segment.glsl",
         "fine_walk_past_segment");
@@ -524,20 +524,21 @@ TEST_F(Render, EmptySpaceJumpsMatchTheCpuMirror) {
                                       std::pair{"teapot 8, dense coarse", prepare_scene(kTeapot, dense)},
                                       std::pair{"uniform 20", prepared(kTeapot, Method::uniform)}}) {
         SCOPED_TRACE(name);
-        PreparedScene p = scene;
-        PreparedScene stepping = scene;
-        p.gs.grid.empty_reach = compute_empty_reach(p.gs.grid);
-        stepping.gs.grid.empty_reach.clear();
-        ASSERT_TRUE(pack_scene(p.gs, query_texture_limits()).variant.jump_empty);
-        const auto rays = test::stress_segments(p.gs, 20000, 37);
+        GridScene jumping = scene.gs(), stepping_only = scene.gs();
+        jumping.grid.empty_reach = compute_empty_reach(jumping.grid);
+        stepping_only.grid.empty_reach.clear();
+        const PreparedScene p{ShadowGrid(std::make_shared<const GridScene>(std::move(jumping)))};
+        const PreparedScene stepping{ShadowGrid(std::make_shared<const GridScene>(std::move(stepping_only)))};
+        ASSERT_TRUE(pack_scene(p.gs(), query_texture_limits()).variant.jump_empty);
+        const auto rays = test::stress_segments(p.gs(), 20000, 37);
         EXPECT_EQ(counter_mismatches(p, rays, std::nullopt), 0u);
-        SegmentTracer gpu(p.gs, query_texture_limits(), {.counters = true});
+        SegmentTracer gpu(p.gs(), query_texture_limits(), {.counters = true});
         const std::vector<uint8_t> got = gpu.trace(rays);
-        SegmentTracer steps(stepping.gs, query_texture_limits(), {.counters = true});
+        SegmentTracer steps(stepping.gs(), query_texture_limits(), {.counters = true});
         const std::vector<uint8_t> stepped = steps.trace(rays);
         std::size_t differ = 0, cells = 0, cells_stepping = 0;
         for (std::size_t i = 0; i < rays.size(); ++i) {
-            differ += got[i] != (trace_shadow_ray_cpu(p.gs, rays[i]) ? 1 : 0) || got[i] != stepped[i];
+            differ += got[i] != (trace_shadow_ray_cpu(p.gs(), rays[i]) ? 1 : 0) || got[i] != stepped[i];
             cells += gpu.last_counters()[i].x;
             cells_stepping += steps.last_counters()[i].x;
         }
@@ -545,7 +546,7 @@ TEST_F(Render, EmptySpaceJumpsMatchTheCpuMirror) {
         std::cout << "[ jumps    ] " << name << ": " << cells << " cells visited against " << cells_stepping
                   << " stepping\n";
         EXPECT_LT(cells, cells_stepping * 9 / 10);
-        SegmentTracer broken(p.gs, query_texture_limits(), {.shader_dir = too_far});
+        SegmentTracer broken(p.gs(), query_texture_limits(), {.shader_dir = too_far});
         const std::vector<uint8_t> wrong = broken.trace(rays);
         std::size_t missed = 0;
         for (std::size_t i = 0; i < rays.size(); ++i) missed += wrong[i] != got[i];
@@ -574,13 +575,13 @@ TEST_F(Render, CutWalksResumeExactly) {
                                       std::pair{"brute", prepared(kTeapot, Method::brute)}}) {
         const PreparedScene& p = scene;
         const bool brute = std::string(name) == "brute";
-        const auto rays = test::stress_segments(p.gs, brute ? 2000 : 8000, 41);
+        const auto rays = test::stress_segments(p.gs(), brute ? 2000 : 8000, 41);
         std::vector<uint8_t> want(rays.size());
-        for (std::size_t i = 0; i < rays.size(); ++i) want[i] = trace_shadow_ray_cpu(p.gs, rays[i]) ? 1 : 0;
+        for (std::size_t i = 0; i < rays.size(); ++i) want[i] = trace_shadow_ray_cpu(p.gs(), rays[i]) ? 1 : 0;
         for (int cap : brute ? std::vector<int>{97, 1000} : std::vector<int>{2, 5, 23}) {
             SCOPED_TRACE(::testing::Message() << name << ", cap " << cap);
             EXPECT_EQ(counter_mismatches(p, rays, std::nullopt, cap), 0u);
-            SegmentTracer gpu(p.gs, query_texture_limits(), {.emulate_loop_cap = cap});
+            SegmentTracer gpu(p.gs(), query_texture_limits(), {.emulate_loop_cap = cap});
             const std::vector<uint8_t> got = gpu.trace(rays);
             std::size_t differ = 0;
             for (std::size_t i = 0; i < rays.size(); ++i) differ += got[i] != want[i];
@@ -592,7 +593,7 @@ TEST_F(Render, CutWalksResumeExactly) {
             if (cap != (brute ? 97 : 2)) continue;  // the broken variants at the tightest cap
             for (const auto& [what, dir] : {std::pair{"resume skips a reference", skips},
                                             std::pair{"cut unnoticed", unnoticed}}) {
-                SegmentTracer broken(p.gs, query_texture_limits(), {.shader_dir = dir, .emulate_loop_cap = cap});
+                SegmentTracer broken(p.gs(), query_texture_limits(), {.shader_dir = dir, .emulate_loop_cap = cap});
                 const std::vector<uint8_t> wrong = broken.trace(rays);
                 std::size_t missed = 0;
                 for (std::size_t i = 0; i < rays.size(); ++i) missed += wrong[i] != want[i];
@@ -608,11 +609,11 @@ TEST_F(Render, CutWalksResumeExactly) {
     const FrameImages ref = render(p, Method::twolevel, 96, 0, {}, false, +[](RenderSettings& s) { s.walk.counters = true; });
     RenderSettings rs;
     rs.width = rs.height = 96;
-    rs.camera = frame_camera(p.casters, 1.0f);
-    rs.light = default_light(p.casters);
+    rs.camera = frame_camera(p.grid.caster_bounds(), 1.0f);
+    rs.light = default_light(p.grid.caster_bounds());
     rs.walk.emulate_loop_cap = 5;
     rs.walk.counters = true;
-    ShadowRenderer capped(p.gs, query_texture_limits(), rs);
+    ShadowRenderer capped(p.gs(), query_texture_limits(), rs);
     (void)capped.render();
     EXPECT_GE(capped.last_resume_passes(), 3);
     const FrameImages got = capped.read_back(false);
@@ -769,12 +770,12 @@ TEST_F(Render, FrameWithoutShadowRaysKeepsEverythingButTheWalk) {
         SCOPED_TRACE(pre == Prepass::never ? "no pre-pass" : "pre-pass");
         RenderSettings rs;
         rs.width = rs.height = 128;
-        rs.camera = frame_camera(p.casters, 1.0f);
-        rs.light = default_light(p.casters);
+        rs.camera = frame_camera(p.grid.caster_bounds(), 1.0f);
+        rs.light = default_light(p.grid.caster_bounds());
         rs.prepass = pre;
-        ShadowRenderer traced(p.gs, query_texture_limits(), rs);
+        ShadowRenderer traced(p.gs(), query_texture_limits(), rs);
         rs.walk.trace = false;
-        ShadowRenderer floor(p.gs, query_texture_limits(), rs);
+        ShadowRenderer floor(p.gs(), query_texture_limits(), rs);
         (void)traced.render();
         (void)floor.render();
         const FrameImages a = traced.read_back(false), b = floor.read_back(false);
@@ -793,7 +794,7 @@ TEST_F(Render, TeapotShadowLiesWhereTheLightSays) {
     const PreparedScene p = prepared(kTeapot, Method::twolevel);
     const Light light{false, glm::vec3(-5.0f, 0.5f, 4.0f)};
     const FrameImages f = render(p, Method::twolevel, 256, 0, light, true);
-    const auto first_ground = static_cast<int32_t>(p.gs.scene.triangles.size() - 2);
+    const auto first_ground = static_cast<int32_t>(p.gs().scene.triangles.size() - 2);
     auto crosses = [&](glm::vec3 a, glm::vec3 lo, glm::vec3 hi) {  // segment a -> light vs box
         double t0 = 0.0, t1 = 1.0;
         for (int k = 0; k < 3; ++k) {
@@ -816,7 +817,7 @@ TEST_F(Render, TeapotShadowLiesWhereTheLightSays) {
         const glm::vec3 pos(f.position[3 * i], f.position[3 * i + 1], f.position[3 * i + 2]);
         if (f.shadow[i] == 1) {
             ++ground_shadowed;
-            EXPECT_TRUE(crosses(pos, p.casters.lo, p.casters.hi)) << "pixel " << i;
+            EXPECT_TRUE(crosses(pos, p.grid.caster_bounds().lo, p.grid.caster_bounds().hi)) << "pixel " << i;
         }
         if (crosses(pos, core_lo, core_hi)) {
             ++core_paths;
@@ -849,7 +850,7 @@ TEST_F(Render, DumpValuesComeFromTheGpu) {
             EXPECT_TRUE(std::isnan(f.position[3 * i]));
         } else {
             EXPECT_LT(f.shadow[i], 3);
-            EXPECT_LT(f.triangle[i], static_cast<int32_t>(p.gs.scene.triangles.size()));
+            EXPECT_LT(f.triangle[i], static_cast<int32_t>(p.gs().scene.triangles.size()));
         }
     }
     // Row 0 is the top: the camera looks down on the ground, so the bottom rows hit geometry
@@ -883,13 +884,13 @@ PositionAudit audit_positions(const PreparedScene& p, const RenderSettings& rs, 
             const glm::dvec2 centre(x + 0.5, rs.height - 1 - row + 0.5);  // row 0 is the top
             a.worst_px = std::max(a.worst_px, glm::length(window - centre));
             // Barycentric coordinates of q in its triangle, in double.
-            const Triangle& t = p.gs.scene.triangles[static_cast<std::size_t>(f.triangle[i])];
+            const Triangle& t = p.gs().scene.triangles[static_cast<std::size_t>(f.triangle[i])];
             const glm::dvec3 v0(t[0]), e1 = glm::dvec3(t[1]) - v0, e2 = glm::dvec3(t[2]) - v0, w = q - v0;
             const glm::dvec3 n = glm::cross(e1, e2);
             const double area2 = glm::dot(n, n);
             const double b1 = glm::dot(glm::cross(w, e2), n) / area2, b2 = glm::dot(glm::cross(e1, w), n) / area2;
             const double off_plane = std::abs(glm::dot(w, n)) / std::sqrt(area2);
-            a.inside += b1 >= -1e-3 && b2 >= -1e-3 && b1 + b2 <= 1.0 + 1e-3 && off_plane <= 1e-5 * scene_diagonal(p.gs.scene);
+            a.inside += b1 >= -1e-3 && b2 >= -1e-3 && b1 + b2 <= 1.0 + 1e-3 && off_plane <= 1e-5 * scene_diagonal(p.gs().scene);
         }
     return a;
 }
@@ -899,9 +900,9 @@ TEST_F(Render, RecordedPositionsAreThePixelsVisiblePoints) {
     RenderSettings rs;
     rs.width = 200;
     rs.height = 120;  // not square: a swapped aspect would show
-    rs.camera = frame_camera(p.casters, static_cast<float>(rs.width) / rs.height);
-    rs.light = default_light(p.casters);
-    ShadowRenderer r(p.gs, query_texture_limits(), rs);
+    rs.camera = frame_camera(p.grid.caster_bounds(), static_cast<float>(rs.width) / rs.height);
+    rs.light = default_light(p.grid.caster_bounds());
+    ShadowRenderer r(p.gs(), query_texture_limits(), rs);
     (void)r.render();
     EXPECT_THROW((void)r.read_back(true), std::logic_error);
     const FrameImages shown = r.read_back(false);
@@ -917,7 +918,7 @@ TEST_F(Render, RecordedPositionsAreThePixelsVisiblePoints) {
 
     // The audit bites: rays through the pixels' corners put points half a pixel off.
     rs.shader_dir = test::shader_dir_with_patch("shade.frag", kBroken + "shade_pixel_ray_corner.glsl", "ray_corner");
-    ShadowRenderer broken(p.gs, query_texture_limits(), rs);
+    ShadowRenderer broken(p.gs(), query_texture_limits(), rs);
     (void)broken.render(true);
     const PositionAudit b = audit_positions(p, rs, broken.read_back(true));
     EXPECT_GT(b.worst_px, 0.5);

@@ -41,19 +41,18 @@ struct Deferred {
 };
 
 Deferred deferred(const std::string& input) {
-    Deferred d;
     GridRequest r;
     r.method = Method::twolevel;
-    d.scene = prepare_scene(input, r);
+    Deferred d{prepare_scene(input, r), nullptr, {}, glm::mat4(1.0f)};
     RenderSettings s;
     s.width = s.height = kSize;
-    s.camera = frame_camera(d.scene.casters, 1.0f);
-    s.light = default_light(d.scene.casters);
-    d.tools = std::make_unique<ShadowRenderer>(d.scene.gs, query_texture_limits(), s);
+    s.camera = frame_camera(d.scene.grid.caster_bounds(), 1.0f);
+    s.light = default_light(d.scene.grid.caster_bounds());
+    d.tools = std::make_unique<ShadowRenderer>(d.scene.gs(), query_texture_limits(), s);
     (void)d.tools->render(true);
     d.frame = d.tools->read_back(true);
     Bounds all{glm::vec3(INFINITY), glm::vec3(-INFINITY)};
-    for (const Triangle& t : d.scene.gs.scene.triangles)
+    for (const Triangle& t : d.scene.gs().scene.triangles)
         for (const glm::vec3& v : t) all = {glm::min(all.lo, v), glm::max(all.hi, v)};
     d.world_from_clip = glm::inverse(s.camera.clip_from_world(1.0f, view_radius(s.camera, all)));
     return d;
@@ -63,15 +62,16 @@ Deferred deferred(const std::string& input) {
 CheckReport judge(const Deferred& d, const ExternalFrame& e, FrameImages* out = nullptr, int emulate_cap = 0,
                   std::optional<std::string> shader_dir = {}) {
     RenderSettings s = d.tools->settings();
-    s.external = e;
     s.walk.emulate_loop_cap = emulate_cap;
     s.shader_dir = shader_dir;
-    ShadowRenderer mask(d.scene.gs, query_texture_limits(), s);
+    RenderHooks hooks;
+    hooks.external = e;
+    ShadowRenderer mask(d.scene.gs(), query_texture_limits(), s, &hooks);
     (void)mask.render(true);
     FrameImages f = mask.read_back(true);
     if (e.triangle_texture == 0) f.triangle = d.frame.triangle;
     if (out) *out = f;
-    FrameDump dump{f, d.scene.gs.scene, s.light, view_rays(e.world_from_clip, kSize, kSize).eye, "twolevel", 0};
+    FrameDump dump{f, d.scene.gs().scene, s.light, view_rays(e.world_from_clip, kSize, kSize).eye, "twolevel", 0};
     return check_dump(dump);
 }
 
@@ -98,7 +98,7 @@ TEST_F(ShadowMaskPass, WithTriangleIdsIsExactAndTheToolsFrame) {
         EXPECT_GT(r.traced, 5000u);
 
         // The public pass writes that frame's answers into the caller's R8 texture, bit for bit.
-        ShadowMask pass(ShadowGrid(std::make_shared<const GridScene>(d.scene.gs)), loader());
+        ShadowMask pass(d.scene.grid, loader());
         GLuint mask = 0;
         glGenTextures(1, &mask);
         glBindTexture(GL_TEXTURE_2D, mask);
@@ -179,7 +179,7 @@ TEST_F(ShadowMaskPass, FromDepthWithNormalsKeepsTheFacingRule) {
         for (int x = 0; x < kSize; ++x) {
             const int t = d.frame.triangle[static_cast<std::size_t>(y) * kSize + x];
             if (t < 0) continue;
-            const Triangle& tri = d.scene.gs.scene.triangles[static_cast<std::size_t>(t)];
+            const Triangle& tri = d.scene.gs().scene.triangles[static_cast<std::size_t>(t)];
             const glm::vec3 n = glm::normalize(glm::cross(tri[1] - tri[0], tri[2] - tri[0]));
             const std::size_t at = (static_cast<std::size_t>(kSize - 1 - y) * kSize + x) * 4;
             normals[at] = n.x;
@@ -219,7 +219,7 @@ TEST_F(ShadowMaskPass, ResumesCutWalks) {
 // wrong format, something that is not a texture.
 TEST_F(ShadowMaskPass, BadInputsAreOneLineErrors) {
     const Deferred d = deferred(kFiveCubes);
-    ShadowMask pass(ShadowGrid(std::make_shared<const GridScene>(d.scene.gs)), loader());
+    ShadowMask pass(d.scene.grid, loader());
     GLuint small = 0, rgba = 0, mask = 0;
     glGenTextures(1, &small);
     glBindTexture(GL_TEXTURE_2D, small);
@@ -261,7 +261,7 @@ TEST_F(ShadowMaskPass, BadInputsAreOneLineErrors) {
 // The caller's state survives a mask frame: the bindings and enables render() promises to restore.
 TEST_F(ShadowMaskPass, LeavesTheCallersStateAlone) {
     const Deferred d = deferred(kFiveCubes);
-    ShadowMask pass(ShadowGrid(std::make_shared<const GridScene>(d.scene.gs)), loader());
+    ShadowMask pass(d.scene.grid, loader());
     GLuint mask = 0, mine[2], fbo = 0, vao = 0;
     glGenTextures(1, &mask);
     glBindTexture(GL_TEXTURE_2D, mask);

@@ -171,10 +171,11 @@ CheckReport render_and_check(const SceneGeometry& scene, const VerifyRun& run) {
     rs.light = run.light ? *run.light : default_light(casters);
     if (run.shader_dir) rs.shader_dir = *run.shader_dir;
     rs.walk.emulate_loop_cap = run.emulate_loop_cap;
-    rs.extra_bindings = run.extra_bindings;
+    RenderHooks hooks;
+    hooks.extra_bindings = run.extra_bindings;
     TextureLimits limits = query_texture_limits();
     if (run.max_texture_size) limits = limits.capped(run.max_texture_size);
-    ShadowRenderer renderer(gs, limits, rs);
+    ShadowRenderer renderer(gs, limits, rs, &hooks);
     (void)renderer.render(true);
     if (run.gpu_unfinished) *run.gpu_unfinished = renderer.last_unfinished_pixels();
     FrameDump dump;

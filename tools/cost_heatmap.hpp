@@ -11,7 +11,7 @@
 
 #include <glm/vec3.hpp>
 
-#include "shadow_renderer.hpp"
+#include <gridshadow/shadow_renderer.hpp>
 
 namespace gridshadow {
 

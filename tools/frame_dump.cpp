@@ -13,8 +13,9 @@
 
 namespace gridshadow {
 
-WrittenDump write_frame_dump(const std::filesystem::path& dir, const FrameImages& f, const SceneGeometry& scene,
+WrittenDump write_frame_dump(const std::filesystem::path& dir, const FrameImages& f, const ShadowGrid& grid,
                              const RenderSettings& settings, int max_texture_size) {
+    const SceneGeometry& scene = grid.data().scene;
     WrittenDump out;
     out.dir = dir;
     std::error_code ec;

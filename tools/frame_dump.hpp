@@ -5,8 +5,9 @@
 #include <string>
 #include <vector>
 
+#include <gridshadow/shadow_renderer.hpp>
+
 #include "grid.hpp"
-#include "shadow_renderer.hpp"
 
 namespace gridshadow {
 
@@ -22,7 +23,7 @@ struct WrittenDump {
 /// InputError naming the file on failure, after removing what it had written (and `dir` if it
 /// made it): a dump is whole or absent, never a mix of this frame's files and missing ones.
 WrittenDump write_frame_dump(const std::filesystem::path& dir, const FrameImages& frame,
-                             const SceneGeometry& scene, const RenderSettings& settings, int max_texture_size);
+                             const ShadowGrid& grid, const RenderSettings& settings, int max_texture_size);
 
 /// Removes a dump's files (and its directory if write_frame_dump made it), for a caller whose
 /// next output failed. Never throws.

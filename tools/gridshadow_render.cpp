@@ -1,4 +1,6 @@
 // gridshadow-render: traces the shadows of a .gsg, mesh or scene offscreen and writes a PNG.
+// A client of the public API (<gridshadow/...>): it parses options, prepares the grid, renders
+// with ShadowRenderer and writes what was asked (image, heatmap, dump, statistics).
 #include <unistd.h>
 
 #include <algorithm>
@@ -15,20 +17,16 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "cli_parse.hpp"
-#include "atomic_file.hpp"
+#include <gridshadow/gridshadow.hpp>
+
+#include "atomic_file.hpp"  // the tools' output files: checked before the work, written whole
 #include "cli_error.hpp"
-#include "error.hpp"
+#include "cli_parse.hpp"
 #include "cost_heatmap.hpp"
 #include "frame_dump.hpp"
-#include "gl_context.hpp"
 #include "image_io.hpp"
 #include "memory_limit.hpp"
 #include "render_inputs.hpp"
-#include "scene_textures.hpp"
-#include "shader_program.hpp"
-#include "shadow_renderer.hpp"
-#include "texture_layout.hpp"
 
 using namespace gridshadow;
 
@@ -212,13 +210,15 @@ int main(int argc, char** argv) {
             throw InputError(e.what());  // about the option, not the input
         }
         const PreparedScene prepared = prepare_scene(input, req);
+        const ShadowGrid& grid = prepared.grid;
+        const Bounds casters = grid.caster_bounds();
         const float aspect = static_cast<float>(rs.width) / static_cast<float>(rs.height);
-        rs.camera = frame_camera(prepared.casters, aspect);
+        rs.camera = frame_camera(casters, aspect);
         if (!target.empty()) rs.camera.target = parse_vec3(target, "--target");
         if (!eye.empty()) rs.camera.eye = parse_vec3(eye, "--eye");
         if (rs.camera.eye == rs.camera.target)
             throw InputError("--eye and --target: the camera needs two different points");
-        rs.light = default_light(prepared.casters);
+        rs.light = default_light(casters);
         if (!light.empty()) rs.light = {false, parse_vec3(light, "--light")};
         if (!sun.empty()) {
             rs.light = {true, parse_vec3(sun, "--sun")};
@@ -238,11 +238,10 @@ int main(int argc, char** argv) {
         if (cost_group && !has_simd_groups_of_4x2(ctx->description()))
             throw InputError(fmt::format("--cost-simd-group: the 4x2 groups are llvmpipe's with 256-bit vectors, not {}'s",
                                          ctx->description()));
-        TextureLimits limits = query_texture_limits();
-        if (max_texture_size > 0) limits = limits.capped(max_texture_size);
         std::unique_ptr<ShadowRenderer> renderer_owner;
         try {
-            renderer_owner = std::make_unique<ShadowRenderer>(prepared.gs, limits, rs);
+            // The context's own entry points (create_context loaded them).
+            renderer_owner = std::make_unique<ShadowRenderer>(grid, GetProcAddress{}, rs, max_texture_size);
         } catch (const TextureLimitError& e) {
             throw InputError(fmt::format(
                 "{}: too large for this GL context's textures (refused before upload): {}", input,
@@ -279,7 +278,7 @@ int main(int argc, char** argv) {
         // so a refused run leaves no output behind.
         WrittenDump written_dump;
         if (!dump.empty())
-            written_dump = write_frame_dump(dump, frame, prepared.gs.scene, rs, max_texture_size > 0 ? max_texture_size : limits.max_size);
+            written_dump = write_frame_dump(dump, frame, grid, rs, renderer.max_texture_size());
         if (!heatmap.empty()) {
             CostScale scale;
             scale.channel = cost_channel == "cells" ? CostChannel::cells : CostChannel::triangles;
@@ -318,17 +317,17 @@ int main(int argc, char** argv) {
             j["texture_bytes"] = renderer.texture_bytes();
             j["prepass"] = renderer.uses_prepass();
             // Big casters the pre-pass tests for rays that miss the focus box (0: none).
-            j["focus_big_casters"] = renderer.uses_prepass() && rs.walk.focus ? renderer.packed().variant.focus_big : 0;
+            j["focus_big_casters"] = renderer.focus_big_casters();
             j["backend"] = backend;
             j["renderer"] = ctx->description();
             j["vendor"] = ctx->vendor();
             const char* threads = std::getenv("LP_NUM_THREADS");
             j["lp_num_threads"] = threads ? threads : "";
-            j["triangles"] = prepared.gs.scene.triangles.size();
-            j["coarse_resolution"] = {prepared.gs.grid.coarse.resolution.x, prepared.gs.grid.coarse.resolution.y,
-                                      prepared.gs.grid.coarse.resolution.z};
-            j["subgrids"] = prepared.gs.grid.subgrids.size();
-            j["build_seconds"] = prepared.build_seconds;
+            j["triangles"] = grid.triangle_count();
+            const glm::ivec3 coarse = grid.coarse_resolution();
+            j["coarse_resolution"] = {coarse.x, coarse.y, coarse.z};
+            j["subgrids"] = grid.subgrid_count();
+            j["build_seconds"] = grid.build_seconds();
             j["output"] = output;
             if (rs.walk.counters) {
                 double cells = 0, tris = 0, group_cells = 0, group_tris = 0;

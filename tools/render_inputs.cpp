@@ -2,46 +2,45 @@
 
 #include <algorithm>
 #include <cctype>
-
-#include "grid_file.hpp"
-#include "scene.hpp"
+#include <string>
 
 namespace gridshadow {
+namespace {
 
-void rebuild_grid(PreparedScene& p, const GridRequest& r) {
-    BuildReport report;
-    BuildOptions opt = r.build;
+// A .gsg's own two-level grid serves a twolevel frame unless another budget is asked for.
+bool keeps_file_grid(const PreparedScene& p, const GridRequest& r) {
+    return p.from_gsg && r.method == Method::twolevel && !r.budget && p.grid.budget() > 0;
+}
+
+}  // namespace
+
+BuildSettings grid_settings(const GridRequest& r) {
+    BuildSettings s = r.build;
     switch (r.method) {
         case Method::twolevel:
-            if (p.from_gsg && !r.budget && p.gs.grid.budget) return;  // keep the file's grid
-            if (r.budget) opt.budget = *r.budget;
-            p.gs.grid = build_grid(p.gs.scene, opt, report);
+            if (r.budget) s.budget = *r.budget;
             break;
         case Method::uniform:
-            opt.uniform_resolution = r.uniform_resolution;
-            p.gs.grid = build_grid(p.gs.scene, opt, report);
+            s.uniform_resolution = r.uniform_resolution;
             break;
         case Method::brute:
-        case Method::shadowmap:  // traces nothing; the triangles still give the shading normals
-            p.gs.grid = single_cell_grid(p.gs.scene);
+        case Method::shadowmap:
+            s.single_cell = true;
             break;
     }
-    p.build_seconds = report.seconds;
+    return s;
+}
+
+void rebuild_grid(PreparedScene& p, const GridRequest& r) {
+    if (keeps_file_grid(p, r)) return;
+    p.grid = rebuild_shadow_grid(p.grid, grid_settings(r));
 }
 
 PreparedScene prepare_scene(const std::filesystem::path& input, const GridRequest& request) {
-    PreparedScene p;
     std::string ext = input.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (ext == ".gsg") {
-        p.gs = read_grid_file(input);
-        p.from_gsg = true;
-    } else {
-        MeshSceneOptions mesh_options;
-        mesh_options.max_memory_bytes = request.build.max_memory_bytes;
-        p.gs.scene = load_scene_input(input, mesh_options).geometry;
-    }
-    p.casters = caster_bounds(p.gs.scene);
+    if (ext != ".gsg") return PreparedScene{build_shadow_grid(input, FileSettings{}, grid_settings(request)), false};
+    PreparedScene p{ShadowGrid::load(input), true};
     rebuild_grid(p, request);
     return p;
 }

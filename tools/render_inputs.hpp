@@ -1,14 +1,14 @@
 #pragma once
 // What gridshadow-render and the viewer trace: a .gsg read as it is, or a mesh/scene file loaded
-// and built in memory, with the grid each method needs.
+// and built, with the grid each method needs. Built on the public API alone.
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 
-#include "grid.hpp"
-#include "grid_builder.hpp"
-#include "shadow_renderer.hpp"
-#include "view.hpp"
+#include <gridshadow/build.hpp>
+#include <gridshadow/render_settings.hpp>
+#include <gridshadow/shadow_grid.hpp>
 
 namespace gridshadow {
 
@@ -18,17 +18,23 @@ struct GridRequest {
     std::optional<uint32_t> budget;
     /// uniform: cells per axis.
     int uniform_resolution = 32;
-    BuildOptions build;
+    /// The rest of the build (memory limit, coarse density, progress); grid_settings() sets the
+    /// method's kind of grid and budget on it.
+    BuildSettings build;
 };
+
+/// The BuildSettings of the grid `request.method` traces: two-level (with the request's budget
+/// or the default), uniform, or one cell (brute, and shadowmap, which traces nothing but still
+/// draws the scene).
+[[nodiscard]] BuildSettings grid_settings(const GridRequest& request);
 
 struct PreparedScene {
-    GridScene gs;
-    /// Bounds of the casters (what the default camera and light frame).
-    Bounds casters;
-    double build_seconds = 0.0;
+    ShadowGrid grid;
     bool from_gsg = false;
+    /// The library's own view of the scene and grid (internal headers), for the tests and the
+    /// viewer's overlays.
+    [[nodiscard]] const GridScene& gs() const { return grid.data(); }
 };
-
 
 /// Loads `input` (.gsg, mesh or scene file) and builds the grid `request.method` traces.
 /// Throws InputError.

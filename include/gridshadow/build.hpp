@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <span>
 
 #include <gridshadow/shadow_grid.hpp>
@@ -29,6 +30,15 @@ struct BuildSettings {
     uint32_t budget = 32;
     /// > 0: a single-level uniform grid of this many cells per axis instead (a baseline).
     int uniform_resolution = 0;
+    /// Coarse cells per triangle; unset: the library's default, measured fastest on the bench
+    /// scenes (docs/performance.md, "Coarse density 1/64").
+    std::optional<double> coarse_density;
+    /// One cell listing every caster instead: what Method::brute traces (and shadowmap, which
+    /// traces nothing), the baseline without a walk.
+    bool single_cell = false;
+    /// Memory the load and the build may plan for, bytes; 0: half the physical memory (or of
+    /// the cgroup's limit). An input or grid that would need more is refused before allocating.
+    uint64_t max_memory_bytes = 0;
     /// Called with the fraction done, from any thread.
     std::function<void(double)> progress;
 };
@@ -51,5 +61,9 @@ struct FileSettings {
 /// count the file's remaining triangles. Throws InputError("path: reason").
 [[nodiscard]] ShadowGrid build_shadow_grid(const std::filesystem::path& input, const FileSettings& file = {},
                                            const BuildSettings& settings = {});
+
+/// The same scene (triangles, ids, casters) with another grid: another budget, a uniform grid,
+/// one cell. Throws InputError("mesh: reason") for settings out of range.
+[[nodiscard]] ShadowGrid rebuild_shadow_grid(const ShadowGrid& grid, const BuildSettings& settings);
 
 }  // namespace gridshadow

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <memory>
 
+#include <cstdint>
+
 #include <glm/vec3.hpp>
 
 #include <gridshadow/view.hpp>
@@ -38,6 +40,15 @@ public:
     [[nodiscard]] Bounds bounds() const;
     /// Bounds of the casters (what frame_camera and default_light frame).
     [[nodiscard]] Bounds caster_bounds() const;
+    /// The triangle budget a two-level grid was built with; 0 for a uniform or one-cell grid.
+    [[nodiscard]] uint32_t budget() const;
+    /// Cells per axis of the coarse level.
+    [[nodiscard]] glm::ivec3 coarse_resolution() const;
+    /// Coarse cells over the budget that hold a fine sub-grid of their own.
+    [[nodiscard]] std::size_t subgrid_count() const;
+    /// Seconds building the grid took (the exact assignment; not loading a file): 0 for a grid
+    /// read from a `.gsg`.
+    [[nodiscard]] double build_seconds() const { return build_seconds_; }
 
     /// The CPU reference walk (the shader's walk, float for float): true where a caster other
     /// than `exclude_id` meets origin + t * dir for some t in (0, t_max). A point light at L is
@@ -47,10 +58,11 @@ public:
     /// The library's own view of the data (internal headers), for its tools.
     [[nodiscard]] const GridScene& data() const { return *data_; }
     /// Wraps data built by the library (build_shadow_grid, load).
-    explicit ShadowGrid(std::shared_ptr<const GridScene> data);
+    explicit ShadowGrid(std::shared_ptr<const GridScene> data, double build_seconds = 0.0);
 
 private:
     std::shared_ptr<const GridScene> data_;
+    double build_seconds_ = 0.0;
 };
 
 }  // namespace gridshadow

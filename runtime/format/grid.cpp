@@ -60,4 +60,23 @@ Bounds caster_bounds(const SceneGeometry& scene) {
     return b;
 }
 
+TwoLevelGrid single_cell_grid(const SceneGeometry& scene) {
+    TwoLevelGrid g;
+    glm::vec3 lo(INFINITY), hi(-INFINITY);
+    for (std::size_t i = 0; i < scene.triangles.size(); ++i) {
+        if (!scene.caster[i]) continue;
+        g.references.push_back(static_cast<uint32_t>(i));
+        for (const glm::vec3& v : scene.triangles[i]) {
+            lo = glm::min(lo, v);
+            hi = glm::max(hi, v);
+        }
+    }
+    if (!g.references.empty()) {
+        g.coarse.origin = lo;
+        g.coarse.cell_size = glm::max(hi - lo, glm::vec3(1e-30f));
+    }
+    g.cells.push_back({0, static_cast<uint32_t>(g.references.size())});
+    return g;
+}
+
 }  // namespace gridshadow

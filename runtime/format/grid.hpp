@@ -102,6 +102,9 @@ struct GridScene {
     TwoLevelGrid grid;
 };
 
+/// A grid of one cell listing every caster: what Method::brute traces (a plain loop, no walk).
+[[nodiscard]] TwoLevelGrid single_cell_grid(const SceneGeometry& scene);
+
 /// Bounds of the casters (of every triangle where none casts), world units.
 [[nodiscard]] Bounds caster_bounds(const SceneGeometry& scene);
 

@@ -10,6 +10,8 @@
 
 #include <glm/glm.hpp>
 
+#include <gridshadow/error.hpp>  // ShaderBuildError
+
 namespace gridshadow {
 
 /// One piece of GLSL with the name it is reported under in error messages (usually its file
@@ -62,20 +64,6 @@ struct ProgramSources {
     std::string defines;
 };
 
-/// A stage that failed to compile or a program that failed to link. what() is the whole
-/// multi-line message "<label>: <stage> shader failed to compile:\n<log>"; heading() its first
-/// line without the colon, log() the compiler's log with locations as file:line.
-class ShaderBuildError : public std::runtime_error {
-public:
-    ShaderBuildError(std::string heading, std::string log)
-        : std::runtime_error(heading + ":\n" + (log.empty() ? "(no log)" : log)),
-          heading_(std::move(heading)), log_(std::move(log)) {}
-    [[nodiscard]] const std::string& heading() const { return heading_; }
-    [[nodiscard]] const std::string& log() const { return log_; }
-
-private:
-    std::string heading_, log_;
-};
 
 /// A linked GL program. Move-only; deletes the program with it. Requires a current context.
 class ShaderProgram {

@@ -6,19 +6,14 @@
 // (it runs every branch, masked). The pre-pass itself costs about a plain full-screen pass and
 // more, so it runs only where rays can miss the grid box.
 
+#include <gridshadow/render_settings.hpp>  // Prepass
+
 #include "grid.hpp"
 
 namespace gridshadow {
 
 class Framebuffer;
 class ShaderProgram;
-
-enum class Prepass {
-    automatic,  ///< where it can pay: a walk to clip (not one cell), and geometry beyond the grid
-                ///< box or a focus box (focus_box.hpp)
-    always,
-    never,
-};
 
 /// Whether `p` asks for the pre-pass on `gs`; `single_cell`: the packed variant has no walk;
 /// `focus`: the pre-pass answers rays that miss a focus box too.

@@ -208,8 +208,9 @@ void ShadowMask::render(const MaskInputs& in, const Light& light, unsigned mask_
         s.width = in.width;
         s.height = in.height;
         s.light = light;
-        s.external = frame;
-        m.renderer = std::make_unique<ShadowRenderer>(m.grid.data(), query_texture_limits(), s);
+        RenderHooks hooks;
+        hooks.external = frame;
+        m.renderer = std::make_unique<ShadowRenderer>(m.grid.data(), query_texture_limits(), s, &hooks);
         m.width = in.width;
         m.height = in.height;
         m.ids = ids;

@@ -14,7 +14,9 @@
 #include "embedded_shaders.hpp"
 #include "framebuffer.hpp"
 #include "gpu_timer.hpp"
+#include "prepass.hpp"
 #include "gl_check.hpp"
+#include "gl_loader.hpp"
 #include "resume_passes.hpp"
 #include "scene_packing.hpp"
 #include "scene_textures.hpp"
@@ -24,6 +26,9 @@
 
 namespace gridshadow {
 namespace {
+
+// The shaders are GLSL 4.00 (version.glsl).
+constexpr int kMinGlVersion = 40;
 
 constexpr int kSceneTextureUnit = 4;  // units 0..3: G-buffer and shadow map
 
@@ -76,27 +81,11 @@ Method parse_method(const std::string& name) {
         "unknown method '{}' (expected twolevel, uniform, brute or shadowmap)", name));
 }
 
-TwoLevelGrid single_cell_grid(const SceneGeometry& scene) {
-    TwoLevelGrid g;
-    glm::vec3 lo(INFINITY), hi(-INFINITY);
-    for (std::size_t i = 0; i < scene.triangles.size(); ++i) {
-        if (!scene.caster[i]) continue;
-        g.references.push_back(static_cast<uint32_t>(i));
-        for (const glm::vec3& v : scene.triangles[i]) {
-            lo = glm::min(lo, v);
-            hi = glm::max(hi, v);
-        }
-    }
-    if (!g.references.empty()) {
-        g.coarse.origin = lo;
-        g.coarse.cell_size = glm::max(hi - lo, glm::vec3(1e-30f));
-    }
-    g.cells.push_back({0, static_cast<uint32_t>(g.references.size())});
-    return g;
-}
-
 struct ShadowRenderer::Impl {
+    // The public constructor's grid, kept alive for `scene`; none for the library's own entry.
+    std::optional<ShadowGrid> owner;
     RenderSettings settings;
+    RenderHooks hooks;
     const SceneGeometry& scene;
     PackedScene packed;
     WalkVariant walk;
@@ -116,9 +105,12 @@ struct ShadowRenderer::Impl {
     float scene_radius = 1.0f;
     GridLevel packed_grid;
     float offset_floor_ = 0.0f;
+    int max_texture_size = 0;
 
-    Impl(const GridScene& gs, const TextureLimits& limits, const RenderSettings& s)
-        : settings(s), scene(gs.scene), packed(pack_scene(gs, limits)), packed_grid(gs.grid.coarse) {
+    Impl(std::optional<ShadowGrid> keep, const GridScene& gs, const TextureLimits& limits,
+         const RenderSettings& s, const RenderHooks* h)
+        : owner(std::move(keep)), settings(s), hooks(h ? *h : RenderHooks{}), scene(gs.scene), packed(pack_scene(gs, limits)), packed_grid(gs.grid.coarse),
+          max_texture_size(limits.max_size) {
         textures = std::make_unique<SceneTextures>(packed);
         offset_floor_ = offset_floor(gs.scene);
         const bool shadowmap = s.method == Method::shadowmap;
@@ -126,9 +118,10 @@ struct ShadowRenderer::Impl {
         std::string defines = packed.defines + walk.defines();
         defines += fmt::format("#define GS_METHOD_SHADOWMAP {}\n", shadowmap ? 1 : 0);
         if (!s.skip_facing_away) defines += "#define GS_TRACE_FACING_AWAY 1\n";
-        const bool from_depth = s.external && s.external->triangle_texture == 0;
+        const std::optional<ExternalFrame>& external = hooks.external;
+        const bool from_depth = external && external->triangle_texture == 0;
         defines += fmt::format("#define GS_DEPTH_ONLY {}\n#define GS_DEPTH_NORMALS {}\n", from_depth ? 1 : 0,
-                               from_depth && s.external->normal_texture != 0 ? 1 : 0);
+                               from_depth && external->normal_texture != 0 ? 1 : 0);
         defines += fmt::format(
             "#define GS_OUT_COLOR {}\n#define GS_OUT_SHADOW {}\n#define GS_OUT_POSITION {}\n#define GS_OUT_ORIGIN {}\n"
             "#define GS_OUT_COST {}\n",
@@ -215,7 +208,7 @@ struct ShadowRenderer::Impl {
                 }
             }
         }
-        if (!s.external) {
+        if (!hooks.external) {
             // Only what is read where nothing is drawn: ids (-1 = no geometry) and depth.
             gbuffer_fbo->clear_color(0, glm::ivec4(-1));
             gbuffer_fbo->clear_depth(1.0f);
@@ -235,7 +228,7 @@ struct ShadowRenderer::Impl {
         shade_fbo->set_draw_buffers(outputs);
         positions_recorded = record_positions;
         glDisable(GL_DEPTH_TEST);
-        const ExternalFrame* ext = s.external ? &*s.external : nullptr;
+        const ExternalFrame* ext = hooks.external ? &*hooks.external : nullptr;
         const bool depth_only = ext && ext->triangle_texture == 0;
         glActiveTexture(GL_TEXTURE0);
         glBindTexture(GL_TEXTURE_2D, !ext ? gbuffer_fbo->color_texture(0) : depth_only ? ext->depth_texture : ext->triangle_texture);
@@ -271,7 +264,7 @@ struct ShadowRenderer::Impl {
             }
             textures->bind(*p, kSceneTextureUnit);
             if (resume.active()) set_resume_uniforms(*p);
-            if (s.extra_bindings) s.extra_bindings(*p, packed);
+            if (hooks.extra_bindings) hooks.extra_bindings(*p, packed);
             p->set("gs_grid_origin", packed_grid.origin);
             p->set("gs_grid_cell_size", packed_grid.cell_size);
             p->set("gs_grid_res", packed_grid.resolution);
@@ -324,8 +317,17 @@ WalkRequest walk_request(const RenderSettings& s) {
     return r;
 }
 
-ShadowRenderer::ShadowRenderer(const GridScene& gs, const TextureLimits& limits, const RenderSettings& settings)
-    : impl_(std::make_unique<Impl>(gs, limits, settings)) {}
+ShadowRenderer::ShadowRenderer(const GridScene& gs, const TextureLimits& limits, const RenderSettings& settings,
+                               const RenderHooks* hooks)
+    : impl_(std::make_unique<Impl>(std::nullopt, gs, limits, settings, hooks)) {}
+
+ShadowRenderer::ShadowRenderer(const ShadowGrid& grid, const GetProcAddress& get_proc_address,
+                               const RenderSettings& settings, int max_texture_size) {
+    if (get_proc_address) load_gl_entry_points(get_proc_address, kMinGlVersion);
+    TextureLimits limits = query_texture_limits();
+    if (max_texture_size > 0) limits = limits.capped(max_texture_size);
+    impl_ = std::make_unique<Impl>(grid, grid.data(), limits, settings, nullptr);
+}
 
 ShadowRenderer::~ShadowRenderer() = default;
 
@@ -339,10 +341,11 @@ FrameImages ShadowRenderer::read_back(bool positions) const {
     // Integers come back through their integer attachments (docs/design.md §8), never recomputed.
     f.rgba = m.shade_fbo->read_color<uint8_t>(kOutColor);
     f.shadow = m.shade_fbo->read_color<uint8_t>(kOutShadow);
-    if (!m.settings.external) {
+    const std::optional<ExternalFrame>& external = m.hooks.external;
+    if (!external) {
         f.triangle = m.gbuffer_fbo->read_color<int32_t>(0);
-    } else if (m.settings.external->triangle_texture != 0) {
-        f.triangle = read_triangle_texture(m.settings.external->triangle_texture, f.width, f.height);
+    } else if (external->triangle_texture != 0) {
+        f.triangle = read_triangle_texture(external->triangle_texture, f.width, f.height);
     } else {
         // The depth alone names no triangle: 0 wherever there is geometry.
         f.triangle.resize(f.shadow.size());
@@ -379,7 +382,7 @@ void ShadowRenderer::set_view(const Camera& camera, const Light& light) {
 }
 
 void ShadowRenderer::set_external(const ExternalFrame& frame, const Light& light) {
-    std::optional<ExternalFrame>& e = impl_->settings.external;
+    std::optional<ExternalFrame>& e = impl_->hooks.external;
     if (!e || (e->triangle_texture == 0) != (frame.triangle_texture == 0) ||
         (e->normal_texture == 0) != (frame.normal_texture == 0))
         throw std::logic_error("ShadowRenderer::set_external: another kind of frame than the renderer was built for");
@@ -388,6 +391,8 @@ void ShadowRenderer::set_external(const ExternalFrame& frame, const Light& light
 }
 
 bool ShadowRenderer::uses_prepass() const { return impl_->prepass; }
+
+int ShadowRenderer::focus_big_casters() const { return impl_->prepass ? impl_->walk.focus_big : 0; }
 
 const RenderSettings& ShadowRenderer::settings() const { return impl_->settings; }
 
@@ -399,6 +404,8 @@ unsigned ShadowRenderer::depth_texture() const { return impl_->gbuffer_fbo->dept
 unsigned ShadowRenderer::cost_texture() const {
     return impl_->settings.walk.counters ? impl_->shade_fbo->color_texture(kOutCost) : 0u;
 }
+
+int ShadowRenderer::max_texture_size() const { return impl_->max_texture_size; }
 
 int ShadowRenderer::texture_pages() const {
     return impl_->packed.pages() + (impl_->settings.method == Method::shadowmap ? 1 : 0);

@@ -6,32 +6,12 @@
 
 #include <string>
 
+#include <gridshadow/render_settings.hpp>  // WalkRequest
+
 #include "cpu_traverse.hpp"
 #include "scene_packing.hpp"
 
 namespace gridshadow {
-
-/// What a pass asks of the walk beyond what the grid decides: everything on by default, off only
-/// for the bench's ablation and the tests.
-struct WalkRequest {
-    bool clip_to_grid = true;      ///< stop the walk where the segment leaves the grid box
-    bool skip_empty_cells = true;  ///< empty cells fetch no references
-    bool jump_empty_space = true;  ///< jump through empty space where the grid carries the reach
-    /// The grid's own variant (no fine code without sub-grids, a plain loop for one cell); false:
-    /// the general two-level code everywhere.
-    bool specialize = true;
-    /// The pre-pass's focus test, where the scene has a focus box (focus_box.hpp: a few big
-    /// casters, the rest in a small box): rays that miss it are answered by the big casters alone.
-    bool focus = true;
-    bool resume = true;  ///< resume passes where the driver's loop cap can cut walks
-    /// Without resuming (the shader include): walks the cap can cut still notice it, and the
-    /// include answers "unknown" there instead of a silent hole.
-    bool notice_cuts = false;
-    bool counters = false;
-    bool trace = true;  ///< false: the walk compiled out (the timing floor)
-    /// Tests: a per-pixel stand-in for a loop cap of this many iterations (GS_EMULATE_LOOP_CAP).
-    int emulate_loop_cap = 0;
-};
 
 struct WalkVariant {
     bool single_cell = false;        ///< GS_SINGLE_CELL: one cell, a plain loop

@@ -8,10 +8,10 @@
 #include "grid.hpp"
 #include "grid_file.hpp"
 
-
 namespace gridshadow {
 
-ShadowGrid::ShadowGrid(std::shared_ptr<const GridScene> data) : data_(std::move(data)) {}
+ShadowGrid::ShadowGrid(std::shared_ptr<const GridScene> data, double build_seconds)
+    : data_(std::move(data)), build_seconds_(build_seconds) {}
 
 ShadowGrid ShadowGrid::load(const std::filesystem::path& path) {
     return ShadowGrid(std::make_shared<const GridScene>(read_grid_file(path)));
@@ -33,6 +33,12 @@ Bounds ShadowGrid::bounds() const {
 }
 
 Bounds ShadowGrid::caster_bounds() const { return gridshadow::caster_bounds(data_->scene); }
+
+uint32_t ShadowGrid::budget() const { return data_->grid.budget; }
+
+glm::ivec3 ShadowGrid::coarse_resolution() const { return data_->grid.coarse.resolution; }
+
+std::size_t ShadowGrid::subgrid_count() const { return data_->grid.subgrids.size(); }
 
 bool ShadowGrid::occluded(glm::vec3 origin, glm::vec3 dir, float t_max, int exclude_id) const {
     return trace_shadow_ray_cpu(*data_, ShadowRay{origin, dir, t_max, exclude_id});

@@ -48,12 +48,6 @@ struct TextureLayout {
     [[nodiscard]] int pages() const { return layers; }
 };
 
-/// An array too large for the context's texture limits (an InputError without a file prefix:
-/// the caller knows which scene it packs).
-class TextureLimitError : public InputError {
-public:
-    using InputError::InputError;
-};
 
 /// Chooses the layout of an array of `texels` texels; throws TextureLimitError naming `what` and
 /// the numbers when it cannot fit the limits.

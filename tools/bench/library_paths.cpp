@@ -200,9 +200,9 @@ nlohmann::json library_paths(const GridScene& gs, const RenderSettings& settings
     }
     // The mask from the depth alone (the tools' float depth, no ids, no normals), judged exactly
     // against the true triangles: what reconstructing the point costs (docs/api.md).
-    RenderSettings from_depth = settings;
-    from_depth.external = ExternalFrame{in.world_from_clip, 0, tools.depth_texture(), 0, 0.0f, in.rays};
-    ShadowRenderer depth_mask(gs, query_texture_limits(), from_depth);
+    RenderHooks depth_alone;
+    depth_alone.external = ExternalFrame{in.world_from_clip, 0, tools.depth_texture(), 0, 0.0f, in.rays};
+    ShadowRenderer depth_mask(gs, query_texture_limits(), settings, &depth_alone);
     (void)depth_mask.render(true);
     FrameImages depth_frame = depth_mask.read_back(true);
     depth_frame.triangle = tools.read_back(false).triangle;

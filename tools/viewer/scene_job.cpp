@@ -14,9 +14,9 @@ GridRequest request_for(const GridKey& key) {
 }
 
 // The key a grid actually has after prepare_scene (a .gsg may keep its own budget).
-GridKey key_of(const GridRequest& request, const TwoLevelGrid& grid) {
-    GridKey k = grid_key(request.method, grid.budget, request.uniform_resolution);
-    if (k.kind == Method::twolevel && k.budget == 0) k.budget = request.budget.value_or(BuildOptions{}.budget);
+GridKey key_of(const GridRequest& request, const ShadowGrid& grid) {
+    GridKey k = grid_key(request.method, grid.budget(), request.uniform_resolution);
+    if (k.kind == Method::twolevel && k.budget == 0) k.budget = request.budget.value_or(BuildSettings{}.budget);
     return k;
 }
 
@@ -70,23 +70,21 @@ void SceneJob::start_load(const std::filesystem::path& input, const GridRequest&
         out.is_load = true;
         out.input = input;
         out.prepared = prepare_scene(input, r);
-        out.key = key_of(r, out.prepared.gs.grid);
-        out.stats = compute_grid_stats(out.prepared.gs.grid, out.key.budget ? out.key.budget : 32);
+        out.key = key_of(r, out.prepared->grid);
+        out.stats = compute_grid_stats(out.prepared->gs().grid, out.key.budget ? out.key.budget : 32);
     });
 }
 
 void SceneJob::start_rebuild(const PreparedScene& scene, const GridKey& key) {
     description_ = fmt::format("building the {}", key_text(key));
-    PreparedScene copy;
-    copy.gs.scene = scene.gs.scene;
-    copy.casters = scene.casters;
+    PreparedScene copy = scene;  // shares the scene; the rebuild makes its own
     GridRequest r = request_for(key);
     r.build.progress = [this](double f) { progress_.store(f, std::memory_order_relaxed); };
     launch([copy = std::move(copy), r, key](SceneJobResult& out) mutable {
         rebuild_grid(copy, r);
         out.prepared = std::move(copy);
         out.key = key;
-        out.stats = compute_grid_stats(out.prepared.gs.grid, key.budget ? key.budget : 32);
+        out.stats = compute_grid_stats(out.prepared->gs().grid, key.budget ? key.budget : 32);
     });
 }
 

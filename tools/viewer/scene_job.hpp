@@ -33,7 +33,7 @@ struct GridKey {
 /// What a finished job hands back.
 struct SceneJobResult {
     /// Loads: the new scene with its grid. Rebuilds: the same scene with the new grid.
-    PreparedScene prepared;
+    std::optional<PreparedScene> prepared;
     bool is_load = false;
     std::filesystem::path input;
     GridKey key;

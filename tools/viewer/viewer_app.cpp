@@ -135,25 +135,28 @@ float ViewerApp::scene_radius() const {
 
 void ViewerApp::frame_scene() {
     if (!scene_) return;
-    camera_.frame(scene_->casters, image_aspect());
+    camera_.frame(scene_->grid.caster_bounds(), image_aspect());
     view_changed();
 }
 
 void ViewerApp::reset_light() {
     if (!scene_) return;
-    light_.reset(scene_->casters);
+    light_.reset(scene_->grid.caster_bounds());
     view_changed();
 }
 
-void ViewerApp::set_grid(TwoLevelGrid grid, const GridKey& key, const GridStats& stats, double seconds) {
-    scene_->gs.grid = std::move(grid);
+void ViewerApp::set_grid(const ShadowGrid& grid, const GridKey& key, const GridStats& stats) {
+    scene_->grid = grid;
     grid_key_ = key;
     grid_stats_ = stats;
-    build_seconds_ = seconds;
+    build_seconds_ = grid.build_seconds();
     ++grid_generation_;
     lines_dirty_ = true;
-    if (stats.cells_bytes + stats.subgrids_bytes + stats.references_bytes <= kMaxCachedGridBytes)
-        grid_cache_[key] = CachedGrid{scene_->gs.grid, stats, seconds};
+    // A cached grid holds its own copy of the scene's triangles and caster flags too.
+    if (stats.cells_bytes + stats.subgrids_bytes + stats.references_bytes +
+            grid.triangle_count() * (sizeof(Triangle) + 1) <=
+        kMaxCachedGridBytes)
+        grid_cache_.insert_or_assign(key, CachedGrid{grid, stats});
     request_redraw();
 }
 
@@ -180,23 +183,21 @@ void ViewerApp::poll_job() {
         failed_config_.reset();
         scene_ = std::move(r.prepared);
         scene_path_ = r.input;
-        scene_bounds_ = bounds_of(scene_->gs.scene);
-        casters_ = static_cast<std::size_t>(
-            std::count(scene_->gs.scene.caster.begin(), scene_->gs.scene.caster.end(), uint8_t{1}));
+        scene_bounds_ = scene_->grid.bounds();
+        casters_ = scene_->grid.caster_count();
         grid_cache_.clear();
-        TwoLevelGrid grid = std::move(scene_->gs.grid);
-        set_grid(std::move(grid), r.key, r.stats, scene_->build_seconds);
+        set_grid(scene_->grid, r.key, r.stats);
         if (r.key.kind == Method::twolevel) settings_.budget = r.key.budget;
-        camera_.frame(scene_->casters, image_aspect());
-        if (first_scene_ && options_.light) light_.set(*options_.light, scene_->casters.center());
-        else light_.reset(scene_->casters);
+        camera_.frame(scene_->grid.caster_bounds(), image_aspect());
+        if (first_scene_ && options_.light) light_.set(*options_.light, scene_->grid.caster_bounds().center());
+        else light_.reset(scene_->grid.caster_bounds());
         first_scene_ = false;
         glfwSetWindowTitle(window_, fmt::format("gridshadow-view: {}", scene_path_.filename().string()).c_str());
         report(fmt::format("loaded {}: {} triangles, grid in {:.2f} s", scene_path_.filename().string(),
-                           scene_->gs.scene.triangles.size(), build_seconds_),
+                           scene_->grid.triangle_count(), build_seconds_),
                false);
     } else if (scene_) {
-        set_grid(std::move(r.prepared.gs.grid), r.key, r.stats, r.prepared.build_seconds);
+        set_grid(r.prepared->grid, r.key, r.stats);
     }
     view_changed();
 }
@@ -213,8 +214,8 @@ void ViewerApp::sync_grid() {
     const GridKey want = grid_key(settings_.method, settings_.budget, settings_.uniform_resolution);
     if (want == grid_key_) return;
     if (auto it = grid_cache_.find(want); it != grid_cache_.end()) {
-        CachedGrid c = it->second;
-        set_grid(std::move(c.grid), want, c.stats, c.build_seconds);
+        const CachedGrid c = it->second;
+        set_grid(c.grid, want, c.stats);
         return;
     }
     job_.start_rebuild(*scene_, want);
@@ -264,7 +265,7 @@ void ViewerApp::sync_renderer() {
     rs.walk.counters = want.cost_counters;
     rs.shader_dir = want.shader_dir;
     try {
-        auto fresh = std::make_unique<ShadowRenderer>(scene_->gs, query_texture_limits(), rs);
+        auto fresh = std::make_unique<ShadowRenderer>(scene_->grid, GetProcAddress{}, rs);
         renderer_ = std::move(fresh);
         renderer_config_ = want;
         renderer_grid_generation_ = grid_generation_;
@@ -307,7 +308,7 @@ HudInfo ViewerApp::hud_info() const {
     HudInfo h;
     if (scene_) {
         h.input = scene_path_.filename().string();
-        h.triangles = scene_->gs.scene.triangles.size();
+        h.triangles = scene_->grid.triangle_count();
         h.casters = casters_;
         h.have_grid = true;
         h.key = grid_key_;
@@ -393,7 +394,7 @@ void ViewerApp::draw_frame(bool scripted_screenshot) {
         display_->draw(t, settings_.display, settings_.cost, framebuffer_size_);
         if (settings_.grid_overlay) {
             if (lines_dirty_) {
-                grid_lines_ = build_grid_lines(scene_->gs.grid, static_cast<std::size_t>(std::max(settings_.grid.max_lines, 1)));
+                grid_lines_ = build_grid_lines(scene_->gs().grid, static_cast<std::size_t>(std::max(settings_.grid.max_lines, 1)));
                 overlay_->upload(grid_lines_);
                 lines_dirty_ = false;
             }

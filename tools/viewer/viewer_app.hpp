@@ -62,7 +62,7 @@ private:
         bool operator==(const RendererConfig&) const = default;
     };
     struct CachedGrid {
-        TwoLevelGrid grid;
+        ShadowGrid grid;
         GridStats stats;
         double build_seconds = 0.0;
     };
@@ -80,7 +80,7 @@ private:
     [[nodiscard]] RendererConfig wanted_config() const;
     [[nodiscard]] HudInfo hud_info() const;
     void start_load(const std::filesystem::path& path);
-    void set_grid(TwoLevelGrid grid, const GridKey& key, const GridStats& stats, double seconds);
+    void set_grid(const ShadowGrid& grid, const GridKey& key, const GridStats& stats);
     void frame_scene();
     void reset_light();
     void request_redraw(int frames = 2) { redraw_frames_ = std::max(redraw_frames_, frames); }

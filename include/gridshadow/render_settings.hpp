@@ -1,0 +1,80 @@
+#pragma once
+/// \file
+/// What one frame of gridshadow's own renderer (<gridshadow/shadow_renderer.hpp>) draws: its
+/// size, view, light, how it traces, and the switches of the walk. Component
+/// `gridshadow::runtime`. The defaults are the product; every switch that turns work off exists
+/// to measure what that work saves (the bench's ablation) and is documented in docs/api.md.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include <gridshadow/view.hpp>
+
+namespace gridshadow {
+
+/// How a frame finds its shadows. twolevel, uniform and brute trace rays through the grid they
+/// are given (a two-level grid, a one-level grid, one cell listing every caster: the
+/// BuildSettings of <gridshadow/build.hpp> say which); shadowmap is the conventional depth
+/// comparison, for comparison.
+enum class Method { twolevel, uniform, brute, shadowmap };
+
+/// "twolevel", "uniform", "brute" or "shadowmap".
+[[nodiscard]] std::string_view method_name(Method m);
+/// Parses a method_name(). Throws std::invalid_argument naming the valid methods.
+[[nodiscard]] Method parse_method(const std::string& name);
+
+/// When a frame draws the pre-pass: a cheap full-screen pass that answers the pixels needing no
+/// walk (no geometry, facing away, a ray that misses the grid box or the focus box) so that the
+/// tracing pass runs only on the rest (docs/design.md §3).
+enum class Prepass {
+    automatic,  ///< where it can pay: a walk to clip, and geometry beyond the grid or focus box
+    always,
+    never,
+};
+
+/// What a frame asks of the walk beyond what the grid decides: everything on by default.
+struct WalkRequest {
+    bool clip_to_grid = true;      ///< stop the walk where the segment leaves the grid box
+    bool skip_empty_cells = true;  ///< empty cells fetch no references
+    bool jump_empty_space = true;  ///< jump through empty space where the grid carries the reach
+    /// The grid's own variant (no fine code without sub-grids, a plain loop for one cell); false:
+    /// the general two-level code everywhere.
+    bool specialize = true;
+    /// The pre-pass's focus test, where the scene has a focus box (a few big casters, the rest in
+    /// a small box): rays that miss the box are answered by the big casters alone.
+    bool focus = true;
+    /// Resume passes where the driver's loop cap can cut walks (off: cut walks are holes).
+    bool resume = true;
+    /// Without resuming (the shader include): walks the cap can cut still notice it and answer
+    /// "unknown" instead of a silent hole.
+    bool notice_cuts = false;
+    /// Per-pixel counters: cells visited and triangles tested (FrameImages::cost).
+    bool counters = false;
+    /// false: the walk compiled out, every shadow ray untraced: the rest of the frame's cost.
+    bool trace = true;
+    /// Tests: every walk stops after this many iterations, as a driver's loop cap would.
+    int emulate_loop_cap = 0;
+};
+
+/// One frame of ShadowRenderer.
+struct RenderSettings {
+    int width = 1024;
+    int height = 1024;
+    Camera camera;
+    Light light;
+    Method method = Method::twolevel;
+    /// shadowmap: the map's side in texels and its depth bias in [0, 1] depth units.
+    int shadowmap_size = 2048;
+    float shadowmap_bias = 0.002f;
+    WalkRequest walk;
+    /// Pixels facing away from the light trace no ray (they are in their own shadow).
+    bool skip_facing_away = true;
+    Prepass prepass = Prepass::automatic;
+    /// Read the shaders from this directory instead of the copies built into the library (the
+    /// viewer's live reload; a directory holding the files of the installed share/gridshadow/shaders).
+    std::optional<std::filesystem::path> shader_dir;
+};
+
+}  // namespace gridshadow
