@@ -111,6 +111,13 @@ set_tests_properties(errors_table PROPERTIES TIMEOUT 300
 # docs/cli.md quotes every program's --help exactly (tools/cli_reference.sh --update rewrites it).
 add_test(NAME cli_reference COMMAND sh ${PROJECT_SOURCE_DIR}/tools/cli_reference.sh ${CMAKE_BINARY_DIR})
 
+# gridshadow-render and the viewer are clients of the public API: their includes say so, and the
+# check refuses a file that reaches past it.
+add_test(NAME tools_use_public_api COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools_use_public_api.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME tools_use_public_api_bites COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools_use_public_api.sh
+  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/broken/tool_with_internal_include.cpp)
+set_tests_properties(tools_use_public_api_bites PROPERTIES WILL_FAIL TRUE)
+
 # kill -9 while building and while writing leaves no partial .gsg; stale temporaries are cleaned.
 add_test(NAME faults COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_faults.sh
   $<TARGET_FILE_DIR:gridshadow-preprocess> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/faults_work)

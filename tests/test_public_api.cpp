@@ -20,6 +20,8 @@
 #include "grid.hpp"
 #include "grid_reference.hpp"
 #include "scene_textures.hpp"
+#include "frame_dump.hpp"
+#include "shadow_check.hpp"
 #include "shader_program.hpp"
 
 namespace gridshadow {
@@ -121,6 +123,55 @@ TEST(PublicApi, BadBuffersAreOneLineErrors) {
         ADD_FAILURE() << "no error";
     } catch (const InputError& e) {
         EXPECT_EQ(std::string(e.what()).rfind("/nonexistent/x.gsg: ", 0), 0u) << e.what();
+    }
+}
+
+// Other grids over the same scene: every triangle keeps its id and caster flag, every answer
+// stays the reference walk's, and each grid is the kind that was asked for.
+TEST(PublicApi, RebuildKeepsTheSceneAndBuildsTheAskedGrid) {
+    const Buffers teapot = read_obj(kTeapotObj);
+    const ShadowGrid grid = build_shadow_grid({teapot.positions, teapot.indices, {}});
+    EXPECT_EQ(grid.budget(), 32u);
+    EXPECT_GT(grid.build_seconds(), 0.0);
+    BuildSettings dense;
+    dense.coarse_density = 1.0;
+    const ShadowGrid fine = rebuild_shadow_grid(grid, {.budget = 8});
+    const ShadowGrid uniform = rebuild_shadow_grid(grid, {.uniform_resolution = 16});
+    const ShadowGrid one = rebuild_shadow_grid(grid, {.single_cell = true});
+    const ShadowGrid dense_grid = rebuild_shadow_grid(grid, dense);
+    EXPECT_EQ(fine.budget(), 8u);
+    EXPECT_GT(fine.subgrid_count(), grid.subgrid_count());
+    EXPECT_EQ(uniform.coarse_resolution(), glm::ivec3(16));
+    EXPECT_EQ(uniform.subgrid_count(), 0u);
+    EXPECT_EQ(one.coarse_resolution(), glm::ivec3(1));
+    EXPECT_EQ(one.subgrid_count(), 0u);
+    EXPECT_EQ(one.budget(), 0u);
+    const auto cells = [](const ShadowGrid& g) {
+        const glm::ivec3 r = g.coarse_resolution();
+        return static_cast<long>(r.x) * r.y * r.z;
+    };
+    EXPECT_GT(cells(dense_grid), 16 * cells(grid)) << "64 times the default density";
+    const auto rays = test::stress_segments(grid.data(), 3000, 7);
+    for (const ShadowGrid* g : {&fine, &uniform, &one, &dense_grid}) {
+        EXPECT_EQ(g->triangle_count(), grid.triangle_count());
+        EXPECT_EQ(g->caster_count(), grid.caster_count());
+        EXPECT_EQ(g->bounds().lo, grid.bounds().lo);
+        EXPECT_EQ(g->bounds().hi, grid.bounds().hi);
+        std::size_t differ = 0;
+        for (const ShadowRay& r : rays)
+            differ += g->occluded(r.origin, r.dir, r.t_max, r.exclude) != grid.occluded(r.origin, r.dir, r.t_max, r.exclude);
+        EXPECT_EQ(differ, 0u);
+    }
+    for (const auto& [settings, want] : std::vector<std::pair<BuildSettings, std::string>>{
+             {{.budget = 0}, "mesh: the triangle budget must be at least 1"},
+             {{.coarse_density = 0.0}, "mesh: the coarse density 0 is not a positive number"},
+             {{.coarse_density = NAN}, "mesh: the coarse density nan is not a positive number"}}) {
+        try {
+            (void)rebuild_shadow_grid(grid, settings);
+            ADD_FAILURE() << "no error for: " << want;
+        } catch (const InputError& e) {
+            EXPECT_EQ(std::string(e.what()), want);
+        }
     }
 }
 
@@ -231,6 +282,49 @@ TEST_F(PublicApiGl, IncludeAnswersAsTheReferenceWalkForTwoGridsInOneContext) {
                   << " answers differ\n";
         EXPECT_GT(wrong, rays_a.size() / 20);
     }
+}
+
+// The tools' renderer from the public side: built from a ShadowGrid that the caller drops right
+// away (the renderer keeps what it needs), with the caller's loader. Its frame is judged by the
+// exact reference, and packing the grid into 64-texel pages changes the pages, not one pixel.
+TEST_F(PublicApiGl, RendererFromAShadowGridDrawsAnExactFrame) {
+    RenderSettings rs;
+    rs.width = rs.height = 192;
+    std::unique_ptr<ShadowRenderer> whole, paged;
+    SceneGeometry scene;
+    glm::vec3 scene_lo{0.0f}, scene_hi{0.0f};
+    {
+        const ShadowGrid grid = build_shadow_grid(kTeapotObj);  // with the ground it shadows
+        rs.camera = frame_camera(grid.caster_bounds(), 1.0f);
+        rs.light = default_light(grid.caster_bounds());
+        scene = grid.data().scene;
+        scene_lo = grid.caster_bounds().lo;
+        scene_hi = grid.caster_bounds().hi;
+        whole = std::make_unique<ShadowRenderer>(grid, loader(), rs);
+        paged = std::make_unique<ShadowRenderer>(grid, loader(), rs, 64);
+    }
+    EXPECT_EQ(paged->max_texture_size(), 64);
+    EXPECT_GT(whole->max_texture_size(), 64);
+    EXPECT_GT(paged->texture_pages(), whole->texture_pages());
+    (void)whole->render(true);
+    (void)paged->render(false);
+    FrameDump dump;
+    dump.frame = whole->read_back(true);
+    EXPECT_EQ(paged->read_back(false).shadow, dump.frame.shadow);
+    dump.scene = scene;
+    dump.light = rs.light;
+    dump.eye = rs.camera.eye;
+    const CheckReport r = check_dump(dump);
+    EXPECT_GT(r.traced, 10000u);
+    EXPECT_GT(r.reference_shadowed, 1000u);
+    EXPECT_TRUE(r.passed()) << r.holes << " holes, " << r.acne << " acne";
+    // The check bites: the same frame judged as if lit from a little aside.
+    FrameDump aside = dump;
+    aside.light.value += glm::vec3(0.1f * Bounds{scene_lo, scene_hi}.diagonal(), 0.0f, 0.0f);
+    const CheckReport moved = check_dump(aside);
+    std::cout << "[ broken   ] judged with the light moved aside: " << moved.holes << " holes, " << moved.acne << " acne\n";
+    EXPECT_GT(moved.holes + moved.acne, 50u);
+    EXPECT_THROW((void)paged->read_back(true), std::logic_error) << "its frame recorded no positions";
 }
 
 // A guest in the caller's context: the upload leaves the caller's bindings, unpack state and

@@ -40,7 +40,8 @@ public:
     [[nodiscard]] Bounds bounds() const;
     /// Bounds of the casters (what frame_camera and default_light frame).
     [[nodiscard]] Bounds caster_bounds() const;
-    /// The triangle budget a two-level grid was built with; 0 for a uniform or one-cell grid.
+    /// The triangle budget the grid was built for (a uniform grid records it too, informatively);
+    /// 0 for a one-cell grid.
     [[nodiscard]] uint32_t budget() const;
     /// Cells per axis of the coarse level.
     [[nodiscard]] glm::ivec3 coarse_resolution() const;

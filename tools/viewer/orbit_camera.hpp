@@ -5,7 +5,7 @@
 
 #include <glm/vec3.hpp>
 
-#include "view.hpp"
+#include <gridshadow/view.hpp>
 
 namespace gridshadow::viewer {
 

@@ -5,9 +5,10 @@
 
 #include <cstdint>
 
+#include <gridshadow/shadow_renderer.hpp>
+
 #include "grid_overlay.hpp"
 #include "image_display.hpp"
-#include "shadow_renderer.hpp"
 
 namespace gridshadow::viewer {
 

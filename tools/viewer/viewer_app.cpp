@@ -14,7 +14,6 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "scene_textures.hpp"
 #include "screenshot.hpp"
 
 namespace gridshadow::viewer {

@@ -13,13 +13,14 @@
 
 #include <glm/vec2.hpp>
 
-#include "gl_context.hpp"
+#include <gridshadow/gl_context.hpp>
+#include <gridshadow/shadow_renderer.hpp>
+
 #include "grid_overlay.hpp"
 #include "hud.hpp"
 #include "image_display.hpp"
 #include "orbit_camera.hpp"
 #include "scene_job.hpp"
-#include "shadow_renderer.hpp"
 #include "viewer_options.hpp"
 
 namespace gridshadow::viewer {

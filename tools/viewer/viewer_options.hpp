@@ -6,7 +6,8 @@
 #include <optional>
 #include <variant>
 
-#include "view.hpp"
+#include <gridshadow/view.hpp>
+
 #include "view_settings.hpp"
 
 namespace gridshadow::viewer {
