@@ -43,7 +43,7 @@ struct VerifyRun {
     int emulate_loop_cap = 0;  ///< RenderSettings::emulate_loop_cap
     /// Test-only edit of the built grid before packing (broken variants).
     void (*edit_grid)(GridScene&) = nullptr;
-    /// Extra textures the replacement shaders need (RenderSettings::extra_bindings).
+    /// Extra textures the replacement shaders need (RenderHooks::extra_bindings).
     std::function<void(const ShaderProgram&, const PackedScene&)> extra_bindings;
     CheckOptions check;  ///< the bands the frame is judged with
     float margin_scale = 1.0f;  ///< BuildOptions::margin_scale (0: a grid without margins)
