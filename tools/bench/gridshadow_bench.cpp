@@ -79,8 +79,10 @@ double median(std::vector<double> v) {
     return v[v.size() / 2];
 }
 
-/// `opt` carries the twolevel densities; the budget or the uniform resolution is `param`.
-GridScene grid_for(const BenchScene& s, Method m, int param, double* build_s, BuildOptions opt = {}) {
+/// `opt` carries the twolevel densities; the budget or the uniform resolution is `param`. The
+/// builder's own options (densities the public BuildSettings do not sweep), wrapped as the
+/// ShadowGrid the public renderer draws.
+ShadowGrid grid_for(const BenchScene& s, Method m, int param, double* build_s, BuildOptions opt = {}) {
     GridScene gs{s.geometry, {}};
     BuildReport report;
     const auto t0 = std::chrono::steady_clock::now();
@@ -94,7 +96,7 @@ GridScene grid_for(const BenchScene& s, Method m, int param, double* build_s, Bu
         gs.grid = single_cell_grid(s.geometry);
     }
     *build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return gs;
+    return ShadowGrid(std::make_shared<const GridScene>(std::move(gs)), *build_s);
 }
 
 RenderSettings settings_for(const BenchScene& s, Method m, const Config& c) {
@@ -108,9 +110,9 @@ RenderSettings settings_for(const BenchScene& s, Method m, const Config& c) {
     return rs;
 }
 
-RunRow measure(const BenchScene& s, const GridScene& gs, RenderSettings rs, const Config& c, std::string method,
+RunRow measure(const BenchScene& s, const ShadowGrid& grid, RenderSettings rs, const Config& c, std::string method,
                std::string param, double build_s, FrameImages* keep = nullptr) {
-    ShadowRenderer r(gs, query_texture_limits(), rs);
+    ShadowRenderer r(grid, {}, rs);
     (void)r.render();
     std::vector<double> ms;
     for (int i = 0; i < c.repeat; ++i) ms.push_back(r.render());
@@ -168,13 +170,13 @@ nlohmann::json versus_uniform(const BenchScene& s, const std::vector<RunRow>& ro
             uni = &k;
     if (!uni) return nullptr;
     double unused = 0;
-    const GridScene g_two = grid_for(s, two->method, two->param, &unused, two->opt);
-    const GridScene g_uni = grid_for(s, uni->method, uni->param, &unused, uni->opt);
-    ShadowRenderer r_two(g_two, query_texture_limits(), settings_for(s, Method::twolevel, c));
-    ShadowRenderer r_uni(g_uni, query_texture_limits(), settings_for(s, Method::uniform, c));
+    const ShadowGrid g_two = grid_for(s, two->method, two->param, &unused, two->opt);
+    const ShadowGrid g_uni = grid_for(s, uni->method, uni->param, &unused, uni->opt);
+    ShadowRenderer r_two(g_two, {}, settings_for(s, Method::twolevel, c));
+    ShadowRenderer r_uni(g_uni, {}, settings_for(s, Method::uniform, c));
     RenderSettings floor_settings = settings_for(s, Method::twolevel, c);
     floor_settings.walk.trace = false;
-    ShadowRenderer r_floor(g_two, query_texture_limits(), floor_settings);
+    ShadowRenderer r_floor(g_two, {}, floor_settings);
     (void)r_two.render();
     (void)r_uni.render();
     (void)r_floor.render();
@@ -352,7 +354,7 @@ int main(int argc, char** argv) {
             for (int b : budgets) {
                 if (!wanted("twolevel") && !(b == 32 && need_reference)) continue;
                 if (b != 32 && trim()) continue;
-                const GridScene gs = grid_for(s, Method::twolevel, b, &build_s);
+                const ShadowGrid gs = grid_for(s, Method::twolevel, b, &build_s);
                 keep(rows, measure(s, gs, settings_for(s, Method::twolevel, c), c, "twolevel", std::to_string(b), build_s,
                                    b == 32 ? &reference_frame : nullptr),
                      "run");
@@ -364,7 +366,7 @@ int main(int argc, char** argv) {
                 BuildOptions opt;
                 opt.coarse_density = cd;
                 opt.fine_density = fd;
-                const GridScene gs = grid_for(s, Method::twolevel, 32, &build_s, opt);
+                const ShadowGrid gs = grid_for(s, Method::twolevel, 32, &build_s, opt);
                 // "32 c=1/64 f=1": budget, coarse cells per triangle (as 1/k), fine cells per triangle.
                 const std::string param = fmt::format("32 c=1/{:g} f={:g}", 1.0 / cd, fd);
                 keep(rows, measure(s, gs, settings_for(s, Method::twolevel, c), c, "twolevel", param, build_s), "run");
@@ -373,7 +375,7 @@ int main(int argc, char** argv) {
             for (int u : uniform) {
                 if (!wanted("uniform")) break;
                 if (trim()) continue;
-                const GridScene gs = grid_for(s, Method::uniform, u, &build_s);
+                const ShadowGrid gs = grid_for(s, Method::uniform, u, &build_s);
                 keep(rows, measure(s, gs, settings_for(s, Method::uniform, c), c, "uniform", std::to_string(u), build_s), "run");
                 swept.push_back({rows.size() - 1, Method::uniform, u, {}});
             }
@@ -393,7 +395,7 @@ int main(int argc, char** argv) {
                 library_rows.push_back(std::move(l));
             }
             if (wanted("brute") && s.geometry.triangles.size() <= 10000 && !trim()) {  // brute force only where it finishes
-                const GridScene gs = grid_for(s, Method::brute, 0, &build_s);
+                const ShadowGrid gs = grid_for(s, Method::brute, 0, &build_s);
                 Config bc = c;
                 bc.repeat = 1;
                 keep(rows, measure(s, gs, settings_for(s, Method::brute, c), bc, "brute", "", build_s), "run");
@@ -402,7 +404,7 @@ int main(int argc, char** argv) {
                 for (float bias : biases) {
                     if (!wanted("shadowmap")) break;
                     if (trim()) continue;
-                    const GridScene gs = grid_for(s, Method::shadowmap, 0, &build_s);
+                    const ShadowGrid gs = grid_for(s, Method::shadowmap, 0, &build_s);
                     RenderSettings rs = settings_for(s, Method::shadowmap, c);
                     rs.shadowmap_size = m;
                     rs.shadowmap_bias = bias;
@@ -411,10 +413,11 @@ int main(int argc, char** argv) {
             if (!wanted("ablation") && !need_reference) continue;
             // Ablation: each skip switched off in turn, twolevel at budget 32.
             double build32_s = 0;
-            const GridScene gs32 = grid_for(s, Method::twolevel, 32, &build32_s);
+            const ShadowGrid grid32 = grid_for(s, Method::twolevel, 32, &build32_s);
+            const GridScene& gs32 = grid32.data();
             // The last two rows put the rule of empty_reach_where_it_pays to the test: jumps off
             // where the grid has them, on where it has not.
-            std::optional<GridScene> forced_jumps;
+            std::optional<ShadowGrid> forced_jumps;
             // The last row costs the resume passes where the grid may meet the driver's loop cap
             // (loop_cap.hpp): without them the frame is not exact there, only maybe faster.
             for (int k = 0; k < 10 && wanted("ablation"); ++k) {
@@ -433,12 +436,13 @@ int main(int argc, char** argv) {
                 if (k == 8) rs.walk.resume = false;
                 if (k == 9) rs.walk.focus = false;
                 if (k == 7) {
-                    forced_jumps.emplace(gs32);
-                    forced_jumps->grid.empty_reach = compute_empty_reach(forced_jumps->grid);
+                    GridScene jumping = gs32;
+                    jumping.grid.empty_reach = compute_empty_reach(jumping.grid);
+                    forced_jumps.emplace(std::make_shared<const GridScene>(std::move(jumping)));
                 }
                 Config ac = c;
                 ac.check = false;
-                keep(ablation, measure(s, k == 7 ? *forced_jumps : gs32, rs, ac, "twolevel", what[k], build32_s), "ablation");
+                keep(ablation, measure(s, k == 7 ? *forced_jumps : grid32, rs, ac, "twolevel", what[k], build32_s), "ablation");
             }
             forced_jumps.reset();
             if (need_reference) {

@@ -62,11 +62,11 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
-nlohmann::json library_paths(const GridScene& gs, const RenderSettings& settings, int frames,
+nlohmann::json library_paths(const ShadowGrid& grid, const RenderSettings& settings, int frames,
                              const GetProcAddress& get_proc_address) {
     const int w = settings.width, h = settings.height;
-    ShadowRenderer tools(gs, query_texture_limits(), settings);
-    const ShadowGrid grid(std::make_shared<const GridScene>(gs));
+    const GridScene& gs = grid.data();
+    ShadowRenderer tools(grid, {}, settings);
     // Should the include refuse the grid (texture units), only the mask pass is timed.
     std::optional<GpuGrid> gpu;
     std::string refused;

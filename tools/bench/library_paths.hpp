@@ -21,7 +21,7 @@ namespace gridshadow {
 /// (`depth_holes`, `depth_acne`, `depth_self_hits`: rays stopped by their own triangle), and the
 /// include's pixels whose walk the loop cap cut (`embed_unknown`, gs_shadow's 0.5; only where
 /// `embed_may_cut`).
-[[nodiscard]] nlohmann::json library_paths(const GridScene& gs, const RenderSettings& settings, int frames,
+[[nodiscard]] nlohmann::json library_paths(const ShadowGrid& grid, const RenderSettings& settings, int frames,
                                            const GetProcAddress& get_proc_address);
 
 }  // namespace gridshadow
