@@ -24,6 +24,12 @@ nlohmann::json build_stats_json(const LoadedScene& scene, const TwoLevelGrid& gr
     j["triangles_degenerate_removed"] = scene.degenerate_removed;
     j["triangles"] = scene.triangles_in - scene.degenerate_removed;
     j["ground_triangles"] = scene.ground_triangles;
+    if (scene.imported) {  // where the triangles came from a scene format's hierarchy
+        j["meshes"] = scene.counts.meshes;
+        j["nodes"] = scene.counts.nodes;
+        j["instances_expanded"] = scene.counts.instances_expanded;
+        j["primitives_skipped"] = scene.counts.primitives_skipped;
+    }
     j["casters"] = casters_of(scene);
     j["budget"] = grid.budget;
     j["coarse_resolution"] = ivec_json(st.coarse_resolution);

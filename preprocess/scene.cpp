@@ -69,12 +69,12 @@ public:
 
     SceneMeshSpec mesh(const json& m, const std::string& where,
                        const std::filesystem::path& dir) const {
-        only_keys(m, where, {"file", "up", "scale", "rotate", "translate", "caster"});
+        only_keys(m, where, {"file", "up", "scale", "rotate", "translate", "caster", "casters", "receivers"});
         if (!m.contains("file") || !m["file"].is_string()) fail(where, "needs \"file\": a path");
         SceneMeshSpec spec;
         const std::filesystem::path file = m["file"].get<std::string>();
         spec.file = file.is_absolute() ? file : dir / file;
-        UpAxis up = UpAxis::z;
+        UpAxis up = default_up_axis(spec.file);
         if (m.contains("up")) {
             if (!m["up"].is_string()) fail(where + ".up", "expected \"y\" or \"z\"");
             const std::string u = m["up"].get<std::string>();
@@ -91,6 +91,19 @@ public:
         if (m.contains("rotate")) rotate = vec3(m["rotate"], where + ".rotate");
         if (m.contains("translate")) translate = vec3(m["translate"], where + ".translate");
         if (m.contains("caster")) spec.caster = boolean(m["caster"], where + ".caster");
+        for (const char* key : {"casters", "receivers"}) {
+            if (!m.contains(key)) continue;
+            if (!is_assimp_path(spec.file))
+                fail(where + "." + key, "names nodes and meshes of a scene format (glTF, FBX, COLLADA, ...), not of this file");
+            if (!m[key].is_array()) fail(where + "." + key, "expected an array of node or mesh names");
+            std::vector<std::string>& list = std::string(key) == "casters" ? spec.names.casters : spec.names.receivers;
+            for (const json& n : m[key]) {
+                if (!n.is_string()) fail(where + "." + key, "expected an array of node or mesh names");
+                list.push_back(n.get<std::string>());
+            }
+        }
+        if (!spec.names.casters.empty() && !spec.names.receivers.empty())
+            fail(where, "give \"casters\" or \"receivers\", not both");
         // world_from_mesh = T * Rz * Ry * Rx * S * Up: scale in file axes, then Euler degrees.
         glm::dmat4 w = glm::translate(glm::dmat4(1.0), translate);
         w = glm::rotate(w, glm::radians(rotate.z), glm::dvec3(0, 0, 1));
@@ -124,11 +137,14 @@ private:
 
 }  // namespace
 
-UpAxis parse_up_axis(const std::string& s) {
+std::optional<UpAxis> parse_up_axis(const std::string& s) {
     if (s == "y" || s == "Y") return UpAxis::y;
     if (s == "z" || s == "Z") return UpAxis::z;
-    throw InputError(fmt::format("--up: '{}' is not y or z", s));
+    if (s == "auto") return std::nullopt;
+    throw InputError(fmt::format("--up: '{}' is not y, z or auto", s));
 }
+
+UpAxis default_up_axis(const std::filesystem::path& file) { return is_assimp_path(file) ? UpAxis::y : UpAxis::z; }
 
 SceneSpec parse_scene_file(const std::filesystem::path& path) {
     const std::string name = path.string();
@@ -160,24 +176,48 @@ LoadedScene load_scene(const SceneSpec& spec) {
     for (std::size_t i = 0; i < spec.meshes.size(); ++i) {
         const SceneMeshSpec& m = spec.meshes[i];
         LoadedMesh mesh;
+        std::vector<uint8_t> casts;  // per triangle, from the file's names; empty: all m.caster
         // What the meshes loaded so far keep (triangles and flags) is no longer available.
         const std::uint64_t kept = geo.triangles.size() * (sizeof(Triangle) + 1);
         const std::uint64_t left = spec.max_memory_bytes > kept ? spec.max_memory_bytes - kept : 0;
         try {
-            mesh = load_mesh(m.file, left);
+            if (is_assimp_path(m.file)) {
+                ImportedScene imported = import_scene_file(m.file, left, m.names);
+                mesh.triangles = std::move(imported.triangles);
+                mesh.triangles_in = imported.triangles_in;
+                mesh.degenerate_removed = imported.degenerate_removed;
+                casts = std::move(imported.caster);
+                scene.imported = true;
+                scene.counts.meshes += imported.counts.meshes;
+                scene.counts.nodes += imported.counts.nodes;
+                scene.counts.instances_expanded += imported.counts.instances_expanded;
+                scene.counts.primitives_skipped += imported.counts.primitives_skipped;
+            } else {
+                mesh = load_mesh(m.file, left);
+            }
         } catch (const InputError& e) {
             if (spec.source.empty()) throw;
             throw InputError(fmt::format("{}: meshes[{}]: {}", spec.source, i, e.what()));
         }
         scene.triangles_in += mesh.triangles_in;
         scene.degenerate_removed += mesh.degenerate_removed;
+        if (casts.empty()) casts.assign(mesh.triangles.size(), 1);
         for (Triangle& t : mesh.triangles)
             for (glm::vec3& v : t) {
                 const glm::dvec4 w = m.world_from_mesh * glm::dvec4(glm::dvec3(v), 1.0);
                 v = glm::vec3(w);
             }
-        // Rounding to float in world space can collapse a thin triangle: count it too.
-        scene.degenerate_removed += remove_degenerate(mesh.triangles);
+        // Rounding to float in world space can collapse a thin triangle: count it too (its
+        // caster flag goes with it).
+        std::size_t out = 0;
+        for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+            if (is_exactly_degenerate(mesh.triangles[t])) continue;
+            mesh.triangles[out] = mesh.triangles[t];
+            casts[out++] = casts[t];
+        }
+        scene.degenerate_removed += mesh.triangles.size() - out;
+        mesh.triangles.resize(out);
+        casts.resize(out);
         for (const Triangle& t : mesh.triangles)
             for (const glm::vec3& v : t) {
                 // Named as the loader names a mesh of this scene: "scene.json: meshes[i]: file".
@@ -195,7 +235,7 @@ LoadedScene load_scene(const SceneSpec& spec) {
                         where(), v.x, v.y, v.z, spec.source.empty() ? "" : " in world space"));
             }
         geo.triangles.insert(geo.triangles.end(), mesh.triangles.begin(), mesh.triangles.end());
-        geo.caster.insert(geo.caster.end(), mesh.triangles.size(), m.caster ? 1 : 0);
+        for (const uint8_t c : casts) geo.caster.push_back(m.caster && c ? 1 : 0);
     }
     add_ground_plane(scene, spec.ground);
     if (scene.ground_triangles > 0)
@@ -248,7 +288,7 @@ LoadedScene load_scene_input(const std::filesystem::path& input, const MeshScene
     }
     SceneSpec spec;
     spec.max_memory_bytes = opt.max_memory_bytes;
-    spec.meshes.push_back({input, up_transform(opt.up), true});
+    spec.meshes.push_back({input, up_transform(opt.up.value_or(default_up_axis(input))), true, {}});
     spec.ground.enabled = opt.ground;
     return load_scene(spec);
 }

@@ -14,14 +14,20 @@
 
 #include "grid.hpp"
 #include "memory_limit.hpp"
+#include "scene_import.hpp"
 
 namespace gridshadow {
 
 enum class UpAxis { y, z };
 
+/// The up axis a file has when nothing says otherwise: y for the formats assimp reads (glTF's
+/// convention, and the one assimp turns its other formats into), z for OBJ, OFF, PLY and STL.
+[[nodiscard]] UpAxis default_up_axis(const std::filesystem::path& file);
+
 /// How a plain mesh file becomes a scene.
 struct MeshSceneOptions {
-    UpAxis up = UpAxis::z;
+    /// Unset: default_up_axis() of the file.
+    std::optional<UpAxis> up;
     bool ground = true;
     /// Memory the loaded scene may take, all meshes together (load_mesh refuses beyond it).
     std::uint64_t max_memory_bytes = default_memory_limit();
@@ -41,6 +47,8 @@ struct SceneMeshSpec {
     std::filesystem::path file;
     glm::dmat4 world_from_mesh{1.0};
     bool caster = true;
+    /// Scene formats with named nodes (assimp's): which of their triangles cast.
+    CasterNames names;
 };
 
 struct SceneSpec {
@@ -58,6 +66,9 @@ struct LoadedScene {
     std::size_t triangles_in = 0;        ///< triangles the mesh files hold
     std::size_t degenerate_removed = 0;  ///< exactly degenerate ones dropped (file or world space)
     std::size_t ground_triangles = 0;    ///< generated, appended after the meshes
+    /// Summed over the files assimp imported; `imported` says whether there were any.
+    ImportCounts counts;
+    bool imported = false;
     glm::vec3 bounds_min{0.0f}, bounds_max{0.0f};  ///< all triangles, world units
 };
 
@@ -74,7 +85,7 @@ struct LoadedScene {
 /// Appends the ground plane of `spec` under the scene's triangles (updates bounds and counts).
 void add_ground_plane(LoadedScene& scene, const GroundSpec& spec);
 
-/// Parses "y" or "z"; throws InputError otherwise.
-[[nodiscard]] UpAxis parse_up_axis(const std::string& s);
+/// Parses "y" or "z", or "auto" (unset: default_up_axis); throws InputError otherwise.
+[[nodiscard]] std::optional<UpAxis> parse_up_axis(const std::string& s);
 
 }  // namespace gridshadow

@@ -77,7 +77,7 @@ ShadowGrid build_shadow_grid(const MeshView& mesh, const BuildSettings& settings
 
 ShadowGrid build_shadow_grid(const std::filesystem::path& input, const FileSettings& file, const BuildSettings& settings) {
     MeshSceneOptions options;
-    options.up = file.y_up ? UpAxis::y : UpAxis::z;
+    if (file.y_up) options.up = *file.y_up ? UpAxis::y : UpAxis::z;
     options.ground = file.ground;
     if (settings.max_memory_bytes > 0) options.max_memory_bytes = settings.max_memory_bytes;
     GridScene gs;

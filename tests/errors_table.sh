@@ -115,6 +115,50 @@ open(dst, "wb").write(b)
 EOF
 }
 
+gltf_edit() {  # gltf_edit IN.glb OUT MODE: a deliberately broken glTF from a good .glb
+  python3 - "$@" <<'EOF'
+import json, struct, sys
+src, dst, mode = sys.argv[1:4]
+b = open(src, "rb").read()
+n = struct.unpack_from("<I", b, 12)[0]
+doc = json.loads(b[20:20 + n])
+binary = bytearray(b[20 + n + 8:])
+def glb(d, data=binary):
+    text = json.dumps(d).encode()
+    text += b" " * (-len(text) % 4)
+    out = struct.pack("<II", len(text), 0x4E4F534A) + text + struct.pack("<II", len(data), 0x004E4942) + bytes(data)
+    open(dst, "wb").write(struct.pack("<III", 0x46546C67, 2, 12 + len(out)) + out)
+def view_of(accessor):
+    v = doc["bufferViews"][doc["accessors"][accessor]["bufferView"]]
+    return v.get("byteOffset", 0)
+prim = doc["meshes"][0]["primitives"][0]
+if mode == "truncated":     open(dst, "wb").write(b[: len(b) // 2])
+elif mode == "magic":       open(dst, "wb").write(b"glTX" + b[4:])
+elif mode == "count":       doc["accessors"][prim["attributes"]["POSITION"]]["count"] *= 1000; glb(doc)
+elif mode == "huge-count":  doc["accessors"][prim["attributes"]["POSITION"]]["count"] = 2**50; glb(doc)
+elif mode == "view":        doc["bufferViews"][0]["byteLength"] = 10**9; glb(doc)
+elif mode == "index":       struct.pack_into("<I", binary, view_of(prim["indices"]), 99999); glb(doc)
+elif mode == "nan":         struct.pack_into("<f", binary, view_of(prim["attributes"]["POSITION"]), float("nan")); glb(doc)
+elif mode == "extension":   doc["extensionsUsed"] = doc["extensionsRequired"] = ["KHR_draco_mesh_compression"]; glb(doc)
+elif mode == "lines":
+    for m in doc["meshes"]:
+        for p in m["primitives"]: p["mode"] = 1
+    glb(doc)
+elif mode == "cycle":       doc["nodes"][1].setdefault("children", []).append(0); glb(doc)
+elif mode == "two-parents": doc["nodes"][2].setdefault("children", []).append(1); glb(doc)
+elif mode == "deep":
+    first = len(doc["nodes"])
+    doc["nodes"] += [{"name": "d%d" % i, "children": [first + i + 1]} for i in range(299)] + [{"name": "leaf", "mesh": 0}]
+    doc["nodes"][0]["children"].append(first); glb(doc)
+elif mode == "not-gltf":    open(dst, "w").write('{"hello": "world"}')
+elif mode == "external":    # a .gltf beside its .bin, written from the .glb's parts
+    bin_name = dst[:-5] + ".bin"
+    open(bin_name, "wb").write(binary)
+    doc["buffers"][0]["uri"] = bin_name.split("/")[-1]
+    open(dst, "w").write(json.dumps(doc))
+EOF
+}
+
 cp "$src/meshes/cube.obj" "$src/meshes/teapot.obj" .
 tri='v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n'
 
@@ -291,6 +335,40 @@ refuse_mesh "not valid JSON" "invalid.json"
 : >empty.json
 refuse_mesh "empty file" "empty.json"
 refuse_mesh "missing file" "nope.json"
+
+# ---------------------------------------------------------------------------------------------
+heading "scene format"
+"$tools/gridshadow-scenes" room -o room.glb >/dev/null || fail "cannot write room.glb"
+for edit in truncated magic count huge-count view index nan extension lines cycle two-parents deep; do
+  gltf_edit room.glb "bad_$edit.glb" "$edit"
+done
+refuse_mesh "truncated .glb" "bad_truncated.glb"
+refuse_mesh "not a GLB (wrong magic)" "bad_magic.glb"
+refuse_mesh "accessor beyond its bufferView" "bad_count.glb"
+refuse_mesh "accessor count of 2^50" "bad_huge-count.glb"
+refuse_mesh "bufferView beyond its buffer" "bad_view.glb"
+refuse_mesh "index out of range" "bad_index.glb"
+refuse_mesh "NaN position" "bad_nan.glb"
+refuse_mesh "required extension that changes geometry" "bad_extension.glb"
+refuse_mesh "only points and lines, no triangles" "bad_lines.glb"
+refuse_mesh "hierarchy with a cycle" "bad_cycle.glb"
+refuse_mesh "node with two parents" "bad_two-parents.glb"
+refuse_mesh "hierarchy 300 levels deep" "bad_deep.glb"
+gltf_edit room.glb not_gltf.gltf not-gltf
+refuse_mesh "JSON that is not glTF" "not_gltf.gltf"
+gltf_edit room.glb no_bin.gltf external && rm -f no_bin.bin
+refuse_mesh "missing .bin" "no_bin.gltf"
+gltf_edit room.glb short_bin.gltf external && py "open('short_bin.bin', 'r+b').truncate(100)"
+refuse_mesh "short .bin" "short_bin.gltf"
+printf '{"meshes": [{"file": "room.glb", "receivers": ["sofa"]}]}' >unknown_name.json
+refuse "receivers: a name no node or mesh has" "unknown_name.json: meshes[0]: room.glb: receivers" out.gsg "$pre" unknown_name.json -o out.gsg
+printf '{"meshes": [{"file": "cube.obj", "casters": ["cube"]}]}' >names_obj.json
+refuse "casters on an OBJ (no named nodes)" "names_obj.json: meshes[0].casters" out.gsg "$pre" names_obj.json -o out.gsg
+for ext in fbx dae 3ds; do
+  printf 'this is not a scene\n\001\002 1 2 3 garbage\n' >"garbage.$ext"
+  refuse_mesh "text garbage .$ext (through assimp)" "garbage.$ext"
+done
+refuse "render: --up neither y, z nor auto" "--up" out.png "$ren" room.glb -o out.png --up x
 
 # ---------------------------------------------------------------------------------------------
 heading ".gsg file"

@@ -1,4 +1,5 @@
 find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
 
 add_executable(gridshadow-preprocess gridshadow_preprocess.cpp)
 target_link_libraries(gridshadow-preprocess PRIVATE gridshadow_preprocess CLI11::CLI11 gridshadow_warnings)
@@ -17,6 +18,13 @@ target_link_libraries(gridshadow_tools PUBLIC gridshadow_preprocess gridshadow_r
 
 add_executable(gridshadow-render gridshadow_render.cpp)
 target_link_libraries(gridshadow-render PRIVATE gridshadow_tools CLI11::CLI11 gridshadow_warnings)
+
+# glTF scenes the project makes itself (the bench's multi-object scenes, the tests' files).
+add_library(gridshadow_gltf_writer STATIC gltf_writer.cpp)
+target_include_directories(gridshadow_gltf_writer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gridshadow_gltf_writer PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE fmt::fmt gridshadow_warnings)
+add_executable(gridshadow-scenes scene_generator.cpp)
+target_link_libraries(gridshadow-scenes PRIVATE gridshadow_gltf_writer gridshadow_preprocess CLI11::CLI11 gridshadow_warnings)
 
 add_executable(gridshadow-check gridshadow_check.cpp)
 target_link_libraries(gridshadow-check PRIVATE gridshadow_tools CLI11::CLI11 gridshadow_warnings)

@@ -10,13 +10,14 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include "cli_parse.hpp"
 #include "atomic_file.hpp"
 #include "build_stats.hpp"
 #include "cli_error.hpp"
+#include "cli_parse.hpp"
 #include "error.hpp"
 #include "grid_builder.hpp"
 #include "grid_file.hpp"
+#include "import_options.hpp"
 #include "scene.hpp"
 
 using namespace gridshadow;
@@ -50,17 +51,17 @@ private:
 
 int main(int argc, char** argv) {
     CLI::App app{"Builds the budgeted two-level shadow grid of a mesh or scene file."};
-    std::string input, output, up = "z";
+    std::string input, output;
+    ImportFlags import_flags;
     BuildOptions opt;
     opt.empty_reach = false;  // the file does not carry it; whoever reads the file computes it
-    bool json = false, no_ground = false;
-    app.add_option("INPUT", input, "Mesh (.obj .off .ply .stl) or scene (.json)")->required();
+    bool json = false;
+    app.add_option("INPUT", input, "Mesh (.obj .off .ply .stl), scene (.gltf .glb .fbx .dae .3ds ...) or scene file (.json)")->required();
     app.add_option("-o,--output", output, "Output .gsg file")->required();
     app.add_option("--budget", opt.budget, "Most triangles per voxel")->capture_default_str();
     app.add_option("--uniform", opt.uniform_resolution,
                    "Single-level uniform grid with N cells per axis (no sub-grids)");
-    app.add_option("--up", up, "Up axis of a mesh file: y or z")->capture_default_str();
-    app.add_flag("--no-ground", no_ground, "Do not add a ground plane under a mesh file");
+    add_import_options(app, import_flags);
     app.add_option("--coarse-density", opt.coarse_density, "Coarse cells per triangle")->capture_default_str();
     app.add_option("--fine-density", opt.fine_density, "Initial fine cells per triangle of a split cell")
         ->capture_default_str();
@@ -85,7 +86,7 @@ int main(int argc, char** argv) {
         const uint64_t max_memory = max_memory_bytes(max_memory_mib);
         opt.max_memory_bytes = max_memory;
         check_output_path(output);  // before the work, not after it
-        const LoadedScene scene = load_scene_input(input, {parse_up_axis(up), !no_ground, max_memory});
+        const LoadedScene scene = load_scene_input(input, {parse_up_axis(import_flags.up), !import_flags.no_ground, max_memory});
         Progress progress;
         opt.progress = [&](double f) { progress(f); };
         BuildReport report;

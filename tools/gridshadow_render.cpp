@@ -24,6 +24,7 @@
 #include "cli_parse.hpp"
 #include "cost_heatmap.hpp"
 #include "frame_dump.hpp"
+#include "import_options.hpp"
 #include "image_io.hpp"
 #include "memory_limit.hpp"
 #include "render_inputs.hpp"
@@ -86,7 +87,9 @@ int main(int argc, char** argv) {
     RenderSettings rs;
     bool json = false, no_clip = false, no_skip_empty = false, no_jump = false, no_skip_facing = false, no_specialize = false, no_prepass = false,
          no_resume = false, no_trace = false, no_focus = false;
-    app.add_option("INPUT", input, ".gsg, mesh (.obj .off .ply .stl) or scene (.json)")->required();
+    app.add_option("INPUT", input, ".gsg, mesh (.obj .off .ply .stl), scene (.gltf .glb .fbx .dae .3ds ...) or scene file (.json)")->required();
+    ImportFlags import_flags;
+    add_import_options(app, import_flags);
     app.add_option("-o,--output", output, "Output PNG")->required();
     app.add_option("--size", size, "WxH")->capture_default_str();
     app.add_option("--light", light, "Point light position x,y,z (default: above and to the side)");
@@ -167,6 +170,7 @@ int main(int argc, char** argv) {
         if (uniform_res < 1 || uniform_res > 1024)
             throw InputError(fmt::format("--uniform-res: {} is outside 1..1024", uniform_res));
         req.budget = budget;
+        req.file = file_settings(import_flags);
         req.build.max_memory_bytes = max_memory_bytes(max_memory_mib);
         req.uniform_resolution = uniform_res;
         rs.method = req.method;

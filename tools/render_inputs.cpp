@@ -39,7 +39,7 @@ void rebuild_grid(PreparedScene& p, const GridRequest& r) {
 PreparedScene prepare_scene(const std::filesystem::path& input, const GridRequest& request) {
     std::string ext = input.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (ext != ".gsg") return PreparedScene{build_shadow_grid(input, FileSettings{}, grid_settings(request)), false};
+    if (ext != ".gsg") return PreparedScene{build_shadow_grid(input, request.file, grid_settings(request)), false};
     PreparedScene p{ShadowGrid::load(input), true};
     rebuild_grid(p, request);
     return p;

@@ -18,6 +18,8 @@ struct GridRequest {
     std::optional<uint32_t> budget;
     /// uniform: cells per axis.
     int uniform_resolution = 32;
+    /// How a mesh or scene file becomes a scene (its up axis, the ground plane).
+    FileSettings file;
     /// The rest of the build (memory limit, coarse density, progress); grid_settings() sets the
     /// method's kind of grid and budget on it.
     BuildSettings build;

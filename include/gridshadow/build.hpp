@@ -50,13 +50,17 @@ struct BuildSettings {
 
 /// How a mesh file becomes a scene (a `.json` scene file says it itself).
 struct FileSettings {
-    /// The mesh's up axis is y (turned into the project's z-up).
-    bool y_up = false;
+    /// The file's up axis is y (true) or z (false), turned into the project's Z-up. Unset: the
+    /// format's own — y for glTF and the other formats read through assimp, z for OBJ, OFF, PLY
+    /// and STL.
+    std::optional<bool> y_up;
     /// A square ground plane under the mesh that receives its shadow (ids after the mesh's).
     bool ground = true;
 };
 
-/// Loads a mesh (OBJ, OFF, PLY, STL) or a scene file (`.json`) and builds its grid, as
+/// Loads a mesh (OBJ, OFF, PLY, STL), a scene (glTF 2.0 `.gltf`/`.glb`, and FBX, COLLADA, 3DS
+/// and the other formats assimp reads: the hierarchy's transforms applied, instances expanded,
+/// points and lines skipped) or a scene file (`.json`) and builds its grid, as
 /// `gridshadow-preprocess` does. Exactly degenerate triangles of a file are dropped, so ids
 /// count the file's remaining triangles. Throws InputError("path: reason").
 [[nodiscard]] ShadowGrid build_shadow_grid(const std::filesystem::path& input, const FileSettings& file = {},

@@ -114,6 +114,7 @@ void ViewerApp::start_load(const std::filesystem::path& path) {
     GridRequest r;
     r.method = settings_.method;
     r.uniform_resolution = settings_.uniform_resolution;
+    r.file = options_.file;
     // The first input obeys --budget; later drops keep a .gsg's own grid, else use the HUD's.
     if (first_scene_) r.budget = options_.budget;
     else if (!is_gsg(path)) r.budget = settings_.budget;

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "cli_parse.hpp"
+#include "import_options.hpp"
 #include "key_bindings.hpp"
 
 namespace gridshadow::viewer {
@@ -26,7 +27,9 @@ std::variant<ViewerOptions, int> parse_viewer_options(int argc, char** argv) {
     std::optional<uint32_t> budget;
     float cost_max = 0.0f;
     bool no_hud = false;
-    app.add_option("INPUT", input, ".gsg, mesh (.obj .off .ply .stl) or scene (.json); default: the teapot");
+    app.add_option("INPUT", input, ".gsg, mesh (.obj .off .ply .stl), scene (.gltf .glb .fbx .dae .3ds ...) or scene file (.json); default: the teapot");
+    ImportFlags import_flags;
+    add_import_options(app, import_flags);
     app.add_option("--size", size, "Window size WxH")->capture_default_str();
     app.add_option("--method", method, "twolevel, uniform, brute or shadowmap")->capture_default_str();
     app.add_option("--budget", budget, "twolevel: triangle budget per voxel (rebuilds a .gsg's grid)");
@@ -66,6 +69,7 @@ std::variant<ViewerOptions, int> parse_viewer_options(int argc, char** argv) {
         }
         if (budget && *budget < 1) throw InputError("--budget: must be at least 1");
         o.budget = budget;
+        o.file = file_settings(import_flags);
         if (budget) s.budget = *budget;
         if (s.uniform_resolution < 1 || s.uniform_resolution > 1024)
             throw InputError("--uniform-res: must be 1..1024");

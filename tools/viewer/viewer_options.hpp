@@ -6,6 +6,7 @@
 #include <optional>
 #include <variant>
 
+#include <gridshadow/build.hpp>
 #include <gridshadow/view.hpp>
 
 #include "view_settings.hpp"
@@ -19,6 +20,8 @@ struct ViewerOptions {
     ViewSettings settings;
     /// twolevel budget; unset: a .gsg keeps its own grid, a mesh gets the builder's default.
     std::optional<uint32_t> budget;
+    /// How a mesh or scene file becomes a scene (--up, --no-ground).
+    FileSettings file;
     /// Replaces the default light (default_light of the casters).
     std::optional<Light> light;
 

@@ -1,0 +1,210 @@
+#include "scene_import.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <exception>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <new>
+#include <set>
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <fmt/format.h>
+#include <glm/mat4x4.hpp>
+
+#include "degenerate.hpp"
+#include "error.hpp"
+#include "gltf_scan.hpp"
+#include "memory_limit.hpp"
+#include "mesh_scan.hpp"
+
+namespace gridshadow {
+namespace {
+
+[[noreturn]] void fail(const std::filesystem::path& path, const std::string& reason) {
+    throw InputError(fmt::format("{}: {}", path.string(), reason));
+}
+
+glm::dmat4 to_glm(const aiMatrix4x4& m) {
+    // assimp's matrices are row-major (a1..a4 the first row), GLM's column-major.
+    return glm::dmat4(m.a1, m.b1, m.c1, m.d1, m.a2, m.b2, m.c2, m.d2, m.a3, m.b3, m.c3, m.d3, m.a4, m.b4, m.c4, m.d4);
+}
+
+// A name list's entries that the file's nodes and meshes used, to name the ones it did not.
+class NameFilter {
+public:
+    NameFilter(const std::filesystem::path& path, const CasterNames& names) : path_(path), names_(names) {
+        if (!names.casters.empty() && !names.receivers.empty())
+            fail(path, "give \"casters\" or \"receivers\", not both");
+    }
+    // The caster flag below a node or mesh called `name`, given the flag above it.
+    bool apply(const std::string& name, bool above) {
+        if (contains(names_.casters, name)) return true;
+        if (contains(names_.receivers, name)) return false;
+        return above;
+    }
+    [[nodiscard]] bool default_flag() const { return names_.casters.empty(); }
+    void check_all_used() const {
+        for (const auto* list : {&names_.casters, &names_.receivers})
+            for (const std::string& n : *list)
+                if (!used_.count(n))
+                    fail(path_, fmt::format("{}: no node or mesh is named '{}'",
+                                            list == &names_.casters ? "casters" : "receivers", n));
+    }
+
+private:
+    bool contains(const std::vector<std::string>& list, const std::string& name) {
+        if (std::find(list.begin(), list.end(), name) == list.end()) return false;
+        used_.insert(name);
+        return true;
+    }
+    std::filesystem::path path_;
+    const CasterNames& names_;
+    std::set<std::string> used_;
+};
+
+// assimp's importers keep per-call state; one import at a time.
+std::mutex assimp_mutex;
+
+const aiScene* read_with_assimp(Assimp::Importer& importer, const std::filesystem::path& path) {
+    // Triangulate polygons, split meshes by primitive type (so points and lines can be counted
+    // and skipped), and let assimp check its own output (indices within their mesh, ...).
+    const unsigned flags = aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure;
+    try {
+        const aiScene* scene = importer.ReadFile(path.string(), flags);
+        if (!scene) {
+            std::string why = importer.GetErrorString();
+            std::replace(why.begin(), why.end(), '\n', ' ');
+            fail(path, fmt::format("assimp could not read the file: {}", why.empty() ? "no reason given" : why));
+        }
+        if (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) fail(path, "assimp read the file only in part (incomplete scene)");
+        if (!scene->mRootNode) fail(path, "assimp read no node hierarchy");
+        return scene;
+    } catch (const InputError&) {
+        throw;
+    } catch (const std::bad_alloc&) {
+        fail(path, "out of memory while assimp read the file");
+    } catch (const std::exception& e) {
+        std::string what = e.what();
+        std::replace(what.begin(), what.end(), '\n', ' ');
+        fail(path, fmt::format("assimp failed: {}", what));
+    }
+}
+
+}  // namespace
+
+bool is_assimp_path(const std::filesystem::path& path) {
+    if (mesh_format_from_extension(path)) return false;  // OpenMesh's, with its own scan
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (ext.empty() || ext == ".json" || ext == ".gsg") return false;
+    const Assimp::Importer importer;
+    return importer.IsExtensionSupported(ext);
+}
+
+ImportedScene import_scene_file(const std::filesystem::path& path, std::uint64_t max_memory_bytes,
+                                const CasterNames& names) {
+    ImportedScene out;
+    std::error_code ec;
+    const std::uint64_t file_bytes = std::filesystem::file_size(path, ec);
+    if (ec) fail(path, fmt::format("cannot open the file ({})", ec.message()));
+    std::optional<GltfScan> scan;
+    if (is_gltf_path(path)) scan = scan_gltf(path, max_memory_bytes);
+    // Other formats have no scan of their own: assimp's copy is bounded by the file's size.
+    else if (file_bytes > max_memory_bytes / 8)
+        fail(path, memory_limit_message("importing the file", file_bytes * 8, max_memory_bytes));
+
+    const std::lock_guard lock(assimp_mutex);
+    Assimp::Importer importer;
+    const aiScene* scene = read_with_assimp(importer, path);
+    NameFilter filter(path, names);
+    out.counts.meshes = scene->mNumMeshes;
+    std::vector<std::size_t> placements(scene->mNumMeshes, 0);
+
+    struct Visit {
+        const aiNode* node;
+        glm::dmat4 world;
+        bool cast;
+        int depth;
+    };
+    std::vector<Visit> stack{{scene->mRootNode, glm::dmat4(1.0), filter.default_flag(), 0}};
+    while (!stack.empty()) {
+        const Visit v = stack.back();
+        stack.pop_back();
+        if (v.depth > kMaxGltfDepth + 2)  // glTF's scan bounds its depth; assimp adds a root or two
+            fail(path, fmt::format("the node hierarchy is deeper than {} levels", kMaxGltfDepth));
+        ++out.counts.nodes;
+        const glm::dmat4 world = v.world * to_glm(v.node->mTransformation);
+        const bool cast = filter.apply(v.node->mName.C_Str(), v.cast);
+        for (unsigned k = 0; k < v.node->mNumMeshes; ++k) {
+            const unsigned index = v.node->mMeshes[k];
+            if (index >= scene->mNumMeshes) fail(path, fmt::format("a node names mesh {} of {}", index, scene->mNumMeshes));
+            const aiMesh* mesh = scene->mMeshes[index];
+            if (placements[index]++ > 0) ++out.counts.instances_expanded;
+            const bool mesh_cast = filter.apply(mesh->mName.C_Str(), cast);
+            const auto bytes_so_far = static_cast<std::uint64_t>(out.triangles.size()) * (sizeof(Triangle) + 1);
+            if (bytes_so_far + static_cast<std::uint64_t>(mesh->mNumFaces) * (sizeof(Triangle) + 1) > max_memory_bytes)
+                fail(path, memory_limit_message("the scene's triangles, every instance placed",
+                                                bytes_so_far + static_cast<std::uint64_t>(mesh->mNumFaces) * (sizeof(Triangle) + 1),
+                                                max_memory_bytes));
+            for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+                const aiFace& face = mesh->mFaces[f];
+                if (face.mNumIndices < 3) {
+                    ++out.counts.primitives_skipped;
+                    continue;
+                }
+                if (face.mNumIndices > 3)
+                    fail(path, fmt::format("mesh '{}' face {} has {} corners after triangulation", mesh->mName.C_Str(), f,
+                                           face.mNumIndices));
+                ++out.triangles_in;
+                Triangle t;
+                for (int c = 0; c < 3; ++c) {
+                    const unsigned i = face.mIndices[c];
+                    if (i >= mesh->mNumVertices)
+                        fail(path, fmt::format("mesh '{}' face {} uses vertex {}, but it has {}", mesh->mName.C_Str(), f, i,
+                                               mesh->mNumVertices));
+                    const aiVector3D& p = mesh->mVertices[i];
+                    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+                        fail(path, fmt::format("mesh '{}' vertex {} is ({}, {}, {}): not finite", mesh->mName.C_Str(), i, p.x,
+                                               p.y, p.z));
+                    const glm::dvec4 w = world * glm::dvec4(p.x, p.y, p.z, 1.0);
+                    t[c] = glm::vec3(w);
+                    if (!std::isfinite(t[c].x) || !std::isfinite(t[c].y) || !std::isfinite(t[c].z))
+                        fail(path, fmt::format("mesh '{}': the node transforms overflow float", mesh->mName.C_Str()));
+                }
+                out.triangles.push_back(t);
+                out.caster.push_back(mesh_cast ? 1 : 0);
+            }
+        }
+        for (unsigned c = v.node->mNumChildren; c-- > 0;)  // reversed: children come off in file order
+            stack.push_back({v.node->mChildren[c], world, cast, v.depth + 1});
+    }
+    filter.check_all_used();
+    // What assimp delivered is what the file places, or it dropped something quietly.
+    if (scan && out.triangles_in != scan->triangles)
+        fail(path, fmt::format("assimp delivered {} triangles, but the file places {}", out.triangles_in, scan->triangles));
+    if (scan) out.counts.nodes = scan->nodes;  // assimp may add a root node of its own
+    // Exactly degenerate triangles are dropped, their caster flags with them.
+    std::vector<Triangle> kept;
+    std::vector<uint8_t> kept_caster;
+    kept.reserve(out.triangles.size());
+    kept_caster.reserve(out.triangles.size());
+    for (std::size_t i = 0; i < out.triangles.size(); ++i) {
+        if (is_exactly_degenerate(out.triangles[i])) continue;
+        kept.push_back(out.triangles[i]);
+        kept_caster.push_back(out.caster[i]);
+    }
+    out.degenerate_removed = out.triangles.size() - kept.size();
+    out.triangles = std::move(kept);
+    out.caster = std::move(kept_caster);
+    if (out.triangles.empty())
+        fail(path, out.triangles_in == 0 ? fmt::format("no triangles ({} points and lines skipped)", out.counts.primitives_skipped)
+                                         : "every triangle is degenerate");
+    return out;
+}
+
+}  // namespace gridshadow

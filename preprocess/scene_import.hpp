@@ -1,0 +1,51 @@
+#pragma once
+// Scene files through assimp: glTF 2.0 (.gltf, .glb) and every other format assimp reads that
+// carries triangles (FBX, COLLADA, 3DS, ...). OBJ, OFF, PLY and STL stay on OpenMesh's path
+// (mesh_loader.hpp) with its independent scan; glTF gets one of its own first (gltf_scan.hpp).
+// The node hierarchy's transforms are applied and instanced meshes expanded, in the file's
+// units and up axis (the scene's transform turns it Z-up).
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "grid.hpp"
+
+namespace gridshadow {
+
+/// Which triangles of an imported scene cast, by node or mesh name: with `casters`, only the
+/// triangles of nodes (with their subtrees) and meshes so named; with `receivers`, all but those.
+/// Every name must match a node or a mesh of the file.
+struct CasterNames {
+    std::vector<std::string> casters;
+    std::vector<std::string> receivers;
+};
+
+/// Where an imported scene's triangles came from (the statistics' keys of docs/cli.md).
+struct ImportCounts {
+    std::size_t meshes = 0;              ///< meshes of the file (assimp's: one per primitive type)
+    std::size_t nodes = 0;               ///< nodes of the hierarchy
+    std::size_t instances_expanded = 0;  ///< mesh placements beyond each mesh's first
+    std::size_t primitives_skipped = 0;  ///< points and lines, which cast and receive nothing
+};
+
+struct ImportedScene {
+    std::vector<Triangle> triangles;  ///< kept triangles, file units, the hierarchy applied
+    std::vector<uint8_t> caster;      ///< per kept triangle
+    std::size_t triangles_in = 0;     ///< triangles the placed meshes hold
+    std::size_t degenerate_removed = 0;
+    ImportCounts counts;
+};
+
+/// Whether `path` goes through assimp: an extension assimp reads that is not one of OpenMesh's.
+[[nodiscard]] bool is_assimp_path(const std::filesystem::path& path);
+
+/// Imports `path`; throws InputError("path: reason") where assimp or the scan refuses it, a
+/// vertex is not finite, an index is out of range, a name of `names` matches nothing, or no
+/// triangle is left; MemoryLimitError where it would need more than `max_memory_bytes`.
+[[nodiscard]] ImportedScene import_scene_file(const std::filesystem::path& path, std::uint64_t max_memory_bytes,
+                                              const CasterNames& names = {});
+
+}  // namespace gridshadow
