@@ -77,7 +77,7 @@ public:
     json parse_json(std::string_view text) const {
         try {
             return json::parse(text);
-        } catch (const json::parse_error& e) {
+        } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers beyond double
             std::string what = e.what();
             std::replace(what.begin(), what.end(), '\n', ' ');
             fail(fmt::format("not glTF: the JSON does not parse ({})", what));
@@ -494,7 +494,14 @@ bool is_gltf_path(const std::filesystem::path& path) {
 }
 
 GltfScan scan_gltf(const std::filesystem::path& path, std::uint64_t max_memory_bytes) {
-    return Scan(path).run(max_memory_bytes);
+    Scan scan(path);
+    try {
+        return scan.run(max_memory_bytes);
+    } catch (const nlohmann::json::exception& e) {  // a value of an unexpected type the checks missed
+        std::string what = e.what();
+        std::replace(what.begin(), what.end(), '\n', ' ');
+        scan.fail(fmt::format("malformed glTF: {}", what));
+    }
 }
 
 }  // namespace gridshadow

@@ -156,6 +156,9 @@ SceneSpec parse_scene_file(const std::filesystem::path& path) {
     } catch (const json::parse_error& e) {
         throw InputError(fmt::format("{}: not valid JSON (byte {}): {}", name, e.byte,
                                      std::string(e.what()).substr(std::string(e.what()).rfind(':') + 2)));
+    } catch (const json::out_of_range& e) {  // a number beyond double
+        throw InputError(fmt::format("{}: not valid JSON: {}", name,
+                                     std::string(e.what()).substr(std::string(e.what()).find(']') + 2)));
     }
     SceneParser p(name);
     p.only_keys(doc, "", {"meshes", "ground"});
@@ -182,7 +185,10 @@ LoadedScene load_scene(const SceneSpec& spec) {
         const std::uint64_t left = spec.max_memory_bytes > kept ? spec.max_memory_bytes - kept : 0;
         try {
             if (is_assimp_path(m.file)) {
-                ImportedScene imported = import_scene_file(m.file, left, m.names);
+                const auto part = [&, i](double f) {
+                    if (spec.progress) spec.progress((static_cast<double>(i) + f) / static_cast<double>(spec.meshes.size()));
+                };
+                ImportedScene imported = import_scene_file(m.file, left, m.names, part);
                 mesh.triangles = std::move(imported.triangles);
                 mesh.triangles_in = imported.triangles_in;
                 mesh.degenerate_removed = imported.degenerate_removed;
@@ -284,10 +290,12 @@ LoadedScene load_scene_input(const std::filesystem::path& input, const MeshScene
     if (ext == ".json") {
         SceneSpec spec = parse_scene_file(input);
         spec.max_memory_bytes = opt.max_memory_bytes;
+        spec.progress = opt.progress;
         return load_scene(spec);
     }
     SceneSpec spec;
     spec.max_memory_bytes = opt.max_memory_bytes;
+    spec.progress = opt.progress;
     spec.meshes.push_back({input, up_transform(opt.up.value_or(default_up_axis(input))), true, {}});
     spec.ground.enabled = opt.ground;
     return load_scene(spec);

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,6 +32,8 @@ struct MeshSceneOptions {
     bool ground = true;
     /// Memory the loaded scene may take, all meshes together (load_mesh refuses beyond it).
     std::uint64_t max_memory_bytes = default_memory_limit();
+    /// Called with the fraction of the load done (scene formats report as they go).
+    std::function<void(double)> progress;
 };
 
 /// The ground plane: a square receiver at the casters' lowest point.
@@ -58,6 +61,8 @@ struct SceneSpec {
     GroundSpec ground;
     /// Memory the loaded scene may take, all meshes together (not part of the file).
     std::uint64_t max_memory_bytes = default_memory_limit();
+    /// Called with the fraction of the load done.
+    std::function<void(double)> progress;
 };
 
 /// A scene ready for building: its triangles in world space and where they came from.

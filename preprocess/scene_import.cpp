@@ -11,6 +11,7 @@
 #include <set>
 
 #include <assimp/Importer.hpp>
+#include <assimp/ProgressHandler.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <fmt/format.h>
@@ -67,6 +68,19 @@ private:
     std::set<std::string> used_;
 };
 
+// assimp's read, as the middle part of the import's progress: 0.1 .. 0.7.
+class ReadProgress : public Assimp::ProgressHandler {
+public:
+    explicit ReadProgress(const std::function<void(double)>& report) : report_(report) {}
+    bool Update(float percentage) override {
+        if (report_ && percentage >= 0.0f) report_(0.1 + 0.6 * std::min(1.0, static_cast<double>(percentage)));
+        return true;  // never cancel
+    }
+
+private:
+    const std::function<void(double)>& report_;
+};
+
 // assimp's importers keep per-call state; one import at a time.
 std::mutex assimp_mutex;
 
@@ -107,7 +121,10 @@ bool is_assimp_path(const std::filesystem::path& path) {
 }
 
 ImportedScene import_scene_file(const std::filesystem::path& path, std::uint64_t max_memory_bytes,
-                                const CasterNames& names) {
+                                const CasterNames& names, const std::function<void(double)>& progress) {
+    const auto report = [&](double f) {
+        if (progress) progress(f);
+    };
     ImportedScene out;
     std::error_code ec;
     const std::uint64_t file_bytes = std::filesystem::file_size(path, ec);
@@ -118,9 +135,14 @@ ImportedScene import_scene_file(const std::filesystem::path& path, std::uint64_t
     else if (file_bytes > max_memory_bytes / 8)
         fail(path, memory_limit_message("importing the file", file_bytes * 8, max_memory_bytes));
 
+    report(0.1);
     const std::lock_guard lock(assimp_mutex);
     Assimp::Importer importer;
+    importer.SetProgressHandler(new ReadProgress(progress));  // the importer owns and deletes it
     const aiScene* scene = read_with_assimp(importer, path);
+    report(0.7);
+    std::size_t faces_total = 0, faces_done = 0;
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m) faces_total += scene->mMeshes[m]->mNumFaces;
     NameFilter filter(path, names);
     out.counts.meshes = scene->mNumMeshes;
     std::vector<std::size_t> placements(scene->mNumMeshes, 0);
@@ -151,6 +173,8 @@ ImportedScene import_scene_file(const std::filesystem::path& path, std::uint64_t
                 fail(path, memory_limit_message("the scene's triangles, every instance placed",
                                                 bytes_so_far + static_cast<std::uint64_t>(mesh->mNumFaces) * (sizeof(Triangle) + 1),
                                                 max_memory_bytes));
+            faces_done += mesh->mNumFaces;  // of the meshes' own faces, not counting instances
+            if (faces_total) report(0.7 + 0.3 * std::min(1.0, static_cast<double>(faces_done) / static_cast<double>(faces_total)));
             for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
                 const aiFace& face = mesh->mFaces[f];
                 if (face.mNumIndices < 3) {

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -45,7 +46,9 @@ struct ImportedScene {
 /// Imports `path`; throws InputError("path: reason") where assimp or the scan refuses it, a
 /// vertex is not finite, an index is out of range, a name of `names` matches nothing, or no
 /// triangle is left; MemoryLimitError where it would need more than `max_memory_bytes`.
+/// `progress` (optional) is called with the fraction done: the scan, assimp's read, the walk.
 [[nodiscard]] ImportedScene import_scene_file(const std::filesystem::path& path, std::uint64_t max_memory_bytes,
-                                              const CasterNames& names = {});
+                                              const CasterNames& names = {},
+                                              const std::function<void(double)>& progress = {});
 
 }  // namespace gridshadow

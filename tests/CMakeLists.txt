@@ -10,6 +10,7 @@ add_executable(gridshadow_unit_tests
   test_mesh_loader.cpp
   test_refinement_step.cpp
   test_scene.cpp
+  test_scene_import.cpp
   test_simd_model.cpp
   test_texture_layout.cpp
   test_triangle_plane.cpp
@@ -18,7 +19,7 @@ add_executable(gridshadow_unit_tests
   grid_reference.cpp
 )
 find_package(TBB CONFIG REQUIRED)
-target_link_libraries(gridshadow_unit_tests PRIVATE gridshadow_preprocess gridshadow_bench_report TBB::tbb GTest::gtest_main gridshadow_warnings)
+target_link_libraries(gridshadow_unit_tests PRIVATE gridshadow_preprocess gridshadow_gltf_writer gridshadow_bench_report TBB::tbb GTest::gtest_main gridshadow_warnings)
 target_compile_definitions(gridshadow_unit_tests PRIVATE GRIDSHADOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 include(GoogleTest)
 gtest_discover_tests(gridshadow_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
@@ -123,6 +124,11 @@ add_test(NAME faults COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_faults.sh
   $<TARGET_FILE_DIR:gridshadow-preprocess> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/faults_work)
 set_tests_properties(faults PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
   ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
+
+# The glTF scenes in meshes/ are what gridshadow-scenes writes, byte for byte (they do not rot).
+add_test(NAME generated_scenes_match COMMAND sh -c
+  "set -e; for s in city_block room; do $<TARGET_FILE:gridshadow-scenes> $s -o ${CMAKE_CURRENT_BINARY_DIR}/$s.glb >/dev/null; \
+   cmp ${CMAKE_CURRENT_BINARY_DIR}/$s.glb ${PROJECT_SOURCE_DIR}/meshes/$s.glb; done")
 
 # The same input gives the same .gsg bytes twice and on one core (taskset -c 0).
 add_test(NAME determinism COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_determinism.sh

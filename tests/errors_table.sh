@@ -332,6 +332,8 @@ printf '{"meshes": [{"up": "z"}]}' >no_file.json
 refuse "mesh without a file" "no_file.json: meshes[0]" out.gsg "$pre" no_file.json -o out.gsg
 printf '{"meshes": [{"file": "cube.obj"}' >invalid.json
 refuse_mesh "not valid JSON" "invalid.json"
+printf '{"meshes": [{"file": "cube.obj", "scale": 1e99999}]}' >huge_number.json
+refuse_mesh "a number beyond double" "huge_number.json"
 : >empty.json
 refuse_mesh "empty file" "empty.json"
 refuse_mesh "missing file" "nope.json"

@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 secs=${1:-600}
 out=${2:-out/fuzz}
 shift 2 2>/dev/null || true
-targets=${*:-"obj off ply stl gsg"}
+targets=${*:-"obj off ply stl gsg gltf"}
 mkdir -p "$out"
 echo "target,seconds,executions,exec_per_s,corpus_files,findings"
 for t in $targets; do

@@ -24,23 +24,25 @@ using namespace gridshadow;
 
 namespace {
 
-// Shows progress on stderr once a build has taken more than a second.
+// Shows progress on stderr once a load or a build has taken more than a second.
 class Progress {
 public:
+    explicit Progress(const char* what) : what_(what) {}
     void operator()(double fraction) {
         const auto now = std::chrono::steady_clock::now();
         std::lock_guard lock(mutex_);
         if (now - start_ < std::chrono::seconds(1) || now - last_ < std::chrono::milliseconds(250)) return;
         last_ = now;
         shown_ = true;
-        if (tty_) std::fprintf(stderr, "\rbuilding grid: %3.0f%%", 100.0 * fraction);
-        else std::fprintf(stderr, "building grid: %3.0f%%\n", 100.0 * fraction);
+        if (tty_) std::fprintf(stderr, "\r%s: %3.0f%%", what_, 100.0 * fraction);
+        else std::fprintf(stderr, "%s: %3.0f%%\n", what_, 100.0 * fraction);
     }
     void finish() {
-        if (shown_ && tty_) std::fprintf(stderr, "\rbuilding grid: done\n");
+        if (shown_ && tty_) std::fprintf(stderr, "\r%s: done\n", what_);
     }
 
 private:
+    const char* what_;
     std::mutex mutex_;
     std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_{};
     bool shown_ = false;
@@ -86,8 +88,13 @@ int main(int argc, char** argv) {
         const uint64_t max_memory = max_memory_bytes(max_memory_mib);
         opt.max_memory_bytes = max_memory;
         check_output_path(output);  // before the work, not after it
-        const LoadedScene scene = load_scene_input(input, {parse_up_axis(import_flags.up), !import_flags.no_ground, max_memory});
-        Progress progress;
+        const auto load_start = std::chrono::steady_clock::now();
+        Progress loading("loading");
+        const LoadedScene scene = load_scene_input(
+            input, {parse_up_axis(import_flags.up), !import_flags.no_ground, max_memory, [&](double f) { loading(f); }});
+        loading.finish();
+        const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count();
+        Progress progress("building grid");
         opt.progress = [&](double f) { progress(f); };
         BuildReport report;
         const GridScene gs{scene.geometry, build_grid(scene.geometry, opt, report)};
@@ -95,6 +102,7 @@ int main(int argc, char** argv) {
         const std::size_t file_bytes = write_grid_file(output, gs);
         if (json) {
             auto j = build_stats_json(scene, gs.grid, report, file_bytes);
+            j["load_seconds"] = load_seconds;
             j["input"] = input;
             j["output"] = output;
             std::cout << j.dump(2) << "\n";

@@ -34,6 +34,14 @@ std::size_t add_node(GltfDocument& d, std::string name, glm::mat4 m, std::option
     return d.nodes.size() - 1;
 }
 
+// A new node under `parent` (its index taken first: adding a node may move every node).
+std::size_t add_child(GltfDocument& d, std::size_t parent, std::string name, glm::mat4 m,
+                      std::optional<std::size_t> mesh = {}) {
+    const std::size_t n = add_node(d, std::move(name), m, mesh);
+    d.nodes[parent].children.push_back(n);
+    return n;
+}
+
 // glTF is Y-up: the scenes stand on the XZ plane, up along +Y.
 GltfDocument city_block() {
     GltfDocument d;
@@ -57,25 +65,22 @@ GltfDocument city_block() {
     }
     d.meshes.push_back(tank);
     const std::size_t root = add_node(d, "city", glm::mat4(1.0f));
-    d.nodes[root].children.push_back(add_node(d, "ground", glm::mat4(1.0f), 0));
+    add_child(d, root, "ground", glm::mat4(1.0f), 0);
     Lcg rng{17};
     for (int bx = 0; bx < 3; ++bx)
         for (int bz = 0; bz < 3; ++bz) {
-            const std::size_t block = add_node(d, fmt::format("block_{}_{}", bx, bz),
-                                               glm::translate(glm::mat4(1.0f), {-36.0f + 36.0f * bx, 0, -36.0f + 36.0f * bz}));
-            d.nodes[root].children.push_back(block);
+            const std::size_t block = add_child(d, root, fmt::format("block_{}_{}", bx, bz),
+                                                glm::translate(glm::mat4(1.0f), {-36.0f + 36.0f * bx, 0, -36.0f + 36.0f * bz}));
             for (int i = 0; i < 4; ++i)
                 for (int j = 0; j < 4; ++j) {
                     const float w = 4.0f + 2.0f * rng.next(), h = 6.0f + 30.0f * rng.next() * rng.next();
                     const glm::mat4 m = glm::scale(glm::translate(glm::mat4(1.0f), {-10.5f + 7.0f * i, 0, -10.5f + 7.0f * j}),
                                                    {w, h, w});
                     const std::size_t kind = 1 + static_cast<std::size_t>(3.0f * rng.next()) % 3;
-                    const std::size_t b = add_node(d, fmt::format("building_{}_{}_{}_{}", bx, bz, i, j), m, kind);
-                    d.nodes[block].children.push_back(b);
+                    const std::size_t b = add_child(d, block, fmt::format("building_{}_{}_{}_{}", bx, bz, i, j), m, kind);
                     if (rng.next() < 0.4f)  // a tank on the roof, in the building's frame
-                        d.nodes[b].children.push_back(add_node(
-                            d, fmt::format("tank_{}_{}_{}_{}", bx, bz, i, j),
-                            glm::scale(glm::translate(glm::mat4(1.0f), {0.1f, 1.0f, 0.1f}), {0.25f, 0.12f, 0.25f}), 4));
+                        add_child(d, b, fmt::format("tank_{}_{}_{}_{}", bx, bz, i, j),
+                                  glm::scale(glm::translate(glm::mat4(1.0f), {0.1f, 1.0f, 0.1f}), {0.25f, 0.12f, 0.25f}), 4);
                 }
         }
     return d;
@@ -109,9 +114,7 @@ GltfDocument room() {
     d.meshes.push_back(guide);
     const std::size_t root = add_node(d, "room", glm::mat4(1.0f));
     const auto child = [&](std::size_t parent, std::string name, glm::mat4 m, std::optional<std::size_t> mesh) {
-        const std::size_t n = add_node(d, std::move(name), m, mesh);
-        d.nodes[parent].children.push_back(n);
-        return n;
+        return add_child(d, parent, std::move(name), m, mesh);
     };
     child(root, "floor", glm::mat4(1.0f), 0);
     child(root, "back_wall", glm::mat4(1.0f), 1);
@@ -133,38 +136,49 @@ GltfDocument room() {
     return d;
 }
 
-// About `triangles` triangles: a ground and instanced UV spheres (480 triangles each) in a grid
-// of nodes, grouped in rows.
-GltfDocument spheres(std::size_t triangles) {
+// About `triangles` triangles: a ground and UV spheres (440 triangles each) in a grid of nodes,
+// grouped in rows: one mesh instanced by every node, or (`unique`) a mesh of its own per node,
+// so that the file holds every triangle.
+GltfDocument spheres(std::size_t triangles, bool unique) {
     GltfDocument d;
     GltfMesh s;
     s.name = "sphere";
     s.color = {0.7f, 0.3f, 0.3f};
+    // Rings 1 .. rings-1 of vertices and a vertex at each pole: no degenerate triangle.
     const int rings = 12, segments = 20;
-    for (int r = 0; r <= rings; ++r)
+    s.positions.push_back({0, 1, 0});
+    for (int r = 1; r < rings; ++r)
         for (int g = 0; g < segments; ++g) {
             const float th = 3.14159265f * r / rings, ph = 6.2831853f * g / segments;
             s.positions.push_back({std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph)});
         }
-    for (int r = 0; r < rings; ++r)
-        for (int g = 0; g < segments; ++g) {
-            const auto at = [&](int rr, int gg) { return static_cast<uint32_t>(rr * segments + (gg % segments)); };
-            s.indices.insert(s.indices.end(), {at(r, g), at(r + 1, g), at(r, g + 1), at(r, g + 1), at(r + 1, g), at(r + 1, g + 1)});
-        }
+    s.positions.push_back({0, -1, 0});
+    const auto at = [&](int r, int g) { return static_cast<uint32_t>(1 + (r - 1) * segments + g % segments); };
+    const auto bottom = static_cast<uint32_t>(s.positions.size() - 1);
+    for (int g = 0; g < segments; ++g) {
+        s.indices.insert(s.indices.end(), {0, at(1, g + 1), at(1, g)});
+        s.indices.insert(s.indices.end(), {bottom, at(rings - 1, g), at(rings - 1, g + 1)});
+        for (int r = 1; r + 1 < rings; ++r)
+            s.indices.insert(s.indices.end(), {at(r, g), at(r, g + 1), at(r + 1, g), at(r, g + 1), at(r + 1, g + 1), at(r + 1, g)});
+    }
     d.meshes.push_back(s);
     const std::size_t per = s.indices.size() / 3;
     const auto count = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(std::max<std::size_t>(triangles / per, 1)))));
     d.meshes.push_back(box_mesh("ground", {-1.5f, -1.1f, -1.5f}, {3.0f * count, -1.0f, 3.0f * count}, {0.5f, 0.5f, 0.5f}));
     const std::size_t root = add_node(d, "field", glm::mat4(1.0f));
-    d.nodes[root].children.push_back(add_node(d, "ground", glm::mat4(1.0f), 1));
+    add_child(d, root, "ground", glm::mat4(1.0f), 1);
     Lcg rng{5};
     for (int i = 0; i < count; ++i) {
-        const std::size_t row = add_node(d, fmt::format("row_{}", i), glm::translate(glm::mat4(1.0f), {3.0f * i, 0, 0}));
-        d.nodes[root].children.push_back(row);
+        const std::size_t row = add_child(d, root, fmt::format("row_{}", i), glm::translate(glm::mat4(1.0f), {3.0f * i, 0, 0}));
         for (int j = 0; j < count; ++j) {
             const float lift = 1.5f * rng.next();
-            d.nodes[row].children.push_back(
-                add_node(d, fmt::format("sphere_{}_{}", i, j), glm::translate(glm::mat4(1.0f), {0, lift, 3.0f * j}), 0));
+            std::size_t mesh = 0;
+            if (unique) {
+                d.meshes.push_back(d.meshes[0]);
+                d.meshes.back().name = fmt::format("sphere_{}_{}", i, j);
+                mesh = d.meshes.size() - 1;
+            }
+            add_child(d, row, fmt::format("sphere_{}_{}", i, j), glm::translate(glm::mat4(1.0f), {0, lift, 3.0f * j}), mesh);
         }
     }
     return d;
@@ -182,9 +196,11 @@ int main(int argc, char** argv) {
         ->capture_default_str()
         ->check(CLI::IsMember({"glb", "embedded", "external"}));
     app.add_option("--triangles", triangles, "spheres: about this many triangles")->capture_default_str();
+    bool unique = false;
+    app.add_flag("--unique", unique, "spheres: a mesh per sphere instead of one instanced mesh");
     if (const auto status = parse_command_line(app, argc, argv)) return *status;
     return report_errors(output, [&]() -> int {
-        const GltfDocument doc = scene == "city_block" ? city_block() : scene == "room" ? room() : spheres(triangles);
+        const GltfDocument doc = scene == "city_block" ? city_block() : scene == "room" ? room() : spheres(triangles, unique);
         const GltfContainer c = container == "glb" ? GltfContainer::glb
                                 : container == "embedded" ? GltfContainer::embedded
                                                           : GltfContainer::external;

@@ -1,5 +1,5 @@
-# Fuzz targets: one per mesh format (the scan in memory, then the whole preprocess path on a file)
-# and one for the .gsg reader. Every build gets a replay executable per target that runs its
+# Fuzz targets: one per mesh format (the scan in memory, then the whole preprocess path on a file),
+# one for glTF through assimp (the import path on a .glb) and one for the .gsg reader. Every build gets a replay executable per target that runs its
 # committed corpus (corpus/<target>/) through LLVMFuzzerTestOneInput without libFuzzer, as a CTest
 # test; with -DGRIDSHADOW_FUZZ=ON (clang, its own build directory) the libFuzzer executables
 # gridshadow_fuzz_<target> are built too (target gridshadow_fuzz_targets). See docs/errors.md.
@@ -29,3 +29,4 @@ foreach(format IN LISTS GRIDSHADOW_FUZZ_MESH_FORMATS)
                              DEFINITIONS GRIDSHADOW_FUZZ_FORMAT=${format})
 endforeach()
 gridshadow_add_fuzz_target(gsg SOURCES fuzz_gsg.cpp LIBRARIES gridshadow_trace)
+gridshadow_add_fuzz_target(gltf SOURCES fuzz_gltf.cpp LIBRARIES gridshadow_preprocess)

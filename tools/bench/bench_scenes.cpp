@@ -49,6 +49,8 @@ BenchScene make_bench_scene(const std::string& name, const std::string& source_d
         s.geometry = with_ground(teapot_casters(source_dir, 40), 1.5f, false);
     } else if (name == "teapot_1m") {
         s.geometry = with_ground(teapot_casters(source_dir, 125), 1.5f, false);
+    } else if (name == "city_block" || name == "room") {  // glTF scenes with their own ground
+        s.geometry = load_scene_input(source_dir + "/meshes/" + name + ".glb", {.up = std::nullopt, .ground = false}).geometry;
     } else if (name == "stadium") {
         s.geometry = with_ground(teapot_casters(source_dir, 10), 60.0f, true);
     } else {

@@ -243,7 +243,7 @@ int main(int argc, char** argv) {
     app.add_option("--out", out_dir, "Directory for CSV, JSON and plots")->capture_default_str();
     app.add_option("--scenes", scenes_arg, "Comma-separated scenes (default: all of the mode)")
         ->delimiter(',')
-        ->check(CLI::IsMember({"teapot", "five_cubes", "teapot_100k", "teapot_1m", "stadium"}));
+        ->check(CLI::IsMember({"teapot", "five_cubes", "teapot_100k", "teapot_1m", "stadium", "city_block", "room"}));
     app.add_option("--size", c.size, "Frame width and height")->capture_default_str()->check(CLI::PositiveNumber);
     app.add_option("--height", c.height, "Frame height, when it differs from --size's width (3840x2160: --size 3840 --height 2160)")
         ->check(CLI::PositiveNumber);
@@ -296,7 +296,7 @@ int main(int argc, char** argv) {
             c.repeat = std::min(c.repeat, 2);
         }
         std::vector<std::string> scenes = quick ? std::vector<std::string>{"teapot", "stadium"}
-                                                : std::vector<std::string>{"teapot", "five_cubes", "teapot_100k", "teapot_1m", "stadium"};
+                                                : std::vector<std::string>{"teapot", "five_cubes", "teapot_100k", "teapot_1m", "stadium", "city_block", "room"};
         if (!scenes_arg.empty()) scenes = scenes_arg;
         const std::vector<int> budgets = quick ? std::vector<int>{8, 32} : std::vector<int>{4, 8, 16, 32, 64, 128};
         const std::vector<int> uniform = quick ? std::vector<int>{16, 64} : std::vector<int>{8, 16, 32, 64, 128, 256};
