@@ -3,7 +3,7 @@
 # corpus, and prints one line per target: executions, seconds, corpus size, findings.
 # Needs the clang fuzz build:  cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ \
 #   -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRIDSHADOW_FUZZ=ON && ninja -C build-fuzz gridshadow_fuzz_targets
-# Usage: tools/fuzz_campaign.sh [SECONDS] [OUTDIR] [TARGET...]
+# Usage: [FUZZ_TIMEOUT=S] tools/fuzz_campaign.sh [SECONDS] [OUTDIR] [TARGET...]   (S: seconds an input may take, default 20)
 set -eu
 cd "$(dirname "$0")/.."
 secs=${1:-600}
@@ -18,7 +18,7 @@ for t in $targets; do
   start=$(date +%s)
   set +e
   ASAN_OPTIONS=detect_leaks=1 nice -n 10 build-fuzz/tests/fuzz/gridshadow_fuzz_$t \
-    -max_total_time="$secs" -timeout=20 -rss_limit_mb=2048 -print_final_stats=1 \
+    -max_total_time="$secs" -timeout="${FUZZ_TIMEOUT:-20}" -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$out/artifacts_$t/" "$work" >"$out/$t.log" 2>&1
   rc=$?
   set -e

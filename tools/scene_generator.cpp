@@ -1,7 +1,9 @@
 // gridshadow-scenes: writes the multi-object glTF scenes of the bench and the tests, made from
 // generated primitives (no third-party assets): a city block of instanced buildings on a ground,
 // a room of furniture (instanced chairs, a table whose legs are child nodes, a lines primitive
-// that casts nothing), and a field of instanced spheres of about N triangles in many nodes.
+// that casts nothing), and a field of instanced spheres of about N triangles in many nodes. Any
+// other extension than .glb/.gltf is the same scene converted by assimp's exporter (COLLADA, FBX,
+// OBJ, PLY, STL, ...), for comparing the formats' loads.
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -9,6 +11,9 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
+#include <assimp/scene.h>
 #include <fmt/format.h>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -184,27 +189,49 @@ GltfDocument spheres(std::size_t triangles, bool unique) {
     return d;
 }
 
+// Writes `doc` in the format of `output`'s extension through assimp: read from a temporary .glb,
+// exported with the exporter whose extension matches.
+void export_with_assimp(const GltfDocument& doc, const std::filesystem::path& output) {
+    const std::filesystem::path glb = std::filesystem::path(output).concat(".tmp.glb");
+    write_gltf(glb, gltf_parts(doc), GltfContainer::glb);
+    Assimp::Importer importer;
+    const aiScene* scene = importer.ReadFile(glb.string(), 0);
+    std::filesystem::remove(glb);
+    if (!scene) throw InputError(fmt::format("{}: assimp could not read the scene back: {}", output.string(), importer.GetErrorString()));
+    const std::string ext = output.extension().string().substr(output.extension().empty() ? 0 : 1);
+    Assimp::Exporter exporter;
+    for (std::size_t i = 0; i < exporter.GetExportFormatCount(); ++i) {
+        const aiExportFormatDesc* f = exporter.GetExportFormatDescription(i);
+        if (ext != f->fileExtension) continue;
+        if (exporter.Export(scene, f->id, output.string()) != AI_SUCCESS)
+            throw InputError(fmt::format("{}: assimp could not export {}: {}", output.string(), f->id, exporter.GetErrorString()));
+        return;
+    }
+    throw InputError(fmt::format("{}: no assimp exporter writes .{}", output.string(), ext));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     CLI::App app{"Writes gridshadow's generated multi-object glTF scenes."};
-    std::string scene, output, container = "glb";
+    std::string scene, output, container = "external";
     std::size_t triangles = 1000000;
     app.add_option("SCENE", scene, "city_block, room or spheres")->required()->check(CLI::IsMember({"city_block", "room", "spheres"}));
-    app.add_option("-o,--output", output, "Output .glb or .gltf")->required();
-    app.add_option("--container", container, "glb, embedded (.gltf, data URI) or external (.gltf + .bin)")
+    app.add_option("-o,--output", output, "Output .glb or .gltf (another extension: converted by assimp, e.g. .dae .fbx .obj)")->required();
+    app.add_option("--container", container, ".gltf: its buffer embedded (a data URI) or external (NAME.bin beside it)")
         ->capture_default_str()
-        ->check(CLI::IsMember({"glb", "embedded", "external"}));
+        ->check(CLI::IsMember({"embedded", "external"}));
     app.add_option("--triangles", triangles, "spheres: about this many triangles")->capture_default_str();
     bool unique = false;
     app.add_flag("--unique", unique, "spheres: a mesh per sphere instead of one instanced mesh");
     if (const auto status = parse_command_line(app, argc, argv)) return *status;
     return report_errors(output, [&]() -> int {
         const GltfDocument doc = scene == "city_block" ? city_block() : scene == "room" ? room() : spheres(triangles, unique);
-        const GltfContainer c = container == "glb" ? GltfContainer::glb
-                                : container == "embedded" ? GltfContainer::embedded
-                                                          : GltfContainer::external;
-        write_gltf(output, gltf_parts(doc), c);
+        const std::string ext = std::filesystem::path(output).extension().string();
+        if (ext == ".glb") write_gltf(output, gltf_parts(doc), GltfContainer::glb);
+        else if (ext == ".gltf")
+            write_gltf(output, gltf_parts(doc), container == "embedded" ? GltfContainer::embedded : GltfContainer::external);
+        else export_with_assimp(doc, output);
         std::size_t placed = 0;
         for (const GltfNode& n : doc.nodes)
             if (n.mesh && doc.meshes[*n.mesh].mode == 4) placed += doc.meshes[*n.mesh].indices.size() / 3;
