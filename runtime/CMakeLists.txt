@@ -16,7 +16,7 @@ target_include_directories(gridshadow_base
 target_link_libraries(gridshadow_base PUBLIC glm::glm fmt::fmt PRIVATE PkgConfig::GRIDSHADOW_STB gridshadow_warnings)
 
 add_library(gridshadow_format STATIC format/grid.cpp format/grid_file.cpp format/grid_stats.cpp format/empty_reach.cpp
-  format/view.cpp)
+  format/smooth_normals.cpp format/view.cpp)
 target_include_directories(gridshadow_format PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/format>)
 target_link_libraries(gridshadow_format PUBLIC gridshadow_base PRIVATE gridshadow_warnings)
 

@@ -50,12 +50,40 @@ layout(location = GS_OUT_ORIGIN) out vec4 o_origin;
 layout(location = GS_OUT_COST) out uvec2 o_cost;
 #endif
 
+#ifdef GS_SMOOTH_SHADING
+uniform sampler2D u_shading_normal;  // the G-buffer's interpolated corner normals (shading only)
+#endif
+
 const vec3 kBackground = vec3(0.16, 0.18, 0.22);
 const float kAmbient = 0.18;
 
 vec3 albedo(int id) {
     return id < GS_GROUND_BEGIN ? vec3(0.85, 0.55, 0.32) : vec3(0.78, 0.80, 0.83);
 }
+
+#ifdef GS_SMOOTH_SHADING
+// Lambert with the shading normal `ns` on the side of the geometric normal `ng` the camera sees.
+// The geometric face decides what is lit (the facing rule, the shadow ray); near the terminator,
+// where ng just still faces the light, a smooth normal would light the face fully and the
+// facets' edge would show as a jagged step. Chiang, Li and Burley (2019, "Taming the shadow
+// terminator") scale the term by G = min(1, cos_g / (cos_s · ns·ng)) through the smooth step
+// -G³ + G² + G, which reaches 0 with cos_g and is 1 away from the terminator; shadows are
+// untouched, so the exact checks stay as they are.
+float smooth_lambert(vec3 ns, vec3 ng, vec3 p, float cos_g) {
+    vec3 to_eye = u_eye - p;
+    if (dot(ng, to_eye) < 0.0) ng = -ng;
+    if (dot(ns, ns) < 1e-20) return cos_g;  // a degenerate triangle's corners: flat
+    ns = normalize(ns);
+    if (dot(ns, ng) < 0.0) ns = -ns;  // the seen side, whatever the mesh's winding
+    vec3 l = normalize(u_light.w != 0.0 ? u_light.xyz - p : u_light.xyz);
+    float cos_s = max(dot(ns, l), 0.0);
+#ifdef GS_TERMINATOR_FIX
+    float g = min(1.0, max(cos_g, 0.0) / max(cos_s * dot(ns, ng), 1e-12));
+    cos_s *= ((-g + 1.0) * g + 1.0) * g;
+#endif
+    return cos_s;
+}
+#endif
 
 void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
@@ -152,6 +180,9 @@ void main() {
 #endif
     }
     float lit = shadow == 0u ? cos_theta : 0.0;
+#if defined(GS_SMOOTH_SHADING) && !GS_DEPTH_ONLY
+    if (shadow == 0u) lit = smooth_lambert(texelFetch(u_shading_normal, px, 0).xyz, plane.xyz, p, cos_theta);
+#endif
     o_color = vec4(albedo(id) * (kAmbient + (1.0 - kAmbient) * lit), 1.0);
     o_shadow = shadow;
 #ifdef GS_COUNTERS

@@ -12,6 +12,7 @@ add_executable(gridshadow_unit_tests
   test_scene.cpp
   test_scene_import.cpp
   test_simd_model.cpp
+  test_smooth_normals.cpp
   test_texture_layout.cpp
   test_triangle_plane.cpp
   test_voxelize.cpp

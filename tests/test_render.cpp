@@ -925,5 +925,30 @@ TEST_F(Render, RecordedPositionsAreThePixelsVisiblePoints) {
     EXPECT_LT(static_cast<double>(b.inside), 0.999 * static_cast<double>(b.geometry));
 }
 
+// Shading is the colour only: flat, smooth and smooth without the terminator softening give the
+// same shadow code at every pixel (the shadow ray and the facing rule use the geometric
+// triangle), while the colours differ where the normals do.
+TEST_F(Render, ShadingNeverChangesTheShadows) {
+    const PreparedScene p = prepared(kTeapot, Method::twolevel);
+    const FrameImages flat = render(p, Method::twolevel, 256, 0, {}, false, [](RenderSettings& s) { s.shading = Shading::flat; });
+    const FrameImages smooth = render(p, Method::twolevel, 256, 0, {}, false, [](RenderSettings& s) { s.shading = Shading::smooth; });
+    const FrameImages no_fix = render(p, Method::twolevel, 256, 0, {}, false, [](RenderSettings& s) {
+        s.shading = Shading::smooth;
+        s.terminator_fix = false;
+    });
+    EXPECT_EQ(flat.shadow, smooth.shadow);
+    EXPECT_EQ(flat.shadow, no_fix.shadow);
+    const auto differ = [](const FrameImages& a, const FrameImages& b) {
+        std::size_t n = 0;
+        for (std::size_t i = 0; i < a.rgba.size(); i += 4) n += a.rgba[i] != b.rgba[i] || a.rgba[i + 1] != b.rgba[i + 1];
+        return n;
+    };
+    const std::size_t smoothed = differ(flat, smooth), softened = differ(smooth, no_fix);
+    std::cout << "[ shading  ] smooth against flat: " << smoothed << " pixels differ; the terminator softening: " << softened
+              << "\n";
+    EXPECT_GT(smoothed, 2000u);
+    EXPECT_GT(softened, 20u);
+}
+
 }  // namespace
 }  // namespace gridshadow

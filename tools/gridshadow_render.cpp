@@ -104,6 +104,15 @@ int main(int argc, char** argv) {
     app.add_option("--max-texture-size", max_texture_size,
                    "Lower the texture limits the packer believes to N texels a side (N^2 per buffer)");
     app.add_option("--backend", backend, "osmesa or egl")->capture_default_str();
+    std::string shading = "smooth";
+    app.add_option("--shading", shading, "flat or smooth (the colour only: shadows are traced from the geometric triangles)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"flat", "smooth"}));
+    app.add_option("--crease", rs.crease_degrees, "smooth: edges sharper than this many degrees stay sharp")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0f, 180.0f));
+    bool no_terminator_fix = false;
+    app.add_flag("--no-terminator-fix", no_terminator_fix, "smooth: do not soften the shading along the shadow terminator");
     app.add_option("--repeat", repeat, "Frames timed after one warm-up frame (median reported)")->capture_default_str();
     app.add_flag("--json", json, "Print one JSON object with the frame's statistics");
     app.add_option("--dump", dump, "Write the frame as .npy arrays and meta.json into DIR");
@@ -181,6 +190,8 @@ int main(int argc, char** argv) {
         rs.walk.jump_empty_space = !no_jump;
         rs.walk.resume = !no_resume;
         rs.skip_facing_away = !no_skip_facing;
+        rs.shading = shading == "flat" ? Shading::flat : Shading::smooth;
+        rs.terminator_fix = !no_terminator_fix;
         rs.walk.specialize = !no_specialize;
         if (no_prepass) rs.prepass = Prepass::never;
         rs.walk.focus = !no_focus;

@@ -34,6 +34,13 @@ enum class Prepass {
     never,
 };
 
+/// How the frame's colour is shaded; the shadows are the same either way (they are traced from
+/// the geometric triangles).
+enum class Shading {
+    flat,    ///< every triangle with its geometric normal
+    smooth,  ///< per-corner normals averaged across edges flatter than the crease angle
+};
+
 /// What a frame asks of the walk beyond what the grid decides: everything on by default.
 struct WalkRequest {
     bool clip_to_grid = true;      ///< stop the walk where the segment leaves the grid box
@@ -71,6 +78,12 @@ struct RenderSettings {
     WalkRequest walk;
     /// Pixels facing away from the light trace no ray (they are in their own shadow).
     bool skip_facing_away = true;
+    Shading shading = Shading::smooth;
+    /// smooth: edges whose faces meet at more than this many degrees stay sharp.
+    float crease_degrees = 60.0f;
+    /// smooth: soften the shading where the geometric face turns from the light (the shadow
+    /// terminator; Chiang, Li and Burley 2019), so facets do not show along it.
+    bool terminator_fix = true;
     Prepass prepass = Prepass::automatic;
     /// Read the shaders from this directory instead of the copies built into the library (the
     /// viewer's live reload; a directory holding the files of the installed share/gridshadow/shaders).

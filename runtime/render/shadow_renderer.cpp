@@ -23,6 +23,7 @@
 #include "walk_variant.hpp"
 #include "shader_loader.hpp"
 #include "shader_program.hpp"
+#include "smooth_normals.hpp"
 
 namespace gridshadow {
 namespace {
@@ -106,6 +107,7 @@ struct ShadowRenderer::Impl {
     GridLevel packed_grid;
     float offset_floor_ = 0.0f;
     int max_texture_size = 0;
+    bool smooth = false;  // smooth shading: the G-buffer's second attachment holds normals
 
     Impl(std::optional<ShadowGrid> keep, const GridScene& gs, const TextureLimits& limits,
          const RenderSettings& s, const RenderHooks* h)
@@ -130,7 +132,11 @@ struct ShadowRenderer::Impl {
         auto load = [&](std::vector<std::string> names) {
             return load_shader_sources(shaders::embedded_file, names, s.shader_dir);
         };
-        gbuffer = ShaderProgram(ProgramSources{"gbuffer", load({"gbuffer.vert"}), load({"gbuffer.frag"}), {}, ""});
+        // Smooth shading needs the G-buffer's normals; a caller's frame (ShadowMask) has no colour.
+        smooth = s.shading == Shading::smooth && !external;
+        const std::string gbuffer_defines = smooth ? "#define GS_SMOOTH_SHADING 1\n" : "";
+        if (smooth) defines += gbuffer_defines + (s.terminator_fix ? "#define GS_TERMINATOR_FIX 1\n" : "");
+        gbuffer = ShaderProgram(ProgramSources{"gbuffer", load({"gbuffer.vert"}), load({"gbuffer.frag"}), {}, gbuffer_defines});
         shade = ShaderProgram(ProgramSources{"shade", load({"fullscreen.vert"}),
                                load(trace_shader_files("shade.frag")), {}, defines});
         prepass = !shadowmap && use_prepass(s.prepass, gs, walk.single_cell, walk.focus_big > 0);
@@ -144,12 +150,20 @@ struct ShadowRenderer::Impl {
         if (shadowmap)
             depth_only = ShaderProgram(ProgramSources{"shadowmap", load({"shadowmap.vert"}), load({"shadowmap.frag"}), {}, ""});
 
+        // Positions, and with smooth shading each corner's normal after them (interleaved).
+        const std::vector<glm::vec3> normals = smooth ? smooth_corner_normals(scene, s.crease_degrees) : std::vector<glm::vec3>{};
+        const int stride = smooth ? 6 : 3;
         std::vector<float> vertices;
-        vertices.reserve(scene.triangles.size() * 9);
+        vertices.reserve(scene.triangles.size() * 3 * static_cast<std::size_t>(stride));
         glm::vec3 lo(INFINITY), hi(-INFINITY);
-        for (const Triangle& t : scene.triangles)
-            for (const glm::vec3& v : t) {
+        for (std::size_t t = 0; t < scene.triangles.size(); ++t)
+            for (int k = 0; k < 3; ++k) {
+                const glm::vec3& v = scene.triangles[t][k];
                 vertices.insert(vertices.end(), {v.x, v.y, v.z});
+                if (smooth) {
+                    const glm::vec3& n = normals[3 * t + static_cast<std::size_t>(k)];
+                    vertices.insert(vertices.end(), {n.x, n.y, n.z});
+                }
                 lo = glm::min(lo, v);
                 hi = glm::max(hi, v);
             }
@@ -161,12 +175,18 @@ struct ShadowRenderer::Impl {
         glBindBuffer(GL_ARRAY_BUFFER, vbo);
         glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)),
                      vertices.data(), GL_STATIC_DRAW);
+        const auto stride_bytes = static_cast<GLsizei>(stride * sizeof(float));
         glEnableVertexAttribArray(0);
-        glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+        glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride_bytes, nullptr);
+        if (smooth) {
+            glEnableVertexAttribArray(1);
+            glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride_bytes, reinterpret_cast<const void*>(3 * sizeof(float)));
+        }
         glGenVertexArrays(1, &empty_vao);
         glBindVertexArray(0);
 
-        gbuffer_fbo.emplace(s.width, s.height, std::vector<GLenum>{GL_R32I}, true);
+        gbuffer_fbo.emplace(s.width, s.height, smooth ? std::vector<GLenum>{GL_R32I, GL_RGBA16F} : std::vector<GLenum>{GL_R32I},
+                            true);
         std::vector<GLenum> shade_formats(kOutCost);
         shade_formats[kOutColor] = GL_RGBA8;
         shade_formats[kOutShadow] = GL_R8UI;
@@ -236,6 +256,10 @@ struct ShadowRenderer::Impl {
             glActiveTexture(GL_TEXTURE1);
             glBindTexture(GL_TEXTURE_2D, ext->normal_texture);
         }
+        if (smooth) {
+            glActiveTexture(GL_TEXTURE3);
+            glBindTexture(GL_TEXTURE_2D, gbuffer_fbo->color_texture(1));
+        }
         if (s.method == Method::shadowmap) {
             glActiveTexture(GL_TEXTURE2);
             glBindTexture(GL_TEXTURE_2D, map_fbo->depth_texture());
@@ -257,6 +281,7 @@ struct ShadowRenderer::Impl {
             } else {
                 p->set("u_gbuffer_triangle", 0);
             }
+            if (smooth) p->set("u_shading_normal", 3);
             if (s.method == Method::shadowmap) {
                 p->set("u_shadow_map", 2);
                 p->set("u_light_clip_from_world", light_clip);
