@@ -62,17 +62,20 @@ vec3 albedo(int id) {
 }
 
 #ifdef GS_SMOOTH_SHADING
-// Lambert with the shading normal `ns` on the side of the geometric normal `ng` the camera sees.
+// Lambert with the shading normal (octahedral `e`) on the side of the geometric normal `ng` the camera sees.
 // The geometric face decides what is lit (the facing rule, the shadow ray); near the terminator,
 // where ng just still faces the light, a smooth normal would light the face fully and the
 // facets' edge would show as a jagged step. Chiang, Li and Burley (2019, "Taming the shadow
 // terminator") scale the term by G = min(1, cos_g / (cos_s · ns·ng)) through the smooth step
 // -G³ + G² + G, which reaches 0 with cos_g and is 1 away from the terminator; shadows are
 // untouched, so the exact checks stay as they are.
-float smooth_lambert(vec3 ns, vec3 ng, vec3 p, float cos_g) {
+float smooth_lambert(vec2 e, vec3 ng, vec3 p, float cos_g) {
     vec3 to_eye = u_eye - p;
     if (dot(ng, to_eye) < 0.0) ng = -ng;
-    if (dot(ns, ns) < 1e-20) return cos_g;  // a degenerate triangle's corners: flat
+    if (e.x > 1.5) return cos_g;  // a degenerate triangle's corners: flat
+    // gbuffer.frag's octahedral encoding, undone.
+    vec3 ns = vec3(e, 1.0 - abs(e.x) - abs(e.y));
+    if (ns.z < 0.0) ns.xy = (1.0 - abs(ns.yx)) * vec2(ns.x >= 0.0 ? 1.0 : -1.0, ns.y >= 0.0 ? 1.0 : -1.0);
     ns = normalize(ns);
     if (dot(ns, ng) < 0.0) ns = -ns;  // the seen side, whatever the mesh's winding
     vec3 l = normalize(u_light.w != 0.0 ? u_light.xyz - p : u_light.xyz);
@@ -181,7 +184,7 @@ void main() {
     }
     float lit = shadow == 0u ? cos_theta : 0.0;
 #if defined(GS_SMOOTH_SHADING) && !GS_DEPTH_ONLY
-    if (shadow == 0u) lit = smooth_lambert(texelFetch(u_shading_normal, px, 0).xyz, plane.xyz, p, cos_theta);
+    if (shadow == 0u) lit = smooth_lambert(texelFetch(u_shading_normal, px, 0).xy, plane.xyz, p, cos_theta);
 #endif
     o_color = vec4(albedo(id) * (kAmbient + (1.0 - kAmbient) * lit), 1.0);
     o_shadow = shadow;

@@ -185,7 +185,7 @@ struct ShadowRenderer::Impl {
         glGenVertexArrays(1, &empty_vao);
         glBindVertexArray(0);
 
-        gbuffer_fbo.emplace(s.width, s.height, smooth ? std::vector<GLenum>{GL_R32I, GL_RGBA16F} : std::vector<GLenum>{GL_R32I},
+        gbuffer_fbo.emplace(s.width, s.height, smooth ? std::vector<GLenum>{GL_R32I, GL_RG16F} : std::vector<GLenum>{GL_R32I},
                             true);
         std::vector<GLenum> shade_formats(kOutCost);
         shade_formats[kOutColor] = GL_RGBA8;

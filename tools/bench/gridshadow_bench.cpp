@@ -105,6 +105,9 @@ RenderSettings settings_for(const BenchScene& s, Method m, const Config& c) {
     rs.height = c.height > 0 ? c.height : c.size;
     rs.shader_dir = c.shader_dir;
     rs.method = m;
+    // Frames are timed flat-shaded, as every earlier run was: the bench compares shadows, and
+    // smooth shading's own cost is measured apart (docs/performance.md, "Smooth shading").
+    rs.shading = Shading::flat;
     rs.camera = frame_camera(s.focus, static_cast<float>(rs.width) / static_cast<float>(rs.height));
     rs.light = default_light(s.focus);
     return rs;
