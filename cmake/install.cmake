@@ -23,7 +23,7 @@ install(EXPORT gridshadow-runtime-targets NAMESPACE gridshadow:: DESTINATION ${G
 if(GRIDSHADOW_BUILD_PREPROCESS)
   install(TARGETS gridshadow_preprocess EXPORT gridshadow-preprocess-targets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(EXPORT gridshadow-preprocess-targets NAMESPACE gridshadow:: DESTINATION ${GRIDSHADOW_CMAKE_DIR})
-  install(TARGETS gridshadow-preprocess gridshadow-render gridshadow-check gridshadow-view gridshadow-teapot
+  install(TARGETS gridshadow-preprocess gridshadow-render gridshadow-check gridshadow-view gridshadow-teapot gridshadow-scenes
           RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   if(TARGET gridshadow-bench)  # where Embree was found
     install(TARGETS gridshadow-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

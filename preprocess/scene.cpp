@@ -180,6 +180,7 @@ LoadedScene load_scene(const SceneSpec& spec) {
         const SceneMeshSpec& m = spec.meshes[i];
         LoadedMesh mesh;
         std::vector<uint8_t> casts;  // per triangle, from the file's names; empty: all m.caster
+        std::vector<glm::vec3> normals, colors;  // a scene format's shading; empty for a mesh file
         // What the meshes loaded so far keep (triangles and flags) is no longer available.
         const std::uint64_t kept = geo.triangles.size() * (sizeof(Triangle) + 1);
         const std::uint64_t left = spec.max_memory_bytes > kept ? spec.max_memory_bytes - kept : 0;
@@ -193,6 +194,8 @@ LoadedScene load_scene(const SceneSpec& spec) {
                 mesh.triangles_in = imported.triangles_in;
                 mesh.degenerate_removed = imported.degenerate_removed;
                 casts = std::move(imported.caster);
+                normals = std::move(imported.corner_normals);
+                colors = std::move(imported.base_color);
                 scene.imported = true;
                 scene.counts.meshes += imported.counts.meshes;
                 scene.counts.nodes += imported.counts.nodes;
@@ -213,17 +216,28 @@ LoadedScene load_scene(const SceneSpec& spec) {
                 const glm::dvec4 w = m.world_from_mesh * glm::dvec4(glm::dvec3(v), 1.0);
                 v = glm::vec3(w);
             }
+        const glm::dmat3 normal_world = glm::transpose(glm::inverse(glm::dmat3(m.world_from_mesh)));
+        for (glm::vec3& n : normals)
+            if (n != glm::vec3(0.0f)) n = glm::vec3(glm::normalize(normal_world * glm::dvec3(n)));
         // Rounding to float in world space can collapse a thin triangle: count it too (its
         // caster flag goes with it).
         std::size_t out = 0;
         for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
             if (is_exactly_degenerate(mesh.triangles[t])) continue;
             mesh.triangles[out] = mesh.triangles[t];
+            if (!colors.empty()) {
+                colors[out] = colors[t];
+                for (std::size_t c = 0; c < 3; ++c) normals[3 * out + c] = normals[3 * t + c];
+            }
             casts[out++] = casts[t];
         }
         scene.degenerate_removed += mesh.triangles.size() - out;
         mesh.triangles.resize(out);
         casts.resize(out);
+        if (!colors.empty()) {
+            colors.resize(out);
+            normals.resize(3 * out);
+        }
         for (const Triangle& t : mesh.triangles)
             for (const glm::vec3& v : t) {
                 // Named as the loader names a mesh of this scene: "scene.json: meshes[i]: file".
@@ -242,6 +256,20 @@ LoadedScene load_scene(const SceneSpec& spec) {
             }
         geo.triangles.insert(geo.triangles.end(), mesh.triangles.begin(), mesh.triangles.end());
         for (const uint8_t c : casts) geo.caster.push_back(m.caster && c ? 1 : 0);
+        // Shading data: once any file brings it, every triangle has it (the others the default
+        // albedo and computed normals).
+        if (!colors.empty() && geo.base_color.empty() && geo.triangles.size() > mesh.triangles.size()) {
+            geo.base_color.assign(geo.triangles.size() - mesh.triangles.size(), kDefaultAlbedo);
+            geo.corner_normals.assign(3 * geo.base_color.size(), glm::vec3(0.0f));
+        }
+        if (!colors.empty() || !geo.base_color.empty()) {
+            if (colors.empty()) {
+                colors.assign(mesh.triangles.size(), kDefaultAlbedo);
+                normals.assign(3 * mesh.triangles.size(), glm::vec3(0.0f));
+            }
+            geo.base_color.insert(geo.base_color.end(), colors.begin(), colors.end());
+            geo.corner_normals.insert(geo.corner_normals.end(), normals.begin(), normals.end());
+        }
     }
     add_ground_plane(scene, spec.ground);
     if (scene.ground_triangles > 0)
@@ -274,6 +302,10 @@ void add_ground_plane(LoadedScene& scene, const GroundSpec& ground) {
         geo.triangles.push_back({a, d, e});
         geo.caster.push_back(ground.caster ? 1 : 0);
         geo.caster.push_back(ground.caster ? 1 : 0);
+        if (!geo.base_color.empty()) {
+            geo.base_color.insert(geo.base_color.end(), 2, kGroundAlbedo);
+            geo.corner_normals.insert(geo.corner_normals.end(), 6, glm::vec3(0.0f, 0.0f, 1.0f));
+        }
         scene.ground_triangles = 2;
         for (const glm::vec3& v : {a, d}) {
             lo = glm::min(lo, v);

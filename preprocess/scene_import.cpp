@@ -15,7 +15,11 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <fmt/format.h>
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
+#include <glm/vector_relational.hpp>
+#include <assimp/material.h>
 
 #include "degenerate.hpp"
 #include "error.hpp"
@@ -28,6 +32,17 @@ namespace {
 
 [[noreturn]] void fail(const std::filesystem::path& path, const std::string& reason) {
     throw InputError(fmt::format("{}: {}", path.string(), reason));
+}
+
+// A material's base colour: glTF's baseColorFactor, else the diffuse colour, else the default.
+glm::vec3 material_color(const aiScene* scene, const aiMesh* mesh) {
+    if (mesh->mMaterialIndex >= scene->mNumMaterials) return kDefaultAlbedo;
+    const aiMaterial* m = scene->mMaterials[mesh->mMaterialIndex];
+    aiColor4D c;
+    if (m->Get(AI_MATKEY_BASE_COLOR, c) != AI_SUCCESS && m->Get(AI_MATKEY_COLOR_DIFFUSE, c) != AI_SUCCESS) return kDefaultAlbedo;
+    const glm::vec3 rgb(c.r, c.g, c.b);
+    if (!std::isfinite(rgb.r) || !std::isfinite(rgb.g) || !std::isfinite(rgb.b)) return kDefaultAlbedo;
+    return glm::clamp(rgb, glm::vec3(0.0f), glm::vec3(1.0f));
 }
 
 glm::dmat4 to_glm(const aiMatrix4x4& m) {
@@ -168,6 +183,9 @@ ImportedScene import_scene_file(const std::filesystem::path& path, std::uint64_t
             const aiMesh* mesh = scene->mMeshes[index];
             if (placements[index]++ > 0) ++out.counts.instances_expanded;
             const bool mesh_cast = filter.apply(mesh->mName.C_Str(), cast);
+            const glm::vec3 color = material_color(scene, mesh);
+            // Normals go through the inverse transpose of the placement (non-uniform scales).
+            const glm::dmat3 normal_world = glm::transpose(glm::inverse(glm::dmat3(world)));
             const auto bytes_so_far = static_cast<std::uint64_t>(out.triangles.size()) * (sizeof(Triangle) + 1);
             if (bytes_so_far + static_cast<std::uint64_t>(mesh->mNumFaces) * (sizeof(Triangle) + 1) > max_memory_bytes)
                 fail(path, memory_limit_message("the scene's triangles, every instance placed",
@@ -202,6 +220,17 @@ ImportedScene import_scene_file(const std::filesystem::path& path, std::uint64_t
                 }
                 out.triangles.push_back(t);
                 out.caster.push_back(mesh_cast ? 1 : 0);
+                out.base_color.push_back(color);
+                for (int c = 0; c < 3; ++c) {
+                    glm::vec3 n(0.0f);
+                    if (mesh->HasNormals()) {
+                        const aiVector3D& a = mesh->mNormals[face.mIndices[c]];
+                        const glm::dvec3 w = normal_world * glm::dvec3(a.x, a.y, a.z);
+                        const double len = glm::length(w);
+                        if (std::isfinite(len) && len > 0.0) n = glm::vec3(w / len);  // else: computed
+                    }
+                    out.corner_normals.push_back(n);
+                }
             }
         }
         for (unsigned c = v.node->mNumChildren; c-- > 0;)  // reversed: children come off in file order
@@ -212,19 +241,21 @@ ImportedScene import_scene_file(const std::filesystem::path& path, std::uint64_t
     if (scan && out.triangles_in != scan->triangles)
         fail(path, fmt::format("assimp delivered {} triangles, but the file places {}", out.triangles_in, scan->triangles));
     if (scan) out.counts.nodes = scan->nodes;  // assimp may add a root node of its own
-    // Exactly degenerate triangles are dropped, their caster flags with them.
-    std::vector<Triangle> kept;
-    std::vector<uint8_t> kept_caster;
-    kept.reserve(out.triangles.size());
-    kept_caster.reserve(out.triangles.size());
+    // Exactly degenerate triangles are dropped, their flags, colours and normals with them.
+    std::size_t kept = 0;
     for (std::size_t i = 0; i < out.triangles.size(); ++i) {
         if (is_exactly_degenerate(out.triangles[i])) continue;
-        kept.push_back(out.triangles[i]);
-        kept_caster.push_back(out.caster[i]);
+        out.triangles[kept] = out.triangles[i];
+        out.caster[kept] = out.caster[i];
+        out.base_color[kept] = out.base_color[i];
+        for (std::size_t c = 0; c < 3; ++c) out.corner_normals[3 * kept + c] = out.corner_normals[3 * i + c];
+        ++kept;
     }
-    out.degenerate_removed = out.triangles.size() - kept.size();
-    out.triangles = std::move(kept);
-    out.caster = std::move(kept_caster);
+    out.degenerate_removed = out.triangles.size() - kept;
+    out.triangles.resize(kept);
+    out.caster.resize(kept);
+    out.base_color.resize(kept);
+    out.corner_normals.resize(3 * kept);
     if (out.triangles.empty())
         fail(path, out.triangles_in == 0 ? fmt::format("no triangles ({} points and lines skipped)", out.counts.primitives_skipped)
                                          : "every triangle is degenerate");

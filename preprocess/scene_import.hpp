@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <gridshadow/shadow_grid.hpp>  // SceneCounts
+
 #include "grid.hpp"
 
 namespace gridshadow {
@@ -25,16 +27,16 @@ struct CasterNames {
 };
 
 /// Where an imported scene's triangles came from (the statistics' keys of docs/cli.md).
-struct ImportCounts {
-    std::size_t meshes = 0;              ///< meshes of the file (assimp's: one per primitive type)
-    std::size_t nodes = 0;               ///< nodes of the hierarchy
-    std::size_t instances_expanded = 0;  ///< mesh placements beyond each mesh's first
-    std::size_t primitives_skipped = 0;  ///< points and lines, which cast and receive nothing
-};
+using ImportCounts = SceneCounts;
 
 struct ImportedScene {
     std::vector<Triangle> triangles;  ///< kept triangles, file units, the hierarchy applied
     std::vector<uint8_t> caster;      ///< per kept triangle
+    /// Per kept triangle's corner: the file's normal with the hierarchy applied, (0, 0, 0) where
+    /// the mesh has none; per kept triangle: its material's base colour (glTF baseColorFactor,
+    /// else the diffuse colour, else the default albedo).
+    std::vector<glm::vec3> corner_normals;
+    std::vector<glm::vec3> base_color;
     std::size_t triangles_in = 0;     ///< triangles the placed meshes hold
     std::size_t degenerate_removed = 0;
     ImportCounts counts;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -31,15 +32,15 @@ BuildOptions build_options(const BuildSettings& s) {
     return opt;
 }
 
-ShadowGrid build(GridScene gs, const BuildSettings& settings) {
+ShadowGrid build(GridScene gs, const BuildSettings& settings, std::optional<SceneCounts> counts = std::nullopt) {
     const BuildOptions options = build_options(settings);
     if (settings.single_cell) {
         gs.grid = single_cell_grid(gs.scene);
-        return ShadowGrid(std::make_shared<const GridScene>(std::move(gs)));
+        return ShadowGrid(std::make_shared<const GridScene>(std::move(gs)), 0.0, counts);
     }
     BuildReport report;
     gs.grid = build_grid(gs.scene, options, report);
-    return ShadowGrid(std::make_shared<const GridScene>(std::move(gs)), report.seconds);
+    return ShadowGrid(std::make_shared<const GridScene>(std::move(gs)), report.seconds, counts);
 }
 
 }  // namespace
@@ -80,15 +81,16 @@ ShadowGrid build_shadow_grid(const std::filesystem::path& input, const FileSetti
     if (file.y_up) options.up = *file.y_up ? UpAxis::y : UpAxis::z;
     options.ground = file.ground;
     if (settings.max_memory_bytes > 0) options.max_memory_bytes = settings.max_memory_bytes;
+    LoadedScene loaded = load_scene_input(input, options);
     GridScene gs;
-    gs.scene = load_scene_input(input, options).geometry;
-    return build(std::move(gs), settings);
+    gs.scene = std::move(loaded.geometry);
+    return build(std::move(gs), settings, loaded.imported ? std::optional<SceneCounts>(loaded.counts) : std::nullopt);
 }
 
 ShadowGrid rebuild_shadow_grid(const ShadowGrid& grid, const BuildSettings& settings) {
     GridScene gs;
     gs.scene = grid.data().scene;
-    return build(std::move(gs), settings);
+    return build(std::move(gs), settings, grid.scene_counts());
 }
 
 }  // namespace gridshadow

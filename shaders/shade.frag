@@ -57,8 +57,16 @@ uniform sampler2D u_shading_normal;  // the G-buffer's interpolated corner norma
 const vec3 kBackground = vec3(0.16, 0.18, 0.22);
 const float kAmbient = 0.18;
 
+#ifdef GS_BASE_COLOR
+uniform sampler2D u_base_color;  // RGBA8 per triangle, row-major GS_BASE_COLOR_WIDTH wide
+#endif
+
 vec3 albedo(int id) {
-    return id < GS_GROUND_BEGIN ? vec3(0.85, 0.55, 0.32) : vec3(0.78, 0.80, 0.83);
+#ifdef GS_BASE_COLOR
+    return texelFetch(u_base_color, ivec2(id % GS_BASE_COLOR_WIDTH, id / GS_BASE_COLOR_WIDTH), 0).rgb;
+#else
+    return id < GS_GROUND_BEGIN ? GS_DEFAULT_ALBEDO : GS_GROUND_ALBEDO;
+#endif
 }
 
 #ifdef GS_SMOOTH_SHADING

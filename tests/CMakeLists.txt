@@ -31,7 +31,7 @@ add_subdirectory(gl)
 add_executable(gridshadow_render_tests test_render.cpp test_view.cpp test_cost_heatmap.cpp test_public_api.cpp test_shadow_mask.cpp
   grid_reference.cpp
   verification_scenes.cpp)
-target_link_libraries(gridshadow_render_tests PRIVATE gridshadow_tools GTest::gtest_main gridshadow_warnings)
+target_link_libraries(gridshadow_render_tests PRIVATE gridshadow_gltf_writer gridshadow_tools GTest::gtest_main gridshadow_warnings)
 target_compile_definitions(gridshadow_render_tests PRIVATE GRIDSHADOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(gridshadow_render_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")

@@ -68,6 +68,19 @@ for key in method width height frame_ms shadowed_pixels lit_pixels facing_away_p
   check "render json has $key" grep -q "\"$key\":" "$work/render.json"
 done
 check "png written" [ -s "$work/teapot.png" ]
+# A scene format's import counts, in both tools' statistics; none for a mesh file.
+for tool in pre ren; do
+  case $tool in
+    pre) "$pre" "$src/meshes/room.glb" -o "$work/room.gsg" --json >"$work/room_$tool.json" ;;
+    ren) "$ren" "$src/meshes/room.glb" -o "$work/room.png" --size 32x32 --json >"$work/room_$tool.json" ;;
+  esac
+  check "$tool: room.glb exits 0" [ $? -eq 0 ]
+  check "$tool json: 15 nodes" grep -q '"nodes": 15' "$work/room_$tool.json"
+  check "$tool json: 7 instances expanded" grep -q '"instances_expanded": 7' "$work/room_$tool.json"
+  check "$tool json: 2 line segments skipped" grep -q '"primitives_skipped": 2' "$work/room_$tool.json"
+  check "$tool json: meshes" grep -q '"meshes": 7' "$work/room_$tool.json"
+done
+check "render json of a .gsg has no import counts" sh -c "! grep -q '\"nodes\"' '$work/render.json'"
 for f in position triangle shadow triangles caster; do
   check "dump has $f.npy" [ -s "$work/dump/$f.npy" ]
 done

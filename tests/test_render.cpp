@@ -17,6 +17,7 @@
 #include "grid_builder.hpp"
 #include "loop_cap.hpp"
 #include "grid_reference.hpp"
+#include "gltf_writer.hpp"
 #include "render_inputs.hpp"
 #include "resume_passes.hpp"
 #include "scene_packing.hpp"
@@ -948,6 +949,38 @@ TEST_F(Render, ShadingNeverChangesTheShadows) {
               << "\n";
     EXPECT_GT(smoothed, 2000u);
     EXPECT_GT(softened, 20u);
+}
+
+// A scene format's colours reach the frame: a red box from a .glb is red where it is lit; the
+// same scene through a .gsg (no shading data) has the default albedo there.
+TEST_F(Render, BaseColoursFromTheFileShadeTheFrame) {
+    const auto dir = std::filesystem::path(::testing::TempDir()) / "render_base_colour";
+    std::filesystem::create_directories(dir);
+    GltfDocument d;
+    d.meshes = {box_mesh("red", {-1, 0, -1}, {1, 2, 1}, {0.9f, 0.1f, 0.1f})};
+    d.nodes = {{"red", glm::mat4(1.0f), 0, {}}};
+    write_gltf(dir / "red.glb", gltf_parts(d), GltfContainer::glb);
+    GridRequest r;
+    const PreparedScene from_file = prepare_scene(dir / "red.glb", r);
+    ASSERT_EQ(from_file.gs().scene.base_color.size(), from_file.gs().scene.triangles.size());
+    from_file.grid.save(dir / "red.gsg");
+    const PreparedScene from_gsg = prepare_scene(dir / "red.gsg", r);
+    ASSERT_TRUE(from_gsg.gs().scene.base_color.empty());
+    const auto redness = [](const FrameImages& f) {
+        std::size_t lit = 0, red = 0;
+        for (std::size_t i = 0; i < f.shadow.size(); ++i) {
+            if (f.triangle[i] < 0 || f.triangle[i] >= 12 || f.shadow[i] != 0) continue;
+            ++lit;
+            red += f.rgba[4 * i] > 3 * f.rgba[4 * i + 1];
+        }
+        return std::pair{lit, red};
+    };
+    const auto [lit_file, red_file] = redness(render(from_file, Method::twolevel, 128, 0));
+    const auto [lit_gsg, red_gsg] = redness(render(from_gsg, Method::twolevel, 128, 0));
+    EXPECT_GT(lit_file, 200u);
+    EXPECT_EQ(red_file, lit_file);
+    EXPECT_EQ(lit_gsg, lit_file);
+    EXPECT_EQ(red_gsg, 0u) << "the default albedo is orange, not red";
 }
 
 }  // namespace

@@ -201,5 +201,51 @@ TEST(SceneImport, TheScanRefusesWhatAssimpWouldDrop) {
     }
 }
 
+// A file's normals and colours come through with the hierarchy applied (normals by the inverse
+// transpose: a non-uniform scale tilts them), and a scene file mixing formats gives every triangle
+// a colour: the file's, the default albedo for a mesh file, the ground's.
+TEST(SceneImport, NormalsAndColoursFromTheFile) {
+    GltfDocument d;
+    GltfMesh tri = one_triangle("tri");
+    tri.color = {0.2f, 0.4f, 0.6f};
+    const glm::vec3 n = glm::normalize(glm::vec3(1, 1, 0));
+    tri.normals = {n, n, n};
+    d.meshes = {tri, box_mesh("plain", {0, 0, 0}, {1, 1, 1}, glm::vec3(0.5f))};
+    d.nodes = {{"root", glm::mat4(1.0f), std::nullopt, {1, 2}},
+               {"stretched", glm::scale(glm::mat4(1.0f), {2, 1, 1}), 0, {}},
+               {"plain", glm::translate(glm::mat4(1.0f), {5, 0, 0}), 1, {}}};
+    const auto dir = test_dir();
+    write_gltf(dir / "n.glb", gltf_parts(d), GltfContainer::glb);
+    const ImportedScene s = import_scene_file(dir / "n.glb", uint64_t{1} << 30);
+    ASSERT_EQ(s.triangles.size(), 13u);
+    ASSERT_EQ(s.corner_normals.size(), 39u);
+    ASSERT_EQ(s.base_color.size(), 13u);
+    // x scaled by 2: the normal (1, 1, 0) becomes (1/2, 1, 0), normalized.
+    const glm::vec3 want = glm::normalize(glm::vec3(0.5f, 1.0f, 0.0f));
+    std::size_t tri_at = s.triangles[0][0].x < 4.0f ? 0 : 12;
+    for (int k = 0; k < 3; ++k) EXPECT_LT(glm::length(s.corner_normals[3 * tri_at + static_cast<std::size_t>(k)] - want), 1e-6f);
+    EXPECT_LT(glm::length(s.base_color[tri_at] - glm::vec3(0.2f, 0.4f, 0.6f)), 1e-6f);
+    const std::size_t box_at = tri_at == 0 ? 1 : 0;
+    EXPECT_EQ(s.corner_normals[3 * box_at], glm::vec3(0.0f)) << "no NORMAL attribute: computed later";
+    EXPECT_LT(glm::length(s.base_color[box_at] - glm::vec3(0.5f)), 1e-6f);
+
+    std::filesystem::copy_file(std::filesystem::path(GRIDSHADOW_SOURCE_DIR) / "meshes/cube.obj", dir / "cube.obj",
+                               std::filesystem::copy_options::overwrite_existing);
+    std::ofstream(dir / "mixed.json") << R"({"meshes": [{"file": "cube.obj"}, {"file": "n.glb"}]})";
+    const LoadedScene mixed = load_scene_input(dir / "mixed.json", {});
+    const SceneGeometry& g = mixed.geometry;
+    ASSERT_EQ(g.triangles.size(), 12u + 13u + 2u);
+    ASSERT_EQ(g.base_color.size(), g.triangles.size());
+    ASSERT_EQ(g.corner_normals.size(), 3 * g.triangles.size());
+    EXPECT_EQ(g.base_color[0], kDefaultAlbedo);                    // the OBJ's
+    EXPECT_EQ(g.base_color[g.triangles.size() - 1], kGroundAlbedo);  // the ground's
+    std::size_t file_coloured = 0;
+    for (std::size_t i = 12; i < 25; ++i) file_coloured += glm::length(g.base_color[i] - glm::vec3(0.2f, 0.4f, 0.6f)) < 1e-6f;
+    EXPECT_EQ(file_coloured, 1u);
+    // Without any scene format there is no shading data at all.
+    std::ofstream(dir / "plain.json") << R"({"meshes": [{"file": "cube.obj"}]})";
+    EXPECT_TRUE(load_scene_input(dir / "plain.json", {}).geometry.base_color.empty());
+}
+
 }  // namespace
 }  // namespace gridshadow

@@ -62,6 +62,14 @@ GltfParts gltf_parts(const GltfDocument& doc) {
         accessors.push_back({{"bufferView", views.size() - 1}, {"componentType", 5126}, {"count", m.positions.size()},
                              {"type", "VEC3"}, {"min", {lo.x, lo.y, lo.z}}, {"max", {hi.x, hi.y, hi.z}}});
         json prim = {{"attributes", {{"POSITION", accessors.size() - 1}}}, {"mode", m.mode}, {"material", materials.size()}};
+        if (!m.normals.empty()) {
+            std::vector<float> n;
+            for (const glm::vec3& v : m.normals) n.insert(n.end(), {v.x, v.y, v.z});
+            const std::size_t at = append(p.bin, n);
+            views.push_back({{"buffer", 0}, {"byteOffset", at}, {"byteLength", n.size() * 4}, {"target", 34962}});
+            accessors.push_back({{"bufferView", views.size() - 1}, {"componentType", 5126}, {"count", m.normals.size()}, {"type", "VEC3"}});
+            prim["attributes"]["NORMAL"] = accessors.size() - 1;
+        }
         if (!m.indices.empty()) {
             const std::size_t idx_at = append(p.bin, m.indices);
             views.push_back({{"buffer", 0}, {"byteOffset", idx_at}, {"byteLength", m.indices.size() * 4}, {"target", 34963}});

@@ -20,6 +20,8 @@ struct GltfMesh {
     std::string name;
     std::vector<glm::vec3> positions;
     std::vector<uint32_t> indices;
+    /// Optional, one per position: the NORMAL attribute.
+    std::vector<glm::vec3> normals;
     /// glTF primitive mode: 4 triangles, 0 points, 1 lines.
     int mode = 4;
     /// The material's baseColorFactor (RGB, alpha 1).

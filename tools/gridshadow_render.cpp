@@ -343,6 +343,12 @@ int main(int argc, char** argv) {
             j["coarse_resolution"] = {coarse.x, coarse.y, coarse.z};
             j["subgrids"] = grid.subgrid_count();
             j["build_seconds"] = grid.build_seconds();
+            if (const auto& counts = grid.scene_counts()) {  // a scene format's hierarchy
+                j["meshes"] = counts->meshes;
+                j["nodes"] = counts->nodes;
+                j["instances_expanded"] = counts->instances_expanded;
+                j["primitives_skipped"] = counts->primitives_skipped;
+            }
             j["output"] = output;
             if (rs.walk.counters) {
                 double cells = 0, tris = 0, group_cells = 0, group_tris = 0;

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include <cstdint>
 
@@ -17,6 +18,15 @@
 namespace gridshadow {
 
 struct GridScene;
+
+/// Where a scene's triangles came from, for the scene formats read through assimp (glTF, FBX,
+/// COLLADA, ...): the statistics' `meshes`, `nodes`, `instances_expanded`, `primitives_skipped`.
+struct SceneCounts {
+    std::size_t meshes = 0;              ///< meshes of the file (one per primitive type)
+    std::size_t nodes = 0;               ///< nodes of its hierarchy
+    std::size_t instances_expanded = 0;  ///< mesh placements beyond each mesh's first
+    std::size_t primitives_skipped = 0;  ///< points and line segments, which cast and receive nothing
+};
 
 /// An immutable grid over a scene's casters. Copies share the data.
 ///
@@ -50,6 +60,9 @@ public:
     /// Seconds building the grid took (the exact assignment; not loading a file): 0 for a grid
     /// read from a `.gsg`.
     [[nodiscard]] double build_seconds() const { return build_seconds_; }
+    /// The import's counts where the scene came from a scene format; none for a mesh file, a
+    /// mesh in memory or a `.gsg` (which does not keep them).
+    [[nodiscard]] const std::optional<SceneCounts>& scene_counts() const { return counts_; }
 
     /// The CPU reference walk (the shader's walk, float for float): true where a caster other
     /// than `exclude_id` meets origin + t * dir for some t in (0, t_max). A point light at L is
@@ -59,11 +72,13 @@ public:
     /// The library's own view of the data (internal headers), for its tools.
     [[nodiscard]] const GridScene& data() const { return *data_; }
     /// Wraps data built by the library (build_shadow_grid, load).
-    explicit ShadowGrid(std::shared_ptr<const GridScene> data, double build_seconds = 0.0);
+    explicit ShadowGrid(std::shared_ptr<const GridScene> data, double build_seconds = 0.0,
+                        std::optional<SceneCounts> counts = std::nullopt);
 
 private:
     std::shared_ptr<const GridScene> data_;
     double build_seconds_ = 0.0;
+    std::optional<SceneCounts> counts_;
 };
 
 }  // namespace gridshadow

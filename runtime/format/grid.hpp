@@ -89,7 +89,17 @@ struct TwoLevelGrid {
 struct SceneGeometry {
     std::vector<Triangle> triangles;  ///< #T triangles, world units
     std::vector<uint8_t> caster;      ///< #T flags, 1 = casts shadows (is in the grid)
+    /// Optional shading a scene format brings, for the colour only (never for shadows) and not
+    /// part of a .gsg: 3 #T unit corner normals ((0, 0, 0) where the file had none: computed,
+    /// smooth_normals.hpp) and #T linear RGB base colours. Empty: all computed, the default albedo.
+    std::vector<glm::vec3> corner_normals;
+    std::vector<glm::vec3> base_color;
 };
+
+/// The frame's colours where a scene brings none: the meshes and the generated ground
+/// (shade.frag receives them as GS_DEFAULT_ALBEDO and GS_GROUND_ALBEDO).
+inline constexpr glm::vec3 kDefaultAlbedo{0.85f, 0.55f, 0.32f};
+inline constexpr glm::vec3 kGroundAlbedo{0.78f, 0.80f, 0.83f};
 
 /// Largest |coordinate| of a triangle vertex, world units: 2^60. The grid margin, the scene's
 /// diagonal and the watertight test's products of coordinate differences must stay finite in

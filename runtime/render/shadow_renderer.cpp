@@ -31,7 +31,8 @@ namespace {
 // The shaders are GLSL 4.00 (version.glsl).
 constexpr int kMinGlVersion = 40;
 
-constexpr int kSceneTextureUnit = 4;  // units 0..3: G-buffer and shadow map
+constexpr int kSceneTextureUnit = 4;  // units 0..3: G-buffer, normals and shadow map
+constexpr int kBaseColorUnit = kSceneTextureUnit + GpuGrid::kTextureUnits;  // after the scene's
 
 // The shading pass's outputs, one attachment of shade_fbo each, in this order; shade.frag's
 // output locations are these (generated GS_OUT_* defines).
@@ -108,6 +109,8 @@ struct ShadowRenderer::Impl {
     float offset_floor_ = 0.0f;
     int max_texture_size = 0;
     bool smooth = false;  // smooth shading: the G-buffer's second attachment holds normals
+    GLuint base_color_texture = 0;  // a scene format's colours (0: the default albedo)
+    int base_color_width = 0;
 
     Impl(std::optional<ShadowGrid> keep, const GridScene& gs, const TextureLimits& limits,
          const RenderSettings& s, const RenderHooks* h)
@@ -132,6 +135,27 @@ struct ShadowRenderer::Impl {
         auto load = [&](std::vector<std::string> names) {
             return load_shader_sources(shaders::embedded_file, names, s.shader_dir);
         };
+        // A scene format's base colours, one RGBA8 texel per triangle, rows of base_color_width.
+        if (!external && !scene.base_color.empty() && scene.base_color.size() == scene.triangles.size()) {
+            base_color_width = static_cast<int>(std::min<std::size_t>(scene.base_color.size(),
+                                                                       static_cast<std::size_t>(std::min(limits.max_size, 4096))));
+            const std::size_t rows = (scene.base_color.size() + static_cast<std::size_t>(base_color_width) - 1) /
+                                     static_cast<std::size_t>(base_color_width);
+            std::vector<uint8_t> texels(rows * static_cast<std::size_t>(base_color_width) * 4, 255);
+            for (std::size_t i = 0; i < scene.base_color.size(); ++i)
+                for (int c = 0; c < 3; ++c)
+                    texels[4 * i + static_cast<std::size_t>(c)] =
+                        static_cast<uint8_t>(std::lround(255.0f * std::clamp(scene.base_color[i][c], 0.0f, 1.0f)));
+            glGenTextures(1, &base_color_texture);
+            glBindTexture(GL_TEXTURE_2D, base_color_texture);
+            glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, base_color_width, static_cast<GLsizei>(rows), 0, GL_RGBA,
+                         GL_UNSIGNED_BYTE, texels.data());
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);  // complete for texelFetch
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+            glBindTexture(GL_TEXTURE_2D, 0);
+            defines += fmt::format("#define GS_BASE_COLOR 1\n#define GS_BASE_COLOR_WIDTH {}\n", base_color_width);
+        }
         // Smooth shading needs the G-buffer's normals; a caller's frame (ShadowMask) has no colour.
         smooth = s.shading == Shading::smooth && !external;
         const std::string gbuffer_defines = smooth ? "#define GS_SMOOTH_SHADING 1\n" : "";
@@ -151,7 +175,11 @@ struct ShadowRenderer::Impl {
             depth_only = ShaderProgram(ProgramSources{"shadowmap", load({"shadowmap.vert"}), load({"shadowmap.frag"}), {}, ""});
 
         // Positions, and with smooth shading each corner's normal after them (interleaved).
-        const std::vector<glm::vec3> normals = smooth ? smooth_corner_normals(scene, s.crease_degrees) : std::vector<glm::vec3>{};
+        std::vector<glm::vec3> normals = smooth ? smooth_corner_normals(scene, s.crease_degrees) : std::vector<glm::vec3>{};
+        // The file's own normals where it has them (the import's, hierarchy applied).
+        if (smooth && scene.corner_normals.size() == normals.size())
+            for (std::size_t i = 0; i < normals.size(); ++i)
+                if (scene.corner_normals[i] != glm::vec3(0.0f)) normals[i] = scene.corner_normals[i];
         const int stride = smooth ? 6 : 3;
         std::vector<float> vertices;
         vertices.reserve(scene.triangles.size() * 3 * static_cast<std::size_t>(stride));
@@ -202,6 +230,7 @@ struct ShadowRenderer::Impl {
     }
 
     ~Impl() {
+        glDeleteTextures(1, &base_color_texture);
         glDeleteBuffers(1, &vbo);
         glDeleteVertexArrays(1, &vao);
         glDeleteVertexArrays(1, &empty_vao);
@@ -260,6 +289,10 @@ struct ShadowRenderer::Impl {
             glActiveTexture(GL_TEXTURE3);
             glBindTexture(GL_TEXTURE_2D, gbuffer_fbo->color_texture(1));
         }
+        if (base_color_texture) {
+            glActiveTexture(GL_TEXTURE0 + kBaseColorUnit);
+            glBindTexture(GL_TEXTURE_2D, base_color_texture);
+        }
         if (s.method == Method::shadowmap) {
             glActiveTexture(GL_TEXTURE2);
             glBindTexture(GL_TEXTURE_2D, map_fbo->depth_texture());
@@ -282,6 +315,7 @@ struct ShadowRenderer::Impl {
                 p->set("u_gbuffer_triangle", 0);
             }
             if (smooth) p->set("u_shading_normal", 3);
+            if (base_color_texture) p->set("u_base_color", kBaseColorUnit);
             if (s.method == Method::shadowmap) {
                 p->set("u_shadow_map", 2);
                 p->set("u_light_clip_from_world", light_clip);

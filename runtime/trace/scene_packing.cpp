@@ -136,6 +136,9 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     // The variant's defines come from decide_walk() (walk_variant.hpp), not from here.
     p.defines += fmt::format("#define GS_RESUME_FRESH {}u\n", kResumeFresh);
     p.defines += fmt::format("#define GS_GROUND_BEGIN {}\n", ground_begin);
+    p.defines += fmt::format("#define GS_DEFAULT_ALBEDO vec3({:.9g}, {:.9g}, {:.9g})\n#define GS_GROUND_ALBEDO vec3({:.9g}, {:.9g}, {:.9g})\n",
+                             kDefaultAlbedo.r, kDefaultAlbedo.g, kDefaultAlbedo.b, kGroundAlbedo.r, kGroundAlbedo.g,
+                             kGroundAlbedo.b);
     // The fine margin as its exact bit pattern (a decimal literal could round differently).
     p.defines += fmt::format("#define GS_GRID_DELTA uintBitsToFloat({}u)\n", bits(g.delta));
     p.defines += focus_defines(focus, gs.scene);

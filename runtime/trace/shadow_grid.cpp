@@ -10,8 +10,8 @@
 
 namespace gridshadow {
 
-ShadowGrid::ShadowGrid(std::shared_ptr<const GridScene> data, double build_seconds)
-    : data_(std::move(data)), build_seconds_(build_seconds) {}
+ShadowGrid::ShadowGrid(std::shared_ptr<const GridScene> data, double build_seconds, std::optional<SceneCounts> counts)
+    : data_(std::move(data)), build_seconds_(build_seconds), counts_(counts) {}
 
 ShadowGrid ShadowGrid::load(const std::filesystem::path& path) {
     return ShadowGrid(std::make_shared<const GridScene>(read_grid_file(path)));
