@@ -50,12 +50,12 @@ TEST(Scene, MeshStandsOnAGroundThatReceivesOnly) {
     // The ground faces up (counter-clockwise from above).
     const Triangle& g = s.geometry.triangles[12];
     EXPECT_GT(glm::cross(g[1] - g[0], g[2] - g[0]).z, 0.0f);
-    const LoadedScene bare = load_scene_input(kMeshes / "cube.obj", {UpAxis::z, false});
+    const LoadedScene bare = load_scene_input(kMeshes / "cube.obj", {.up = UpAxis::z, .ground = false});
     EXPECT_EQ(bare.geometry.triangles.size(), 12u);
 }
 
 TEST(Scene, UpYTurnsYIntoZ) {
-    const LoadedScene s = load_scene_input(kMeshes / "cube.obj", {UpAxis::y, false});
+    const LoadedScene s = load_scene_input(kMeshes / "cube.obj", {.up = UpAxis::y, .ground = false});
     // The cube spans z in [0,1] in the file; with Y-up it must span y in [-1,0] and z in [-0.5,0.5].
     EXPECT_NEAR(s.bounds_min.z, -0.5f, 1e-6f);
     EXPECT_NEAR(s.bounds_max.z, 0.5f, 1e-6f);

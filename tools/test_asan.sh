@@ -11,6 +11,5 @@ if [ "${ASAN_ALL:-0}" = 1 ]; then
   cmake --build --preset asan
   exec ctest --preset asan
 fi
-cmake --build build-asan -j "$(nproc)" --target gridshadow_unit_tests gridshadow_fuzz_replay_obj \
-  gridshadow_fuzz_replay_off gridshadow_fuzz_replay_ply gridshadow_fuzz_replay_stl gridshadow_fuzz_replay_gsg
+cmake --build build-asan -j "$(nproc)" --target gridshadow_unit_tests gridshadow_fuzz_replays
 exec ctest --preset asan -L '^(unit|fuzz)$'

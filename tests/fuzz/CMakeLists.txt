@@ -6,10 +6,13 @@
 set(GRIDSHADOW_FUZZ_MESH_FORMATS obj off ply stl)
 
 add_custom_target(gridshadow_fuzz_targets)
+# Every replay executable, for tools/test_asan.sh.
+add_custom_target(gridshadow_fuzz_replays)
 
 function(gridshadow_add_fuzz_target name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;DEFINITIONS" ${ARGN})
   add_executable(gridshadow_fuzz_replay_${name} ${ARG_SOURCES} replay_main.cpp)
+  add_dependencies(gridshadow_fuzz_replays gridshadow_fuzz_replay_${name})
   target_link_libraries(gridshadow_fuzz_replay_${name} PRIVATE ${ARG_LIBRARIES} gridshadow_warnings)
   target_compile_definitions(gridshadow_fuzz_replay_${name} PRIVATE ${ARG_DEFINITIONS})
   add_test(NAME fuzz_replay_${name}
