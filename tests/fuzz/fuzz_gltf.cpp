@@ -5,8 +5,6 @@
 // MemoryLimitError from the build's memory plan); any other exception, a crash, a sanitizer
 // report, a leak or a hang is a finding. Properties checked: every triangle kept is finite and
 // within the coordinate limit, and a built grid always validates.
-#include <stdlib.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstddef>
@@ -17,6 +15,7 @@
 #include <string>
 
 #include "error.hpp"
+#include "fuzz_support.hpp"
 #include "grid_builder.hpp"
 #include "grid_file.hpp"
 #include "memory_limit.hpp"
@@ -26,31 +25,13 @@ namespace {
 
 using namespace gridshadow;
 
-constexpr std::uint64_t kMemoryLimit = 256 * kMiB;
-
-[[noreturn]] void finding(const char* what, const std::string& detail) {
-    std::fprintf(stderr, "FINDING: %s: %s\n", what, detail.c_str());
-    std::abort();
-}
-
-struct TempFile {
-    std::filesystem::path dir, file;
-    TempFile() {
-        std::string templ = (std::filesystem::temp_directory_path() / "gridshadow-fuzz-XXXXXX").string();
-        if (::mkdtemp(templ.data()) == nullptr) finding("mkdtemp", templ);
-        dir = templ;
-        file = dir / "input.glb";
-    }
-    ~TempFile() {
-        std::error_code ec;
-        std::filesystem::remove_all(dir, ec);
-    }
-};
+using fuzz::finding;
+using fuzz::kMemoryLimit;
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    static TempFile temp;
+    static const fuzz::TempFile temp(".glb");
     {
         std::ofstream out(temp.file, std::ios::binary | std::ios::trunc);
         out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));

@@ -6,8 +6,6 @@
 // exact grid build, and a .gsg round trip. Expected refusals are InputError (and MemoryLimitError
 // from the build's memory plan); any other exception, a crash, a sanitizer report, a leak or a
 // hang is a finding. Properties checked: a built grid always validates and reads back.
-#include <stdlib.h>
-#include <unistd.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -18,6 +16,7 @@
 #include <string_view>
 
 #include "error.hpp"
+#include "fuzz_support.hpp"
 #include "grid_builder.hpp"
 #include "grid_file.hpp"
 #include "memory_limit.hpp"
@@ -33,28 +32,8 @@ using namespace gridshadow;
 
 constexpr MeshFormat kFormat = MeshFormat::GRIDSHADOW_FUZZ_FORMAT;
 constexpr const char* kExtension = "." GRIDSHADOW_STRINGIFY(GRIDSHADOW_FUZZ_FORMAT);
-// Far above what libFuzzer's inputs can need, far below its 2 GiB RSS limit.
-constexpr std::uint64_t kMemoryLimit = 256 * kMiB;
-
-[[noreturn]] void finding(const char* what, const std::string& detail) {
-    std::fprintf(stderr, "FINDING: %s: %s\n", what, detail.c_str());
-    std::abort();
-}
-
-// One temporary directory per process, removed at exit.
-struct TempFile {
-    std::filesystem::path dir, file;
-    TempFile() {
-        std::string templ = (std::filesystem::temp_directory_path() / "gridshadow-fuzz-XXXXXX").string();
-        if (::mkdtemp(templ.data()) == nullptr) finding("mkdtemp", templ);
-        dir = templ;
-        file = dir / (std::string("input") + kExtension);
-    }
-    ~TempFile() {
-        std::error_code ec;
-        std::filesystem::remove_all(dir, ec);
-    }
-};
+using fuzz::finding;
+using fuzz::kMemoryLimit;
 
 void run_file(const std::filesystem::path& path) {
     LoadedScene scene;
@@ -88,7 +67,7 @@ void run_file(const std::filesystem::path& path) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    static TempFile temp;
+    static const fuzz::TempFile temp(kExtension);
     const std::string_view bytes(reinterpret_cast<const char*>(data), size);
     try {
         (void)scan_mesh_data(bytes, temp.file.string(), kFormat);
