@@ -7,7 +7,7 @@
 namespace gridshadow::viewer {
 
 std::span<const KeyBinding> key_bindings() {
-    static constexpr std::array<KeyBinding, 18> table{{
+    static constexpr std::array<KeyBinding, 19> table{{
         {"left drag", "orbit the camera"},
         {"middle drag, shift+left drag", "pan the camera"},
         {"wheel", "zoom"},
@@ -18,6 +18,7 @@ std::span<const KeyBinding> key_bindings() {
         {"L", "reset the light"},
         {"1 2 3 4", "method: twolevel, uniform, brute, shadowmap"},
         {"G", "toggle the grid wireframe (coarse, sub-grids, fine cells)"},
+        {"S", "shading: smooth / flat (the shadows stay the same)"},
         {"C", "toggle the traversal-cost heatmap"},
         {"M", "toggle the raw shadow mask"},
         {"R", "reload the shaders from disk (errors shown in the HUD)"},

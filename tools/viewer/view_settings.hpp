@@ -20,6 +20,8 @@ struct ViewSettings {
     int uniform_resolution = 32;
     int shadowmap_size = 2048;
     float shadowmap_bias = 0.002f;
+    /// The colour's shading (the shadows are the same either way).
+    Shading shading = Shading::smooth;
     DisplayMode display = DisplayMode::image;
     CostScale cost;
     bool grid_overlay = false;

@@ -238,6 +238,7 @@ ViewerApp::RendererConfig ViewerApp::wanted_config() const {
     c.shadowmap_size = settings_.shadowmap_size;
     c.shadowmap_bias = settings_.shadowmap_bias;
     c.cost_counters = settings_.display == DisplayMode::cost;
+    c.shading = settings_.shading;
     c.shader_dir = active_shader_dir_;
     return c;
 }
@@ -263,6 +264,7 @@ void ViewerApp::sync_renderer() {
     rs.shadowmap_size = want.shadowmap_size;
     rs.shadowmap_bias = want.shadowmap_bias;
     rs.walk.counters = want.cost_counters;
+    rs.shading = want.shading;
     rs.shader_dir = want.shader_dir;
     try {
         auto fresh = std::make_unique<ShadowRenderer>(scene_->grid, GetProcAddress{}, rs);

@@ -59,6 +59,7 @@ private:
         int shadowmap_size = 0;
         float shadowmap_bias = 0.0f;
         bool cost_counters = false;
+        Shading shading = Shading::smooth;
         std::optional<std::filesystem::path> shader_dir;
         bool operator==(const RendererConfig&) const = default;
     };

@@ -36,6 +36,10 @@ std::variant<ViewerOptions, int> parse_viewer_options(int argc, char** argv) {
     app.add_option("--uniform-res", s.uniform_resolution, "uniform: cells per axis")->capture_default_str();
     app.add_option("--shadowmap-size", s.shadowmap_size, "shadowmap: resolution")->capture_default_str();
     app.add_option("--shadowmap-bias", s.shadowmap_bias, "shadowmap: depth bias")->capture_default_str();
+    std::string shading = "smooth";
+    app.add_option("--shading", shading, "flat or smooth (S toggles; the colour only, never the shadows)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"flat", "smooth"}));
     app.add_option("--light", light, "Point light position x,y,z (default: above and to the side)");
     app.add_option("--sun", sun, "Directional light: direction towards the light dx,dy,dz");
     app.add_option("--show", show, "image, mask (raw shadow codes) or cost (traversal heatmap)")->capture_default_str();
@@ -69,6 +73,7 @@ std::variant<ViewerOptions, int> parse_viewer_options(int argc, char** argv) {
         }
         if (budget && *budget < 1) throw InputError("--budget: must be at least 1");
         o.budget = budget;
+        s.shading = shading == "flat" ? Shading::flat : Shading::smooth;
         o.file = file_settings(import_flags);
         if (budget) s.budget = *budget;
         if (s.uniform_resolution < 1 || s.uniform_resolution > 1024)
