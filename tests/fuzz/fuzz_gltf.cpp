@@ -4,7 +4,7 @@
 // filter, the scene with its ground, the exact grid build. Expected refusals are InputError (and
 // MemoryLimitError from the build's memory plan); any other exception, a crash, a sanitizer
 // report, a leak or a hang is a finding. Properties checked: every triangle kept is finite and
-// within the coordinate limit, and a built grid always validates.
+// within the coordinate limit, a built grid always validates and reads back.
 
 #include <cmath>
 #include <cstddef>
@@ -16,8 +16,6 @@
 
 #include "error.hpp"
 #include "fuzz_support.hpp"
-#include "grid_builder.hpp"
-#include "grid_file.hpp"
 #include "memory_limit.hpp"
 #include "scene.hpp"
 
@@ -32,11 +30,7 @@ using fuzz::kMemoryLimit;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     static const fuzz::TempFile temp(".glb");
-    {
-        std::ofstream out(temp.file, std::ios::binary | std::ios::trunc);
-        out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
-        if (!out) finding("cannot write", temp.file.string());
-    }
+    temp.write(std::string_view(reinterpret_cast<const char*>(data), size));
     LoadedScene scene;
     try {
         MeshSceneOptions mo;
@@ -50,17 +44,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z) || std::abs(v.x) > kMaxCoordinate ||
                 std::abs(v.y) > kMaxCoordinate || std::abs(v.z) > kMaxCoordinate)
                 finding("vertex kept beyond the limits", std::to_string(v.x));
-    BuildOptions opt;
-    opt.budget = 4;
-    opt.max_memory_bytes = kMemoryLimit;
-    BuildReport report;
-    GridScene gs;
-    gs.scene = scene.geometry;
-    try {
-        gs.grid = build_grid(gs.scene, opt, report);
-    } catch (const MemoryLimitError&) {
-        return 0;
-    }
-    if (const std::string why = validate_grid_scene(gs); !why.empty()) finding("invalid grid", why);
+    fuzz::check_grid_build(scene.geometry);
     return 0;
 }

@@ -17,8 +17,6 @@
 
 #include "error.hpp"
 #include "fuzz_support.hpp"
-#include "grid_builder.hpp"
-#include "grid_file.hpp"
 #include "memory_limit.hpp"
 #include "mesh_scan.hpp"
 #include "scene.hpp"
@@ -32,7 +30,6 @@ using namespace gridshadow;
 
 constexpr MeshFormat kFormat = MeshFormat::GRIDSHADOW_FUZZ_FORMAT;
 constexpr const char* kExtension = "." GRIDSHADOW_STRINGIFY(GRIDSHADOW_FUZZ_FORMAT);
-using fuzz::finding;
 using fuzz::kMemoryLimit;
 
 void run_file(const std::filesystem::path& path) {
@@ -44,24 +41,7 @@ void run_file(const std::filesystem::path& path) {
     } catch (const InputError&) {
         return;
     }
-    BuildOptions opt;
-    opt.budget = 4;  // small, so that sub-grids get built
-    opt.max_memory_bytes = kMemoryLimit;
-    BuildReport report;
-    GridScene gs;
-    gs.scene = scene.geometry;
-    try {
-        gs.grid = build_grid(gs.scene, opt, report);
-    } catch (const MemoryLimitError&) {
-        return;
-    }
-    if (const std::string why = validate_grid_scene(gs); !why.empty()) finding("invalid grid", why);
-    const auto bytes = serialize_grid_scene(gs);
-    try {
-        (void)parse_grid_scene(bytes, "roundtrip.gsg");
-    } catch (const InputError& e) {
-        finding("round trip refused", e.what());
-    }
+    fuzz::check_grid_build(scene.geometry);
 }
 
 }  // namespace
@@ -74,11 +54,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     } catch (const InputError&) {
         return 0;
     }
-    {
-        std::ofstream out(temp.file, std::ios::binary | std::ios::trunc);
-        out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-        if (!out) finding("cannot write", temp.file.string());
-    }
+    temp.write(bytes);
     run_file(temp.file);
     return 0;
 }

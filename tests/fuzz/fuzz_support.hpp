@@ -1,6 +1,6 @@
 #pragma once
 // What the file-based fuzz targets share: how a finding aborts, the per-process temporary file
-// the bytes are written to, and the memory plan.
+// the bytes are written to, the memory plan, and the grid build every accepted scene goes through.
 
 #include <stdlib.h>
 #include <unistd.h>
@@ -8,8 +8,13 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
+#include <string_view>
 
+#include "error.hpp"
+#include "grid_builder.hpp"
+#include "grid_file.hpp"
 #include "memory_limit.hpp"
 
 namespace gridshadow::fuzz {
@@ -36,8 +41,38 @@ struct TempFile {
         std::error_code ec;
         std::filesystem::remove_all(dir, ec);
     }
+    /// Replaces the file's bytes with `bytes`.
+    void write(std::string_view bytes) const {
+        std::ofstream out(file, std::ios::binary | std::ios::trunc);
+        out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+        if (!out) finding("cannot write", file.string());
+    }
     TempFile(const TempFile&) = delete;
     TempFile& operator=(const TempFile&) = delete;
 };
+
+/// The exact grid of an accepted scene at a small budget (so that sub-grids get built), as
+/// gridshadow-preprocess builds it: the grid must validate and survive a .gsg round trip. A build
+/// over the memory plan is an expected refusal.
+inline void check_grid_build(const SceneGeometry& scene) {
+    BuildOptions opt;
+    opt.budget = 4;
+    opt.max_memory_bytes = kMemoryLimit;
+    BuildReport report;
+    GridScene gs;
+    gs.scene = scene;
+    try {
+        gs.grid = build_grid(gs.scene, opt, report);
+    } catch (const MemoryLimitError&) {
+        return;
+    }
+    if (const std::string why = validate_grid_scene(gs); !why.empty()) finding("invalid grid", why);
+    const auto bytes = serialize_grid_scene(gs);
+    try {
+        (void)parse_grid_scene(bytes, "roundtrip.gsg");
+    } catch (const InputError& e) {
+        finding("round trip refused", e.what());
+    }
+}
 
 }  // namespace gridshadow::fuzz
