@@ -7,9 +7,12 @@ find_package(TBB CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 # Scene formats (glTF 2.0, FBX, COLLADA, ...): scene_import.cpp alone uses it.
 find_package(assimp CONFIG REQUIRED)
+# The BVH peer's SAH builder (rtcBuildBVH): bvh_build.cpp alone uses it.
+find_package(embree 3 CONFIG REQUIRED)
 
 add_library(gridshadow_preprocess STATIC
   build_stats.cpp
+  bvh_build.cpp
   degenerate.cpp
   exact_shadow.cpp
   gltf_scan.cpp
@@ -26,6 +29,6 @@ add_library(gridshadow_preprocess STATIC
 target_include_directories(gridshadow_preprocess PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(gridshadow_preprocess
   PUBLIC gridshadow_trace nlohmann_json::nlohmann_json
-  PRIVATE gridshadow_warnings CGAL::CGAL OpenMeshCore TBB::tbb assimp::assimp)
+  PRIVATE gridshadow_warnings CGAL::CGAL OpenMeshCore TBB::tbb assimp::assimp embree)
 add_library(gridshadow::preprocess ALIAS gridshadow_preprocess)
 set_target_properties(gridshadow_preprocess PROPERTIES EXPORT_NAME preprocess)

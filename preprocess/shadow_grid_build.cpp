@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "bvh_build.hpp"
 #include "degenerate.hpp"
 #include "error.hpp"
 #include "grid.hpp"
@@ -34,9 +35,11 @@ BuildOptions build_options(const BuildSettings& s) {
 
 ShadowGrid build(GridScene gs, const BuildSettings& settings, std::optional<SceneCounts> counts = std::nullopt) {
     const BuildOptions options = build_options(settings);
-    if (settings.single_cell) {
+    if (settings.single_cell || settings.bvh) {
         gs.grid = single_cell_grid(gs.scene);
-        return ShadowGrid(std::make_shared<const GridScene>(std::move(gs)), 0.0, counts);
+        double seconds = 0.0;
+        if (settings.bvh) gs.bvh = build_bvh(gs.scene, {}, &seconds);
+        return ShadowGrid(std::make_shared<const GridScene>(std::move(gs)), seconds, counts);
     }
     BuildReport report;
     gs.grid = build_grid(gs.scene, options, report);

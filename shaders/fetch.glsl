@@ -9,6 +9,17 @@ ivec3 gs_texel_coord(int i, int xbits, int ybits) {
     return ivec3(i & ((1 << xbits) - 1), (i >> xbits) & ((1 << ybits) - 1), i >> (xbits + ybits));
 }
 
+#if GS_BVH
+// BVH nodes (the BVH peer, bvh_traverse.glsl): RGBA32UI, four texels per node (BvhNode in
+// runtime/format/bvh.hpp). The BVH has no cells or sub-grids.
+#if GS_NODES_BUFFER
+uniform usamplerBuffer gs_nodes;
+uvec4 fetch_node_texel(int i) { return texelFetch(gs_nodes, i); }
+#else
+uniform usampler2DArray gs_nodes;
+uvec4 fetch_node_texel(int i) { return texelFetch(gs_nodes, gs_texel_coord(i, GS_NODES_XBITS, GS_NODES_YBITS), 0); }
+#endif
+#else
 // Cells: RG32UI, one texel per cell (CellRecord: begin, count | GS_SUBGRID_FLAG).
 #if GS_CELLS_BUFFER
 uniform usamplerBuffer gs_cells;
@@ -25,6 +36,7 @@ uvec4 fetch_subgrid_texel(int i) { return texelFetch(gs_subgrids, i); }
 #else
 uniform usampler2DArray gs_subgrids;
 uvec4 fetch_subgrid_texel(int i) { return texelFetch(gs_subgrids, gs_texel_coord(i, GS_SUBGRIDS_XBITS, GS_SUBGRIDS_YBITS), 0); }
+#endif
 #endif
 
 // Reference records: RGBA32F, three texels per reference (vertex k of the triangle that

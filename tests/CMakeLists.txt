@@ -28,7 +28,7 @@ gtest_discover_tests(gridshadow_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABEL
 add_subdirectory(gl)
 
 # OSMesa image tests of the runtime (CPU-only, llvmpipe).
-add_executable(gridshadow_render_tests test_render.cpp test_view.cpp test_cost_heatmap.cpp test_public_api.cpp test_shadow_mask.cpp
+add_executable(gridshadow_render_tests test_render.cpp test_bvh.cpp test_view.cpp test_cost_heatmap.cpp test_public_api.cpp test_shadow_mask.cpp
   grid_reference.cpp
   verification_scenes.cpp)
 target_link_libraries(gridshadow_render_tests PRIVATE gridshadow_gltf_writer gridshadow_tools GTest::gtest_main gridshadow_warnings)

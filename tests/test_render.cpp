@@ -127,7 +127,7 @@ TEST_F(Render, GpuWalkCoversUnderDivisionError) {
     const PreparedScene p = prepared(kTeapot, Method::twolevel, 8u);
     auto grid = [&](BuildOptions opt) {
         BuildReport report;
-        return GridScene{p.gs().scene, build_grid(p.gs().scene, opt, report)};
+        return GridScene{p.gs().scene, build_grid(p.gs().scene, opt, report), {}};
     };
     BuildOptions two8, uni;
     two8.budget = 8;

@@ -78,7 +78,7 @@ TEST_F(Verification, EveryScenLightLimitAndMethodIsExact) {
         };
         for (const auto& [light_name, light] : lights) {
             for (int max_tex : {0, 64}) {
-                for (Method m : {Method::twolevel, Method::uniform}) {
+                for (Method m : {Method::twolevel, Method::uniform, Method::bvh}) {
                     if (max_tex == 64 && m == Method::uniform) continue;
                     SCOPED_TRACE(fmt::format("{} / {} / max texture {} / {}", name, light_name, max_tex, method_name(m)));
                     VerifyRun run;
@@ -286,6 +286,31 @@ TEST_F(Verification, EmptySpaceJumpsAreExact) {
     std::cout << "[ broken   ] " << ::testing::UnitTest::GetInstance()->current_test_info()->name() << ": "
               << describe(broken) << "\n";
     EXPECT_GT(broken.holes, 0u) << describe(broken);
+    EXPECT_FALSE(broken.passed());
+}
+
+// The BVH peer's boxes are tight (exact float bounds, spatial splits rounded outward), its slab
+// test conservative: the frames above are exact. Every box one ulp smaller punches holes, all of
+// them the walk's.
+TEST_F(Verification, CatchesABvhWhoseBoxesAreOneUlpSmall) {
+    const SceneGeometry scene = test::verification_scene("touching");
+    VerifyRun run;
+    run.method = Method::bvh;
+    run.size = 192;
+    expect_exact(render_and_check(scene, run));
+    run.edit_grid = [](GridScene& gs) {
+        for (BvhNode& n : gs.bvh.nodes)
+            for (int k = 0; k < 2; ++k)
+                for (float* axis : {n.x, n.y, n.z}) {
+                    axis[2 * k] = std::nextafter(axis[2 * k], INFINITY);
+                    axis[2 * k + 1] = std::nextafter(axis[2 * k + 1], -INFINITY);
+                }
+    };
+    const CheckReport broken = render_and_check(scene, run);
+    std::cout << "[ broken   ] " << ::testing::UnitTest::GetInstance()->current_test_info()->name() << ": "
+              << describe(broken) << "\n";
+    EXPECT_GT(broken.holes, 0u) << describe(broken);
+    EXPECT_EQ(broken.walk_holes, broken.holes) << describe(broken);
     EXPECT_FALSE(broken.passed());
 }
 

@@ -1,5 +1,7 @@
 #include "verification_scenes.hpp"
 
+#include "bvh_build.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -159,6 +161,10 @@ CheckReport render_and_check(const SceneGeometry& scene, const VerifyRun& run) {
         case Method::uniform:
             opt.uniform_resolution = run.uniform_resolution;
             gs.grid = build_grid(scene, opt, report);
+            break;
+        case Method::bvh:
+            gs.grid = single_cell_grid(scene);
+            gs.bvh = build_bvh(scene);
             break;
         default: gs.grid = single_cell_grid(scene);
     }

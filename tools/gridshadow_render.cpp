@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
     app.add_option("--sun", sun, "Directional light: direction towards the light dx,dy,dz");
     app.add_option("--eye", eye, "Camera position x,y,z (default: frames the scene)");
     app.add_option("--target", target, "Camera target x,y,z");
-    app.add_option("--method", method, "twolevel, uniform, brute or shadowmap")->capture_default_str();
+    app.add_option("--method", method, "twolevel, uniform, brute, shadowmap or bvh")->capture_default_str();
     app.add_option("--budget", budget, "twolevel: triangle budget per voxel (rebuilds a .gsg's grid)");
     app.add_option("--uniform-res", uniform_res, "uniform: cells per axis")->capture_default_str();
     app.add_option("--shadowmap-size", rs.shadowmap_size, "shadowmap: resolution")->capture_default_str();

@@ -27,6 +27,9 @@ BuildSettings grid_settings(const GridRequest& r) {
         case Method::shadowmap:
             s.single_cell = true;
             break;
+        case Method::bvh:
+            s.bvh = true;
+            break;
     }
     return s;
 }

@@ -36,6 +36,10 @@ struct BuildSettings {
     /// One cell listing every caster instead: what Method::brute traces (and shadowmap, which
     /// traces nothing), the baseline without a walk.
     bool single_cell = false;
+    /// A BVH over the casters instead (Embree's SAH builder with spatial splits, leaves of up
+    /// to 4 triangles): what Method::bvh traces, the peer the grid is measured against. The
+    /// ShadowGrid's grid is then one cell; a .gsg written from it keeps only that.
+    bool bvh = false;
     /// Memory the load and the build may plan for, bytes; 0: half the physical memory (or of
     /// the cgroup's limit). An input or grid that would need more is refused before allocating.
     uint64_t max_memory_bytes = 0;

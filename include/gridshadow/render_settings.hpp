@@ -16,11 +16,12 @@ namespace gridshadow {
 
 /// How a frame finds its shadows. twolevel, uniform and brute trace rays through the grid they
 /// are given (a two-level grid, a one-level grid, one cell listing every caster: the
-/// BuildSettings of <gridshadow/build.hpp> say which); shadowmap is the conventional depth
-/// comparison, for comparison.
-enum class Method { twolevel, uniform, brute, shadowmap };
+/// BuildSettings of <gridshadow/build.hpp> say which); bvh traces them through a BVH over the
+/// same casters (BuildSettings::bvh), the peer most GPU ray tracing in GLSL uses, with the same
+/// exact triangle test; shadowmap is the conventional depth comparison, for comparison.
+enum class Method { twolevel, uniform, brute, shadowmap, bvh };
 
-/// "twolevel", "uniform", "brute" or "shadowmap".
+/// "twolevel", "uniform", "brute", "shadowmap" or "bvh".
 [[nodiscard]] std::string_view method_name(Method m);
 /// Parses a method_name(). Throws std::invalid_argument naming the valid methods.
 [[nodiscard]] Method parse_method(const std::string& name);

@@ -13,6 +13,8 @@
 
 #include <gridshadow/view.hpp>
 
+#include "bvh.hpp"
+
 namespace gridshadow {
 
 /// One triangle: 3 vertex positions, world units.
@@ -106,10 +108,13 @@ inline constexpr glm::vec3 kGroundAlbedo{0.78f, 0.80f, 0.83f};
 /// float (a diagonal beyond ~1.8e19 overflows), so scenes reaching further are refused.
 inline constexpr float kMaxCoordinate = 0x1p60f;
 
-/// What a .gsg file holds: the scene to draw and the grid to trace.
+/// What a .gsg file holds: the scene to draw and the grid to trace. A scene built for the BVH
+/// peer (BuildSettings::bvh) carries its BVH too, which Method::bvh traces; `grid` is then the
+/// one cell listing every caster. The BVH is never stored in a .gsg (it is rebuilt in a second).
 struct GridScene {
     SceneGeometry scene;
     TwoLevelGrid grid;
+    Bvh bvh;
 };
 
 /// A grid of one cell listing every caster: what Method::brute traces (a plain loop, no walk).

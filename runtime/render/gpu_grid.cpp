@@ -40,7 +40,7 @@ std::string include_text(const PackedScene& packed, const WalkVariant& walk) {
     std::string text = "// gridshadow shader include (generated for one grid and one context)\n";
     text += packed.defines + walk.defines();
     text += "#define GS_METHOD_SHADOWMAP 0\n";
-    std::vector<std::string> files = trace_shader_files("");
+    std::vector<std::string> files = trace_shader_files("", packed.variant.bvh);
     files.erase(files.begin());  // version.glsl
     files.pop_back();            // no main
     for (const std::string& f : files) {
@@ -108,7 +108,7 @@ void GpuGrid::bind(unsigned program) const {
     const Impl& m = *impl_;
     if (!glIsProgram(program)) throw std::runtime_error(fmt::format("gridshadow: bind({}): not a program", program));
     m.textures.bind_units(m.first_unit);
-    SceneTextures::point_samplers(program, m.first_unit);
+    m.textures.point_samplers(program, m.first_unit);
     glProgramUniform3fv(program, glGetUniformLocation(program, "gs_grid_origin"), 1, glm::value_ptr(m.coarse.origin));
     glProgramUniform3fv(program, glGetUniformLocation(program, "gs_grid_cell_size"), 1,
                         glm::value_ptr(m.coarse.cell_size));

@@ -24,7 +24,12 @@ GlFormat gl_format(TexelFormat f) {
     throw std::logic_error("texel format");
 }
 
-constexpr const char* kSamplers[4] = {"gs_cells", "gs_subgrids", "gs_ref_tris", "gs_tris"};
+// The sampler of array NAME: gs_name (fetch.glsl).
+std::string sampler_name(const std::string& name) {
+    std::string s = "gs_";
+    for (char c : name) s += static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
+    return s;
+}
 
 }  // namespace
 
@@ -88,11 +93,11 @@ private:
 
 SceneTextures::SceneTextures(const PackedScene& packed) {
     const UploadState keep;
-    const PackedArray* arrays[4] = {&packed.cells, &packed.subgrids, &packed.ref_tris, &packed.tris};
-    for (int i = 0; i < 4; ++i) {
-        const PackedArray& a = *arrays[i];
+    for (const PackedArray* array : packed.arrays()) {
+        const PackedArray& a = *array;
         const GlFormat f = gl_format(a.format);
-        Texture& t = textures_[static_cast<std::size_t>(i)];
+        Texture& t = textures_.emplace_back();
+        t.sampler = sampler_name(a.name);
         glGenTextures(1, &t.texture);
         if (a.layout.storage == TextureStorage::buffer) {
             t.target = GL_TEXTURE_BUFFER;
@@ -112,7 +117,7 @@ SceneTextures::SceneTextures(const PackedScene& packed) {
             glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, static_cast<GLint>(f.internal), a.layout.width(),
                          a.layout.height(), a.layout.layers, 0, f.format, f.type, a.words.data());
         }
-        gl_check(kSamplers[i]);
+        gl_check(t.sampler.c_str());
         bytes_ += a.words.size() * 4;
     }
 }
@@ -126,21 +131,22 @@ SceneTextures::~SceneTextures() {
 
 void SceneTextures::bind(const ShaderProgram& program, int first_unit) const {
     bind_units(first_unit);
-    for (int i = 0; i < 4; ++i) program.set(kSamplers[i], first_unit + i);
+    for (std::size_t i = 0; i < textures_.size(); ++i) program.set(textures_[i].sampler, first_unit + static_cast<int>(i));
 }
 
 void SceneTextures::bind_units(int first_unit) const {
     GLint active = GL_TEXTURE0;
     glGetIntegerv(GL_ACTIVE_TEXTURE, &active);
-    for (int i = 0; i < 4; ++i) {
-        glActiveTexture(static_cast<GLenum>(GL_TEXTURE0 + first_unit + i));
-        glBindTexture(textures_[static_cast<std::size_t>(i)].target, textures_[static_cast<std::size_t>(i)].texture);
+    for (std::size_t i = 0; i < textures_.size(); ++i) {
+        glActiveTexture(static_cast<GLenum>(GL_TEXTURE0 + first_unit + static_cast<int>(i)));
+        glBindTexture(textures_[i].target, textures_[i].texture);
     }
     glActiveTexture(static_cast<GLenum>(active));
 }
 
-void SceneTextures::point_samplers(GLuint program, int first_unit) {
-    for (int i = 0; i < 4; ++i) glProgramUniform1i(program, glGetUniformLocation(program, kSamplers[i]), first_unit + i);
+void SceneTextures::point_samplers(GLuint program, int first_unit) const {
+    for (std::size_t i = 0; i < textures_.size(); ++i)
+        glProgramUniform1i(program, glGetUniformLocation(program, textures_[i].sampler.c_str()), first_unit + static_cast<int>(i));
 }
 
 }  // namespace gridshadow

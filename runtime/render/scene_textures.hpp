@@ -7,13 +7,16 @@
 // | cells     | RG32UI   | 1 per cell        | usamplerBuffer                | usampler2DArray |
 // | subgrids  | RGBA32UI | 3 per sub-grid    | usamplerBuffer                | usampler2DArray |
 // | ref_tris  | RGBA32F  | 3 per reference   | samplerBuffer                 | sampler2DArray  |
-// | tris      | RGBA32F  | 3 per triangle    | samplerBuffer                 | sampler2DArray  |
+// | tris      | RGBA32F  | 1 per triangle    | samplerBuffer                 | sampler2DArray  |
+// | nodes     | RGBA32UI | 4 per BVH node    | usamplerBuffer                | usampler2DArray |
 //
+// A grid uses the first four, the BVH peer nodes, ref_tris and tris (PackedScene::arrays()).
 // Index -> (x, y, layer) is texel_coord() (texture_layout.hpp), mirrored by fetch.glsl.
 
 #include <glad/gl.h>
 
-#include <array>
+#include <string>
+#include <vector>
 
 #include "scene_packing.hpp"
 #include "texture_layout.hpp"
@@ -33,15 +36,15 @@ public:
     SceneTextures(const SceneTextures&) = delete;
     SceneTextures& operator=(const SceneTextures&) = delete;
 
-    /// Binds the four arrays to texture units first_unit .. first_unit+3 and points the program's
-    /// samplers (gs_cells, gs_subgrids, gs_ref_tris, gs_tris) at them.
+    /// Binds the arrays (at most four) to texture units first_unit, first_unit+1, ... and points
+    /// the program's samplers (gs_cells, gs_subgrids, gs_ref_tris, gs_tris; or gs_nodes,
+    /// gs_ref_tris, gs_tris) at them.
     void bind(const ShaderProgram& program, int first_unit) const;
-    /// Binds the four arrays to texture units first_unit .. first_unit+3; the active texture
-    /// unit is left as it was.
+    /// Binds the arrays to texture units first_unit, ...; the active texture unit is left as it was.
     void bind_units(int first_unit) const;
-    /// Points `program`'s four samplers at units first_unit .. first_unit+3 (glProgramUniform:
-    /// the program need not be current).
-    static void point_samplers(GLuint program, int first_unit);
+    /// Points `program`'s samplers at units first_unit, ... (glProgramUniform: the program need
+    /// not be current).
+    void point_samplers(GLuint program, int first_unit) const;
     /// Bytes the arrays take on the GPU.
     [[nodiscard]] std::size_t bytes() const { return bytes_; }
 
@@ -50,8 +53,9 @@ private:
         GLenum target = 0;
         GLuint texture = 0;
         GLuint buffer = 0;  // texture buffers only
+        std::string sampler;
     };
-    std::array<Texture, 4> textures_{};
+    std::vector<Texture> textures_;
     std::size_t bytes_ = 0;
 };
 

@@ -71,11 +71,11 @@ struct SegmentTracer::Impl {
         };
         if (prepass)
             classify = ShaderProgram(ProgramSources{"segments (pre-pass)", load({"fullscreen.vert"}),
-                                                    load(trace_shader_files("segments.frag")), {},
+                                                    load(trace_shader_files("segments.frag", packed.variant.bvh)), {},
                                                     defines + "#define GS_CLASSIFY_PASS 1\n"});
         program = ShaderProgram(ProgramSources{
             "segments", load({"fullscreen.vert"}),
-            load(trace_shader_files("segments.frag")), {}, defines});
+            load(trace_shader_files("segments.frag", packed.variant.bvh)), {}, defines});
         resume = ResumePasses::build("segments", "segments.frag", defines, dir, 0,
                                      counters ? std::optional<std::size_t>(1) : std::nullopt, walk.max_resume_passes);
         glGenVertexArrays(1, &vao);

@@ -72,15 +72,16 @@ std::string_view method_name(Method m) {
         case Method::uniform: return "uniform";
         case Method::brute: return "brute";
         case Method::shadowmap: return "shadowmap";
+        case Method::bvh: return "bvh";
     }
     return "?";
 }
 
 Method parse_method(const std::string& name) {
-    for (Method m : {Method::twolevel, Method::uniform, Method::brute, Method::shadowmap})
+    for (Method m : {Method::twolevel, Method::uniform, Method::brute, Method::shadowmap, Method::bvh})
         if (name == method_name(m)) return m;
     throw std::invalid_argument(fmt::format(
-        "unknown method '{}' (expected twolevel, uniform, brute or shadowmap)", name));
+        "unknown method '{}' (expected twolevel, uniform, brute, shadowmap or bvh)", name));
 }
 
 struct ShadowRenderer::Impl {
@@ -116,6 +117,14 @@ struct ShadowRenderer::Impl {
          const RenderSettings& s, const RenderHooks* h)
         : owner(std::move(keep)), settings(s), hooks(h ? *h : RenderHooks{}), scene(gs.scene), packed(pack_scene(gs, limits)), packed_grid(gs.grid.coarse),
           max_texture_size(limits.max_size) {
+        // A BVH is traced by Method::bvh and by nothing else (the packing packs it in place of the
+        // grid wherever the scene has one).
+        if (s.method != Method::shadowmap && (s.method == Method::bvh) != !gs.bvh.empty())
+            throw std::invalid_argument(s.method == Method::bvh
+                                            ? "Method::bvh traces a BVH: build the grid with BuildSettings::bvh"
+                                            : fmt::format("Method::{} traces a grid, and this one was built for Method::bvh "
+                                                          "(BuildSettings::bvh)",
+                                                          method_name(s.method)));
         textures = std::make_unique<SceneTextures>(packed);
         offset_floor_ = offset_floor(gs.scene);
         const bool shadowmap = s.method == Method::shadowmap;
@@ -162,11 +171,11 @@ struct ShadowRenderer::Impl {
         if (smooth) defines += gbuffer_defines + (s.terminator_fix ? "#define GS_TERMINATOR_FIX 1\n" : "");
         gbuffer = ShaderProgram(ProgramSources{"gbuffer", load({"gbuffer.vert"}), load({"gbuffer.frag"}), {}, gbuffer_defines});
         shade = ShaderProgram(ProgramSources{"shade", load({"fullscreen.vert"}),
-                               load(trace_shader_files("shade.frag")), {}, defines});
+                               load(trace_shader_files("shade.frag", packed.variant.bvh)), {}, defines});
         prepass = !shadowmap && use_prepass(s.prepass, gs, walk.single_cell, walk.focus_big > 0);
         if (prepass)
             classify = ShaderProgram(ProgramSources{"shade (pre-pass)", load({"fullscreen.vert"}),
-                                                    load(trace_shader_files("shade.frag")), {},
+                                                    load(trace_shader_files("shade.frag", packed.variant.bvh)), {},
                                                     defines + "#define GS_CLASSIFY_PASS 1\n"});
         resume = ResumePasses::build("shade", "shade.frag", defines, s.shader_dir, kOutShadow,
                                      s.walk.counters ? std::optional<std::size_t>(kOutCost) : std::nullopt,

@@ -39,6 +39,10 @@ WalkVariant decide_walk(const PackedScene& packed, const TwoLevelGrid& grid, con
                                   : t.resume_passes;
     v.notice_cuts_only = v.max_resume_passes == 0 && request.notice_cuts && request.trace &&
                          (t.resume_passes > 0 || request.emulate_loop_cap > 0);
+    if (t.bvh) {  // the BVH's walk answers "blocked" where a loop cap ends it: nothing to resume
+        v.max_resume_passes = 0;
+        v.notice_cuts_only = false;
+    }
     return v;
 }
 

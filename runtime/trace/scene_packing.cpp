@@ -1,5 +1,6 @@
 #include "scene_packing.hpp"
 
+#include "bvh_traverse.hpp"
 #include "cpu_traverse.hpp"
 #include "error.hpp"
 #include "focus_box.hpp"
@@ -49,18 +50,25 @@ int texel_components(TexelFormat f) {
     return 1;
 }
 
+std::vector<const PackedArray*> PackedScene::arrays() const {
+    if (variant.bvh) return {&nodes, &ref_tris, &tris};
+    return {&cells, &subgrids, &ref_tris, &tris};
+}
+
 int64_t PackedScene::bytes() const {
     int64_t b = 0;
-    for (const PackedArray* a : {&cells, &subgrids, &ref_tris, &tris})
-        b += static_cast<int64_t>(a->words.size()) * 4;
+    for (const PackedArray* a : arrays()) b += static_cast<int64_t>(a->words.size()) * 4;
     return b;
 }
 
 int PackedScene::pages() const {
-    return cells.layout.pages() + subgrids.layout.pages() + ref_tris.layout.pages() + tris.layout.pages();
+    int n = 0;
+    for (const PackedArray* a : arrays()) n += a->layout.pages();
+    return n;
 }
 
-std::vector<std::string> trace_shader_files(const std::string& main) {
+std::vector<std::string> trace_shader_files(const std::string& main, bool bvh) {
+    if (bvh) return {"version.glsl", "fetch.glsl", "intersect.glsl", "offset.glsl", "bvh_traverse.glsl", "gridshadow_include.glsl", main};
     return {"version.glsl", "fetch.glsl", "subgrid.glsl", "intersect.glsl", "offset.glsl", "traverse.glsl",
             "gridshadow_include.glsl", main};
 }
@@ -77,10 +85,19 @@ bool wants_skip_empty_coarse(const TwoLevelGrid& g) {
 
 PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     const TwoLevelGrid& g = gs.grid;
+    const bool bvh = !gs.bvh.empty();
     PackedScene p;
+    p.variant.bvh = bvh;
     std::vector<uint32_t> w;
+    if (bvh) {
+        // BvhNode is the texel layout itself (bvh.hpp): copied word for word.
+        w.resize(gs.bvh.nodes.size() * (sizeof(BvhNode) / 4));
+        std::memcpy(w.data(), gs.bvh.nodes.data(), w.size() * 4);
+        p.nodes = make_array("NODES", TexelFormat::rgba32ui, std::move(w), limits);
+        w.clear();
+    }
     w.reserve(g.cells.size() * 2);
-    for (std::size_t i = 0; i < g.cells.size(); ++i) {
+    for (std::size_t i = 0; i < g.cells.size() && !bvh; ++i) {
         const CellRecord& c = g.cells[i];
         // An empty cell's reference range is never read: it carries the cell's reach instead
         // (traverse.glsl's jump_radius), 0 where the grid has none.
@@ -90,7 +107,7 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     }
     p.cells = make_array("CELLS", TexelFormat::rg32ui, std::move(w), limits);
     w.clear();
-    for (const SubgridRecord& s : g.subgrids) {
+    for (const SubgridRecord& s : bvh ? std::vector<SubgridRecord>{} : g.subgrids) {
         w.insert(w.end(), {bits(s.origin.x), bits(s.origin.y), bits(s.origin.z), s.cells_begin,
                            bits(s.cell_size.x), bits(s.cell_size.y), bits(s.cell_size.z),
                            s.resolution_packed, s.shared_begin, s.shared_count, s.unused[0],
@@ -100,15 +117,16 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     // The shader addresses reference texel 3 r + k with 32-bit signed integers; triangle ids
     // (R32I in the G-buffer, int bits in those texels) are held to the same bound.
     constexpr std::size_t kMaxRecords = 0x7FFFFFFF / 3;
-    if (g.references.size() > kMaxRecords || gs.scene.triangles.size() > kMaxRecords)
+    const std::vector<uint32_t>& references = bvh ? gs.bvh.references : g.references;
+    if (references.size() > kMaxRecords || gs.scene.triangles.size() > kMaxRecords || gs.bvh.nodes.size() > kMaxRecords / 2)
         throw InputError(fmt::format("{} references and {} triangles: more than the shader can address "
                                      "(at most {} each); use a larger budget",
-                                     g.references.size(), gs.scene.triangles.size(), kMaxRecords));
+                                     references.size(), gs.scene.triangles.size(), kMaxRecords));
     w.clear();
-    w.reserve(g.references.size() * 12);
+    w.reserve(references.size() * 12);
     // The id rides in the first texel's w as integer bits (RGBA32F round-trips every bit
     // pattern, docs/design.md §8).
-    for (uint32_t id : g.references) append_triangle(w, gs.scene.triangles[id], id);
+    for (uint32_t id : references) append_triangle(w, gs.scene.triangles[id], id);
     p.ref_tris = make_array("REF_TRIS", TexelFormat::rgba32f, std::move(w), limits);
     w.clear();
     w.reserve(gs.scene.triangles.size() * 4);
@@ -118,19 +136,22 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     }
     p.tris = make_array("TRIS", TexelFormat::rgba32f, std::move(w), limits);
 
-    p.variant.single_cell = g.cells.size() == 1 && g.subgrids.empty();
-    p.variant.jump_empty = !g.empty_reach.empty() && !p.variant.single_cell;
-    p.variant.has_fine = !g.subgrids.empty();
-    p.variant.skip_empty_coarse = wants_skip_empty_coarse(g);
+    // The BVH's walk has none of the grid's variants: no resume passes (a walk the loop cap ends
+    // answers "blocked", bvh_traverse.glsl) and no focus box.
+    p.variant.single_cell = !bvh && g.cells.size() == 1 && g.subgrids.empty();
+    p.variant.jump_empty = !bvh && !g.empty_reach.empty() && !p.variant.single_cell;
+    p.variant.has_fine = !bvh && !g.subgrids.empty();
+    p.variant.skip_empty_coarse = !bvh && wants_skip_empty_coarse(g);
     // The bound walks every cell: only where the driver caps loops at all.
-    p.variant.resume_passes = limits.loop_cap > 0 ? resume_passes_needed(walk_loop_bound(g), limits.loop_cap) : 0;
+    p.variant.resume_passes = limits.loop_cap > 0 && !bvh ? resume_passes_needed(walk_loop_bound(g), limits.loop_cap) : 0;
     p.variant.loop_cap = limits.loop_cap;
-    const std::optional<FocusBox> focus = find_focus_box(gs);
+    const std::optional<FocusBox> focus = bvh ? std::nullopt : find_focus_box(gs);
     p.variant.focus_big = focus ? static_cast<int>(focus->big.size()) : 0;
     std::size_t ground_begin = gs.scene.triangles.size();
     while (ground_begin > 0 && !gs.scene.caster[ground_begin - 1]) --ground_begin;
-    for (const PackedArray* a : {&p.cells, &p.subgrids, &p.ref_tris, &p.tris})
-        p.defines += glsl_layout_defines(a->name, a->layout);
+    for (const PackedArray* a : p.arrays()) p.defines += glsl_layout_defines(a->name, a->layout);
+    p.defines += fmt::format("#define GS_BVH {}\n", bvh ? 1 : 0);
+    if (bvh) p.defines += glsl_bvh_defines(gs.bvh);
     p.defines += fmt::format("#define GS_SUBGRID_FLAG {}u\n#define GS_SUBGRID_RES_BITS {}\n",
                              kSubgridFlag, kSubgridResBits);
     // The variant's defines come from decide_walk() (walk_variant.hpp), not from here.

@@ -18,7 +18,7 @@ enum class TexelFormat : uint8_t { r32ui, rg32ui, rgba32ui, rgba32f };
 [[nodiscard]] int texel_components(TexelFormat f);
 
 struct PackedArray {
-    std::string name;  ///< GLSL name stem: CELLS, SUBGRIDS, REF_TRIS, TRIS
+    std::string name;  ///< GLSL name stem: CELLS, SUBGRIDS, NODES, REF_TRIS, TRIS (sampler gs_<name>)
     TexelFormat format = TexelFormat::r32ui;
     TextureLayout layout;
     /// texels * components 32-bit words (float arrays hold float bits), padded with zeros to
@@ -31,6 +31,8 @@ inline constexpr double kSkipEmptyCoarseFraction = 0.5;
 
 /// Shader variants a packed scene asks for.
 struct TraceVariant {
+    /// The BVH peer's walk (bvh_traverse.glsl) over the scene's BVH instead of the grid's.
+    bool bvh = false;
     bool single_cell = false;  ///< the whole scene is one cell: a plain loop, no DDA
     bool has_fine = false;     ///< the grid has sub-grids
     /// Empty coarse cells are passed in a loop of their own: always without sub-grids, with them
@@ -54,7 +56,12 @@ struct PackedScene {
     /// from reference to triangle costs more per test than a direct read). tris: every triangle's
     /// plane by id (triangle_plane(): one texel), for the visible point and normal.
     PackedArray cells, subgrids, ref_tris, tris;
+    /// The BVH peer's nodes (BvhNode, four RGBA32UI texels each) in place of cells and sub-grids.
+    PackedArray nodes;
     TraceVariant variant;
+    /// The arrays the walk reads, in their texture units' order: cells, subgrids, ref_tris, tris
+    /// for a grid; nodes, ref_tris, tris for a BVH.
+    [[nodiscard]] std::vector<const PackedArray*> arrays() const;
     /// #define lines for the shaders: layouts and shared constants. The walk's variant defines
     /// come from decide_walk() (walk_variant.hpp), which reads `variant`.
     std::string defines;
@@ -63,14 +70,16 @@ struct PackedScene {
 };
 
 /// The shader files of a fragment program that traces shadow rays through a packed scene, in
-/// the order they are concatenated, ending with `main` (the stage that calls trace_shadow_ray).
-[[nodiscard]] std::vector<std::string> trace_shader_files(const std::string& main);
+/// the order they are concatenated, ending with `main` (the stage that calls trace_shadow_ray):
+/// the grid's walk, or with `bvh` the BVH peer's.
+[[nodiscard]] std::vector<std::string> trace_shader_files(const std::string& main, bool bvh = false);
 
 /// TraceVariant::skip_empty_coarse for grid `g`: always without sub-grids, with them where at
 /// least kSkipEmptyCoarseFraction of the coarse cells are empty.
 [[nodiscard]] bool wants_skip_empty_coarse(const TwoLevelGrid& g);
 
-/// Packs `gs` for textures within `limits`; throws InputError when an array cannot fit.
+/// Packs `gs` for textures within `limits`: its BVH where it has one (BuildSettings::bvh), else
+/// its grid. Throws InputError when an array cannot fit.
 [[nodiscard]] PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits);
 
 }  // namespace gridshadow

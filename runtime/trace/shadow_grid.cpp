@@ -4,6 +4,7 @@
 
 #include <glm/common.hpp>
 
+#include "bvh_traverse.hpp"
 #include "cpu_traverse.hpp"
 #include "grid.hpp"
 #include "grid_file.hpp"
@@ -41,7 +42,8 @@ glm::ivec3 ShadowGrid::coarse_resolution() const { return data_->grid.coarse.res
 std::size_t ShadowGrid::subgrid_count() const { return data_->grid.subgrids.size(); }
 
 bool ShadowGrid::occluded(glm::vec3 origin, glm::vec3 dir, float t_max, int exclude_id) const {
-    return trace_shadow_ray_cpu(*data_, ShadowRay{origin, dir, t_max, exclude_id});
+    const ShadowRay ray{origin, dir, t_max, exclude_id};
+    return data_->bvh.empty() ? trace_shadow_ray_cpu(*data_, ray) : trace_shadow_ray_bvh_cpu(*data_, ray);
 }
 
 }  // namespace gridshadow

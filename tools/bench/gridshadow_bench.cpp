@@ -83,7 +83,7 @@ double median(std::vector<double> v) {
 /// builder's own options (densities the public BuildSettings do not sweep), wrapped as the
 /// ShadowGrid the public renderer draws.
 ShadowGrid grid_for(const BenchScene& s, Method m, int param, double* build_s, BuildOptions opt = {}) {
-    GridScene gs{s.geometry, {}};
+    GridScene gs{s.geometry, {}, {}};
     BuildReport report;
     const auto t0 = std::chrono::steady_clock::now();
     if (m == Method::twolevel) {

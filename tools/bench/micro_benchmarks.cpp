@@ -22,7 +22,7 @@ const SceneGeometry& teapot() {
 const GridScene& teapot_grid() {
     static const GridScene gs = [] {
         BuildReport r;
-        return GridScene{teapot(), build_grid(teapot(), BuildOptions{}, r)};
+        return GridScene{teapot(), build_grid(teapot(), BuildOptions{}, r), {}};
     }();
     return gs;
 }

@@ -77,6 +77,7 @@ void grid_statistics(const HudInfo& info) {
     switch (info.key.kind) {
         case Method::twolevel: text(fmt::format("two-level grid, budget {}", info.key.budget)); break;
         case Method::uniform: text(fmt::format("uniform grid {}^3", info.key.uniform_resolution)); break;
+        case Method::bvh: text("BVH (Embree SAH, spatial splits); the grid below is its single cell"); break;
         default: text("single cell (every caster per ray)"); break;
     }
     text(fmt::format("coarse {}x{}x{} = {} cells, {} sub-grids", r.x, r.y, r.z, s.coarse_cells, s.subgrids));
@@ -168,9 +169,9 @@ HudActions Hud::draw(ViewSettings& settings, const HudInfo& info, glm::ivec2 vie
     }
 
     if (ImGui::CollapsingHeader("Method", ImGuiTreeNodeFlags_DefaultOpen)) {
-        static constexpr const char* names[] = {"twolevel", "uniform", "brute", "shadowmap"};
+        static constexpr const char* names[] = {"twolevel", "uniform", "brute", "shadowmap", "bvh"};
         int m = static_cast<int>(settings.method);
-        if (ImGui::Combo("method (1-4)", &m, names, 4)) settings.method = static_cast<Method>(m);
+        if (ImGui::Combo("method (1-5)", &m, names, 5)) settings.method = static_cast<Method>(m);
         switch (settings.method) {
             case Method::twolevel:
                 ImGui::SliderInt("budget", &budget_edit_, 1, 256, "%d", ImGuiSliderFlags_Logarithmic);
@@ -186,6 +187,9 @@ HudActions Hud::draw(ViewSettings& settings, const HudInfo& info, glm::ivec2 vie
                 break;
             case Method::brute:
                 ImGui::TextWrapped("every caster per ray: seconds per frame on a CPU renderer");
+                break;
+            case Method::bvh:
+                ImGui::TextWrapped("the peer: a BVH walked with a stack, the same exact triangle test");
                 break;
             case Method::shadowmap: {
                 int index = 0;

@@ -16,7 +16,7 @@ std::span<const KeyBinding> key_bindings() {
         {"page up / page down", "light closer / farther"},
         {"F", "frame the scene (reset the camera)"},
         {"L", "reset the light"},
-        {"1 2 3 4", "method: twolevel, uniform, brute, shadowmap"},
+        {"1 2 3 4 5", "method: twolevel, uniform, brute, shadowmap, bvh"},
         {"G", "toggle the grid wireframe (coarse, sub-grids, fine cells)"},
         {"S", "shading: smooth / flat (the shadows stay the same)"},
         {"C", "toggle the traversal-cost heatmap"},

@@ -24,6 +24,7 @@ std::string key_text(const GridKey& k) {
     switch (k.kind) {
         case Method::twolevel: return fmt::format("twolevel grid, budget {}", k.budget);
         case Method::uniform: return fmt::format("uniform grid {}³", k.uniform_resolution);
+        case Method::bvh: return "BVH";
         default: return "single cell";
     }
 }
@@ -34,6 +35,7 @@ GridKey grid_key(Method method, uint32_t budget, int uniform_resolution) {
     switch (method) {
         case Method::twolevel: return {Method::twolevel, budget, 0};
         case Method::uniform: return {Method::uniform, 0, uniform_resolution};
+        case Method::bvh: return {Method::bvh, 0, 0};
         case Method::brute:
         case Method::shadowmap: break;
     }

@@ -76,6 +76,7 @@ void ViewerApp::on_key(int key, int /*scancode*/, int action, int mods) {
         case GLFW_KEY_2: settings_.method = Method::uniform; break;
         case GLFW_KEY_3: settings_.method = Method::brute; break;
         case GLFW_KEY_4: settings_.method = Method::shadowmap; break;
+        case GLFW_KEY_5: settings_.method = Method::bvh; break;
         case GLFW_KEY_G: settings_.grid_overlay = !settings_.grid_overlay; break;
         case GLFW_KEY_S:
             settings_.shading = settings_.shading == Shading::smooth ? Shading::flat : Shading::smooth;

@@ -31,7 +31,7 @@ std::variant<ViewerOptions, int> parse_viewer_options(int argc, char** argv) {
     ImportFlags import_flags;
     add_import_options(app, import_flags);
     app.add_option("--size", size, "Window size WxH")->capture_default_str();
-    app.add_option("--method", method, "twolevel, uniform, brute or shadowmap")->capture_default_str();
+    app.add_option("--method", method, "twolevel, uniform, brute, shadowmap or bvh")->capture_default_str();
     app.add_option("--budget", budget, "twolevel: triangle budget per voxel (rebuilds a .gsg's grid)");
     app.add_option("--uniform-res", s.uniform_resolution, "uniform: cells per axis")->capture_default_str();
     app.add_option("--shadowmap-size", s.shadowmap_size, "shadowmap: resolution")->capture_default_str();

@@ -1,0 +1,31 @@
+#pragma once
+// CPU mirror of the BVH peer's walk (shaders/bvh_traverse.glsl): the same nodes in the same order,
+// the same float expressions, so the GPU's answers and counts can be checked against it.
+
+#include <string>
+
+#include "cpu_traverse.hpp"
+#include "grid.hpp"
+
+namespace gridshadow {
+
+/// t_out of a child's slab test is scaled by this before it is compared with t_in: 1 + 4 float
+/// ulps of 1, above 1 + 2 gamma_3 (Ize 2013, "Robust BVH Ray Traversal"; pbrt's Bounds3::IntersectP),
+/// so a segment that meets a box in exact arithmetic meets it in float too.
+inline constexpr float kBvhFarScale = 0x1.000008p0f;
+
+/// What a BVH walk did, counted as bvh_traverse.glsl counts it under GS_COUNTERS: inner nodes
+/// visited (the "cells" of the grid's counters) and triangles tested (the excluded one not counted).
+struct BvhCounters {
+    int nodes = 0;
+    int triangle_tests = 0;
+};
+
+/// True if a caster other than ray.exclude blocks the ray, walking gs.bvh (which must not be
+/// empty).
+[[nodiscard]] bool trace_shadow_ray_bvh_cpu(const GridScene& gs, const ShadowRay& ray, BvhCounters* counters = nullptr);
+
+/// The #define lines of a BVH's walk: its stack size and loop bound.
+[[nodiscard]] std::string glsl_bvh_defines(const Bvh& bvh);
+
+}  // namespace gridshadow

@@ -1,0 +1,135 @@
+// bvh_traverse.glsl: the BVH peer's walk (Method::bvh), in place of traverse.glsl: a binary BVH
+// whose nodes hold both children's boxes (bvh.hpp), walked with a short stack, nearest child
+// first; every leaf met is tested against the whole segment with the same watertight test, so any
+// hit ends the walk. Mirrored by trace_shadow_ray_bvh_cpu() in runtime/trace/bvh_traverse.cpp:
+// the same nodes and triangles in the same order, the same float expressions.
+// The slab test is conservative (its far t scaled by GS_BVH_FAR_SCALE, Ize 2013), the loop is
+// bounded by the node count (each inner node is visited at most once per ray), the stack by the
+// BVH's depth. A walk a driver's loop cap ends early answers "blocked": a shadow, never a hole
+// (the exact check reports it as acne).
+
+#ifdef GS_COUNTERS
+int g_cells_visited = 0;  // inner nodes visited
+int g_tris_tested = 0;
+#endif
+
+#ifdef GS_EMULATE_LOOP_CAP
+int g_loop_budget = GS_EMULATE_LOOP_CAP;
+#define GS_LOOP_END if (--g_loop_budget <= 0) break;
+#else
+#define GS_LOOP_END
+#endif
+
+// Zero components as +-1e-30 first: every t finite and ordered (docs/design.md §2 C2).
+float bvh_inv(float d) { return 1.0 / (abs(d) > 1e-30 ? d : (d < 0.0 ? -1e-30 : 1e-30)); }
+vec3 bvh_inv3(vec3 d) { return vec3(bvh_inv(d.x), bvh_inv(d.y), bvh_inv(d.z)); }
+
+// One child's slab test: whether o + t dir, t in [0, t_max], meets the box [lo, hi], and the t
+// where it enters.
+bool child_span(vec3 lo, vec3 hi, vec3 o, vec3 inv, float t_max, out float t_in) {
+    bvec3 neg = lessThan(inv, vec3(0.0));
+    vec3 near_plane = mix(lo, hi, neg);
+    vec3 far_plane = mix(hi, lo, neg);
+    precise vec3 t_near = (near_plane - o) * inv;
+    precise vec3 t_far = (far_plane - o) * inv;
+    // An axis the ray does not move along (its reciprocal clamped): inside the slab for every t,
+    // however close to a face o lies (1e30 times 0 would end the slab at t = 0).
+    bvec3 flat_axis = greaterThanEqual(abs(inv), vec3(GS_BVH_FLAT_INVERSE));
+    bvec3 inside = greaterThanEqual(t_far, vec3(0.0));
+    t_far = mix(t_far, vec3(uintBitsToFloat(0x7F800000u)), bvec3(flat_axis.x && inside.x, flat_axis.y && inside.y, flat_axis.z && inside.z));
+    t_in = max(max(t_near.x, t_near.y), max(t_near.z, 0.0));
+    precise float t_out = min(min(t_far.x, t_far.y), min(t_far.z, t_max)) * GS_BVH_FAR_SCALE;
+    return t_in <= t_out;
+}
+
+// Node `i`'s four texels: x, y, z of both boxes (child 0 lo, hi, child 1 lo, hi), then
+// (child 0, child 1, count 0, count 1).
+struct BvhNodeTexels {
+    uvec4 x, y, z, links;
+};
+
+BvhNodeTexels fetch_bvh_node(int i) {
+    return BvhNodeTexels(fetch_node_texel(4 * i), fetch_node_texel(4 * i + 1), fetch_node_texel(4 * i + 2),
+                         fetch_node_texel(4 * i + 3));
+}
+
+// Both children of `n` against the segment.
+void node_spans(BvhNodeTexels n, vec3 o, vec3 inv, float t_max, out bvec2 hit, out vec2 t_in) {
+    float t0, t1;
+    hit.x = child_span(uintBitsToFloat(uvec3(n.x.x, n.y.x, n.z.x)), uintBitsToFloat(uvec3(n.x.y, n.y.y, n.z.y)), o, inv,
+                       t_max, t0);
+    hit.y = child_span(uintBitsToFloat(uvec3(n.x.z, n.y.z, n.z.z)), uintBitsToFloat(uvec3(n.x.w, n.y.w, n.z.w)), o, inv,
+                       t_max, t1);
+    t_in = vec2(t0, t1);
+}
+
+/// False only where trace_shadow_ray(o, dir, t_max, ...) is false without a walk: with GS_CLIP,
+/// a segment that meets neither of the root's boxes (the same expressions decide both).
+bool shadow_ray_enters_grid(vec3 o, vec3 dir, float t_max) {
+#if GS_CLIP
+    bvec2 hit;
+    vec2 t_in;
+    node_spans(fetch_bvh_node(0), o, bvh_inv3(dir), t_max, hit, t_in);
+    return any(hit);
+#else
+    return true;
+#endif
+}
+
+/// True where trace_shadow_ray must walk; false where the answer is known (`blocked`) without.
+bool shadow_ray_needs_walk(vec3 o, vec3 dir, float t_max, int exclude, out bool blocked) {
+    blocked = false;
+    return shadow_ray_enters_grid(o, dir, t_max);
+}
+
+/// True if a caster other than `exclude` blocks o + t * dir for t in (0, t_max).
+bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
+    WatertightRay wr = make_watertight_ray(o, dir);
+    vec3 inv = bvh_inv3(dir);
+    int stack[GS_BVH_STACK];
+    int sp = 0;
+    int node = 0;
+    for (int i = 0; i < GS_BVH_NODES; ++i) {
+#ifdef GS_COUNTERS
+        ++g_cells_visited;
+#endif
+        BvhNodeTexels n = fetch_bvh_node(node);
+        bvec2 hit;
+        vec2 t_in;
+        node_spans(n, o, inv, t_max, hit, t_in);
+        bvec2 leaf = notEqual(n.links.zw & uvec2(GS_BVH_LEAF), uvec2(0u));
+        // The leaves met, child 0's references then child 1's, in one loop (one call site of
+        // the triangle test: llvmpipe runs every call site for all its lanes).
+        uvec2 size = uvec2(hit.x && leaf.x ? n.links.z & ~GS_BVH_LEAF : 0u, hit.y && leaf.y ? n.links.w & ~GS_BVH_LEAF : 0u);
+        int total = int(size.x + size.y);
+        int k = 0;
+        while (k < total) {
+            int r = k < int(size.x) ? int(n.links.x) + k : int(n.links.y) + (k - int(size.x));
+            vec4 v0 = fetch_ref_texel(3 * r);
+            if (floatBitsToInt(v0.w) != exclude) {
+#ifdef GS_COUNTERS
+                ++g_tris_tested;
+#endif
+                if (intersect_watertight(wr, v0.xyz, fetch_ref_texel(3 * r + 1).xyz, fetch_ref_texel(3 * r + 2).xyz, 0.0, t_max))
+                    return true;
+            }
+            ++k;
+            GS_LOOP_END
+        }
+        if (k < total) return true;  // the loop cap ended the tests: a shadow, never a hole
+        bvec2 inner = bvec2(hit.x && !leaf.x, hit.y && !leaf.y);
+        if (all(inner)) {
+            bool first0 = t_in.x <= t_in.y;
+            stack[sp++] = int(first0 ? n.links.y : n.links.x);
+            node = int(first0 ? n.links.x : n.links.y);
+        } else if (any(inner)) {
+            node = int(inner.x ? n.links.x : n.links.y);
+        } else if (sp > 0) {
+            node = stack[--sp];
+        } else {
+            return false;
+        }
+        GS_LOOP_END
+    }
+    return true;  // only where a loop cap ended the walk: a shadow, never a hole
+}
