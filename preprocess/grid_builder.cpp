@@ -1,6 +1,7 @@
 #include "grid_builder.hpp"
 
 #include "empty_reach.hpp"
+#include "list_clusters.hpp"
 #include "refinement_step.hpp"
 
 #include <algorithm>
@@ -436,6 +437,7 @@ TwoLevelGrid build_grid(const SceneGeometry& scene, const BuildOptions& opt, Bui
                      [](const OverBudgetCell& a, const OverBudgetCell& b) { return a.triangles > b.triangles; });
     if (over.size() > 8) over.resize(8);
     report.worst = std::move(over);
+    cluster_lists(grid, scene);
     if (opt.empty_reach) grid.empty_reach = empty_reach_where_it_pays(grid);
     const auto t_end = std::chrono::steady_clock::now();
     report.assembly_seconds = std::chrono::duration<double>(t_end - t_fine).count();

@@ -15,13 +15,13 @@ target_include_directories(gridshadow_base
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/base>)
 target_link_libraries(gridshadow_base PUBLIC glm::glm fmt::fmt PRIVATE PkgConfig::GRIDSHADOW_STB gridshadow_warnings)
 
-add_library(gridshadow_format STATIC format/bvh.cpp format/grid.cpp format/grid_file.cpp format/grid_stats.cpp format/empty_reach.cpp
+add_library(gridshadow_format STATIC format/bvh.cpp format/grid.cpp format/grid_file.cpp format/grid_stats.cpp format/empty_reach.cpp format/list_clusters.cpp
   format/smooth_normals.cpp format/view.cpp)
 target_include_directories(gridshadow_format PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/format>)
 target_link_libraries(gridshadow_format PUBLIC gridshadow_base PRIVATE gridshadow_warnings)
 
 add_library(gridshadow_trace STATIC trace/texture_layout.cpp trace/bvh_traverse.cpp trace/cpu_traverse.cpp trace/division_error.cpp
-  trace/focus_box.cpp trace/loop_cap.cpp trace/scene_packing.cpp trace/shadow_grid.cpp trace/triangle_plane.cpp)
+  trace/focus_box.cpp trace/loop_cap.cpp trace/scene_packing.cpp trace/segment_box.cpp trace/shadow_grid.cpp trace/triangle_plane.cpp)
 target_include_directories(gridshadow_trace PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/trace>)
 target_link_libraries(gridshadow_trace PUBLIC gridshadow_format PRIVATE gridshadow_warnings)
 
@@ -38,6 +38,7 @@ gridshadow_embed_files(gridshadow_runtime
   NAMESPACE gridshadow::shaders
   BASENAME embedded_shaders
   FILES
+    ${PROJECT_SOURCE_DIR}/shaders/box.glsl
     ${PROJECT_SOURCE_DIR}/shaders/bvh_traverse.glsl
     ${PROJECT_SOURCE_DIR}/shaders/fetch.glsl
     ${PROJECT_SOURCE_DIR}/shaders/fullscreen.vert

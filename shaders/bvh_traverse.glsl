@@ -3,7 +3,7 @@
 // first; every leaf met is tested against the whole segment with the same watertight test, so any
 // hit ends the walk. Mirrored by trace_shadow_ray_bvh_cpu() in runtime/trace/bvh_traverse.cpp:
 // the same nodes and triangles in the same order, the same float expressions.
-// The slab test is conservative (its far t scaled by GS_BVH_FAR_SCALE, Ize 2013), the loop is
+// The slab test is box.glsl's (conservative), the loop is
 // bounded by the node count (each inner node is visited at most once per ray), the stack by the
 // BVH's depth. A walk a driver's loop cap ends early answers "blocked": a shadow, never a hole
 // (the exact check reports it as acne).
@@ -20,28 +20,6 @@ int g_loop_budget = GS_EMULATE_LOOP_CAP;
 #define GS_LOOP_END
 #endif
 
-// Zero components as +-1e-30 first: every t finite and ordered (docs/design.md §2 C2).
-float bvh_inv(float d) { return 1.0 / (abs(d) > 1e-30 ? d : (d < 0.0 ? -1e-30 : 1e-30)); }
-vec3 bvh_inv3(vec3 d) { return vec3(bvh_inv(d.x), bvh_inv(d.y), bvh_inv(d.z)); }
-
-// One child's slab test: whether o + t dir, t in [0, t_max], meets the box [lo, hi], and the t
-// where it enters.
-bool child_span(vec3 lo, vec3 hi, vec3 o, vec3 inv, float t_max, out float t_in) {
-    bvec3 neg = lessThan(inv, vec3(0.0));
-    vec3 near_plane = mix(lo, hi, neg);
-    vec3 far_plane = mix(hi, lo, neg);
-    precise vec3 t_near = (near_plane - o) * inv;
-    precise vec3 t_far = (far_plane - o) * inv;
-    // An axis the ray does not move along (its reciprocal clamped): inside the slab for every t,
-    // however close to a face o lies (1e30 times 0 would end the slab at t = 0).
-    bvec3 flat_axis = greaterThanEqual(abs(inv), vec3(GS_BVH_FLAT_INVERSE));
-    bvec3 inside = greaterThanEqual(t_far, vec3(0.0));
-    t_far = mix(t_far, vec3(uintBitsToFloat(0x7F800000u)), bvec3(flat_axis.x && inside.x, flat_axis.y && inside.y, flat_axis.z && inside.z));
-    t_in = max(max(t_near.x, t_near.y), max(t_near.z, 0.0));
-    precise float t_out = min(min(t_far.x, t_far.y), min(t_far.z, t_max)) * GS_BVH_FAR_SCALE;
-    return t_in <= t_out;
-}
-
 // Node `i`'s four texels: x, y, z of both boxes (child 0 lo, hi, child 1 lo, hi), then
 // (child 0, child 1, count 0, count 1).
 struct BvhNodeTexels {
@@ -56,9 +34,9 @@ BvhNodeTexels fetch_bvh_node(int i) {
 // Both children of `n` against the segment.
 void node_spans(BvhNodeTexels n, vec3 o, vec3 inv, float t_max, out bvec2 hit, out vec2 t_in) {
     float t0, t1;
-    hit.x = child_span(uintBitsToFloat(uvec3(n.x.x, n.y.x, n.z.x)), uintBitsToFloat(uvec3(n.x.y, n.y.y, n.z.y)), o, inv,
+    hit.x = segment_meets_box(uintBitsToFloat(uvec3(n.x.x, n.y.x, n.z.x)), uintBitsToFloat(uvec3(n.x.y, n.y.y, n.z.y)), o, inv,
                        t_max, t0);
-    hit.y = child_span(uintBitsToFloat(uvec3(n.x.z, n.y.z, n.z.z)), uintBitsToFloat(uvec3(n.x.w, n.y.w, n.z.w)), o, inv,
+    hit.y = segment_meets_box(uintBitsToFloat(uvec3(n.x.z, n.y.z, n.z.z)), uintBitsToFloat(uvec3(n.x.w, n.y.w, n.z.w)), o, inv,
                        t_max, t1);
     t_in = vec2(t0, t1);
 }
@@ -69,7 +47,7 @@ bool shadow_ray_enters_grid(vec3 o, vec3 dir, float t_max) {
 #if GS_CLIP
     bvec2 hit;
     vec2 t_in;
-    node_spans(fetch_bvh_node(0), o, bvh_inv3(dir), t_max, hit, t_in);
+    node_spans(fetch_bvh_node(0), o, box_inv3(dir), t_max, hit, t_in);
     return any(hit);
 #else
     return true;
@@ -85,7 +63,7 @@ bool shadow_ray_needs_walk(vec3 o, vec3 dir, float t_max, int exclude, out bool 
 /// True if a caster other than `exclude` blocks o + t * dir for t in (0, t_max).
 bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
     WatertightRay wr = make_watertight_ray(o, dir);
-    vec3 inv = bvh_inv3(dir);
+    vec3 inv = box_inv3(dir);
     int stack[GS_BVH_STACK];
     int sp = 0;
     int node = 0;

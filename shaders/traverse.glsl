@@ -213,8 +213,14 @@ bool advance(Level l, vec3 o, vec3 dir, vec3 inv, ivec3 stp, int r, float t_end,
 #endif
 }
 
+#if GS_CLUSTERS
+vec3 g_box_inv;  // box_inv3 of the ray's direction, for the clusters' boxes (set by trace_shadow_ray)
+#endif
+
 // Tests the references of `cell` against the segment; true at a hit. `next` is the first
-// reference not tested: the list's end unless a loop cap ended the loop (cut_short).
+// reference not tested: the list's end unless a loop cap ended the loop (cut_short). With
+// GS_CLUSTERS a cluster's box (list_clusters.hpp) is tested where it starts, and a cluster whose
+// box the segment misses is passed in one step.
 bool test_cell(uvec2 cell, WatertightRay wr, vec3 dir, float t_max, int exclude, out int next) {
     int begin = int(cell.x);
     int end = begin + int(cell.y);
@@ -225,6 +231,24 @@ bool test_cell(uvec2 cell, WatertightRay wr, vec3 dir, float t_max, int exclude,
     int r = begin;
     while (r < end) {
         vec4 v0 = fetch_ref_texel(3 * r);
+#if GS_CLUSTERS
+        vec4 v1 = fetch_ref_texel(3 * r + 1);
+        vec4 v2 = fetch_ref_texel(3 * r + 2);
+        int n = floatBitsToInt(v2.w);
+        float t_in;
+        int box = floatBitsToInt(v1.w);
+        if (n > 0 && !segment_meets_box(fetch_ref_texel(box).xyz, fetch_ref_texel(box + 1).xyz, wr.origin, g_box_inv, t_max, t_in)) {
+            r += n;
+        } else {
+            if (floatBitsToInt(v0.w) != exclude) {
+#ifdef GS_COUNTERS
+                ++g_tris_tested;
+#endif
+                if (intersect_watertight(wr, v0.xyz, v1.xyz, v2.xyz, 0.0, t_max)) return true;
+            }
+            ++r;
+        }
+#else
         if (floatBitsToInt(v0.w) != exclude) {
 #ifdef GS_COUNTERS
             ++g_tris_tested;
@@ -233,6 +257,7 @@ bool test_cell(uvec2 cell, WatertightRay wr, vec3 dir, float t_max, int exclude,
                 return true;
         }
         ++r;
+#endif
         GS_LOOP_END
     }
     next = r;
@@ -324,6 +349,9 @@ bool shadow_ray_needs_walk(vec3 o, vec3 dir, float t_max, int exclude, out bool 
 /// True if a caster other than `exclude` blocks o + t * dir for t in (0, t_max).
 bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
     WatertightRay wr = make_watertight_ray(o, dir);
+#if GS_CLUSTERS
+    g_box_inv = box_inv3(dir);
+#endif
 #if GS_SINGLE_CELL
 #ifdef GS_COUNTERS
     ++g_cells_visited;

@@ -203,14 +203,7 @@ TEST_F(BvhGpu, GpuEqualsMirrorOnStressSegments) {
                 blocked += want;
                 differ += got[i] != (want ? 1 : 0);
                 const glm::uvec2 mirror(static_cast<unsigned>(c.nodes), static_cast<unsigned>(c.triangle_tests));
-                // llvmpipe flushes denormal operands to zero, the mirror does not: a segment from a
-                // denormal coordinate (on the ground z = 0 for the GPU, just above it for the
-                // mirror) may meet other boxes, with the same answer.
-                bool denormal = false;
-                for (int a = 0; a < 3; ++a)
-                    denormal = denormal || std::fpclassify(rays[i].origin[a]) == FP_SUBNORMAL ||
-                               std::fpclassify(rays[i].dir[a]) == FP_SUBNORMAL;
-                if (counts[i] != mirror && !denormal && counts_differ++ < 3)
+                if (counts[i] != mirror && counts_differ++ < 3)
                     ADD_FAILURE() << fmt::format("segment ({:a}, {:a}, {:a}) + t ({:a}, {:a}, {:a}), t < {:a}, exclude {}: gpu {} nodes "
                                                  "{} tests, mirror {} nodes {} tests",
                                                  rays[i].origin.x, rays[i].origin.y, rays[i].origin.z, rays[i].dir.x, rays[i].dir.y,

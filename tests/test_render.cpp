@@ -15,6 +15,7 @@
 #include "focus_box.hpp"
 #include "gl_context.hpp"
 #include "grid_builder.hpp"
+#include "list_clusters.hpp"
 #include "loop_cap.hpp"
 #include "grid_reference.hpp"
 #include "gltf_writer.hpp"
@@ -105,6 +106,58 @@ TEST_F(Render, GpuTraversalEqualsCpuMirrorOnSegments) {
             EXPECT_GT(blocked, rays.size() / 20);
         }
     }
+}
+
+// The lists' clusters (list_clusters.hpp) pass only what their boxes exclude: the GPU equals the
+// mirror above with them, and every cluster box one ulp smaller makes answers differ, on segments
+// that lie in the boxes' faces.
+TEST_F(Render, ClusterBoxesOneUlpSmallAreCaught) {
+    const std::string dir = test::shader_dir_with_patch("traverse.glsl", kBroken + "traverse_cluster_box_one_ulp_small.glsl",
+                                                        "cluster_box_one_ulp_small");
+    std::size_t caught = 0;
+    for (const std::string& mesh : {kTeapot, std::string(GRIDSHADOW_SOURCE_DIR) + "/meshes/room.glb"}) {
+        const PreparedScene p = prepared(mesh, Method::twolevel, 32u);
+        ASSERT_FALSE(p.gs().grid.cluster.empty());
+        const GridScene& gs = p.gs();
+        std::vector<ShadowRay> rays;
+        std::mt19937 rng(53);
+        const Bounds all = gs.grid.cluster.empty() ? Bounds{} : caster_bounds(gs.scene);
+        std::uniform_real_distribution<float> u(-0.1f, 1.1f);
+        std::vector<uint32_t> starts;
+        for (uint32_t r = 0; r < gs.grid.cluster.size(); ++r)
+            if (gs.grid.cluster[r] > 0) starts.push_back(r);
+        while (rays.size() < 20000) {
+            const uint32_t r = starts[rng() % starts.size()];
+            const Bounds b = cluster_box(gs.grid, gs.scene, r, gs.grid.cluster[r]);
+            const int a = static_cast<int>(rng() % 3);
+            ShadowRay s;
+            s.origin = all.lo + (all.hi - all.lo) * glm::vec3(u(rng), u(rng), u(rng));
+            glm::vec3 end = all.lo + (all.hi - all.lo) * glm::vec3(u(rng), u(rng), u(rng));
+            s.origin[a] = end[a] = rng() % 2 ? b.lo[a] : b.hi[a];
+            s.dir = end - s.origin;
+            rays.push_back(s);
+        }
+        // The product on the same segments: GPU = mirror = every caster tested.
+        SegmentTracer gpu(p.gs(), limits(0));
+        const std::vector<uint8_t> want = gpu.trace(rays);
+        std::size_t wrong = 0;
+        for (std::size_t i = 0; i < rays.size(); ++i) {
+            const bool mirror = trace_shadow_ray_cpu(p.gs(), rays[i]);
+            bool brute = false;
+            for (std::size_t t = 0; t < gs.scene.triangles.size() && !brute; ++t)
+                brute = gs.scene.caster[t] && intersect_watertight(gs.scene.triangles[t], rays[i].origin, rays[i].dir, 0.0f, rays[i].t_max);
+            wrong += want[i] != (mirror ? 1 : 0) || mirror != brute;
+        }
+        EXPECT_EQ(wrong, 0u) << mesh;
+        SegmentTracer broken(p.gs(), limits(0), {.shader_dir = dir, .prepass = Prepass::never});
+        const std::vector<uint8_t> got = broken.trace(rays);
+        std::size_t differ = 0;
+        for (std::size_t i = 0; i < rays.size(); ++i) differ += got[i] != want[i];
+        std::cout << "[ broken   ] every cluster box one ulp smaller, " << std::filesystem::path(mesh).filename().string() << ": "
+                  << differ << " of " << rays.size() << " answers differ from the mirror's\n";
+        caught += differ;
+    }
+    EXPECT_GT(caught, 0u);
 }
 
 // A driver that caps loops, a grid whose walks reach the cap, and a context without GL 4.5 (no

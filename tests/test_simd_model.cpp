@@ -7,6 +7,7 @@
 #include "cpu_traverse.hpp"
 #include "grid_builder.hpp"
 #include "grid_reference.hpp"
+#include "segment_box.hpp"
 #include "scene.hpp"
 #include "simd_model.hpp"
 
@@ -41,9 +42,10 @@ void expect_le(const LoopPasses& a, const LoopPasses& b, const char* what) {
 // lists the triangle loop ran to their end (each costs the pass that finds r == end), the
 // excluded triangle's iterations (the shader's loop runs them, the counter does not), the fine
 // walks that ended by themselves (each costs the pass whose step finds the end), the non-empty
-// coarse cells, and whether the walk ended among empty coarse cells.
+// coarse cells, whether the walk ended among empty coarse cells, and the clusters passed whole
+// (list_clusters.hpp: one iteration each, their triangles untested).
 struct WalkFacts {
-    int lists_run_out = 0, excluded = 0, fine_walks_ended = 0, nonempty_coarse = 0;
+    int lists_run_out = 0, excluded = 0, fine_walks_ended = 0, nonempty_coarse = 0, clusters_passed = 0;
     bool ends_in_empty_coarse = false;
 };
 
@@ -56,6 +58,11 @@ WalkFacts facts(const GridScene& gs, const ShadowRay& r) {
     // One list the triangle loop runs over, in the walk's order; false once a reference hits.
     auto run = [&](const CellRecord& list) {
         for (uint32_t k = list.begin; k < list.begin + list.count; ++k) {
+            if (const uint32_t n = cluster_passed(gs, k, r, box_inverse(r.dir)); n > 0) {
+                ++f.clusters_passed;
+                k += n - 1;
+                continue;
+            }
             const auto id = static_cast<int>(g.references[k]);
             if (id == r.exclude) {
                 ++f.excluded;
@@ -102,7 +109,7 @@ TEST(SimdModel, EachRaysPassesAreTheMirrorsWalkInTheShadersLoops) {
                 (void)trace_shadow_ray_cpu(gs, r, {}, &k);
                 const WalkFacts f = facts(gs, r);
                 const LoopPasses p = bench::lane_passes(gs, r, skip_empty_coarse, nullptr);
-                ASSERT_EQ(p.tests, k.triangle_tests + f.excluded + f.lists_run_out);
+                ASSERT_EQ(p.tests, k.triangle_tests + f.excluded + f.lists_run_out + f.clusters_passed);
                 ASSERT_EQ(p.fine, k.fine_steps + f.fine_walks_ended);
                 if (skip_empty_coarse) {
                     // A pass per empty coarse cell and one more per coarse step, where the loop
@@ -114,6 +121,7 @@ TEST(SimdModel, EachRaysPassesAreTheMirrorsWalkInTheShadersLoops) {
                     ASSERT_EQ(p.coarse, k.coarse_steps);
                 }
                 all.lists_run_out += f.lists_run_out;
+                all.clusters_passed += f.clusters_passed;
                 all.excluded += f.excluded;
                 all.fine_walks_ended += f.fine_walks_ended;
                 all.ends_in_empty_coarse = all.ends_in_empty_coarse || f.ends_in_empty_coarse;
@@ -122,6 +130,7 @@ TEST(SimdModel, EachRaysPassesAreTheMirrorsWalkInTheShadersLoops) {
             EXPECT_GT(all.lists_run_out, 0);
             EXPECT_GT(all.excluded, 0);
             EXPECT_GT(all.fine_walks_ended, 0);
+            EXPECT_GT(all.clusters_passed, 0);
             if (scene == 0) {
                 EXPECT_TRUE(all.ends_in_empty_coarse);
             }

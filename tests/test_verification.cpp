@@ -455,16 +455,16 @@ TEST_F(Verification, CatchesNormalizedFloatTexelCoordinates) {
 TEST_F(Verification, CatchesASamplerArrayIndexedPerPixel) {
     const SceneGeometry scene = test::verification_scene("teapot");
     VerifyRun run;
-    run.size = 160;
-    run.max_texture_size = 256;  // several pages of reference records, at most 8
+    run.size = 256;
+    run.max_texture_size = 128;  // several pages of reference records (and cluster boxes), at most 16
     expect_exact(render_and_check(scene, run));
     run.shader_dir = test::shader_dir_with_patch("fetch.glsl", kBroken + "fetch_sampler_array.glsl", "sampler_array");
-    // One GL_TEXTURE_2D per reference-record page, bound to u_ref_pages[k] (test-only).
+    // One GL_TEXTURE_2D per reference-record page, bound to u_ref_pages[k] (test-only, units 12 .. 27).
     static std::vector<GLuint> pages;
     run.extra_bindings = [](const ShaderProgram& program, const PackedScene& packed) {
         const TextureLayout& l = packed.ref_tris.layout;
         ASSERT_EQ(l.storage, TextureStorage::array2d);
-        ASSERT_LE(l.layers, 8);
+        ASSERT_LE(l.layers, 16);
         if (pages.empty()) {
             pages.resize(static_cast<std::size_t>(l.layers));
             glGenTextures(l.layers, pages.data());
@@ -477,7 +477,7 @@ TEST_F(Verification, CatchesASamplerArrayIndexedPerPixel) {
                              packed.ref_tris.words.data() + per_page * static_cast<std::size_t>(k));
             }
         }
-        for (int k = 0; k < 8; ++k) {
+        for (int k = 0; k < 16; ++k) {
             glActiveTexture(static_cast<GLenum>(GL_TEXTURE12 + k));
             glBindTexture(GL_TEXTURE_2D, pages[static_cast<std::size_t>(std::min(k, l.layers - 1))]);
             program.set(fmt::format("u_ref_pages[{}]", k), 12 + k);

@@ -83,6 +83,11 @@ struct TwoLevelGrid {
     /// empty space (empty_reach.hpp). Filled in by build_grid and the .gsg reader where jumps
     /// pay (empty_reach_where_it_pays); empty otherwise, and the walk steps cell by cell.
     std::vector<uint8_t> empty_reach;
+    /// Per reference (cluster_lists, list_clusters.hpp): the size of the cluster of neighbouring
+    /// triangles that starts there, whose box the walk tests before them; 0 inside a cluster and
+    /// in short lists. Empty: no clusters (a grid of one cell). Filled in by build_grid and the
+    /// .gsg reader; the order of the references it implies is the one a .gsg stores.
+    std::vector<uint8_t> cluster;
 
     [[nodiscard]] std::size_t coarse_cell_count() const;
 };

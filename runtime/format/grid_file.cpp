@@ -1,6 +1,7 @@
 #include "grid_file.hpp"
 
 #include "empty_reach.hpp"
+#include "list_clusters.hpp"
 
 #include <array>
 #include <cmath>
@@ -232,6 +233,8 @@ GridScene parse_grid_scene(std::span<const std::byte> bytes, const std::string& 
         refuse(fmt::format("header says {} casters but the flags have {}", n_casters, casters));
     if (const std::string why = validate_grid_scene(gs); !why.empty()) refuse(why);
     gs.grid.empty_reach = empty_reach_where_it_pays(gs.grid);
+    // A grid the builder clustered comes back in the same order; an older file gets its clusters.
+    cluster_lists(gs.grid, gs.scene);
     return gs;
 }
 

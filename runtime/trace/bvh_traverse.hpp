@@ -9,11 +9,6 @@
 
 namespace gridshadow {
 
-/// t_out of a child's slab test is scaled by this before it is compared with t_in: 1 + 4 float
-/// ulps of 1, above 1 + 2 gamma_3 (Ize 2013, "Robust BVH Ray Traversal"; pbrt's Bounds3::IntersectP),
-/// so a segment that meets a box in exact arithmetic meets it in float too.
-inline constexpr float kBvhFarScale = 0x1.000008p0f;
-
 /// What a BVH walk did, counted as bvh_traverse.glsl counts it under GS_COUNTERS: inner nodes
 /// visited (the "cells" of the grid's counters) and triangles tested (the excluded one not counted).
 struct BvhCounters {

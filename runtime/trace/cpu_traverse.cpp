@@ -2,6 +2,8 @@
 
 #include "empty_reach.hpp"
 #include "focus_box.hpp"
+#include "list_clusters.hpp"
+#include "segment_box.hpp"
 #include "triangle_plane.hpp"
 
 #include <algorithm>
@@ -50,11 +52,17 @@ struct Walk {
     TraceCounters* counters;
     std::vector<VisitedCell>* visited;
     glm::vec3 inv;
+    glm::vec3 box_inv;  // the clusters' box test's reciprocal (segment_box.hpp)
     glm::ivec3 step;
 
     bool test_cell(const CellRecord& c) {
         if (sw.skip_empty && c.count == 0) return false;
         for (uint32_t r = c.begin; r < c.begin + c.count; ++r) {
+            // A cluster whose box the segment misses is passed whole (traverse.glsl's test_cell).
+            if (const uint32_t n = cluster_passed(gs, r, ray, box_inv); n > 0) {
+                r += n - 1;
+                continue;
+            }
             const auto id = static_cast<int>(gs.grid.references[r]);
             if (id == ray.exclude) continue;
             if (counters) ++counters->triangle_tests;
@@ -210,10 +218,17 @@ bool intersect_watertight(const Triangle& tri, glm::vec3 o, glm::vec3 d, float t
     return t > t_min * det && t < t_max * det;
 }
 
+uint32_t cluster_passed(const GridScene& gs, uint32_t r, const ShadowRay& ray, glm::vec3 box_inv) {
+    const uint32_t n = r < gs.grid.cluster.size() ? gs.grid.cluster[r] : 0u;
+    if (n == 0) return 0;
+    const Bounds b = cluster_box(gs.grid, gs.scene, r, n);
+    return segment_meets_box(b.lo, b.hi, ray.origin, box_inv, ray.t_max, nullptr) ? 0u : n;
+}
+
 bool trace_shadow_ray_cpu(const GridScene& gs, const ShadowRay& ray, const TraceSwitches& sw,
                           TraceCounters* counters, std::vector<VisitedCell>* visited) {
     const TwoLevelGrid& g = gs.grid;
-    Walk w{gs, ray, sw, counters, visited, {}, {}};
+    Walk w{gs, ray, sw, counters, visited, {}, box_inverse(ray.dir), {}};
     for (int a = 0; a < 3; ++a) {
         w.inv[a] = safe_inv(ray.dir[a], sw.division, kSiteInverse + a);
         w.step[a] = ray.dir[a] > 0.0f ? 1 : (ray.dir[a] < 0.0f ? -1 : 0);

@@ -95,6 +95,11 @@ inline constexpr int kOffsetUlps = 8;
 [[nodiscard]] bool intersect_watertight(const Triangle& tri, glm::vec3 origin, glm::vec3 dir,
                                         float t_min, float t_max, const DivisionError& division);
 
+/// The size of the cluster of gs.grid's lists (list_clusters.hpp) that starts at reference `r`
+/// where the segment misses its box, so the walk passes it whole; 0 where none starts there or
+/// its box is met. `box_inv`: box_inverse(ray.dir).
+[[nodiscard]] uint32_t cluster_passed(const GridScene& gs, uint32_t r, const ShadowRay& ray, glm::vec3 box_inv);
+
 /// True if a caster other than ray.exclude blocks the ray. `visited` (optional) receives every
 /// cell walked, in order.
 [[nodiscard]] bool trace_shadow_ray_cpu(const GridScene& gs, const ShadowRay& ray,

@@ -4,7 +4,9 @@
 #include "cpu_traverse.hpp"
 #include "error.hpp"
 #include "focus_box.hpp"
+#include "list_clusters.hpp"
 #include "loop_cap.hpp"
+#include "segment_box.hpp"
 #include "triangle_plane.hpp"
 
 #include <bit>
@@ -32,10 +34,10 @@ PackedArray make_array(std::string name, TexelFormat format, std::vector<uint32_
 
 uint32_t bits(float f) { return std::bit_cast<uint32_t>(f); }
 
-// Three RGBA32F texels: vertex k in texel k, `w0` in the first texel's w, zeros in the others.
-void append_triangle(std::vector<uint32_t>& w, const Triangle& t, uint32_t w0) {
+// Three RGBA32F texels: vertex k in texel k, and in their w the integers w0, w1, w2.
+void append_triangle(std::vector<uint32_t>& w, const Triangle& t, uint32_t w0, uint32_t w1 = 0, uint32_t w2 = 0) {
     w.insert(w.end(), {bits(t[0].x), bits(t[0].y), bits(t[0].z), w0, bits(t[1].x), bits(t[1].y),
-                       bits(t[1].z), 0u, bits(t[2].x), bits(t[2].y), bits(t[2].z), 0u});
+                       bits(t[1].z), w1, bits(t[2].x), bits(t[2].y), bits(t[2].z), w2});
 }
 
 }  // namespace
@@ -68,8 +70,10 @@ int PackedScene::pages() const {
 }
 
 std::vector<std::string> trace_shader_files(const std::string& main, bool bvh) {
-    if (bvh) return {"version.glsl", "fetch.glsl", "intersect.glsl", "offset.glsl", "bvh_traverse.glsl", "gridshadow_include.glsl", main};
-    return {"version.glsl", "fetch.glsl", "subgrid.glsl", "intersect.glsl", "offset.glsl", "traverse.glsl",
+    if (bvh)
+        return {"version.glsl", "fetch.glsl", "intersect.glsl", "box.glsl", "offset.glsl", "bvh_traverse.glsl",
+                "gridshadow_include.glsl", main};
+    return {"version.glsl", "fetch.glsl", "subgrid.glsl", "intersect.glsl", "box.glsl", "offset.glsl", "traverse.glsl",
             "gridshadow_include.glsl", main};
 }
 
@@ -125,8 +129,28 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     w.clear();
     w.reserve(references.size() * 12);
     // The id rides in the first texel's w as integer bits (RGBA32F round-trips every bit
-    // pattern, docs/design.md §8).
-    for (uint32_t id : references) append_triangle(w, gs.scene.triangles[id], id);
+    // pattern, docs/design.md §8). Where a cluster starts (list_clusters.hpp), the second
+    // texel's w is the texel of its box and the third's its size; the boxes follow the
+    // references, two texels each (lo, hi).
+    const bool clusters = !bvh && !g.cluster.empty();
+    std::vector<uint32_t> boxes;
+    const uint64_t boxes_begin = 3 * static_cast<uint64_t>(references.size());
+    for (std::size_t r = 0; r < references.size(); ++r) {
+        const uint32_t id = references[r];
+        const uint32_t n = clusters ? g.cluster[r] : 0u;
+        if (n == 0) {
+            append_triangle(w, gs.scene.triangles[id], id);
+            continue;
+        }
+        const uint64_t box = boxes_begin + boxes.size() / 4;
+        if (box > 0x7FFFFFFF)
+            throw InputError(fmt::format("{} references and their cluster boxes: more than the shader can address; use a "
+                                         "larger budget", references.size()));
+        append_triangle(w, gs.scene.triangles[id], id, static_cast<uint32_t>(box), n);
+        const Bounds b = cluster_box(g, gs.scene, static_cast<uint32_t>(r), n);
+        boxes.insert(boxes.end(), {bits(b.lo.x), bits(b.lo.y), bits(b.lo.z), 0u, bits(b.hi.x), bits(b.hi.y), bits(b.hi.z), 0u});
+    }
+    w.insert(w.end(), boxes.begin(), boxes.end());
     p.ref_tris = make_array("REF_TRIS", TexelFormat::rgba32f, std::move(w), limits);
     w.clear();
     w.reserve(gs.scene.triangles.size() * 4);
@@ -150,7 +174,8 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     std::size_t ground_begin = gs.scene.triangles.size();
     while (ground_begin > 0 && !gs.scene.caster[ground_begin - 1]) --ground_begin;
     for (const PackedArray* a : p.arrays()) p.defines += glsl_layout_defines(a->name, a->layout);
-    p.defines += fmt::format("#define GS_BVH {}\n", bvh ? 1 : 0);
+    p.defines += fmt::format("#define GS_BVH {}\n#define GS_CLUSTERS {}\n", bvh ? 1 : 0, clusters ? 1 : 0);
+    p.defines += glsl_box_defines();
     if (bvh) p.defines += glsl_bvh_defines(gs.bvh);
     p.defines += fmt::format("#define GS_SUBGRID_FLAG {}u\n#define GS_SUBGRID_RES_BITS {}\n",
                              kSubgridFlag, kSubgridResBits);

@@ -7,7 +7,7 @@
 // A patch, applied by test::shader_dir_with_patch: each "//- " line names a line of fetch.glsl
 // exactly, and the lines after it replace that line.
 //- uniform sampler2DArray gs_ref_tris;
-uniform sampler2D u_ref_pages[8];
+uniform sampler2D u_ref_pages[16];
 //- vec4 fetch_ref_texel(int i) { return texelFetch(gs_ref_tris, gs_texel_coord(i, GS_REF_TRIS_XBITS, GS_REF_TRIS_YBITS), 0); }
 vec4 fetch_ref_texel(int i) {
     ivec3 c = gs_texel_coord(i, GS_REF_TRIS_XBITS, GS_REF_TRIS_YBITS);

@@ -6,25 +6,61 @@
 #include <chrono>
 #include <stdexcept>
 
+#include <string>
+
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
 namespace gridshadow::bench {
 
 namespace {
 
-struct Context {
-    RTCIntersectContext base;  // first, so Embree's pointer is ours
-    int exclude_prim;
-};
+// No primitive: the id of a ray that excludes nothing.
+constexpr unsigned kNoPrim = 0xFFFFFFFFu;
 
-// Skips the ray's own triangle, like the shader's exclusion by id.
+// Skips the ray's own triangle (its id), like the shader's exclusion by id.
 void skip_own(const RTCFilterFunctionNArguments* args) {
-    const auto* ctx = reinterpret_cast<const Context*>(args->context);
     for (unsigned i = 0; i < args->N; ++i) {
         if (args->valid[i] == 0) continue;
-        if (static_cast<int>(RTCHitN_primID(args->hit, args->N, i)) == ctx->exclude_prim) args->valid[i] = 0;
+        if (RTCHitN_primID(args->hit, args->N, i) == RTCRayN_id(args->ray, args->N, i)) args->valid[i] = 0;
     }
+}
+
+template <int N, typename Packet, typename Occluded>
+void trace_packets_of(RTCScene scene, const std::vector<ShadowRay>& rays, const std::vector<int>& prim_of,
+                      std::vector<uint8_t>& blocked, Occluded occluded) {
+    const std::size_t packets = (rays.size() + N - 1) / N;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, packets, 16), [&](const tbb::blocked_range<std::size_t>& range) {
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+        for (std::size_t p = range.begin(); p != range.end(); ++p) {
+            alignas(64) Packet ray{};
+            alignas(64) int valid[N];
+            for (int k = 0; k < N; ++k) {
+                const std::size_t i = p * N + static_cast<std::size_t>(k);
+                valid[k] = i < rays.size() ? -1 : 0;
+                if (!valid[k]) continue;
+                const ShadowRay& s = rays[i];
+                ray.org_x[k] = s.origin.x;
+                ray.org_y[k] = s.origin.y;
+                ray.org_z[k] = s.origin.z;
+                ray.dir_x[k] = s.dir.x;
+                ray.dir_y[k] = s.dir.y;
+                ray.dir_z[k] = s.dir.z;
+                ray.tnear[k] = 0.0f;
+                ray.tfar[k] = s.t_max;
+                ray.mask[k] = 0xFFFFFFFFu;
+                ray.id[k] = s.exclude >= 0 && prim_of[static_cast<std::size_t>(s.exclude)] >= 0
+                                ? static_cast<unsigned>(prim_of[static_cast<std::size_t>(s.exclude)])
+                                : kNoPrim;
+            }
+            occluded(valid, scene, &ctx, &ray);
+            for (int k = 0; k < N; ++k)
+                if (valid[k]) blocked[p * N + static_cast<std::size_t>(k)] = ray.tfar[k] < 0.0f ? 1 : 0;
+        }
+    });
 }
 
 }  // namespace
@@ -34,6 +70,9 @@ struct EmbreeAnchor::Impl {
     RTCScene scene = nullptr;
     std::vector<int> prim_of;  // scene triangle id -> Embree primitive id (-1: not a caster)
     double build_s = 0.0, last_s = 0.0;
+    int threads = 1;
+    // Every TBB loop of the process on `threads` threads while the anchor lives.
+    std::unique_ptr<tbb::global_control> limit;
 
     ~Impl() {
         if (scene) rtcReleaseScene(scene);
@@ -41,9 +80,12 @@ struct EmbreeAnchor::Impl {
     }
 };
 
-EmbreeAnchor::EmbreeAnchor(const SceneGeometry& g) : impl_(std::make_unique<Impl>()) {
+EmbreeAnchor::EmbreeAnchor(const SceneGeometry& g, int threads) : impl_(std::make_unique<Impl>()) {
     Impl& m = *impl_;
-    m.device = rtcNewDevice(nullptr);
+    m.threads = std::max(threads, 1);
+    m.limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                    static_cast<std::size_t>(m.threads));
+    m.device = rtcNewDevice(("threads=" + std::to_string(m.threads)).c_str());
     if (!m.device) throw std::runtime_error("Embree: rtcNewDevice failed");
     m.prim_of.assign(g.triangles.size(), -1);
     std::vector<float> vertices;
@@ -80,16 +122,31 @@ double EmbreeAnchor::build_seconds() const { return impl_->build_s; }
 
 double EmbreeAnchor::last_seconds() const { return impl_->last_s; }
 
+int EmbreeAnchor::threads() const { return impl_->threads; }
+
+std::vector<uint8_t> EmbreeAnchor::trace_packets(const std::vector<ShadowRay>& rays, int width) {
+    Impl& m = *impl_;
+    std::vector<uint8_t> blocked(rays.size(), 0);
+    const auto a = std::chrono::steady_clock::now();
+    switch (width) {
+        case 4: trace_packets_of<4, RTCRay4>(m.scene, rays, m.prim_of, blocked, rtcOccluded4); break;
+        case 8: trace_packets_of<8, RTCRay8>(m.scene, rays, m.prim_of, blocked, rtcOccluded8); break;
+        case 16: trace_packets_of<16, RTCRay16>(m.scene, rays, m.prim_of, blocked, rtcOccluded16); break;
+        default: throw std::invalid_argument("Embree packets are 4, 8 or 16 rays wide");
+    }
+    m.last_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+    return blocked;
+}
+
 std::vector<uint8_t> EmbreeAnchor::trace(const std::vector<ShadowRay>& rays) {
     Impl& m = *impl_;
     std::vector<uint8_t> blocked(rays.size(), 0);
     const auto a = std::chrono::steady_clock::now();
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), 256), [&](const tbb::blocked_range<std::size_t>& range) {
-        Context ctx;
-        rtcInitIntersectContext(&ctx.base);
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
         for (std::size_t i = range.begin(); i != range.end(); ++i) {
             const ShadowRay& s = rays[i];
-            ctx.exclude_prim = s.exclude >= 0 ? m.prim_of[static_cast<std::size_t>(s.exclude)] : -1;
             RTCRay ray{};
             ray.org_x = s.origin.x;
             ray.org_y = s.origin.y;
@@ -100,7 +157,10 @@ std::vector<uint8_t> EmbreeAnchor::trace(const std::vector<ShadowRay>& rays) {
             ray.tnear = 0.0f;
             ray.tfar = s.t_max;
             ray.mask = 0xFFFFFFFFu;
-            rtcOccluded1(m.scene, &ctx.base, &ray);
+            ray.id = s.exclude >= 0 && m.prim_of[static_cast<std::size_t>(s.exclude)] >= 0
+                         ? static_cast<unsigned>(m.prim_of[static_cast<std::size_t>(s.exclude)])
+                         : kNoPrim;
+            rtcOccluded1(m.scene, &ctx, &ray);
             blocked[i] = ray.tfar < 0.0f ? 1 : 0;
         }
     });

@@ -16,7 +16,10 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <thread>
+
 #include "bench_plots.hpp"
+#include "bvh_build.hpp"
 #include "bench_scenes.hpp"
 #include "bench_summary.hpp"
 #include "cpu_mirror_anchor.hpp"
@@ -99,6 +102,20 @@ ShadowGrid grid_for(const BenchScene& s, Method m, int param, double* build_s, B
     return ShadowGrid(std::make_shared<const GridScene>(std::move(gs)), *build_s);
 }
 
+/// The BVH peer over the scene's casters (Method::bvh), built with `opt`.
+ShadowGrid bvh_for(const BenchScene& s, double* build_s, const BvhBuildOptions& opt = {}) {
+    GridScene gs{s.geometry, single_cell_grid(s.geometry), {}};
+    gs.bvh = build_bvh(s.geometry, opt, build_s);
+    return ShadowGrid(std::make_shared<const GridScene>(std::move(gs)), *build_s);
+}
+
+/// The threads every CPU side of a comparison gets: llvmpipe's (LP_NUM_THREADS where set, else
+/// one per core, as llvmpipe takes them).
+int bench_threads() {
+    if (const char* v = std::getenv("LP_NUM_THREADS"); v && std::atoi(v) > 0) return std::atoi(v);
+    return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 RenderSettings settings_for(const BenchScene& s, Method m, const Config& c) {
     RenderSettings rs;
     rs.width = c.size;
@@ -161,7 +178,7 @@ RunRow measure(const BenchScene& s, const ShadowGrid& grid, RenderSettings rs, c
 // traversal pays, so uniform / floor bounds the speed-up any traversal could give, and the tracing
 // parts (frame - floor) compare the walks alone. Null where no uniform grid fits.
 nlohmann::json versus_uniform(const BenchScene& s, const std::vector<RunRow>& rows, const std::vector<Candidate>& swept,
-                              const Config& c) {
+                              const Config& c, const ShadowGrid* bvh) {
     const Candidate* two = nullptr;
     const Candidate* uni = nullptr;
     for (const Candidate& k : swept)
@@ -180,30 +197,52 @@ nlohmann::json versus_uniform(const BenchScene& s, const std::vector<RunRow>& ro
     RenderSettings floor_settings = settings_for(s, Method::twolevel, c);
     floor_settings.walk.trace = false;
     ShadowRenderer r_floor(g_two, {}, floor_settings);
+    // The BVH peer in the same rotation, where it is measured.
+    std::optional<ShadowRenderer> r_bvh;
+    if (bvh) r_bvh.emplace(*bvh, GetProcAddress{}, settings_for(s, Method::bvh, c));
     (void)r_two.render();
     (void)r_uni.render();
     (void)r_floor.render();
-    std::vector<double> ms_two, ms_uni, ms_floor;
+    if (r_bvh) (void)r_bvh->render();
+    std::vector<double> ms_two, ms_uni, ms_floor, ms_bvh;
     for (int i = 0; i < kVersusFrames; ++i) {
         ms_two.push_back(r_two.render());
         ms_uni.push_back(r_uni.render());
         ms_floor.push_back(r_floor.render());
+        if (r_bvh) ms_bvh.push_back(r_bvh->render());
     }
     // Exact methods agree pixel for pixel; a difference would make the race meaningless.
-    const bool same = r_two.read_back(false).shadow == r_uni.read_back(false).shadow;
+    const auto shadow = r_two.read_back(false).shadow;
+    const bool same = shadow == r_uni.read_back(false).shadow && (!r_bvh || shadow == r_bvh->read_back(false).shadow);
     const double t = median(ms_two), u = median(ms_uni), f = median(ms_floor);
     // Tracing parts within 5 % of a frame are noise (small frames): no ratio of them.
     const bool resolved = t - f > 0.05 * t && u - f > 0.05 * u;
-    return {{"scene", s.name}, {"twolevel", rows[two->row].param}, {"uniform", rows[uni->row].param},
+    nlohmann::json v{{"scene", s.name}, {"twolevel", rows[two->row].param}, {"uniform", rows[uni->row].param},
             {"twolevel_ms", t}, {"uniform_ms", u}, {"ratio", u / t}, {"floor_ms", f}, {"bound", u / f},
             {"tracing_ratio", resolved ? nlohmann::json((u - f) / (t - f)) : nlohmann::json()}, {"twolevel_bytes", rows[two->row].gpu_bytes},
             {"uniform_bytes", rows[uni->row].gpu_bytes}, {"same_shadow", same}, {"frames", kVersusFrames}};
+    if (r_bvh) {
+        const double b = median(ms_bvh);
+        v["bvh_ms"] = b;
+        v["bvh_ratio"] = b / t;
+        v["bvh_tracing_ratio"] = t - f > 0.05 * t && b - f > 0.05 * b ? nlohmann::json((b - f) / (t - f)) : nlohmann::json();
+        v["bvh_bytes"] = r_bvh->texture_bytes();
+    }
+    return v;
 }
 
-// The shadow rays of a frame, exactly as the shader traced them (read back with the positions).
+// The shadow rays of a frame, exactly as the shader traced them (read back with the positions),
+// in 4x4 tiles of the screen (tiles row by row, each row by row): neighbours stay neighbours in
+// the GPU segment pass's groups and in Embree's packets.
 std::vector<ShadowRay> frame_rays(const FrameImages& f, const RenderSettings& rs) {
+    std::vector<std::size_t> order;
+    const auto w = static_cast<std::size_t>(f.width), h = static_cast<std::size_t>(f.height);
+    for (std::size_t ty = 0; ty < h; ty += 4)
+        for (std::size_t tx = 0; tx < w; tx += 4)
+            for (std::size_t y = ty; y < std::min(ty + 4, h); ++y)
+                for (std::size_t x = tx; x < std::min(tx + 4, w); ++x) order.push_back(y * w + x);
     std::vector<ShadowRay> rays;
-    for (std::size_t i = 0; i < f.shadow.size(); ++i) {
+    for (const std::size_t i : order) {
         if (f.shadow[i] > 1) continue;
         ShadowRay r;
         r.origin = glm::vec3(f.ray[4 * i], f.ray[4 * i + 1], f.ray[4 * i + 2]);
@@ -257,7 +296,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> methods;
     app.add_option("--methods", methods, "Comma-separated subset (default: all)")
         ->delimiter(',')
-        ->check(CLI::IsMember({"twolevel", "density", "uniform", "brute", "shadowmap", "ablation", "embree", "scaling", "library"}));
+        ->check(CLI::IsMember({"twolevel", "density", "uniform", "bvh", "brute", "shadowmap", "ablation", "embree", "scaling", "library"}));
     std::string shader_dir;
     app.add_option("--shader-dir", shader_dir, "Read the shaders from DIR instead of the embedded copies (A/B experiments)")
         ->check(CLI::ExistingDirectory);
@@ -382,7 +421,33 @@ int main(int argc, char** argv) {
                 keep(rows, measure(s, gs, settings_for(s, Method::uniform, c), c, "uniform", std::to_string(u), build_s), "run");
                 swept.push_back({rows.size() - 1, Method::uniform, u, {}});
             }
-            if (nlohmann::json v = versus_uniform(s, rows, swept, c); !v.is_null()) {
+            // The BVH peer: Embree's SAH build with spatial splits and leaves of 4 (the product's
+            // Method::bvh), and the builds tried beside it.
+            std::optional<ShadowGrid> bvh_grid;
+            double bvh_build_s = 0;
+            struct BvhTried {
+                const char* param;
+                BvhBuildOptions opt;
+            };
+            const std::vector<BvhTried> bvh_tried =
+                quick ? std::vector<BvhTried>{{"sah+splits leaf 4", {}}}
+                      : std::vector<BvhTried>{{"sah+splits leaf 4", {}},
+                                              {"sah+splits leaf 1", {.max_leaf = 1}},
+                                              {"sah+splits leaf 2", {.max_leaf = 2}},
+                                              {"sah+splits leaf 8", {.max_leaf = 8}},
+                                              {"sah leaf 4", {.spatial_splits = false}}};
+            for (const BvhTried& t : bvh_tried) {
+                if (!wanted("bvh") && !(need_reference && &t == &bvh_tried.front())) break;
+                if (&t != &bvh_tried.front() && trim()) continue;
+                double b = 0;
+                const ShadowGrid g = bvh_for(s, &b, t.opt);
+                keep(rows, measure(s, g, settings_for(s, Method::bvh, c), c, "bvh", t.param, b), "run");
+                if (&t == &bvh_tried.front()) {
+                    bvh_grid = g;
+                    bvh_build_s = b;
+                }
+            }
+            if (nlohmann::json v = versus_uniform(s, rows, swept, c, bvh_grid ? &*bvh_grid : nullptr); !v.is_null()) {
                 std::cerr << v.dump() << "\n";
                 row_log.write("versus_uniform", v);
                 versus_rows.push_back(std::move(v));
@@ -453,15 +518,18 @@ int main(int argc, char** argv) {
                 const auto rays = frame_rays(reference_frame, rs);
                 // Builds interleaved too (ours, Embree's, ...), median of kBuildRounds each: one
                 // build of either side alone moved by 2x between runs.
-                std::vector<double> our_builds{build32_s}, embree_builds;
+                std::vector<double> our_builds{build32_s}, embree_builds, bvh_builds{bvh_build_s};
                 std::optional<EmbreeAnchor> embree_built;
+                const int threads = bench_threads();
                 for (int i = 0; i < kBuildRounds; ++i) {
                     if (i > 0) {
                         double b = 0;
                         (void)grid_for(s, Method::twolevel, 32, &b);
                         our_builds.push_back(b);
+                        (void)bvh_for(s, &b);
+                        bvh_builds.push_back(b);
                     }
-                    embree_built.emplace(s.geometry);
+                    embree_built.emplace(s.geometry, threads);
                     embree_builds.push_back(embree_built->build_seconds());
                 }
                 EmbreeAnchor& embree = *embree_built;
@@ -473,14 +541,46 @@ int main(int argc, char** argv) {
                 // The same passes with the walk compiled out: reading the segments, the pre-pass,
                 // writing the answers. rays / its time bounds the rate any walk could reach here.
                 SegmentTracer floor(gs32, query_texture_limits(), {.shader_dir = c.shader_dir, .walk = false});
+                // The peers on the same rays: the BVH walked in GLSL, and the fastest uniform grid of
+                // the sweep that needs no more GPU memory than the two-level grid (where it ran).
+                SegmentTracer bvh_gpu(bvh_grid->data(), query_texture_limits(), {.shader_dir = c.shader_dir});
+                std::optional<ShadowGrid> uni_grid;
+                std::string uni_param;
+                {
+                    int64_t two_bytes = -1;
+                    for (const RunRow& r : rows)
+                        if (r.scene == name && r.method == "twolevel" && r.param == "32") two_bytes = r.gpu_bytes;
+                    const Candidate* best = nullptr;
+                    for (const Candidate& k : swept)
+                        if (k.method == Method::uniform && rows[k.row].gpu_bytes <= two_bytes &&
+                            (!best || rows[k.row].frame_ms < rows[best->row].frame_ms))
+                            best = &k;
+                    double unused = 0;
+                    if (best) {
+                        uni_grid = grid_for(s, Method::uniform, best->param, &unused);
+                        uni_param = rows[best->row].param;
+                    }
+                }
+                std::optional<SegmentTracer> uni_gpu;
+                if (uni_grid) uni_gpu.emplace(uni_grid->data(), query_texture_limits(), SegmentTracerOptions{.shader_dir = c.shader_dir});
+                constexpr int kPacketWidths[] = {8, 16};
                 // Interleaved after one warm-up trace each, so all see the same machine load;
                 // the same statistic (median) on every side.
-                std::vector<double> ours_ms, one_pass_ms, embree_ms, floor_ms, mirror_ms;
-                std::vector<uint8_t> ours, theirs, ours_one_pass, mirror;
+                std::vector<double> ours_ms, one_pass_ms, embree_ms, floor_ms, mirror_ms, bvh_ms, uni_ms;
+                std::vector<std::vector<double>> packet_ms(std::size(kPacketWidths));
+                std::vector<uint8_t> ours, theirs, ours_one_pass, mirror, bvh_answers, uni_answers;
+                std::vector<std::vector<uint8_t>> packet_answers(std::size(kPacketWidths));
                 for (int i = 0; i <= kEmbreeRounds; ++i) {
                     ours = gpu.trace(rays);
                     if (one_pass) ours_one_pass = one_pass->trace(rays);
                     theirs = embree.trace(rays);
+                    if (i > 0) embree_ms.push_back(embree.last_seconds() * 1e3);
+                    for (std::size_t w = 0; w < std::size(kPacketWidths); ++w) {
+                        packet_answers[w] = embree.trace_packets(rays, kPacketWidths[w]);
+                        if (i > 0) packet_ms[w].push_back(embree.last_seconds() * 1e3);
+                    }
+                    bvh_answers = bvh_gpu.trace(rays);
+                    if (uni_gpu) uni_answers = uni_gpu->trace(rays);
                     (void)floor.trace(rays);
                     double mirror_s = 0;
                     mirror = trace_with_cpu_mirror(gs32, rays, mirror_s);
@@ -488,14 +588,46 @@ int main(int argc, char** argv) {
                     mirror_ms.push_back(mirror_s * 1e3);
                     floor_ms.push_back(floor.last_ms());
                     ours_ms.push_back(gpu.last_ms());
+                    bvh_ms.push_back(bvh_gpu.last_ms());
+                    if (uni_gpu) uni_ms.push_back(uni_gpu->last_ms());
                     if (one_pass) one_pass_ms.push_back(one_pass->last_ms());
-                    embree_ms.push_back(embree.last_seconds() * 1e3);
                 }
-                std::size_t differ = 0, mirror_differ = 0;
+                std::size_t differ = 0, mirror_differ = 0, peers_differ = 0;
                 for (std::size_t i = 0; i < rays.size(); ++i) {
                     differ += ours[i] != theirs[i] || (one_pass && ours_one_pass[i] != theirs[i]);
                     mirror_differ += mirror[i] != theirs[i];
+                    bool other = bvh_answers[i] != theirs[i] || (uni_gpu && uni_answers[i] != theirs[i]);
+                    for (const auto& a : packet_answers) other = other || a[i] != theirs[i];
+                    peers_differ += other;
                 }
+                // The BVH's walk counted as the grid's is: inner nodes and triangle tests per ray.
+                SegmentTracer bvh_counting(bvh_grid->data(), query_texture_limits(), {.shader_dir = c.shader_dir, .counters = true});
+                (void)bvh_counting.trace(rays);
+                double bvh_nodes = 0, bvh_tests = 0, bvh_group_nodes = 0, bvh_group_tests = 0;
+                for (const glm::uvec2& k : bvh_counting.last_counters()) {
+                    bvh_nodes += k.x;
+                    bvh_tests += k.y;
+                }
+                for (const glm::uvec2& k : bvh_counting.last_group_counters()) {
+                    bvh_group_nodes += k.x;
+                    bvh_group_tests += k.y;
+                }
+                std::size_t best_width = 0;
+                for (std::size_t w = 1; w < std::size(kPacketWidths); ++w)
+                    if (median(packet_ms[w]) < median(packet_ms[best_width])) best_width = w;
+                nlohmann::json packets = nlohmann::json::object();
+                for (std::size_t w = 0; w < std::size(kPacketWidths); ++w)
+                    packets[std::to_string(kPacketWidths[w])] = rays.size() / (median(packet_ms[w]) * 1e-3);
+                const auto frame_of = [&](const char* method, const std::string& param) {
+                    for (const RunRow& r : rows)
+                        if (r.scene == name && r.method == method && r.param == param) return nlohmann::json(r.frame_ms);
+                    return nlohmann::json();
+                };
+                const auto bytes_of = [&](const char* method, const std::string& param) {
+                    for (const RunRow& r : rows)
+                        if (r.scene == name && r.method == method && r.param == param) return nlohmann::json(r.gpu_bytes);
+                    return nlohmann::json();
+                };
                 // The work behind the figure: one more trace with the shader's counters compiled in.
                 SegmentTracer counting(gs32, query_texture_limits(), {.shader_dir = c.shader_dir, .counters = true});
                 (void)counting.trace(rays);
@@ -538,7 +670,22 @@ int main(int argc, char** argv) {
                                        {"bound", rays.size() / (median(floor_ms) * 1e-3) / embree_rps},
                                        {"cpu_mirror_rays_per_s", rays.size() / (median(mirror_ms) * 1e-3)},
                                        {"cpu_mirror_ratio", rays.size() / (median(mirror_ms) * 1e-3) / embree_rps},
-                                       {"cpu_mirror_answers_differ", mirror_differ}, {"simd_model", simd}});
+                                       {"cpu_mirror_answers_differ", mirror_differ}, {"simd_model", simd},
+                                       {"embree_threads", embree.threads()},
+                                       {"embree_packet_rays_per_s", rays.size() / (median(packet_ms[best_width]) * 1e-3)},
+                                       {"embree_packet_width", kPacketWidths[best_width]}, {"embree_packets", packets},
+                                       {"bvh_rays_per_s", rays.size() / (median(bvh_ms) * 1e-3)},
+                                       {"bvh_nodes_per_ray", bvh_nodes / rays.size()}, {"bvh_tests_per_ray", bvh_tests / rays.size()},
+                                       {"bvh_group_nodes_per_ray", bvh_group_nodes / rays.size()},
+                                       {"bvh_group_tests_per_ray", bvh_group_tests / rays.size()},
+                                       {"bvh_build_s", median(bvh_builds)},
+                                       {"uniform", uni_gpu ? nlohmann::json(uni_param) : nlohmann::json()},
+                                       {"uniform_rays_per_s", uni_gpu ? nlohmann::json(rays.size() / (median(uni_ms) * 1e-3)) : nlohmann::json()},
+                                       {"peers_answers_differ", peers_differ},
+                                       {"frame_ms", {{"twolevel", frame_of("twolevel", "32")}, {"bvh", frame_of("bvh", "sah+splits leaf 4")},
+                                                     {"uniform", uni_gpu ? frame_of("uniform", uni_param) : nlohmann::json()}}},
+                                       {"gpu_bytes", {{"twolevel", bytes_of("twolevel", "32")}, {"bvh", bytes_of("bvh", "sah+splits leaf 4")},
+                                                      {"uniform", uni_gpu ? bytes_of("uniform", uni_param) : nlohmann::json()}}}});
                 std::cerr << embree_rows.back().dump() << "\n";
                 row_log.write("embree", embree_rows.back());
             }

@@ -4,6 +4,8 @@
 #include <tuple>
 #include <utility>
 
+#include "segment_box.hpp"
+
 namespace gridshadow::bench {
 namespace {
 
@@ -16,14 +18,21 @@ using detail::ListPass;
 // 0 for an empty list (test_cell returns before the loop under GS_SKIP_EMPTY).
 std::pair<int, bool> list_passes(const GridScene& gs, const ShadowRay& ray, uint32_t begin, uint32_t count, bool blocked) {
     if (count == 0) return {0, false};
-    if (blocked)
-        for (uint32_t r = begin; r < begin + count; ++r) {
-            const auto id = static_cast<int>(gs.grid.references[r]);
-            if (id != ray.exclude &&
-                intersect_watertight(gs.scene.triangles[static_cast<std::size_t>(id)], ray.origin, ray.dir, 0.0f, ray.t_max))
-                return {static_cast<int>(r - begin + 1), true};
+    // One pass per reference tested and per cluster passed whole (list_clusters.hpp).
+    const glm::vec3 inv = box_inverse(ray.dir);
+    int passes = 0;
+    for (uint32_t r = begin; r < begin + count; ++r) {
+        ++passes;
+        if (const uint32_t n = cluster_passed(gs, r, ray, inv); n > 0) {
+            r += n - 1;
+            continue;
         }
-    return {static_cast<int>(count) + 1, false};
+        const auto id = static_cast<int>(gs.grid.references[r]);
+        if (blocked && id != ray.exclude &&
+            intersect_watertight(gs.scene.triangles[static_cast<std::size_t>(id)], ray.origin, ray.dir, 0.0f, ray.t_max))
+            return {passes, true};
+    }
+    return {passes + 1, false};
 }
 
 // The lane program of one ray, from the cells the CPU mirror visited (traverse.glsl's order).
