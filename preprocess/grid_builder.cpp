@@ -211,7 +211,6 @@ std::string fmt_reason(const OverBudgetCell& o, int cap, double cells_per_triang
 
 }  // namespace
 
-float coarse_margin(float delta) { return 2.0f * delta; }
 
 float grid_margin(glm::vec3 lo, glm::vec3 hi) {
     float magnitude = 0.0f;

@@ -104,10 +104,6 @@ struct BuildReport {
 /// shader's DDA positions, which grows with the coordinates' magnitude and the segment length.
 [[nodiscard]] float grid_margin(glm::vec3 lo, glm::vec3 hi);
 
-/// Margin of the coarse level: twice the fine margin, so that every enlarged fine box (whose far
-/// planes may round an ulp past the coarse cell's) lies inside its coarse cell's enlarged box and
-/// the coarse list is a superset of every fine list.
-[[nodiscard]] float coarse_margin(float delta);
 
 /// Cells per axis for `n` triangles at `density` cells per triangle in a box of `extent`:
 /// res = extent * cbrt(density * n / volume), axes that would get < 1 cell fixed at 1 first.

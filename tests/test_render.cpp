@@ -123,12 +123,8 @@ TEST_F(Render, ClusterBoxesOneUlpSmallAreCaught) {
         std::mt19937 rng(53);
         const Bounds all = gs.grid.cluster.empty() ? Bounds{} : caster_bounds(gs.scene);
         std::uniform_real_distribution<float> u(-0.1f, 1.1f);
-        std::vector<uint32_t> starts;
-        for (uint32_t r = 0; r < gs.grid.cluster.size(); ++r)
-            if (gs.grid.cluster[r] > 0) starts.push_back(r);
         while (rays.size() < 20000) {
-            const uint32_t r = starts[rng() % starts.size()];
-            const Bounds b = cluster_box(gs.grid, gs.scene, r, gs.grid.cluster[r]);
+            const Bounds b = gs.grid.clusters[rng() % gs.grid.clusters.size()].box;
             const int a = static_cast<int>(rng() % 3);
             ShadowRay s;
             s.origin = all.lo + (all.hi - all.lo) * glm::vec3(u(rng), u(rng), u(rng));

@@ -66,6 +66,13 @@ struct GridLevel {
     glm::ivec3 resolution{1};   ///< cells per axis, >= 1
 };
 
+/// A cluster of a list (list_clusters.hpp): `size` references from `first`, within `box`.
+struct ListCluster {
+    uint32_t first = 0;
+    uint32_t size = 0;
+    Bounds box;
+};
+
 /// Adaptive two-level grid over the caster triangles of a scene.
 struct TwoLevelGrid {
     GridLevel coarse;
@@ -88,6 +95,8 @@ struct TwoLevelGrid {
     /// in short lists. Empty: no clusters (a grid of one cell). Filled in by build_grid and the
     /// .gsg reader; the order of the references it implies is the one a .gsg stores.
     std::vector<uint8_t> cluster;
+    /// The clusters in the order of their first reference, with their boxes.
+    std::vector<ListCluster> clusters;
 
     [[nodiscard]] std::size_t coarse_cell_count() const;
 };
@@ -127,6 +136,11 @@ struct GridScene {
 
 /// Bounds of the casters (of every triangle where none casts), world units.
 [[nodiscard]] Bounds caster_bounds(const SceneGeometry& scene);
+
+/// Margin of the coarse level: twice the fine margin, so that every enlarged fine box (whose far
+/// planes may round an ulp past the coarse cell's) lies inside its coarse cell's enlarged box and
+/// the coarse list is a superset of every fine list.
+[[nodiscard]] inline float coarse_margin(float delta) { return 2.0f * delta; }
 
 /// Linear index of cell (i, j, k) in a grid of resolution `res`, x fastest.
 [[nodiscard]] inline std::size_t cell_linear_index(glm::ivec3 res, glm::ivec3 ijk) {

@@ -1,6 +1,7 @@
 #include "list_clusters.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <glm/common.hpp>
 
@@ -38,9 +39,20 @@ void split(std::vector<Item>& items, std::size_t begin, std::size_t end, std::ve
     split(items, mid, end, size);
 }
 
-void cluster_list(std::vector<uint32_t>& refs, uint32_t begin, uint32_t count, const SceneGeometry& scene,
-                  std::vector<uint8_t>& cluster) {
+// The float box holding [lo - margin, hi + margin] (computed in double, rounded outward).
+Bounds enlarged(glm::vec3 lo, glm::vec3 hi, float margin) {
+    Bounds b;
+    for (int a = 0; a < 3; ++a) {
+        b.lo[a] = std::nextafter(static_cast<float>(static_cast<double>(lo[a]) - margin), -INFINITY);
+        b.hi[a] = std::nextafter(static_cast<float>(static_cast<double>(hi[a]) + margin), INFINITY);
+    }
+    return b;
+}
+
+// Clusters the list refs[begin, begin + count) of a cell whose enlarged box is `cell`.
+void cluster_list(TwoLevelGrid& g, uint32_t begin, uint32_t count, const SceneGeometry& scene, const Bounds& cell) {
     if (count <= kClusterSize) return;
+    std::vector<uint32_t>& refs = g.references;
     std::vector<Item> items(count);
     for (uint32_t i = 0; i < count; ++i) {
         const uint32_t id = refs[begin + i];
@@ -53,7 +65,15 @@ void cluster_list(std::vector<uint32_t>& refs, uint32_t begin, uint32_t count, c
     split(items, 0, count, size);
     for (uint32_t i = 0; i < count; ++i) {
         refs[begin + i] = items[i].id;
-        cluster[begin + i] = size[i];
+        g.cluster[begin + i] = size[i];
+    }
+    for (uint32_t i = 0; i < count; ++i) {
+        if (size[i] == 0) continue;
+        ListCluster c{begin + i, size[i], {glm::vec3(INFINITY), glm::vec3(-INFINITY)}};
+        for (uint32_t k = i; k < i + size[i]; ++k)
+            for (const glm::vec3& v : scene.triangles[items[k].id]) c.box = {glm::min(c.box.lo, v), glm::max(c.box.hi, v)};
+        c.box = {glm::max(c.box.lo, cell.lo), glm::min(c.box.hi, cell.hi)};
+        g.clusters.push_back(c);
     }
 }
 
@@ -61,18 +81,43 @@ void cluster_list(std::vector<uint32_t>& refs, uint32_t begin, uint32_t count, c
 
 void cluster_lists(TwoLevelGrid& g, const SceneGeometry& scene) {
     g.cluster.clear();
+    g.clusters.clear();
     if (g.cells.size() == 1 && g.subgrids.empty()) return;
     g.cluster.assign(g.references.size(), 0);
-    for (const CellRecord& c : g.cells)
-        if (c.count != 0 && (c.count & kSubgridFlag) == 0) cluster_list(g.references, c.begin, c.count, scene, g.cluster);
-    for (const SubgridRecord& s : g.subgrids) cluster_list(g.references, s.shared_begin, s.shared_count, scene, g.cluster);
+    const float coarse = coarse_margin(g.delta);
+    const glm::ivec3 res = g.coarse.resolution;
+    for (int z = 0; z < res.z; ++z)
+        for (int y = 0; y < res.y; ++y)
+            for (int x = 0; x < res.x; ++x) {
+                const glm::ivec3 ijk(x, y, z);
+                const CellRecord& c = g.cells[cell_linear_index(res, ijk)];
+                if (c.count == 0) continue;
+                const Bounds box = enlarged(cell_min_corner(g.coarse, ijk), cell_min_corner(g.coarse, ijk + 1), coarse);
+                if ((c.count & kSubgridFlag) == 0) {
+                    cluster_list(g, c.begin, c.count, scene, box);
+                    continue;
+                }
+                const SubgridRecord& s = g.subgrids[c.begin];
+                cluster_list(g, s.shared_begin, s.shared_count, scene, box);
+                const GridLevel fine = subgrid_level(s);
+                for (int k = 0; k < fine.resolution.z; ++k)
+                    for (int j = 0; j < fine.resolution.y; ++j)
+                        for (int i = 0; i < fine.resolution.x; ++i) {
+                            const glm::ivec3 f(i, j, k);
+                            const CellRecord& fc = g.cells[s.cells_begin + cell_linear_index(fine.resolution, f)];
+                            if (fc.count != 0)
+                                cluster_list(g, fc.begin, fc.count, scene,
+                                             enlarged(cell_min_corner(fine, f), cell_min_corner(fine, f + 1), g.delta));
+                        }
+            }
+    std::sort(g.clusters.begin(), g.clusters.end(), [](const ListCluster& a, const ListCluster& b) { return a.first < b.first; });
 }
 
-Bounds cluster_box(const TwoLevelGrid& g, const SceneGeometry& scene, uint32_t r, uint32_t n) {
-    Bounds b{glm::vec3(INFINITY), glm::vec3(-INFINITY)};
-    for (uint32_t i = r; i < r + n; ++i)
-        for (const glm::vec3& v : scene.triangles[g.references[i]]) b = {glm::min(b.lo, v), glm::max(b.hi, v)};
-    return b;
+const ListCluster* cluster_at(const TwoLevelGrid& g, uint32_t r) {
+    if (r >= g.cluster.size() || g.cluster[r] == 0) return nullptr;
+    const auto it = std::lower_bound(g.clusters.begin(), g.clusters.end(), r,
+                                     [](const ListCluster& c, uint32_t first) { return c.first < first; });
+    return it != g.clusters.end() && it->first == r ? &*it : nullptr;
 }
 
 }  // namespace gridshadow

@@ -219,10 +219,9 @@ bool intersect_watertight(const Triangle& tri, glm::vec3 o, glm::vec3 d, float t
 }
 
 uint32_t cluster_passed(const GridScene& gs, uint32_t r, const ShadowRay& ray, glm::vec3 box_inv) {
-    const uint32_t n = r < gs.grid.cluster.size() ? gs.grid.cluster[r] : 0u;
-    if (n == 0) return 0;
-    const Bounds b = cluster_box(gs.grid, gs.scene, r, n);
-    return segment_meets_box(b.lo, b.hi, ray.origin, box_inv, ray.t_max, nullptr) ? 0u : n;
+    const ListCluster* c = cluster_at(gs.grid, r);
+    if (!c) return 0;
+    return segment_meets_box(c->box.lo, c->box.hi, ray.origin, box_inv, ray.t_max, nullptr) ? 0u : c->size;
 }
 
 bool trace_shadow_ray_cpu(const GridScene& gs, const ShadowRay& ray, const TraceSwitches& sw,

@@ -135,6 +135,7 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     const bool clusters = !bvh && !g.cluster.empty();
     std::vector<uint32_t> boxes;
     const uint64_t boxes_begin = 3 * static_cast<uint64_t>(references.size());
+    std::size_t next_cluster = 0;  // g.clusters is in the order of the references
     for (std::size_t r = 0; r < references.size(); ++r) {
         const uint32_t id = references[r];
         const uint32_t n = clusters ? g.cluster[r] : 0u;
@@ -142,12 +143,12 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
             append_triangle(w, gs.scene.triangles[id], id);
             continue;
         }
+        const Bounds b = g.clusters.at(next_cluster++).box;
         const uint64_t box = boxes_begin + boxes.size() / 4;
         if (box > 0x7FFFFFFF)
             throw InputError(fmt::format("{} references and their cluster boxes: more than the shader can address; use a "
                                          "larger budget", references.size()));
         append_triangle(w, gs.scene.triangles[id], id, static_cast<uint32_t>(box), n);
-        const Bounds b = cluster_box(g, gs.scene, static_cast<uint32_t>(r), n);
         boxes.insert(boxes.end(), {bits(b.lo.x), bits(b.lo.y), bits(b.lo.z), 0u, bits(b.hi.x), bits(b.hi.y), bits(b.hi.z), 0u});
     }
     w.insert(w.end(), boxes.begin(), boxes.end());
