@@ -154,6 +154,18 @@ std::string budget_script(const std::vector<std::string>& scenes) {
         names);
 }
 
+std::string peers_script() {
+    return "set terminal pngcairo size 1000,560 noenhanced font ',10'\n"
+           "set output 'peers.png'\n"
+           "set title 'Shadow rays per second on the same rays (each scene: its twolevel frame at the default light)'\n"
+           "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.85 border -1\n"
+           "set logscale y\nset ylabel 'Mrays/s (median)'\nset yrange [0.5:*]\nset key outside right\nset xtics rotate by -20\n"
+           "plot 'peers.csv' skip 1 using 2:xtic(1) title 'twolevel (GLSL)', '' skip 1 using 3 title 'bvh (GLSL)', "
+           "'' skip 1 using 4 title 'uniform, best at <= memory (GLSL)', '' skip 1 using 5 title 'Embree rtcOccluded1', "
+           "'' skip 1 using 6 title 'Embree packets'\n"
+           "unset logscale\nunset yrange\nunset style\nset xtics norotate\n";
+}
+
 std::string scaling_script(const LogLogFit& fit) {
     return fmt::format(
         "set terminal pngcairo size 800,600 noenhanced font ',10'\n"
@@ -207,6 +219,21 @@ std::vector<std::string> write_plots(const std::string& dir, const nlohmann::jso
     if (!swept.empty()) {
         gp += budget_script(swept);
         pngs.push_back(dir + "/budget.png");
+    }
+    // The peers on the same rays (the Embree block's rows, where it ran with the BVH peer).
+    const nlohmann::json embree = results.value("embree", nlohmann::json::array());
+    if (std::any_of(embree.begin(), embree.end(), [](const nlohmann::json& e) { return e.contains("bvh_rays_per_s"); })) {
+        std::ofstream csv(dir + "/peers.csv");
+        csv << "scene,twolevel,bvh,uniform,embree_1,embree_packets\n";
+        const auto m = [](const nlohmann::json& e, const char* k) {
+            return e.contains(k) && e[k].is_number() ? fmt::format("{:.3f}", e[k].get<double>() * 1e-6) : std::string("0");
+        };
+        for (const auto& e : embree)
+            if (e.contains("bvh_rays_per_s"))
+                csv << fmt::format("{},{},{},{},{},{}\n", e["scene"].get<std::string>(), m(e, "gridshadow_rays_per_s"), m(e, "bvh_rays_per_s"),
+                                   m(e, "uniform_rays_per_s"), m(e, "embree_rays_per_s"), m(e, "embree_packet_rays_per_s"));
+        gp += peers_script();
+        pngs.push_back(dir + "/peers.png");
     }
     std::vector<std::pair<double, double>> xy;
     const nlohmann::json scaling = results.value("preprocess_scaling", nlohmann::json::object());

@@ -162,6 +162,42 @@ std::string summarize_results(const nlohmann::json& r) {
                               ? optional_figure(e, "group_cells_per_ray") + " / " + optional_figure(e, "group_tests_per_ray")
                               : std::string("—"),
                           e["gridshadow_build_s"].get<double>(), e["embree_build_s"].get<double>(), e["build_ratio"].get<double>());
+    bool any_peers = false;
+    for (const auto& e : r["embree"]) any_peers = any_peers || e.contains("bvh_rays_per_s");
+    if (any_peers) {
+        md += "\n### The peers side by side, on the same rays\n\n"
+              "Each scene's rays are its twolevel frame's (budget 32), in 4x4 screen tiles, traced in one rotation: the "
+              "two-level grid, the BVH peer (Method::bvh) and the fastest uniform grid of the sweep at no more GPU memory "
+              "in the same GLSL segment pass on llvmpipe; Embree 3 one ray at a time and in coherent packets (the faster "
+              "of 8 and 16 wide) on the same number of threads. Frame ms from the sweep's rows; bytes on the GPU; build "
+              "seconds (median of the rotation's builds for the grid, the BVH and Embree's own BVH).\n\n"
+              "| scene | rays | twolevel Mrays/s | bvh | uniform (N) | Embree 1 ray | Embree packets (width) | threads | twolevel / bvh | twolevel / Embree packets | frame ms twolevel / bvh / uniform | GPU MB twolevel / bvh / uniform | build s grid / bvh / Embree | grid cells / tests per ray (group) | bvh nodes / tests per ray (group) | answers that differ |\n"
+              "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+        const auto num = [](const nlohmann::json& v, double scale, const char* f) {
+            return v.is_number() ? fmt::format(fmt::runtime(f), v.get<double>() * scale) : std::string("—");
+        };
+        for (const auto& e : r["embree"]) {
+            if (!e.contains("bvh_rays_per_s")) continue;
+            const double two = e["gridshadow_rays_per_s"].get<double>(), bvh = e["bvh_rays_per_s"].get<double>();
+            const double packets = e["embree_packet_rays_per_s"].get<double>();
+            const nlohmann::json& fm = e["frame_ms"];
+            const nlohmann::json& gb = e["gpu_bytes"];
+            md += fmt::format(
+                "| {} | {} | {:.2f} | {:.2f} | {} | {:.2f} | {:.2f} ({}) | {} | {:.2f} | {:.2f} | {} / {} / {} | {} / {} / {} | {:.3f} / {:.3f} / {:.4f} | "
+                "{:.2f} / {:.2f} ({:.2f} / {:.2f}) | {:.2f} / {:.2f} ({:.2f} / {:.2f}) | {} |\n",
+                e["scene"].get<std::string>(), e["rays"].get<std::size_t>(), two * 1e-6, bvh * 1e-6,
+                e["uniform"].is_string() ? fmt::format("{:.2f} ({})", e["uniform_rays_per_s"].get<double>() * 1e-6, e["uniform"].get<std::string>())
+                                         : std::string("— (none swept fits)"),
+                e["embree_rays_per_s"].get<double>() * 1e-6, packets * 1e-6, e["embree_packet_width"].get<int>(),
+                e["embree_threads"].get<int>(), two / bvh, two / packets, num(fm["twolevel"], 1.0, "{:.1f}"), num(fm["bvh"], 1.0, "{:.1f}"),
+                num(fm["uniform"], 1.0, "{:.1f}"), num(gb["twolevel"], 1e-6, "{:.2f}"), num(gb["bvh"], 1e-6, "{:.2f}"),
+                num(gb["uniform"], 1e-6, "{:.2f}"), e["gridshadow_build_s"].get<double>(), e["bvh_build_s"].get<double>(),
+                e["embree_build_s"].get<double>(), e["cells_per_ray"].get<double>(), e["tests_per_ray"].get<double>(),
+                e["group_cells_per_ray"].get<double>(), e["group_tests_per_ray"].get<double>(), e["bvh_nodes_per_ray"].get<double>(),
+                e["bvh_tests_per_ray"].get<double>(), e["bvh_group_nodes_per_ray"].get<double>(), e["bvh_group_tests_per_ray"].get<double>(),
+                e["peers_answers_differ"].get<std::size_t>());
+        }
+    }
     bool any_model = false;
     for (const auto& e : r["embree"]) any_model = any_model || (e.contains("simd_model") && e["simd_model"].is_object());
     if (any_model) {
