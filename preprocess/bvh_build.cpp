@@ -17,24 +17,26 @@ namespace {
 // Embree's tree while it builds (its thread-local allocator owns the memory), flattened after.
 struct BuildNode {
     bool leaf = false;
-    // Inner: two children and their boxes. Leaf: the triangle ids.
-    std::array<BuildNode*, 2> child{nullptr, nullptr};
-    std::array<RTCBounds, 2> box{};
+    // Inner: up to four children and their boxes. Leaf: the triangle ids.
+    unsigned children = 0;
+    std::array<BuildNode*, 4> child{nullptr, nullptr, nullptr, nullptr};
+    std::array<RTCBounds, 4> box{};
     const uint32_t* ids = nullptr;
     std::size_t count = 0;
 };
 
 void* create_node(RTCThreadLocalAllocator alloc, unsigned int children, void*) {
-    if (children != 2) return nullptr;  // maxBranchingFactor 2: never
-    return new (rtcThreadLocalAlloc(alloc, sizeof(BuildNode), 16)) BuildNode{};
+    auto* n = new (rtcThreadLocalAlloc(alloc, sizeof(BuildNode), 16)) BuildNode{};
+    n->children = std::min(children, 4u);  // maxBranchingFactor 2 or 4
+    return n;
 }
 
 void set_children(void* node, void** children, unsigned int count, void*) {
-    for (unsigned i = 0; i < count && i < 2; ++i) static_cast<BuildNode*>(node)->child[i] = static_cast<BuildNode*>(children[i]);
+    for (unsigned i = 0; i < count && i < 4; ++i) static_cast<BuildNode*>(node)->child[i] = static_cast<BuildNode*>(children[i]);
 }
 
 void set_bounds(void* node, const RTCBounds** bounds, unsigned int count, void*) {
-    for (unsigned i = 0; i < count && i < 2; ++i) static_cast<BuildNode*>(node)->box[i] = *bounds[i];
+    for (unsigned i = 0; i < count && i < 4; ++i) static_cast<BuildNode*>(node)->box[i] = *bounds[i];
 }
 
 void* create_leaf(RTCThreadLocalAllocator alloc, const RTCBuildPrimitive* prims, size_t count, void*) {
@@ -145,6 +147,42 @@ struct Flattener {
     }
 };
 
+// The same for the 4-wide layout: slots past a node's children are empty leaves.
+struct WideFlattener {
+    Bvh& bvh;
+    std::vector<int> depth_of;
+    int slot(std::size_t at, int k, const BuildNode* c, const RTCBounds& b) {
+        BvhNode4& n = bvh.wide[at];
+        n.lo_x[k] = b.lower_x, n.hi_x[k] = b.upper_x, n.lo_y[k] = b.lower_y, n.hi_y[k] = b.upper_y;
+        n.lo_z[k] = b.lower_z, n.hi_z[k] = b.upper_z;
+        if (c->leaf) {
+            n.child[k] = static_cast<uint32_t>(bvh.references.size());
+            n.count[k] = kBvhLeaf | static_cast<uint32_t>(c->count);
+            bvh.references.insert(bvh.references.end(), c->ids, c->ids + c->count);
+            return 0;
+        }
+        const std::size_t index = inner(c);
+        bvh.wide[at].child[k] = static_cast<uint32_t>(index);
+        bvh.wide[at].count[k] = 0;
+        return depth_of[index];
+    }
+    std::size_t inner(const BuildNode* c) {
+        const std::size_t at = bvh.wide.size();
+        BvhNode4 empty{};
+        for (int k = 0; k < 4; ++k) {
+            empty.lo_x[k] = empty.lo_y[k] = empty.lo_z[k] = INFINITY;
+            empty.hi_x[k] = empty.hi_y[k] = empty.hi_z[k] = -INFINITY;
+            empty.count[k] = kBvhLeaf;
+        }
+        bvh.wide.push_back(empty);
+        depth_of.push_back(1);
+        int d = 0;
+        for (unsigned k = 0; k < c->children; ++k) d = std::max(d, slot(at, static_cast<int>(k), c->child[k], c->box[k]));
+        depth_of[at] = d + 1;
+        return at;
+    }
+};
+
 void empty_slot(BvhNode& n, int k) {
     n.x[2 * k] = n.y[2 * k] = n.z[2 * k] = INFINITY;
     n.x[2 * k + 1] = n.y[2 * k + 1] = n.z[2 * k + 1] = -INFINITY;
@@ -178,7 +216,7 @@ Bvh build_bvh(const SceneGeometry& scene, const BvhBuildOptions& options, double
         RTCBuildArguments a = rtcDefaultBuildArguments();
         a.byteSize = sizeof(a);
         a.buildQuality = options.spatial_splits ? RTC_BUILD_QUALITY_HIGH : RTC_BUILD_QUALITY_MEDIUM;
-        a.maxBranchingFactor = 2;
+        a.maxBranchingFactor = options.width == 4 ? 4 : 2;
         a.maxDepth = 60;
         a.sahBlockSize = 1;
         a.minLeafSize = 1;
@@ -203,7 +241,10 @@ Bvh build_bvh(const SceneGeometry& scene, const BvhBuildOptions& options, double
         }
         bvh.nodes.clear();
         Flattener f{bvh, {}};
-        if (root->leaf) {
+        if (options.width == 4 && !root->leaf) {
+            WideFlattener wf{bvh, {}};
+            bvh.depth = wf.depth_of[wf.inner(root)];
+        } else if (root->leaf) {
             // One leaf: a root whose second slot is empty.
             bvh.nodes.emplace_back();
             RTCBounds b{INFINITY, INFINITY, INFINITY, 0.0f, -INFINITY, -INFINITY, -INFINITY, 0.0f};

@@ -19,6 +19,8 @@ struct BvhBuildOptions {
     /// The SAH's costs of one node visit and one triangle test, relative.
     float traversal_cost = 1.0f;
     float intersection_cost = 1.0f;
+    /// Children per node: 2 (the product's layout) or 4 (Bvh::wide, tried beside it).
+    int width = 2;
 };
 
 /// The BVH over the casters of `scene`. Seconds the build took in `seconds` (optional).

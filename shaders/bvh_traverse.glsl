@@ -20,6 +20,99 @@ int g_loop_budget = GS_EMULATE_LOOP_CAP;
 #define GS_LOOP_END
 #endif
 
+#if GS_BVH_WIDTH == 4
+// The 4-wide layout (BvhNode4, tried beside the binary one): node i's eight texels hold lo.x,
+// hi.x, lo.y, hi.y, lo.z, hi.z of its four children, their links and their counts.
+void wide_spans(int i, vec3 o, vec3 inv, float t_max, out bvec4 hit, out vec4 t_in, out uvec4 links, out uvec4 counts) {
+    vec4 lx = uintBitsToFloat(fetch_node_texel(8 * i)), hx = uintBitsToFloat(fetch_node_texel(8 * i + 1));
+    vec4 ly = uintBitsToFloat(fetch_node_texel(8 * i + 2)), hy = uintBitsToFloat(fetch_node_texel(8 * i + 3));
+    vec4 lz = uintBitsToFloat(fetch_node_texel(8 * i + 4)), hz = uintBitsToFloat(fetch_node_texel(8 * i + 5));
+    links = fetch_node_texel(8 * i + 6);
+    counts = fetch_node_texel(8 * i + 7);
+    for (int k = 0; k < 4; ++k) {
+        float t;
+        hit[k] = segment_meets_box(vec3(lx[k], ly[k], lz[k]), vec3(hx[k], hy[k], hz[k]), o, inv, t_max, t);
+        t_in[k] = t;
+    }
+}
+
+bool shadow_ray_enters_grid(vec3 o, vec3 dir, float t_max) {
+#if GS_CLIP
+    bvec4 hit;
+    vec4 t_in;
+    uvec4 links, counts;
+    wide_spans(0, o, box_inv3(dir), t_max, hit, t_in, links, counts);
+    return any(hit);
+#else
+    return true;
+#endif
+}
+
+bool shadow_ray_needs_walk(vec3 o, vec3 dir, float t_max, int exclude, out bool blocked) {
+    blocked = false;
+    return shadow_ray_enters_grid(o, dir, t_max);
+}
+
+// Mirrored by trace_wide() in bvh_traverse.cpp: the leaves met in slot order, then the inner
+// children met nearest first, the others pushed farthest first.
+bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
+    WatertightRay wr = make_watertight_ray(o, dir);
+    vec3 inv = box_inv3(dir);
+    int stack[GS_BVH_STACK];
+    int sp = 0;
+    int node = 0;
+    for (int i = 0; i < GS_BVH_NODES; ++i) {
+#ifdef GS_COUNTERS
+        ++g_cells_visited;
+#endif
+        bvec4 hit;
+        vec4 t_in;
+        uvec4 links, counts;
+        wide_spans(node, o, inv, t_max, hit, t_in, links, counts);
+        bvec4 leaf = notEqual(counts & uvec4(GS_BVH_LEAF), uvec4(0u));
+        uvec4 size = uvec4(hit.x && leaf.x ? counts.x & ~GS_BVH_LEAF : 0u, hit.y && leaf.y ? counts.y & ~GS_BVH_LEAF : 0u,
+                           hit.z && leaf.z ? counts.z & ~GS_BVH_LEAF : 0u, hit.w && leaf.w ? counts.w & ~GS_BVH_LEAF : 0u);
+        int s0 = int(size.x), s1 = s0 + int(size.y), s2 = s1 + int(size.z), total = s2 + int(size.w);
+        int k = 0;
+        while (k < total) {
+            int r = k < s0 ? int(links.x) + k
+                  : (k < s1 ? int(links.y) + (k - s0) : (k < s2 ? int(links.z) + (k - s1) : int(links.w) + (k - s2)));
+            vec4 v0 = fetch_ref_texel(3 * r);
+            if (floatBitsToInt(v0.w) != exclude) {
+#ifdef GS_COUNTERS
+                ++g_tris_tested;
+#endif
+                if (intersect_watertight(wr, v0.xyz, fetch_ref_texel(3 * r + 1).xyz, fetch_ref_texel(3 * r + 2).xyz, 0.0, t_max))
+                    return true;
+            }
+            ++k;
+            GS_LOOP_END
+        }
+        if (k < total) return true;  // the loop cap ended the tests: a shadow, never a hole
+        int order[4];
+        int m = 0;
+        for (int c = 0; c < 4; ++c) {
+            if (!hit[c] || leaf[c]) continue;
+            int j = m++;
+            while (j > 0 && t_in[order[j - 1]] > t_in[c]) {
+                order[j] = order[j - 1];
+                --j;
+            }
+            order[j] = c;
+        }
+        if (m > 0) {
+            for (int j = m - 1; j > 0; --j) stack[sp++] = int(links[order[j]]);
+            node = int(links[order[0]]);
+        } else if (sp > 0) {
+            node = stack[--sp];
+        } else {
+            return false;
+        }
+        GS_LOOP_END
+    }
+    return true;  // only where a loop cap ended the walk: a shadow, never a hole
+}
+#else
 // Node `i`'s four texels: x, y, z of both boxes (child 0 lo, hi, child 1 lo, hi), then
 // (child 0, child 1, count 0, count 1).
 struct BvhNodeTexels {
@@ -111,3 +204,4 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
     }
     return true;  // only where a loop cap ended the walk: a shadow, never a hole
 }
+#endif

@@ -57,10 +57,19 @@ std::vector<ShadowRay> bvh_stress_segments(const GridScene& gs, std::size_t n, u
         rays.push_back(r);
     }
     for (std::size_t i = 0; i < n / 2; ++i) {
-        const BvhNode& node = gs.bvh.nodes[rng() % gs.bvh.nodes.size()];
-        const int k = static_cast<int>(rng() % 2), a = static_cast<int>(rng() % 3);
-        if (bvh_is_leaf(node, k) && bvh_leaf_size(node, k) == 0) continue;
-        const Bounds box = bvh_child_box(node, k);
+        Bounds box;
+        const int a = static_cast<int>(rng() % 3);
+        if (gs.bvh.width() == 4) {
+            const BvhNode4& node = gs.bvh.wide[rng() % gs.bvh.wide.size()];
+            const int k = static_cast<int>(rng() % 4);
+            if (node.count[k] == kBvhLeaf) continue;  // an empty slot
+            box = {glm::vec3(node.lo_x[k], node.lo_y[k], node.lo_z[k]), glm::vec3(node.hi_x[k], node.hi_y[k], node.hi_z[k])};
+        } else {
+            const BvhNode& node = gs.bvh.nodes[rng() % gs.bvh.nodes.size()];
+            const int k = static_cast<int>(rng() % 2);
+            if (bvh_is_leaf(node, k) && bvh_leaf_size(node, k) == 0) continue;
+            box = bvh_child_box(node, k);
+        }
         const float plane = rng() % 2 ? box.lo[a] : box.hi[a];
         ShadowRay r;
         r.origin = point();
@@ -143,9 +152,11 @@ TEST(Bvh, MirrorFindsWhatEveryCasterTestedFinds) {
     for (const std::string name : {"teapot", "stadium", "touching", "slivers"}) scenes.emplace_back(name, test::verification_scene(name));
     scenes.emplace_back("teapot x100 at 3e5", far_teapot());
     for (const auto& [name, scene] : scenes) {
+        for (const int width : {2, 4})
         for (const bool splits : {true, false}) {
-            SCOPED_TRACE(name + (splits ? " with spatial splits" : " without"));
-            const GridScene gs = bvh_scene(scene, {.spatial_splits = splits});
+            SCOPED_TRACE(fmt::format("{} {}-wide {}", name, width, splits ? "with spatial splits" : "without"));
+            const GridScene gs = bvh_scene(scene, {.spatial_splits = splits, .width = width});
+            ASSERT_EQ(gs.bvh.width(), width);
             const auto rays = bvh_stress_segments(gs, 6000, 5);
             std::size_t differ = 0, blocked = 0;
             for (const ShadowRay& r : rays) {
@@ -185,11 +196,12 @@ protected:
 // llvmpipe's arithmetic is IEEE, so the GPU visits the mirror's nodes and tests its triangles:
 // answers and both counts equal, with one buffer per array and with 64-texel pages.
 TEST_F(BvhGpu, GpuEqualsMirrorOnStressSegments) {
-    for (const std::string name : {"teapot", "stadium"}) {
-        const GridScene gs = bvh_scene(test::verification_scene(name));
+    for (const std::string name : {"teapot", "stadium"})
+    for (const int width : {2, 4}) {
+        const GridScene gs = bvh_scene(test::verification_scene(name), {.width = width});
         const auto rays = bvh_stress_segments(gs, 10000, 11);
         for (const int max_texture : {0, 64}) {
-            SCOPED_TRACE(fmt::format("{} / max texture {}", name, max_texture));
+            SCOPED_TRACE(fmt::format("{} {}-wide / max texture {}", name, width, max_texture));
             TextureLimits limits = query_texture_limits();
             if (max_texture) limits = limits.capped(max_texture);
             // Without the pre-pass, which answers the segments missing the root's boxes uncounted.

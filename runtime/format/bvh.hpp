@@ -28,6 +28,18 @@ static_assert(sizeof(BvhNode) == 64);
 static_assert(offsetof(BvhNode, child) == 48);
 static_assert(offsetof(BvhNode, count) == 56);
 
+/// A 4-wide node (the layout tried beside the binary one, docs/performance.md, "Tried"): the
+/// boxes and links of four children, eight RGBA32UI texels. Unused slots are empty leaves.
+struct BvhNode4 {
+    float lo_x[4], hi_x[4];  ///< bytes 0-31: texels 0 and 1
+    float lo_y[4], hi_y[4];  ///< bytes 32-63: texels 2 and 3
+    float lo_z[4], hi_z[4];  ///< bytes 64-95: texels 4 and 5
+    uint32_t child[4];       ///< bytes 96-111: texel 6
+    uint32_t count[4];       ///< bytes 112-127: texel 7, as BvhNode::count
+};
+static_assert(sizeof(BvhNode4) == 128);
+static_assert(offsetof(BvhNode4, child) == 96);
+
 /// Leaves hold at most this many references (the builder's largest leaf; the walk's test loop
 /// is bounded by it).
 inline constexpr uint32_t kBvhMaxLeaf = 32;
@@ -37,12 +49,16 @@ inline constexpr uint32_t kBvhMaxLeaf = 32;
 /// the leaf's box and in every box above it (docs/design.md §2, C2 for the BVH).
 struct Bvh {
     std::vector<BvhNode> nodes;
+    /// The 4-wide layout instead of `nodes` (BvhBuildOptions::width 4); node 0 the root.
+    std::vector<BvhNode4> wide;
     /// Triangle ids, each leaf's contiguous; a triangle split across leaves (spatial splits) is
     /// listed in each.
     std::vector<uint32_t> references;
     /// Inner nodes on the longest path from the root: the traversal stack's size.
     int depth = 0;
-    [[nodiscard]] bool empty() const { return nodes.empty(); }
+    [[nodiscard]] bool empty() const { return nodes.empty() && wide.empty(); }
+    /// Children per node: 2, or 4 for the wide layout.
+    [[nodiscard]] int width() const { return wide.empty() ? 2 : 4; }
 };
 
 /// The box of child k (0 or 1) of `n`.

@@ -18,9 +18,57 @@ bool child_meets(const BvhNode& n, int k, glm::vec3 o, glm::vec3 inv, float t_ma
                              o, inv, t_max, t_in);
 }
 
+bool test_leaf(const GridScene& gs, uint32_t first, uint32_t size, const ShadowRay& ray, BvhCounters* counters) {
+    for (uint32_t r = first; r < first + size; ++r) {
+        const auto id = static_cast<int>(gs.bvh.references[r]);
+        if (id == ray.exclude) continue;
+        if (counters) ++counters->triangle_tests;
+        if (intersect_watertight(gs.scene.triangles[static_cast<std::size_t>(id)], ray.origin, ray.dir, 0.0f, ray.t_max))
+            return true;
+    }
+    return false;
+}
+
+// The 4-wide layout's walk (bvh_traverse.glsl's GS_BVH_WIDTH 4): the leaves met in slot order,
+// then the inner children met nearest first, the others pushed farthest first.
+bool trace_wide(const GridScene& gs, const ShadowRay& ray, BvhCounters* counters) {
+    const Bvh& bvh = gs.bvh;
+    const glm::vec3 inv = box_inverse(ray.dir);
+    std::vector<uint32_t> stack;
+    uint32_t node = 0;
+    for (;;) {
+        const BvhNode4& n = bvh.wide[node];
+        if (counters) ++counters->nodes;
+        float t_in[4];
+        bool hit[4];
+        for (int k = 0; k < 4; ++k)
+            hit[k] = segment_meets_box(glm::vec3(n.lo_x[k], n.lo_y[k], n.lo_z[k]), glm::vec3(n.hi_x[k], n.hi_y[k], n.hi_z[k]),
+                                       ray.origin, inv, ray.t_max, &t_in[k]);
+        for (int k = 0; k < 4; ++k)
+            if (hit[k] && (n.count[k] & kBvhLeaf) && test_leaf(gs, n.child[k], n.count[k] & ~kBvhLeaf, ray, counters)) return true;
+        int order[4], m = 0;
+        for (int k = 0; k < 4; ++k) {
+            if (!hit[k] || (n.count[k] & kBvhLeaf)) continue;
+            int j = m++;
+            for (; j > 0 && t_in[order[j - 1]] > t_in[k]; --j) order[j] = order[j - 1];
+            order[j] = k;
+        }
+        if (m > 0) {
+            for (int j = m - 1; j > 0; --j) stack.push_back(n.child[order[j]]);
+            node = n.child[order[0]];
+        } else if (!stack.empty()) {
+            node = stack.back();
+            stack.pop_back();
+        } else {
+            return false;
+        }
+    }
+}
+
 }  // namespace
 
 bool trace_shadow_ray_bvh_cpu(const GridScene& gs, const ShadowRay& ray, BvhCounters* counters) {
+    if (gs.bvh.width() == 4) return trace_wide(gs, ray, counters);
     const Bvh& bvh = gs.bvh;
     const glm::vec3 inv = box_inverse(ray.dir);
     std::vector<uint32_t> stack;
@@ -61,8 +109,10 @@ bool trace_shadow_ray_bvh_cpu(const GridScene& gs, const ShadowRay& ray, BvhCoun
 }
 
 std::string glsl_bvh_defines(const Bvh& bvh) {
-    return fmt::format("#define GS_BVH_STACK {}\n#define GS_BVH_NODES {}\n#define GS_BVH_LEAF {}u\n", std::max(bvh.depth, 1),
-                       std::max<std::size_t>(bvh.nodes.size(), 1), kBvhLeaf);
+    // A 4-wide node pushes up to three children.
+    const int stack = std::max(bvh.depth, 1) * (bvh.width() - 1);
+    return fmt::format("#define GS_BVH_STACK {}\n#define GS_BVH_NODES {}\n#define GS_BVH_LEAF {}u\n#define GS_BVH_WIDTH {}\n", stack,
+                       std::max<std::size_t>(bvh.width() == 4 ? bvh.wide.size() : bvh.nodes.size(), 1), kBvhLeaf, bvh.width());
 }
 
 }  // namespace gridshadow

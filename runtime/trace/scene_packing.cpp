@@ -95,8 +95,13 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     std::vector<uint32_t> w;
     if (bvh) {
         // BvhNode is the texel layout itself (bvh.hpp): copied word for word.
-        w.resize(gs.bvh.nodes.size() * (sizeof(BvhNode) / 4));
-        std::memcpy(w.data(), gs.bvh.nodes.data(), w.size() * 4);
+        if (gs.bvh.width() == 4) {
+            w.resize(gs.bvh.wide.size() * (sizeof(BvhNode4) / 4));
+            std::memcpy(w.data(), gs.bvh.wide.data(), w.size() * 4);
+        } else {
+            w.resize(gs.bvh.nodes.size() * (sizeof(BvhNode) / 4));
+            std::memcpy(w.data(), gs.bvh.nodes.data(), w.size() * 4);
+        }
         p.nodes = make_array("NODES", TexelFormat::rgba32ui, std::move(w), limits);
         w.clear();
     }
@@ -122,7 +127,7 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     // (R32I in the G-buffer, int bits in those texels) are held to the same bound.
     constexpr std::size_t kMaxRecords = 0x7FFFFFFF / 3;
     const std::vector<uint32_t>& references = bvh ? gs.bvh.references : g.references;
-    if (references.size() > kMaxRecords || gs.scene.triangles.size() > kMaxRecords || gs.bvh.nodes.size() > kMaxRecords / 2)
+    if (references.size() > kMaxRecords || gs.scene.triangles.size() > kMaxRecords || std::max(gs.bvh.nodes.size(), 2 * gs.bvh.wide.size()) > kMaxRecords / 2)
         throw InputError(fmt::format("{} references and {} triangles: more than the shader can address "
                                      "(at most {} each); use a larger budget",
                                      references.size(), gs.scene.triangles.size(), kMaxRecords));

@@ -435,7 +435,8 @@ int main(int argc, char** argv) {
                                               {"sah+splits leaf 1", {.max_leaf = 1}},
                                               {"sah+splits leaf 2", {.max_leaf = 2}},
                                               {"sah+splits leaf 8", {.max_leaf = 8}},
-                                              {"sah leaf 4", {.spatial_splits = false}}};
+                                              {"sah leaf 4", {.spatial_splits = false}},
+                                              {"4-wide sah+splits leaf 4", {.width = 4}}};
             for (const BvhTried& t : bvh_tried) {
                 if (!wanted("bvh") && !(need_reference && &t == &bvh_tried.front())) break;
                 if (&t != &bvh_tried.front() && trim()) continue;
@@ -544,6 +545,10 @@ int main(int argc, char** argv) {
                 // The peers on the same rays: the BVH walked in GLSL, and the fastest uniform grid of
                 // the sweep that needs no more GPU memory than the two-level grid (where it ran).
                 SegmentTracer bvh_gpu(bvh_grid->data(), query_texture_limits(), {.shader_dir = c.shader_dir});
+                // The 4-wide layout tried beside it, in the same rotation.
+                double unused_s = 0;
+                const ShadowGrid wide_grid = bvh_for(s, &unused_s, {.width = 4});
+                SegmentTracer wide_gpu(wide_grid.data(), query_texture_limits(), {.shader_dir = c.shader_dir});
                 std::optional<ShadowGrid> uni_grid;
                 std::string uni_param;
                 {
@@ -566,9 +571,9 @@ int main(int argc, char** argv) {
                 constexpr int kPacketWidths[] = {8, 16};
                 // Interleaved after one warm-up trace each, so all see the same machine load;
                 // the same statistic (median) on every side.
-                std::vector<double> ours_ms, one_pass_ms, embree_ms, floor_ms, mirror_ms, bvh_ms, uni_ms;
+                std::vector<double> ours_ms, one_pass_ms, embree_ms, floor_ms, mirror_ms, bvh_ms, uni_ms, wide_ms;
                 std::vector<std::vector<double>> packet_ms(std::size(kPacketWidths));
-                std::vector<uint8_t> ours, theirs, ours_one_pass, mirror, bvh_answers, uni_answers;
+                std::vector<uint8_t> ours, theirs, ours_one_pass, mirror, bvh_answers, uni_answers, wide_answers;
                 std::vector<std::vector<uint8_t>> packet_answers(std::size(kPacketWidths));
                 for (int i = 0; i <= kEmbreeRounds; ++i) {
                     ours = gpu.trace(rays);
@@ -580,6 +585,7 @@ int main(int argc, char** argv) {
                         if (i > 0) packet_ms[w].push_back(embree.last_seconds() * 1e3);
                     }
                     bvh_answers = bvh_gpu.trace(rays);
+                    wide_answers = wide_gpu.trace(rays);
                     if (uni_gpu) uni_answers = uni_gpu->trace(rays);
                     (void)floor.trace(rays);
                     double mirror_s = 0;
@@ -589,6 +595,7 @@ int main(int argc, char** argv) {
                     floor_ms.push_back(floor.last_ms());
                     ours_ms.push_back(gpu.last_ms());
                     bvh_ms.push_back(bvh_gpu.last_ms());
+                    wide_ms.push_back(wide_gpu.last_ms());
                     if (uni_gpu) uni_ms.push_back(uni_gpu->last_ms());
                     if (one_pass) one_pass_ms.push_back(one_pass->last_ms());
                 }
@@ -596,7 +603,7 @@ int main(int argc, char** argv) {
                 for (std::size_t i = 0; i < rays.size(); ++i) {
                     differ += ours[i] != theirs[i] || (one_pass && ours_one_pass[i] != theirs[i]);
                     mirror_differ += mirror[i] != theirs[i];
-                    bool other = bvh_answers[i] != theirs[i] || (uni_gpu && uni_answers[i] != theirs[i]);
+                    bool other = bvh_answers[i] != theirs[i] || wide_answers[i] != theirs[i] || (uni_gpu && uni_answers[i] != theirs[i]);
                     for (const auto& a : packet_answers) other = other || a[i] != theirs[i];
                     peers_differ += other;
                 }
@@ -675,6 +682,7 @@ int main(int argc, char** argv) {
                                        {"embree_packet_rays_per_s", rays.size() / (median(packet_ms[best_width]) * 1e-3)},
                                        {"embree_packet_width", kPacketWidths[best_width]}, {"embree_packets", packets},
                                        {"bvh_rays_per_s", rays.size() / (median(bvh_ms) * 1e-3)},
+                                       {"bvh_wide_rays_per_s", rays.size() / (median(wide_ms) * 1e-3)},
                                        {"bvh_nodes_per_ray", bvh_nodes / rays.size()}, {"bvh_tests_per_ray", bvh_tests / rays.size()},
                                        {"bvh_group_nodes_per_ray", bvh_group_nodes / rays.size()},
                                        {"bvh_group_tests_per_ray", bvh_group_tests / rays.size()},
