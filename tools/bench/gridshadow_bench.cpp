@@ -52,6 +52,7 @@ struct Config {
     int repeat = 5;
     bool check = true;
     std::optional<std::filesystem::path> shader_dir;  // shader variants for A/B experiments
+    int max_texture_size = 0;  ///< > 0: the sweep's frames packed for this texture side (pages)
 };
 
 struct RunRow {
@@ -132,7 +133,7 @@ RenderSettings settings_for(const BenchScene& s, Method m, const Config& c) {
 
 RunRow measure(const BenchScene& s, const ShadowGrid& grid, RenderSettings rs, const Config& c, std::string method,
                std::string param, double build_s, FrameImages* keep = nullptr) {
-    ShadowRenderer r(grid, {}, rs);
+    ShadowRenderer r(grid, {}, rs, c.max_texture_size);
     (void)r.render();
     std::vector<double> ms;
     for (int i = 0; i < c.repeat; ++i) ms.push_back(r.render());
@@ -291,6 +292,9 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     app.add_option("--repeat", c.repeat, "Timed frames per run (median)")->capture_default_str();
     app.add_flag("--no-embree", no_embree, "Skip the Embree anchor");
+    app.add_option("--max-texture-size", c.max_texture_size,
+                   "Pack the sweep's frames for textures of at most N texels a side (many pages; exactness at the limit)")
+        ->check(CLI::Range(64, 1 << 20));
     bool no_check = false;
     app.add_flag("--no-check", no_check, "Timing only: skip the error check against the exact reference (shader experiments)");
     std::vector<std::string> methods;
