@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "cpu_traverse.hpp"
+#include "bvh_build.hpp"
+#include "bvh_traverse.hpp"
 #include "grid_builder.hpp"
 #include "grid_reference.hpp"
 #include "segment_box.hpp"
@@ -200,6 +202,38 @@ TEST(SimdModel, LockstepLiesBetweenTheCostliestLaneAndEveryLaneInTurn) {
         EXPECT_DOUBLE_EQ(eight.coarse_cells_per_ray, one.coarse_cells_per_ray);
         EXPECT_DOUBLE_EQ(eight.fine_cells_per_ray, one.fine_cells_per_ray);
     }
+}
+
+// The BVH peer's lanes: one node-loop pass per node visit, and leaf-test passes that are the
+// mirror's tests plus the excluded triangle's iterations plus one where the loop ran out; in
+// lockstep a group of one ray runs what it runs alone, and a group at least its costliest lane.
+TEST(SimdModel, BvhLanesAreTheMirrorsWalkAndLockstepBoundsThem) {
+    GridScene gs = stadium_grid();
+    gs.bvh = build_bvh(gs.scene);
+    const auto rays = rays_of(gs, 9);
+    for (const ShadowRay& r : rays) {
+        BvhCounters k;
+        std::vector<BvhVisit> visits;
+        (void)trace_shadow_ray_bvh_cpu(gs, r, &k, &visits);
+        const std::vector<int> lane = bench::bvh_lane(gs, r);
+        ASSERT_EQ(static_cast<int>(lane.size()), k.nodes);
+        int passes = 0, ran_out = 0, excluded = 0;
+        for (std::size_t v = 0; v < lane.size(); ++v) {
+            passes += lane[v];
+            ran_out += !visits[v].hit;
+        }
+        excluded = passes - ran_out - k.triangle_tests;  // the excluded triangle's iterations
+        ASSERT_GE(excluded, 0);
+        const bench::BvhSimdModel one = bench::model_bvh_simd_groups(gs, {r}, 8);
+        const bench::BvhSimdModel repeated = bench::model_bvh_simd_groups(gs, std::vector<ShadowRay>(8, r), 8);
+        EXPECT_EQ(one.lockstep.nodes, repeated.lockstep.nodes);
+        EXPECT_EQ(one.lockstep.tests, repeated.lockstep.tests);
+    }
+    const bench::BvhSimdModel m = bench::model_bvh_simd_groups(gs, rays, 8);
+    ASSERT_GT(m.groups, 0u);
+    EXPECT_GE(m.lockstep.nodes, m.costliest_alone.nodes);
+    EXPECT_GE(m.lockstep.tests, m.costliest_alone.tests);
+    EXPECT_GT(m.lockstep.tests, m.costliest_alone.tests) << "lanes in different leaves wait for each other";
 }
 
 }  // namespace

@@ -18,13 +18,17 @@ bool child_meets(const BvhNode& n, int k, glm::vec3 o, glm::vec3 inv, float t_ma
                              o, inv, t_max, t_in);
 }
 
-bool test_leaf(const GridScene& gs, uint32_t first, uint32_t size, const ShadowRay& ray, BvhCounters* counters) {
+bool test_leaf(const GridScene& gs, uint32_t first, uint32_t size, const ShadowRay& ray, BvhCounters* counters,
+               BvhVisit* visit = nullptr) {
     for (uint32_t r = first; r < first + size; ++r) {
         const auto id = static_cast<int>(gs.bvh.references[r]);
+        if (visit) ++visit->references;
         if (id == ray.exclude) continue;
         if (counters) ++counters->triangle_tests;
-        if (intersect_watertight(gs.scene.triangles[static_cast<std::size_t>(id)], ray.origin, ray.dir, 0.0f, ray.t_max))
+        if (intersect_watertight(gs.scene.triangles[static_cast<std::size_t>(id)], ray.origin, ray.dir, 0.0f, ray.t_max)) {
+            if (visit) visit->hit = true;
             return true;
+        }
     }
     return false;
 }
@@ -67,7 +71,7 @@ bool trace_wide(const GridScene& gs, const ShadowRay& ray, BvhCounters* counters
 
 }  // namespace
 
-bool trace_shadow_ray_bvh_cpu(const GridScene& gs, const ShadowRay& ray, BvhCounters* counters) {
+bool trace_shadow_ray_bvh_cpu(const GridScene& gs, const ShadowRay& ray, BvhCounters* counters, std::vector<BvhVisit>* visits) {
     if (gs.bvh.width() == 4) return trace_wide(gs, ray, counters);
     const Bvh& bvh = gs.bvh;
     const glm::vec3 inv = box_inverse(ray.dir);
@@ -81,15 +85,10 @@ bool trace_shadow_ray_bvh_cpu(const GridScene& gs, const ShadowRay& ray, BvhCoun
         const bool hit0 = child_meets(n, 0, ray.origin, inv, ray.t_max, &t0);
         const bool hit1 = child_meets(n, 1, ray.origin, inv, ray.t_max, &t1);
         // The leaves met first, child 0's then child 1's, then the inner children.
+        BvhVisit* visit = visits ? &visits->emplace_back() : nullptr;
         for (int k = 0; k < 2; ++k) {
             if (!(k == 0 ? hit0 : hit1) || !bvh_is_leaf(n, k)) continue;
-            for (uint32_t r = n.child[k]; r < n.child[k] + bvh_leaf_size(n, k); ++r) {
-                const auto id = static_cast<int>(bvh.references[r]);
-                if (id == ray.exclude) continue;
-                if (counters) ++counters->triangle_tests;
-                if (intersect_watertight(gs.scene.triangles[static_cast<std::size_t>(id)], ray.origin, ray.dir, 0.0f, ray.t_max))
-                    return true;
-            }
+            if (test_leaf(gs, n.child[k], bvh_leaf_size(n, k), ray, counters, visit)) return true;
         }
         const bool in0 = hit0 && !bvh_is_leaf(n, 0), in1 = hit1 && !bvh_is_leaf(n, 1);
         if (in0 && in1) {

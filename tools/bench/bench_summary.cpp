@@ -219,6 +219,32 @@ std::string summarize_results(const nlohmann::json& r) {
                               cell("coarse"), cell("skip"), cell("lists"), cell("tests"), cell("fine"));
         }
     }
+    bool any_bvh_model = false;
+    for (const auto& e : r["embree"]) any_bvh_model = any_bvh_model || e.contains("bvh_simd_model");
+    if (any_bvh_model) {
+        md += "\n### The BVH peer's loop passes per SIMD group on the same rays (simd_model.hpp)\n\n"
+              "bvh_traverse.glsl's node loop and leaf-test loop replayed from its CPU mirror per group of 8 rays that "
+              "walks, in lockstep (in parentheses the most one lane of the group needs by itself); beside them the "
+              "grid's coarse, fine and triangle loops of the table above.\n\n"
+              "| scene | groups that walk | BVH node loop | BVH leaf-test loop | grid coarse + fine steps | grid triangle loop |\n"
+              "| --- | ---: | ---: | ---: | ---: | ---: |\n";
+        for (const auto& e : r["embree"]) {
+            if (!e.contains("bvh_simd_model")) continue;
+            const auto& b = e["bvh_simd_model"];
+            const auto pair = [](const nlohmann::json& m, const char* k) {
+                return fmt::format("{:.2f} ({:.2f})", m["lockstep"][k].get<double>(), m["costliest_alone"][k].get<double>());
+            };
+            std::string grid_steps = "—", grid_tests = "—";
+            if (e.contains("simd_model") && e["simd_model"].is_object()) {
+                const auto& g = e["simd_model"];
+                grid_steps = fmt::format("{:.2f}", g["lockstep"]["coarse"].get<double>() + g["lockstep"]["skip"].get<double>() +
+                                                       g["lockstep"]["fine"].get<double>());
+                grid_tests = fmt::format("{:.2f}", g["lockstep"]["tests"].get<double>());
+            }
+            md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", e["scene"].get<std::string>(), b["groups"].get<std::size_t>(),
+                              pair(b, "nodes"), pair(b, "tests"), grid_steps, grid_tests);
+        }
+    }
     md += fmt::format("\n### Preprocess scaling (log-log slope {:.3f})\n\n| triangles | grid build s |\n| ---: | ---: |\n",
                       r["preprocess_scaling"]["loglog_slope"].get<double>());
     for (const auto& p : r["preprocess_scaling"]["points"])

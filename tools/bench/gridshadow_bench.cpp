@@ -666,6 +666,12 @@ int main(int argc, char** argv) {
                     simd = {{"groups", sm.groups}, {"lockstep", passes(sm.lockstep)}, {"costliest_alone", passes(sm.costliest_alone)},
                             {"coarse_cells_per_ray", sm.coarse_cells_per_ray}, {"fine_cells_per_ray", sm.fine_cells_per_ray}};
                 }
+                // The same for the BVH peer's loops (binary layout).
+                const BvhSimdModel bm = model_bvh_simd_groups(bvh_grid->data(), rays, SegmentTracer::kSimdGroup);
+                const nlohmann::json bvh_simd = {
+                    {"groups", bm.groups},
+                    {"lockstep", {{"nodes", bm.lockstep.nodes}, {"tests", bm.lockstep.tests}}},
+                    {"costliest_alone", {{"nodes", bm.costliest_alone.nodes}, {"tests", bm.costliest_alone.tests}}}};
                 const double our_build = median(our_builds), embree_build = median(embree_builds);
                 const double ours_rps = rays.size() / (median(ours_ms) * 1e-3), embree_rps = rays.size() / (median(embree_ms) * 1e-3);
                 embree_rows.push_back({{"scene", name}, {"rays", rays.size()}, {"gridshadow_rays_per_s", ours_rps},
@@ -687,6 +693,7 @@ int main(int argc, char** argv) {
                                        {"embree_packet_width", kPacketWidths[best_width]}, {"embree_packets", packets},
                                        {"bvh_rays_per_s", rays.size() / (median(bvh_ms) * 1e-3)},
                                        {"bvh_wide_rays_per_s", rays.size() / (median(wide_ms) * 1e-3)},
+                                       {"bvh_simd_model", bvh_simd},
                                        {"bvh_nodes_per_ray", bvh_nodes / rays.size()}, {"bvh_tests_per_ray", bvh_tests / rays.size()},
                                        {"bvh_group_nodes_per_ray", bvh_group_nodes / rays.size()},
                                        {"bvh_group_tests_per_ray", bvh_group_tests / rays.size()},

@@ -4,6 +4,7 @@
 #include <tuple>
 #include <utility>
 
+#include "bvh_traverse.hpp"
 #include "segment_box.hpp"
 
 namespace gridshadow::bench {
@@ -209,6 +210,57 @@ SimdModel model_simd_groups(const GridScene& gs, const std::vector<ShadowRay>& r
     if (walking > 0) {
         m.coarse_cells_per_ray /= static_cast<double>(walking);
         m.fine_cells_per_ray /= static_cast<double>(walking);
+    }
+    return m;
+}
+
+std::vector<int> bvh_lane(const GridScene& gs, const ShadowRay& ray) {
+    std::vector<BvhVisit> visits;
+    (void)trace_shadow_ray_bvh_cpu(gs, ray, nullptr, &visits);
+    std::vector<int> lane;
+    for (const BvhVisit& v : visits) lane.push_back(v.hit ? v.references : v.references + 1);
+    return lane;
+}
+
+BvhSimdModel model_bvh_simd_groups(const GridScene& gs, const std::vector<ShadowRay>& rays, std::size_t group) {
+    BvhSimdModel m;
+    const BvhNode& root = gs.bvh.nodes.at(0);
+    for (std::size_t begin = 0; begin < rays.size(); begin += group) {
+        std::vector<std::vector<int>> lanes;
+        for (std::size_t i = begin; i < std::min(begin + group, rays.size()); ++i) {
+            const ShadowRay& r = rays[i];
+            const glm::vec3 inv = box_inverse(r.dir);
+            bool walks = false;
+            for (int k = 0; k < 2; ++k) {
+                const Bounds b = bvh_child_box(root, k);
+                walks = walks || segment_meets_box(b.lo, b.hi, r.origin, inv, r.t_max, nullptr);
+            }
+            if (walks) lanes.push_back(bvh_lane(gs, r));
+        }
+        if (lanes.empty()) continue;
+        ++m.groups;
+        std::size_t longest = 0;
+        BvhLoopPasses alone;
+        for (const std::vector<int>& l : lanes) {
+            longest = std::max(longest, l.size());
+            double tests = 0;
+            for (int p : l) tests += std::max(p, 1);
+            alone.nodes = std::max(alone.nodes, static_cast<double>(l.size()));
+            alone.tests = std::max(alone.tests, tests);
+        }
+        m.lockstep.nodes += static_cast<double>(longest);
+        for (std::size_t j = 0; j < longest; ++j) {
+            int most = 1;
+            for (const std::vector<int>& l : lanes)
+                if (j < l.size()) most = std::max(most, l[j]);
+            m.lockstep.tests += most;
+        }
+        m.costliest_alone.nodes += alone.nodes;
+        m.costliest_alone.tests += alone.tests;
+    }
+    if (m.groups > 0) {
+        const auto n = static_cast<double>(m.groups);
+        m.lockstep.nodes /= n, m.lockstep.tests /= n, m.costliest_alone.nodes /= n, m.costliest_alone.tests /= n;
     }
     return m;
 }

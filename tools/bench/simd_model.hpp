@@ -82,4 +82,28 @@ struct SimdModel {
 [[nodiscard]] SimdModel model_simd_groups(const GridScene& gs, const std::vector<ShadowRay>& rays, std::size_t group,
                                           bool skip_empty_coarse, const FocusBox* focus);
 
+/// Passes of bvh_traverse.glsl's loops (the binary layout), per group of lanes.
+struct BvhLoopPasses {
+    double nodes = 0;  ///< the node loop's: one per node visit
+    /// The leaf-test loop's: per visit the references it loops over (the excluded one too), one
+    /// more where the loop runs out, at least one.
+    double tests = 0;
+};
+
+struct BvhSimdModel {
+    std::size_t groups = 0;  ///< groups with at least one lane that walks
+    BvhLoopPasses lockstep;  ///< passes per group in lockstep
+    BvhLoopPasses costliest_alone;  ///< per group and loop, the most passes one lane runs alone
+};
+
+/// One lane of the BVH walk: the leaf-test loop's passes at each node visit, in order (the CPU
+/// mirror's visits).
+[[nodiscard]] std::vector<int> bvh_lane(const GridScene& gs, const ShadowRay& ray);
+
+/// The BVH peer's walk of groups of `group` consecutive rays of `rays` in lockstep: the node loop
+/// runs as long as the group's longest walk and, at each visit, the leaf-test loop as long as its
+/// costliest lane there, at least once. Rays that miss both of the root's boxes are lanes that
+/// never run (the pre-pass answers them); groups of only such lanes are left out.
+[[nodiscard]] BvhSimdModel model_bvh_simd_groups(const GridScene& gs, const std::vector<ShadowRay>& rays, std::size_t group);
+
 }  // namespace gridshadow::bench
