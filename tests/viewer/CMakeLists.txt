@@ -43,6 +43,7 @@ gridshadow_viewer_check(viewer_match_check_fails_with_hud ON match ${work}/hud.p
 # and light path change it.
 gridshadow_viewer_check(viewer_uniform_matches OFF match ${work}/uniform.png ${work}/nohud.png)
 gridshadow_viewer_check(viewer_brute_matches OFF match ${work}/brute_small.png ${work}/render_small.png)
+gridshadow_viewer_check(viewer_bvh_matches OFF match ${work}/bvh.png ${work}/nohud.png)
 gridshadow_viewer_check(viewer_shadowmap_shadow OFF shadow ${work}/shadowmap.png)
 gridshadow_viewer_check(viewer_half_resolution_shadow OFF shadow ${work}/half.png)
 gridshadow_viewer_check(viewer_grid_overlay_drawn OFF differ ${work}/grid.png ${work}/nohud.png)

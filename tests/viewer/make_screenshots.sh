@@ -26,6 +26,7 @@ xvfb-run -a -s "-screen 0 1280x720x24" sh -eu -c '
   "$v" --frames 1 --no-hud --show cost --screenshot "$w/cost.png" > "$w/cost.log"
   "$v" --frames 1 --no-hud --show mask --screenshot "$w/mask.png" > "$w/mask.log"
   "$v" --frames 1 --no-hud --method uniform --uniform-res 16 --screenshot "$w/uniform.png" > "$w/uniform.log"
+  "$v" --frames 1 --no-hud --method bvh --screenshot "$w/bvh.png" > "$w/bvh.log"
   "$v" --frames 1 --no-hud --method shadowmap --screenshot "$w/shadowmap.png" > "$w/shadowmap.log"
   "$v" --frames 1 --no-hud --method brute --size 320x180 --screenshot "$w/brute_small.png" > "$w/brute_small.log"
   "$v" --frames 1 --no-hud --render-scale 0.5 --screenshot "$w/half.png" > "$w/half.log"
