@@ -8,6 +8,8 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -115,6 +117,13 @@ void split_primitive(const RTCBuildPrimitive* prim, unsigned int dim, float pos,
     }
 }
 
+// Appends leaf `c`'s references; returns the slot's child and count words.
+std::pair<uint32_t, uint32_t> append_leaf(Bvh& bvh, const BuildNode* c) {
+    const auto first = static_cast<uint32_t>(bvh.references.size());
+    bvh.references.insert(bvh.references.end(), c->ids, c->ids + c->count);
+    return {first, kBvhLeaf | static_cast<uint32_t>(c->count)};
+}
+
 struct Flattener {
     Bvh& bvh;
     // Writes child k of node `at` (its box and what it points to); returns the depth below.
@@ -124,9 +133,7 @@ struct Flattener {
         n.y[2 * k] = b.lower_y, n.y[2 * k + 1] = b.upper_y;
         n.z[2 * k] = b.lower_z, n.z[2 * k + 1] = b.upper_z;
         if (c->leaf) {
-            n.child[k] = static_cast<uint32_t>(bvh.references.size());
-            n.count[k] = kBvhLeaf | static_cast<uint32_t>(c->count);
-            bvh.references.insert(bvh.references.end(), c->ids, c->ids + c->count);
+            std::tie(n.child[k], n.count[k]) = append_leaf(bvh, c);
             return 0;
         }
         const std::size_t index = inner(c);
@@ -156,9 +163,7 @@ struct WideFlattener {
         n.lo_x[k] = b.lower_x, n.hi_x[k] = b.upper_x, n.lo_y[k] = b.lower_y, n.hi_y[k] = b.upper_y;
         n.lo_z[k] = b.lower_z, n.hi_z[k] = b.upper_z;
         if (c->leaf) {
-            n.child[k] = static_cast<uint32_t>(bvh.references.size());
-            n.count[k] = kBvhLeaf | static_cast<uint32_t>(c->count);
-            bvh.references.insert(bvh.references.end(), c->ids, c->ids + c->count);
+            std::tie(n.child[k], n.count[k]) = append_leaf(bvh, c);
             return 0;
         }
         const std::size_t index = inner(c);

@@ -56,6 +56,7 @@ gridshadow_embed_files(gridshadow_runtime
     ${PROJECT_SOURCE_DIR}/shaders/shadowmap.vert
     ${PROJECT_SOURCE_DIR}/shaders/traverse.glsl
     ${PROJECT_SOURCE_DIR}/shaders/version.glsl
+    ${PROJECT_SOURCE_DIR}/shaders/walk_counters.glsl
 )
 target_include_directories(gridshadow_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/render>)
 target_link_libraries(gridshadow_runtime PUBLIC gridshadow_trace gridshadow_gl PRIVATE gridshadow_warnings)

@@ -8,17 +8,15 @@
 // BVH's depth. A walk a driver's loop cap ends early answers "blocked": a shadow, never a hole
 // (the exact check reports it as acne).
 
+// The leaf reference r against the segment (the excluded triangle not tested, not counted).
+bool test_reference(int r, WatertightRay wr, float t_max, int exclude) {
+    vec4 v0 = fetch_ref_texel(3 * r);
+    if (floatBitsToInt(v0.w) == exclude) return false;
 #ifdef GS_COUNTERS
-int g_cells_visited = 0;  // inner nodes visited
-int g_tris_tested = 0;
+    ++g_tris_tested;
 #endif
-
-#ifdef GS_EMULATE_LOOP_CAP
-int g_loop_budget = GS_EMULATE_LOOP_CAP;
-#define GS_LOOP_END if (--g_loop_budget <= 0) break;
-#else
-#define GS_LOOP_END
-#endif
+    return intersect_watertight(wr, v0.xyz, fetch_ref_texel(3 * r + 1).xyz, fetch_ref_texel(3 * r + 2).xyz, 0.0, t_max);
+}
 
 #if GS_BVH_WIDTH == 4
 // The 4-wide layout (BvhNode4, tried beside the binary one): node i's eight texels hold lo.x,
@@ -48,11 +46,6 @@ bool shadow_ray_enters_grid(vec3 o, vec3 dir, float t_max) {
 #endif
 }
 
-bool shadow_ray_needs_walk(vec3 o, vec3 dir, float t_max, int exclude, out bool blocked) {
-    blocked = false;
-    return shadow_ray_enters_grid(o, dir, t_max);
-}
-
 // Mirrored by trace_wide() in bvh_traverse.cpp: the leaves met in slot order, then the inner
 // children met nearest first, the others pushed farthest first.
 bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
@@ -77,14 +70,7 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
         while (k < total) {
             int r = k < s0 ? int(links.x) + k
                   : (k < s1 ? int(links.y) + (k - s0) : (k < s2 ? int(links.z) + (k - s1) : int(links.w) + (k - s2)));
-            vec4 v0 = fetch_ref_texel(3 * r);
-            if (floatBitsToInt(v0.w) != exclude) {
-#ifdef GS_COUNTERS
-                ++g_tris_tested;
-#endif
-                if (intersect_watertight(wr, v0.xyz, fetch_ref_texel(3 * r + 1).xyz, fetch_ref_texel(3 * r + 2).xyz, 0.0, t_max))
-                    return true;
-            }
+            if (test_reference(r, wr, t_max, exclude)) return true;
             ++k;
             GS_LOOP_END
         }
@@ -147,12 +133,6 @@ bool shadow_ray_enters_grid(vec3 o, vec3 dir, float t_max) {
 #endif
 }
 
-/// True where trace_shadow_ray must walk; false where the answer is known (`blocked`) without.
-bool shadow_ray_needs_walk(vec3 o, vec3 dir, float t_max, int exclude, out bool blocked) {
-    blocked = false;
-    return shadow_ray_enters_grid(o, dir, t_max);
-}
-
 /// True if a caster other than `exclude` blocks o + t * dir for t in (0, t_max).
 bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
     WatertightRay wr = make_watertight_ray(o, dir);
@@ -176,14 +156,7 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
         int k = 0;
         while (k < total) {
             int r = k < int(size.x) ? int(n.links.x) + k : int(n.links.y) + (k - int(size.x));
-            vec4 v0 = fetch_ref_texel(3 * r);
-            if (floatBitsToInt(v0.w) != exclude) {
-#ifdef GS_COUNTERS
-                ++g_tris_tested;
-#endif
-                if (intersect_watertight(wr, v0.xyz, fetch_ref_texel(3 * r + 1).xyz, fetch_ref_texel(3 * r + 2).xyz, 0.0, t_max))
-                    return true;
-            }
+            if (test_reference(r, wr, t_max, exclude)) return true;
             ++k;
             GS_LOOP_END
         }
@@ -205,3 +178,10 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
     return true;  // only where a loop cap ended the walk: a shadow, never a hole
 }
 #endif
+
+/// True where trace_shadow_ray must walk; false where the answer is known (`blocked`) without:
+/// a segment that meets none of the root's boxes is not blocked.
+bool shadow_ray_needs_walk(vec3 o, vec3 dir, float t_max, int exclude, out bool blocked) {
+    blocked = false;
+    return shadow_ray_enters_grid(o, dir, t_max);
+}

@@ -17,11 +17,6 @@ uniform vec3 gs_grid_origin;
 uniform vec3 gs_grid_cell_size;
 uniform ivec3 gs_grid_res;
 
-#ifdef GS_COUNTERS
-int g_cells_visited = 0;
-int g_tris_tested = 0;
-#endif
-
 // llvmpipe ends every loop of a shader invocation (8 pixels) once all its loops together have
 // iterated 65,535 times, silently (docs/design.md §8). With GS_RESUMABLE the walk checks, after
 // each loop, whether it ended while its own rule would go on: then it records where it was
@@ -84,15 +79,6 @@ void resume_at(ivec2 px) {
 }
 #endif
 #endif
-// Tests only (loop_cap.hpp): a per-pixel stand-in for the cap, GS_EMULATE_LOOP_CAP iterations, with
-// the driver's rule: a loop whose count is spent ends after the body it is in.
-#ifdef GS_EMULATE_LOOP_CAP
-int g_loop_budget = GS_EMULATE_LOOP_CAP;
-#define GS_LOOP_END if (--g_loop_budget <= 0) break;
-#else
-#define GS_LOOP_END
-#endif
-
 // Infinity for axes the ray does not move along (never a constant division by zero).
 float gs_inf() { return uintBitsToFloat(0x7F800000u); }
 
