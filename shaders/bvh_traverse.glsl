@@ -74,7 +74,7 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
             ++k;
             GS_LOOP_END
         }
-        if (k < total) return true;  // the loop cap ended the tests: a shadow, never a hole
+        if (k < total) return true;  // as in the binary walk below
         int order[4];
         int m = 0;
         for (int c = 0; c < 4; ++c) {
@@ -96,7 +96,7 @@ bool trace_shadow_ray(vec3 o, vec3 dir, float t_max, int exclude) {
         }
         GS_LOOP_END
     }
-    return true;  // only where a loop cap ended the walk: a shadow, never a hole
+    return true;  // as the binary walk below: only where a loop cap ended it
 }
 #else
 // Node `i`'s four texels: x, y, z of both boxes (child 0 lo, hi, child 1 lo, hi), then

@@ -230,5 +230,36 @@ TEST_F(BvhGpu, GpuEqualsMirrorOnStressSegments) {
     }
 }
 
+// A walk that a driver's loop cap ends answers "blocked" (emulated caps of a few iterations per
+// pixel): never 0 where the mirror finds the segment blocked, and 1 for some the mirror finds
+// open; the same walk answering "not blocked" at the cap is caught as holes.
+TEST_F(BvhGpu, AWalkTheLoopCapEndsAnswersBlocked) {
+    const GridScene gs = bvh_scene(test::verification_scene("teapot"));
+    const auto rays = bvh_stress_segments(gs, 6000, 13);
+    std::vector<uint8_t> mirror;
+    for (const ShadowRay& r : rays) mirror.push_back(trace_shadow_ray_bvh_cpu(gs, r) ? 1 : 0);
+    const std::string broken_dir = test::shader_dir_with_patch(
+        "bvh_traverse.glsl", std::string(GRIDSHADOW_SOURCE_DIR) + "/tests/broken/bvh_cut_unnoticed.glsl", "bvh_cut_unnoticed");
+    for (const int cap : {3, 12}) {
+        SCOPED_TRACE(cap);
+        SegmentTracer gpu(gs, query_texture_limits(), {.prepass = Prepass::never, .emulate_loop_cap = cap});
+        const auto got = gpu.trace(rays);
+        std::size_t holes = 0, cut = 0;
+        for (std::size_t i = 0; i < rays.size(); ++i) {
+            holes += got[i] == 0 && mirror[i] == 1;
+            cut += got[i] == 1 && mirror[i] == 0;
+        }
+        EXPECT_EQ(holes, 0u);
+        EXPECT_GT(cut, 0u) << "the cap must end some walks";
+        SegmentTracer broken(gs, query_texture_limits(), {.shader_dir = broken_dir, .prepass = Prepass::never, .emulate_loop_cap = cap});
+        const auto wrong = broken.trace(rays);
+        std::size_t broken_holes = 0;
+        for (std::size_t i = 0; i < rays.size(); ++i) broken_holes += wrong[i] == 0 && mirror[i] == 1;
+        std::cout << "[ broken   ] BVH walk cut at " << cap << " iterations answered open: " << broken_holes << " of " << rays.size()
+                  << " segments holes\n";
+        EXPECT_GT(broken_holes, 0u);
+    }
+}
+
 }  // namespace
 }  // namespace gridshadow
