@@ -108,9 +108,12 @@ void split_primitive(const RTCBuildPrimitive* prim, unsigned int dim, float pos,
                 if (s == 0) h[a] = std::min(h[a], pos);
                 else l[a] = std::max(l[a], pos);
             }
-            if (!(l[a] <= h[a])) {  // the part is empty on this side (a vertex on the plane): a point
-                l[a] = h[a] = std::clamp(pos, plo[a], phi[a]);
-                if (a != static_cast<int>(dim)) l[a] = plo[a], h[a] = phi[a];
+            // Inverted only where this side holds nothing of the reference (its triangle's part
+            // there lies outside the reference's box, or is a vertex on the plane): then any box
+            // inside the reference's serves; the flat one at the plane.
+            if (!(l[a] <= h[a])) {
+                if (a == static_cast<int>(dim)) l[a] = h[a] = std::clamp(pos, plo[a], phi[a]);
+                else l[a] = plo[a], h[a] = phi[a];
             }
         }
         *out[s] = RTCBounds{l[0], l[1], l[2], 0.0f, h[0], h[1], h[2], 0.0f};
