@@ -21,7 +21,7 @@ target_include_directories(gridshadow_format PUBLIC $<BUILD_INTERFACE:${CMAKE_CU
 target_link_libraries(gridshadow_format PUBLIC gridshadow_base PRIVATE gridshadow_warnings)
 
 add_library(gridshadow_trace STATIC trace/texture_layout.cpp trace/bvh_traverse.cpp trace/cpu_traverse.cpp trace/division_error.cpp
-  trace/focus_box.cpp trace/loop_cap.cpp trace/scene_packing.cpp trace/segment_box.cpp trace/shadow_grid.cpp trace/triangle_plane.cpp)
+  trace/focus_box.cpp trace/light_samples.cpp trace/loop_cap.cpp trace/scene_packing.cpp trace/segment_box.cpp trace/shadow_grid.cpp trace/triangle_plane.cpp)
 target_include_directories(gridshadow_trace PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/trace>)
 target_link_libraries(gridshadow_trace PUBLIC gridshadow_format PRIVATE gridshadow_warnings)
 
@@ -38,6 +38,7 @@ gridshadow_embed_files(gridshadow_runtime
   NAMESPACE gridshadow::shaders
   BASENAME embedded_shaders
   FILES
+    ${PROJECT_SOURCE_DIR}/shaders/beam.glsl
     ${PROJECT_SOURCE_DIR}/shaders/box.glsl
     ${PROJECT_SOURCE_DIR}/shaders/bvh_traverse.glsl
     ${PROJECT_SOURCE_DIR}/shaders/fetch.glsl
@@ -46,6 +47,7 @@ gridshadow_embed_files(gridshadow_runtime
     ${PROJECT_SOURCE_DIR}/shaders/gbuffer.vert
     ${PROJECT_SOURCE_DIR}/shaders/gridshadow_include.glsl
     ${PROJECT_SOURCE_DIR}/shaders/intersect.glsl
+    ${PROJECT_SOURCE_DIR}/shaders/light_samples.glsl
     ${PROJECT_SOURCE_DIR}/shaders/mask_resolve.frag
     ${PROJECT_SOURCE_DIR}/shaders/offset.glsl
     ${PROJECT_SOURCE_DIR}/shaders/resume_mark.frag

@@ -1,7 +1,8 @@
 // shade.frag (the #version line and the generated defines come first): one shadow decision per
 // visible pixel, then Lambert + ambient. Outputs the colour and the shadow code that --dump reads
 // back: 0 lit, 1 shadowed, 2 facing away from the light (not traced), 3 unfinished (a driver's
-// loop cap ended the walk and no resume pass finished it: loop_cap.hpp), 255 no geometry.
+// loop cap ended the walk and no resume pass finished it: loop_cap.hpp), 4 penumbra (an area
+// light's samples, some blocked and some not), 255 no geometry.
 // With GS_NO_WALK (timing only) no ray is traced: every traced pixel is lit.
 // With GS_CLASSIFY_PASS it is the pre-pass: it answers every pixel that needs no walk (no
 // geometry, facing away, a ray that needs no walk: shadow_ray_needs_walk) and discards the others, which keep
@@ -48,6 +49,20 @@ layout(location = GS_OUT_POSITION) out vec4 o_position;
 layout(location = GS_OUT_ORIGIN) out vec4 o_origin;
 #ifdef GS_COUNTERS
 layout(location = GS_OUT_COST) out uvec2 o_cost;
+#endif
+#if GS_AREA_LIGHT
+// An area light's soft shadow (docs/design.md §9): samples u_first_sample .. + u_samples - 1 of
+// the pixel's sequence (light_samples.glsl). With GS_BEAM_TEST the pre-pass (GS_CLASSIFY_PASS)
+// and the beam pass (GS_BEAM_PASS) answer the pixels the beam test decides (beam.glsl) and
+// discard the rest, which the tracing pass samples.
+// o_samples: (unblocked samples, beam class or 0 where no ray was traced, bits of samples 0 .. 31
+// and 32 .. 63 of this frame, 1 = unblocked). o_sample_ray (recorded frames only): the segment of
+// the frame's first sample, dir and t_max, whatever the beam test answered: what the checker
+// regenerates bit for bit.
+uniform int u_samples;
+uniform int u_first_sample;
+layout(location = GS_OUT_SAMPLES) out uvec4 o_samples;
+layout(location = GS_OUT_SAMPLE_RAY) out vec4 o_sample_ray;
 #endif
 
 #ifdef GS_SMOOTH_SHADING
@@ -108,6 +123,10 @@ void main() {
     int id = texelFetch(u_gbuffer_triangle, px, 0).x;
 #endif
     o_origin = vec4(uintBitsToFloat(0x7fc00000u));
+#if GS_AREA_LIGHT
+    o_samples = uvec4(0u);
+    o_sample_ray = o_origin;
+#endif
     if (id < 0) {
         o_color = vec4(kBackground, 1.0);
         o_shadow = 255u;
@@ -155,6 +174,8 @@ void main() {
     cos_theta = 1.0;
 #endif
     uint shadow = 2u;  // the light is behind the visible side: shadowed by rule, not traced
+    // The unoccluded shading times the fraction of the light's samples that are unblocked.
+    float vis_fraction = 1.0;
 #ifdef GS_TRACE_FACING_AWAY
     bool trace = true;  // ablation: trace anyway, keep the rule's answer
 #else
@@ -175,25 +196,76 @@ void main() {
         o_origin = vec4(o, t_max);
 #ifdef GS_CLASSIFY_PASS
         bool blocked;
+#if GS_AREA_LIGHT
+        blocked = false;
+#else
         if (shadow_ray_needs_walk(o, dir, t_max, exclude, blocked)) discard;
+#endif
 #elif defined(GS_NO_WALK)
         // Timing floor (RenderSettings::trace_rays): the walk compiled out, the ray it would
         // trace still made (never true: t_max > 0).
         bool blocked = t_max <= 0.0 && o.x == dir.x;
+#elif GS_AREA_LIGHT
+        bool blocked = false;  // the samples below decide
 #else
         bool blocked = trace_shadow_ray(o, dir, t_max, exclude);
 #endif
         shadow = cos_theta <= 0.0 ? 2u : (blocked ? 1u : 0u);
+#if GS_AREA_LIGHT
+        if (shadow == 0u) {
+            // The samples: the same origin for all (its offset does not depend on the light), a
+            // segment to each sample point; one below the visible side is blocked by the surface.
+            vec3 n = dot(plane.xyz, u_eye - p) < 0.0 ? -plane.xyz : plane.xyz;
+            uint seed = gs_pixel_seed(px);
+            vec3 s_dir;
+            float s_t_max;
+            gs_light_sample(o, gs_sample_uv(seed, uint(u_first_sample)), s_dir, s_t_max);
+            o_sample_ray = vec4(s_dir, s_t_max);
+#if defined(GS_CLASSIFY_PASS)
+            int beam = gs_beam_quick(o, n, exclude);
+            if (beam == kBeamSampled) discard;
+#elif defined(GS_BEAM_PASS)
+            int beam = gs_beam_class(o, n, exclude, dot(n, o - p));
+            if (beam == kBeamSampled) discard;
+#else
+            int beam = kBeamSampled;
+#endif
+            uint visible = beam == kBeamLit ? uint(u_samples) : 0u;
+            uvec2 mask = beam == kBeamLit ? uvec2(u_samples >= 32 ? ~0u : (1u << u_samples) - 1u,
+                                                  u_samples >= 64 ? ~0u : (u_samples <= 32 ? 0u : (1u << (u_samples - 32)) - 1u))
+                                          : uvec2(0u);
+#if !defined(GS_NO_WALK) && !defined(GS_CLASSIFY_PASS) && !defined(GS_BEAM_PASS)
+            for (int k = 0; beam == kBeamSampled && k < u_samples; ++k) {
+                if (k > 0) gs_light_sample(o, gs_sample_uv(seed, uint(u_first_sample + k)), s_dir, s_t_max);
+                bool unblocked = dot(n, s_dir) > 0.0 && !trace_shadow_ray(o, s_dir, s_t_max, exclude);
+                if (unblocked) {
+                    ++visible;
+                    if (k < 32) mask.x |= 1u << k;
+                    else if (k < 64) mask.y |= 1u << (k - 32);
+                }
+                GS_LOOP_END
+            }
+#elif defined(GS_NO_WALK)
+            visible = uint(u_samples);
+#endif
+            shadow = visible == uint(u_samples) ? 0u : (visible == 0u ? 1u : 4u);
+            o_samples = uvec4(visible, uint(beam), mask);
+            vis_fraction = float(visible) / float(u_samples);
+        }
+#endif
 #if GS_RESUMABLE
+#if !GS_CUT_NOTICE_ONLY
         store_cut(px);
+#endif
         if (g_cut) shadow = 3u;
 #endif
 #endif
     }
-    float lit = shadow == 0u ? cos_theta : 0.0;
+    float lit = shadow == 0u || shadow == 4u ? cos_theta : 0.0;
 #if defined(GS_SMOOTH_SHADING) && !GS_DEPTH_ONLY
-    if (shadow == 0u) lit = smooth_lambert(texelFetch(u_shading_normal, px, 0).xy, plane.xyz, p, cos_theta);
+    if (shadow == 0u || shadow == 4u) lit = smooth_lambert(texelFetch(u_shading_normal, px, 0).xy, plane.xyz, p, cos_theta);
 #endif
+    lit *= vis_fraction;
     o_color = vec4(albedo(id) * (kAmbient + (1.0 - kAmbient) * lit), 1.0);
     o_shadow = shadow;
 #ifdef GS_COUNTERS

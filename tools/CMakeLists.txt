@@ -11,7 +11,7 @@ add_executable(gridshadow-teapot teapot_mesh.cpp)
 target_link_libraries(gridshadow-teapot PRIVATE gridshadow_teapot CLI11::CLI11 gridshadow_warnings)
 
 # Shared by the render tool and the viewer: inputs to GridScenes, frame dumps.
-add_library(gridshadow_tools STATIC cost_heatmap.cpp frame_dump.cpp render_inputs.cpp shadow_check.cpp)
+add_library(gridshadow_tools STATIC cost_heatmap.cpp frame_dump.cpp render_inputs.cpp shadow_check.cpp soft_shadow_check.cpp)
 target_include_directories(gridshadow_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(TBB CONFIG REQUIRED)
 target_link_libraries(gridshadow_tools PUBLIC gridshadow_preprocess gridshadow_runtime PRIVATE TBB::tbb gridshadow_warnings)

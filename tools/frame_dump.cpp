@@ -9,6 +9,7 @@
 
 #include "atomic_file.hpp"
 #include "error.hpp"
+#include "light_samples.hpp"
 #include "npy.hpp"
 
 namespace gridshadow {
@@ -43,17 +44,41 @@ WrittenDump write_frame_dump(const std::filesystem::path& dir, const FrameImages
         write_npy(file("shadow.npy"), std::span<const uint8_t>(f.shadow), {h, w});
         // With --cost: cells visited and triangles tested per pixel, for heat maps and profiling.
         if (!f.cost.empty()) write_npy(file("cost.npy"), std::span<const uint32_t>(f.cost), {h, w, 2});
+        // An area light: each pixel's sample answers and its first sample's segment.
+        if (!f.samples.empty()) {
+            write_npy(file("samples.npy"), std::span<const uint32_t>(f.samples), {h, w, 4});
+            write_npy(file("sample_ray.npy"), std::span<const float>(f.sample_ray), {h, w, 4});
+        }
         std::vector<float> tris;
         tris.reserve(scene.triangles.size() * 9);
         for (const Triangle& t : scene.triangles)
             for (const glm::vec3& v : t) tris.insert(tris.end(), {v.x, v.y, v.z});
         write_npy(file("triangles.npy"), std::span<const float>(tris), {scene.triangles.size(), 3, 3});
         write_npy(file("caster.npy"), std::span<const uint8_t>(scene.caster), {scene.caster.size()});
-        const glm::vec3 l = settings.light.value, e = settings.camera.eye;
+        const Light& light = settings.light;
+        const glm::vec3 l = light.value, e = settings.camera.eye;
+        auto array = [](glm::vec3 v) { return nlohmann::json{v.x, v.y, v.z}; };
         nlohmann::json meta;
-        meta["light"] = settings.light.directional
-                            ? nlohmann::json{{"type", "directional"}, {"direction", {l.x, l.y, l.z}}}
-                            : nlohmann::json{{"type", "point"}, {"position", {l.x, l.y, l.z}}};
+        switch (light.shape) {
+            case LightShape::point:
+                meta["light"] = light.directional ? nlohmann::json{{"type", "directional"}, {"direction", array(l)}}
+                                                  : nlohmann::json{{"type", "point"}, {"position", array(l)}};
+                break;
+            case LightShape::sphere:
+                meta["light"] = {{"type", "sphere"}, {"center", array(l)}, {"radius", light.radius}};
+                break;
+            case LightShape::rect:
+                meta["light"] = {{"type", "rect"}, {"corner", array(l)}, {"edge_u", array(light.edge_u)},
+                                 {"edge_v", array(light.edge_v)}};
+                break;
+            case LightShape::sun:
+                meta["light"] = {{"type", "sun"}, {"direction", array(l)}, {"angle_radians", light.radius}};
+                break;
+        }
+        if (light.is_area()) {
+            meta["samples"] = settings.samples;
+            meta["first_sample"] = settings.first_sample;
+        }
         meta["camera"] = {{"eye", {e.x, e.y, e.z}},
                           {"target", {settings.camera.target.x, settings.camera.target.y, settings.camera.target.z}}};
         meta["method"] = std::string(method_name(settings.method));
@@ -191,12 +216,33 @@ FrameDump read_frame_dump(const std::filesystem::path& dir) {
     try {
         const nlohmann::json meta = nlohmann::json::parse(in);
         const auto& light = meta.at("light");
-        if (light.at("type") == "point") {
+        const std::string type = light.at("type").get<std::string>();
+        if (type == "point") {
             d.light = {false, json_vec3(light.at("position"), meta_name)};
-        } else if (light.at("type") == "directional") {
+        } else if (type == "directional") {
             d.light = {true, json_vec3(light.at("direction"), meta_name)};
+        } else if (type == "sphere") {
+            d.light = {false, json_vec3(light.at("center"), meta_name), LightShape::sphere, light.at("radius").get<float>()};
+        } else if (type == "rect") {
+            d.light = {false, json_vec3(light.at("corner"), meta_name), LightShape::rect, 0.0f,
+                       json_vec3(light.at("edge_u"), meta_name), json_vec3(light.at("edge_v"), meta_name)};
+        } else if (type == "sun") {
+            d.light = {true, json_vec3(light.at("direction"), meta_name), LightShape::sun,
+                       light.at("angle_radians").get<float>()};
         } else {
-            throw InputError(fmt::format("{}: unknown light type", meta_name));
+            throw InputError(fmt::format("{}: unknown light type '{}'", meta_name, type));
+        }
+        if (d.light.is_area()) {
+            if (const std::string why = area_light_problem(d.light); !why.empty())
+                throw InputError(fmt::format("{}: the {} light: {}", meta_name, type, why));
+            d.samples = meta.at("samples").get<int>();
+            d.first_sample = meta.at("first_sample").get<int>();
+            if (d.samples < 1 || d.samples > kMaxLightSamples || d.first_sample < 0)
+                throw InputError(fmt::format("{}: samples {} or first_sample {} out of range", meta_name, d.samples,
+                                             d.first_sample));
+            const std::filesystem::path samples_file = dir / "samples.npy", ray_file = dir / "sample_ray.npy";
+            expect(read_npy(samples_file, "<u4", f.samples), {H, W, 4}, "samples.npy");
+            expect(read_npy(ray_file, "<f4", f.sample_ray), {H, W, 4}, "sample_ray.npy");
         }
         d.eye = json_vec3(meta.at("camera").at("eye"), meta_name);
         d.method = meta.at("method").get<std::string>();

@@ -18,8 +18,8 @@ struct WrittenDump {
     std::vector<std::filesystem::path> files;
 };
 
-/// Writes position.npy, ray_origin.npy, ray_t_max.npy, triangle.npy, shadow.npy, (with counters) cost.npy, triangles.npy,
-/// caster.npy and meta.json into `dir` (created if missing), each file atomically. Throws
+/// Writes position.npy, ray_origin.npy, ray_t_max.npy, triangle.npy, shadow.npy, (with counters) cost.npy, (an area
+/// light) samples.npy and sample_ray.npy, triangles.npy, caster.npy and meta.json into `dir` (created if missing), each file atomically. Throws
 /// InputError naming the file on failure, after removing what it had written (and `dir` if it
 /// made it): a dump is whole or absent, never a mix of this frame's files and missing ones.
 WrittenDump write_frame_dump(const std::filesystem::path& dir, const FrameImages& frame,
@@ -41,6 +41,9 @@ struct FrameDump {
     glm::vec3 eye{0.0f};
     std::string method;
     int max_texture_size = 0;
+    /// An area light: the frame's samples per pixel and its first sample (samples.npy's bits).
+    int samples = 1;
+    int first_sample = 0;
 };
 
 /// Reads a --dump directory, checking every array's dtype and shape against the others.

@@ -10,6 +10,7 @@
 #include "error.hpp"
 #include "image_io.hpp"
 #include "shadow_check.hpp"
+#include "soft_shadow_check.hpp"
 
 using namespace gridshadow;
 
@@ -30,12 +31,62 @@ int main(int argc, char** argv) {
     app.add_option("--ray-band-ulps", opt.ray_ulps,
                    "Walk check: how far the traced origin may move (ulps of the scene's largest coordinate) before a wrong answer counts")
         ->capture_default_str();
+    double light_ulps = 4.0;
+    app.add_option("--light-band-ulps", light_ulps,
+                   "Area lights: how far a sample point on the light may move (ulps of its coordinates) before a wrong "
+                   "answer counts")
+        ->capture_default_str();
     int list = 0;
     app.add_option("--list", list, "Print the first N holes, acne, facing-rule errors and unfinished walks (x, y, triangle, position)");
     if (const auto status = parse_command_line(app, argc, argv)) return *status;
     return report_errors(dir, [&]() -> int {
         if (!image.empty()) check_output_path(image);  // before the work, not after it
         const FrameDump dump = read_frame_dump(dir);
+        if (dump.light.is_area()) {
+            SoftCheckOptions soft;
+            soft.base = opt;
+            soft.light_ulps = light_ulps;
+            const SoftCheckReport r = check_soft_dump(dump, soft);
+            if (!image.empty()) {
+                std::vector<uint8_t> px(r.classes.size() * 3, 0);
+                for (std::size_t i = 0; i < r.classes.size(); ++i) {
+                    uint8_t rgb[3] = {0, 0, 0};
+                    const double v = r.samples ? double(r.exact_visible[i]) / r.samples : 0.0;
+                    switch (r.classes[i]) {
+                        case SoftPixelClass::none: break;
+                        case SoftPixelClass::ok: rgb[0] = rgb[1] = rgb[2] = static_cast<uint8_t>(40 + 180 * v); break;
+                        case SoftPixelClass::facing: rgb[0] = rgb[1] = rgb[2] = 30; break;
+                        case SoftPixelClass::wrong: rgb[0] = 255; break;
+                        case SoftPixelClass::facing_wrong: rgb[0] = 255; rgb[2] = 255; break;
+                        case SoftPixelClass::ambiguous: rgb[0] = 255; rgb[1] = 220; break;
+                        case SoftPixelClass::unfinished: rgb[1] = 255; break;
+                    }
+                    std::copy(rgb, rgb + 3, px.begin() + static_cast<std::ptrdiff_t>(3 * i));
+                }
+                try {
+                    write_png(image, px, dump.frame.width, dump.frame.height, 3);
+                } catch (const std::runtime_error& e) {
+                    throw InputError(e.what());
+                }
+            }
+            if (json) {
+                auto j = soft_check_report_json(r, soft);
+                j["dump"] = dir;
+                j["method"] = dump.method;
+                j["light"] = light_shape_name(dump.light);
+                std::cout << j.dump(2) << "\n";
+            } else {
+                std::cout << fmt::format("{}: {} light, {} samples from {}: {} pixels sampled ({} beam lit, {} beam shadowed, "
+                                         "{} traced); {} samples checked one by one: {} holes, {} acne, {} ambiguous; "
+                                         "{} counts wrong, {} codes wrong, {} beam answers wrong, {} first samples "
+                                         "not regenerated\n",
+                                         dir, light_shape_name(dump.light), r.samples, r.first_sample, r.sampled_pixels,
+                                         r.beam_lit, r.beam_shadowed, r.sampled, r.samples_checked, r.sample_holes,
+                                         r.sample_acne, r.samples_ambiguous, r.count_wrong, r.code_wrong,
+                                         r.beam_lit_wrong + r.beam_shadowed_wrong, r.first_sample_mismatches);
+            }
+            return r.passed() ? 0 : 2;
+        }
         const CheckReport r = check_dump(dump, opt);
         if (!image.empty()) {
             std::vector<uint8_t> px(r.classes.size() * 3, 0);

@@ -26,6 +26,7 @@
 #include "frame_dump.hpp"
 #include "import_options.hpp"
 #include "image_io.hpp"
+#include "light_options.hpp"
 #include "memory_limit.hpp"
 #include "render_inputs.hpp"
 
@@ -80,7 +81,7 @@ void check_dump_dir(const std::filesystem::path& dir) {
 
 int main(int argc, char** argv) {
     CLI::App app{"Renders ray-traced shadows of a .gsg, mesh or scene file offscreen."};
-    std::string input, output, size = "1024x1024", light, sun, eye, target, method = "twolevel",
+    std::string input, output, size = "1024x1024", eye, target, method = "twolevel",
                 backend = "osmesa", dump;
     std::optional<uint32_t> budget;
     int uniform_res = 32, max_texture_size = 0, repeat = 1;
@@ -92,8 +93,12 @@ int main(int argc, char** argv) {
     add_import_options(app, import_flags);
     app.add_option("-o,--output", output, "Output PNG")->required();
     app.add_option("--size", size, "WxH")->capture_default_str();
-    app.add_option("--light", light, "Point light position x,y,z (default: above and to the side)");
-    app.add_option("--sun", sun, "Directional light: direction towards the light dx,dy,dz");
+    LightFlags light_flags;
+    add_light_options(app, light_flags);
+    app.add_option("--samples", rs.samples, "Area light: samples per pixel, 1..1024")->capture_default_str();
+    app.add_option("--first-sample", rs.first_sample, "Area light: the first sample of each pixel's sequence");
+    bool no_beam_test = false;
+    app.add_flag("--no-beam-test", no_beam_test, "Area light ablation: sample every pixel (no beam test before sampling)");
     app.add_option("--eye", eye, "Camera position x,y,z (default: frames the scene)");
     app.add_option("--target", target, "Camera target x,y,z");
     app.add_option("--method", method, "twolevel, uniform, brute, shadowmap or bvh")->capture_default_str();
@@ -161,7 +166,12 @@ int main(int argc, char** argv) {
             throw InputError("--shadowmap-bias: must be a finite number");
         if (max_texture_size != 0 && max_texture_size < 64)
             throw InputError(fmt::format("--max-texture-size: {} is below the minimum of 64", max_texture_size));
-        if (!light.empty() && !sun.empty()) throw InputError("--light and --sun: give one light, not both");
+        const std::optional<Light> given_light = light_from_flags(light_flags);
+        if (rs.samples < 1 || rs.samples > 1024) throw InputError(fmt::format("--samples: {} is outside 1..1024", rs.samples));
+        if (rs.first_sample < 0) throw InputError(fmt::format("--first-sample: {} is negative", rs.first_sample));
+        rs.beam_test = !no_beam_test;
+        if (given_light && given_light->is_area() && method == "shadowmap")
+            throw InputError("--method shadowmap: a shadow map is a point light's; an area light's shadows are traced");
         if (!heatmap.empty()) rs.walk.counters = true;
         if (cost_max != 0.0f && !(cost_max >= 1.0f && std::isfinite(cost_max)))
             throw InputError(fmt::format("--cost-max: {} is not a count of at least 1", cost_max));
@@ -233,12 +243,7 @@ int main(int argc, char** argv) {
         if (!eye.empty()) rs.camera.eye = parse_vec3(eye, "--eye");
         if (rs.camera.eye == rs.camera.target)
             throw InputError("--eye and --target: the camera needs two different points");
-        rs.light = default_light(casters);
-        if (!light.empty()) rs.light = {false, parse_vec3(light, "--light")};
-        if (!sun.empty()) {
-            rs.light = {true, parse_vec3(sun, "--sun")};
-            if (rs.light.value == glm::vec3(0.0f)) throw InputError("--sun: the direction is zero");
-        }
+        rs.light = given_light ? *given_light : default_light(casters);
 
         ContextOptions co;
         co.backend = be;
@@ -275,13 +280,16 @@ int main(int argc, char** argv) {
         // recorded (the timed frames skip that store).
         if (!dump.empty()) (void)renderer.render(true);
         const FrameImages frame = renderer.read_back(!dump.empty());
-        std::size_t lit = 0, shadowed = 0, facing = 0, unfinished = 0;
+        std::size_t lit = 0, shadowed = 0, facing = 0, unfinished = 0, penumbra = 0;
         for (uint8_t s : frame.shadow) {
             lit += s == 0;
             shadowed += s == 1;
             facing += s == 2;
             unfinished += s == 3;
+            penumbra += s == 4;
         }
+        std::size_t beam[4] = {0, 0, 0, 0};
+        for (std::size_t i = 0; i < frame.samples.size(); i += 4) beam[std::min<uint32_t>(frame.samples[i + 1], 3)] += 1;
         if (unfinished > 0)
             std::cerr << fmt::format("warning: {}: {} pixels unfinished: the driver's loop cap cut their walks and {} "
                                      "resume passes did not finish them (their shadow is unknown)\n",
@@ -325,6 +333,16 @@ int main(int argc, char** argv) {
             j["lit_pixels"] = lit;
             j["facing_away_pixels"] = facing;
             j["unfinished_pixels"] = unfinished;
+            j["light"] = light_shape_name(rs.light);
+            if (rs.light.is_area()) {
+                j["samples"] = rs.samples;
+                j["first_sample"] = rs.first_sample;
+                j["penumbra_pixels"] = penumbra;
+                j["beam_test"] = rs.beam_test;
+                j["beam_lit"] = beam[static_cast<int>(BeamClass::lit)];
+                j["beam_shadowed"] = beam[static_cast<int>(BeamClass::shadowed)];
+                j["sampled"] = beam[static_cast<int>(BeamClass::sampled)];
+            }
             j["shadow_rays_traced"] = rs.walk.trace;
             j["resume_passes"] = renderer.last_resume_passes();
             j["max_resume_passes"] = renderer.max_resume_passes();
@@ -373,9 +391,10 @@ int main(int argc, char** argv) {
             }
             std::cout << j.dump(2) << "\n";
         } else {
-            std::cout << fmt::format("{}: {}x{} {} on {}: {:.2f} ms/frame, {} lit, {} shadowed, {} facing away{}\n",
-                                     output, rs.width, rs.height, method, ctx->description(), median, lit,
-                                     shadowed, facing, rs.walk.trace ? "" : " (--no-trace: no shadow ray traced)");
+            std::cout << fmt::format("{}: {}x{} {} on {}: {:.2f} ms/frame, {} lit, {} shadowed, {}{} facing away{}\n",
+                                     output, rs.width, rs.height, method, ctx->description(), median, lit, shadowed,
+                                     rs.light.is_area() ? fmt::format("{} penumbra ({} samples), ", penumbra, rs.samples) : "",
+                                     facing, rs.walk.trace ? "" : " (--no-trace: no shadow ray traced)");
         }
         return 0;
     });

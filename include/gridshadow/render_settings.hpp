@@ -64,6 +64,9 @@ struct WalkRequest {
     bool trace = true;
     /// Tests: every walk stops after this many iterations, as a driver's loop cap would.
     int emulate_loop_cap = 0;
+    /// Walks one pixel makes (an area light's samples): where together they may reach a driver's
+    /// loop cap, cut walks are noticed (unfinished pixels, never holes); they are not resumed.
+    int walks_per_pixel = 1;
 };
 
 /// One frame of ShadowRenderer.
@@ -72,6 +75,14 @@ struct RenderSettings {
     int height = 1024;
     Camera camera;
     Light light;
+    /// An area light (Light::is_area()): samples per pixel, 1 .. 1024, from sample `first_sample`
+    /// of each pixel's sequence on (a later frame with first_sample += samples takes the next
+    /// ones: an image accumulates). Point and directional lights take one ray, whatever this says.
+    int samples = 16;
+    int first_sample = 0;
+    /// An area light: test each pixel's whole beam before sampling it (docs/design.md §9); off:
+    /// every pixel facing the light samples.
+    bool beam_test = true;
     Method method = Method::twolevel;
     /// shadowmap: the map's side in texels and its depth bias in [0, 1] depth units.
     int shadowmap_size = 2048;

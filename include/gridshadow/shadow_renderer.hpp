@@ -21,10 +21,18 @@ namespace gridshadow {
 
 // The library's own types (internal headers), named only by its tests' entry points below.
 struct ExternalFrame;
+
 struct PackedScene;
 struct RenderHooks;
 struct TextureLimits;
 struct WalkVariant;
+
+/// What the beam test (RenderSettings::beam_test) found for a pixel of an area light's frame.
+enum class BeamClass : uint32_t {
+    lit = 1,       ///< no caster meets the beam: every sample unblocked, none traced
+    shadowed = 2,  ///< one caster's triangle covers the whole beam: every sample blocked, none traced
+    sampled = 3,   ///< the samples were traced
+};
 
 /// Read-back of one frame; every image is row-major with row 0 the TOP row.
 struct FrameImages {
@@ -32,8 +40,16 @@ struct FrameImages {
     std::vector<uint8_t> rgba;      ///< W*H*4: the shaded frame
     std::vector<int32_t> triangle;  ///< W*H: the visible triangle's id, -1 where no geometry
     /// W*H: 0 lit, 1 shadowed, 2 facing away, 3 unfinished (a driver's loop cap cut the walk
-    /// and no resume pass finished it), 255 no geometry.
+    /// and no resume pass finished it), 4 penumbra (an area light's samples, some blocked, some
+    /// not), 255 no geometry.
     std::vector<uint8_t> shadow;
+    /// An area light, W*H*4: (unblocked samples, beam class, bits of samples 0 .. 31, bits of
+    /// samples 32 .. 63; bit k set: sample first_sample + k unblocked). Beam class 0 where no
+    /// sample was due (no geometry, facing away), else BeamClass.
+    std::vector<uint32_t> samples;
+    /// An area light, W*H*4 (read_back(true)): the segment of each pixel's first sample of the
+    /// frame (dir xyz, t_max; from the origin in `ray`), NaN where none.
+    std::vector<float> sample_ray;
     std::vector<float> position;  ///< W*H*3 visible point (read_back(true)), NaN where none
     /// W*H*4 (read_back(true)): the shadow ray traced from each pixel, origin xyz and t_max (the
     /// segment is origin + t dir, t in [0, t_max]; dir = light - origin in float for a point
@@ -67,6 +83,9 @@ public:
     /// Camera and light can change between frames without rebuilding anything.
     void set_view(const Camera& camera, const Light& light);
     [[nodiscard]] const RenderSettings& settings() const;
+    /// An area light: the next frame takes samples first_sample .. first_sample + samples - 1 of
+    /// each pixel's sequence (RenderSettings::first_sample), so frames can accumulate.
+    void set_first_sample(int first_sample);
 
     /// The last frame's targets (GL_TEXTURE_2D), for display: RGBA8 colour, R8UI shadow code
     /// (FrameImages::shadow's), RG32UI cost (0 without walk.counters).

@@ -37,11 +37,35 @@ struct Camera {
     [[nodiscard]] PixelRays pixel_rays(int width, int height) const;
 };
 
+/// What a light is: a point or a direction (hard shadows, one ray a pixel), or an area light whose
+/// soft shadows a frame samples (RenderSettings::samples).
+enum class LightShape {
+    point,        ///< a point light at Light::value, or with Light::directional a direction
+    sphere,       ///< a sphere of Light::radius centred at Light::value
+    rect,         ///< the parallelogram Light::value + a edge_u + b edge_v, a, b in [0, 1]
+    sun,          ///< directional: a disc of angular radius Light::radius (radians) around Light::value
+};
+
 struct Light {
     bool directional = false;
-    /// Point light: its position. Directional: the direction from the scene towards the light.
+    /// Point light: its position (a sphere's centre, a rectangle's corner). Directional: the
+    /// direction from the scene towards the light (the sun's centre).
     glm::vec3 value{0.0f, 0.0f, 10.0f};
+    LightShape shape = LightShape::point;
+    /// sphere: its radius; sun: its angular radius in radians (the real sun's is 0.00465).
+    float radius = 0.0f;
+    /// rect: its two edges from the corner `value`.
+    glm::vec3 edge_u{0.0f}, edge_v{0.0f};
+
+    /// A shape with an area, whose shadows are sampled.
+    [[nodiscard]] bool is_area() const { return shape != LightShape::point; }
+    /// Where a point light standing in for it would be: the sphere's or rectangle's centre, the
+    /// sun's direction. Shading uses it (docs/design.md §9).
+    [[nodiscard]] glm::vec3 center() const { return shape == LightShape::rect ? value + 0.5f * (edge_u + edge_v) : value; }
 };
+
+/// "point", "directional", "sphere", "rect" or "sun".
+[[nodiscard]] const char* light_shape_name(const Light& light);
 
 /// Axis-aligned bounds, world units.
 struct Bounds {

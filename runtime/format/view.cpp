@@ -78,3 +78,17 @@ Light default_light(const Bounds& focus) {
 }
 
 }  // namespace gridshadow
+
+namespace gridshadow {
+
+const char* light_shape_name(const Light& light) {
+    switch (light.shape) {
+        case LightShape::point: return light.directional ? "directional" : "point";
+        case LightShape::sphere: return "sphere";
+        case LightShape::rect: return "rect";
+        case LightShape::sun: return "sun";
+    }
+    return "?";
+}
+
+}  // namespace gridshadow

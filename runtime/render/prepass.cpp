@@ -20,6 +20,13 @@ void draw_prepass(const Framebuffer& target, const ShaderProgram& prepass) {
     glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
 }
 
+void draw_stencil_pass(const ShaderProgram& pass) {
+    glStencilOp(GL_KEEP, GL_KEEP, GL_ZERO);
+    pass.use();
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+}
+
 void end_prepass() { glDisable(GL_STENCIL_TEST); }
 
 }  // namespace gridshadow

@@ -28,6 +28,9 @@ class ShaderProgram;
 /// only stencil-1 pixels, so the next draw (the tracing pass) covers just those; call
 /// end_prepass() after it.
 void draw_prepass(const Framebuffer& target, const ShaderProgram& prepass);
+/// After draw_prepass: draws `pass` over the stencil-1 pixels; every fragment it keeps answers its
+/// pixel and clears the stencil, every one it discards leaves it 1 for the next draw.
+void draw_stencil_pass(const ShaderProgram& pass);
 /// Switches the stencil test off again.
 void end_prepass();
 

@@ -17,6 +17,7 @@
 #include "prepass.hpp"
 #include "gl_check.hpp"
 #include "gl_loader.hpp"
+#include "light_samples.hpp"
 #include "resume_passes.hpp"
 #include "scene_packing.hpp"
 #include "scene_textures.hpp"
@@ -35,8 +36,28 @@ constexpr int kSceneTextureUnit = 4;  // units 0..3: G-buffer, normals and shado
 constexpr int kBaseColorUnit = kSceneTextureUnit + GpuGrid::kTextureUnits;  // after the scene's
 
 // The shading pass's outputs, one attachment of shade_fbo each, in this order; shade.frag's
-// output locations are these (generated GS_OUT_* defines).
+// output locations are these (generated GS_OUT_* defines). The cost attachment follows with
+// counters, an area light's two after the rest (Impl::out_samples).
 enum ShadeOutput : std::size_t { kOutColor, kOutShadow, kOutPosition, kOutOrigin, kOutCost };
+
+// The beam test's bounds per pixel (beam.glsl): pieces of the cone, and steps (a piece, a cell or
+// a triangle each) before it gives up and samples.
+constexpr int kBeamMaxPieces = 16;
+constexpr int kBeamMaxSteps = 128;
+
+// An area light's frame: what it samples, checked once.
+void check_area_settings(const RenderSettings& s) {
+    if (!s.light.is_area()) return;
+    if (const std::string why = area_light_problem(s.light); !why.empty())
+        throw std::invalid_argument(fmt::format("the {} light: {}", light_shape_name(s.light), why));
+    if (s.light.directional != (s.light.shape == LightShape::sun))
+        throw std::invalid_argument("Light::directional: true for the sun, false for a sphere or rectangle");
+    if (s.samples < 1 || s.samples > kMaxLightSamples)
+        throw std::invalid_argument(fmt::format("RenderSettings::samples: {} is outside 1..{}", s.samples, kMaxLightSamples));
+    if (s.first_sample < 0) throw std::invalid_argument("RenderSettings::first_sample: negative");
+    if (s.method == Method::shadowmap)
+        throw std::invalid_argument("Method::shadowmap: a shadow map is a point light's; an area light's shadows are traced");
+}
 
 glm::mat4 light_clip_from_world(const Light& light, const SceneGeometry& scene) {
     // Fitted to the casters: only they are in the map, and a tight depth range keeps the bias
@@ -94,6 +115,8 @@ struct ShadowRenderer::Impl {
     WalkVariant walk;
     std::unique_ptr<SceneTextures> textures;
     ShaderProgram gbuffer, shade, classify, depth_only;
+    ShaderProgram beam;  // an area light's beam pass (beam.glsl), between the pre-pass and the tracing pass
+    bool beam_passes = false;
     ResumePasses resume;
     bool prepass = false;
     int last_resume = 0;
@@ -110,6 +133,8 @@ struct ShadowRenderer::Impl {
     float offset_floor_ = 0.0f;
     int max_texture_size = 0;
     bool smooth = false;  // smooth shading: the G-buffer's second attachment holds normals
+    bool area = false;    // an area light: samples and the beam test (shade.frag's GS_AREA_LIGHT)
+    std::size_t out_samples = 0, out_sample_ray = 0;  // its attachments
     GLuint base_color_texture = 0;  // a scene format's colours (0: the default albedo)
     int base_color_width = 0;
 
@@ -125,14 +150,33 @@ struct ShadowRenderer::Impl {
                                             : fmt::format("Method::{} traces a grid, and this one was built for Method::bvh "
                                                           "(BuildSettings::bvh)",
                                                           method_name(s.method)));
+        check_area_settings(s);
+        const std::optional<ExternalFrame>& external = hooks.external;
+        area = s.light.is_area() && !external;
         textures = std::make_unique<SceneTextures>(packed);
         offset_floor_ = offset_floor(gs.scene);
         const bool shadowmap = s.method == Method::shadowmap;
-        walk = decide_walk(packed, gs.grid, walk_request(s));
+        WalkRequest request = walk_request(s);
+        if (area) {
+            // A pixel's samples share one invocation: no resume state per sample, cuts noticed.
+            request.resume = false;
+            request.notice_cuts = true;
+            request.walks_per_pixel = s.samples;
+        }
+        walk = decide_walk(packed, gs.grid, request);
         std::string defines = packed.defines + walk.defines();
+        out_samples = kOutCost + (s.walk.counters ? 1 : 0);
+        out_sample_ray = out_samples + 1;
+        // The beam test scans cells: a grid of more than one cell (not the BVH peer).
+        beam_passes = area && s.beam_test && s.walk.trace && !packed.variant.bvh && !walk.single_cell;
+        if (area)
+            defines += fmt::format("#define GS_AREA_LIGHT 1\n#define GS_OUT_SAMPLES {}\n#define GS_OUT_SAMPLE_RAY {}\n",
+                                   out_samples, out_sample_ray);
+        if (beam_passes)
+            defines += fmt::format("#define GS_BEAM_TEST 1\n#define GS_BEAM_MAX_PIECES {}\n#define GS_BEAM_MAX_STEPS {}\n",
+                                   kBeamMaxPieces, kBeamMaxSteps);
         defines += fmt::format("#define GS_METHOD_SHADOWMAP {}\n", shadowmap ? 1 : 0);
         if (!s.skip_facing_away) defines += "#define GS_TRACE_FACING_AWAY 1\n";
-        const std::optional<ExternalFrame>& external = hooks.external;
         const bool from_depth = external && external->triangle_texture == 0;
         defines += fmt::format("#define GS_DEPTH_ONLY {}\n#define GS_DEPTH_NORMALS {}\n", from_depth ? 1 : 0,
                                from_depth && external->normal_texture != 0 ? 1 : 0);
@@ -172,11 +216,16 @@ struct ShadowRenderer::Impl {
         gbuffer = ShaderProgram(ProgramSources{"gbuffer", load({"gbuffer.vert"}), load({"gbuffer.frag"}), {}, gbuffer_defines});
         shade = ShaderProgram(ProgramSources{"shade", load({"fullscreen.vert"}),
                                load(trace_shader_files("shade.frag", packed.variant.bvh)), {}, defines});
-        prepass = !shadowmap && use_prepass(s.prepass, gs, walk.single_cell, walk.focus_big > 0);
+        // The pre-pass answers pixels by one ray: an area light's take many.
+        prepass = beam_passes || (!shadowmap && !area && use_prepass(s.prepass, gs, walk.single_cell, walk.focus_big > 0));
         if (prepass)
             classify = ShaderProgram(ProgramSources{"shade (pre-pass)", load({"fullscreen.vert"}),
                                                     load(trace_shader_files("shade.frag", packed.variant.bvh)), {},
                                                     defines + "#define GS_CLASSIFY_PASS 1\n"});
+        if (beam_passes)
+            beam = ShaderProgram(ProgramSources{"shade (beam pass)", load({"fullscreen.vert"}),
+                                                load(trace_shader_files("shade.frag", false)), {},
+                                                defines + "#define GS_BEAM_PASS 1\n"});
         resume = ResumePasses::build("shade", "shade.frag", defines, s.shader_dir, kOutShadow,
                                      s.walk.counters ? std::optional<std::size_t>(kOutCost) : std::nullopt,
                                      walk.max_resume_passes);
@@ -230,6 +279,10 @@ struct ShadowRenderer::Impl {
         shade_formats[kOutPosition] = GL_RGBA32F;
         shade_formats[kOutOrigin] = GL_RGBA32F;
         if (s.walk.counters) shade_formats.push_back(GL_RG32UI);  // kOutCost
+        if (area) {
+            shade_formats.push_back(GL_RGBA32UI);  // out_samples
+            shade_formats.push_back(GL_RGBA32F);   // out_sample_ray
+        }
         shade_fbo.emplace(s.width, s.height, shade_formats, false, prepass || resume.active());
         if (shadowmap) {
             map_fbo.emplace(s.shadowmap_size, s.shadowmap_size, std::vector<GLenum>{}, true);
@@ -283,6 +336,7 @@ struct ShadowRenderer::Impl {
         std::vector<bool> outputs(shade_fbo->color_count(), true);
         outputs[kOutPosition] = record_positions;
         outputs[kOutOrigin] = record_positions;
+        if (area) outputs[out_sample_ray] = record_positions;
         shade_fbo->set_draw_buffers(outputs);
         positions_recorded = record_positions;
         glDisable(GL_DEPTH_TEST);
@@ -311,8 +365,9 @@ struct ShadowRenderer::Impl {
                               : ext->rays ? *ext->rays
                                           : view_rays(ext->world_from_clip, s.width, s.height);
         const PixelRays& rays = view.rays;
-        for (const ShaderProgram* p : std::initializer_list<const ShaderProgram*>{&classify, &shade, &resume.program()}) {
-            if ((p == &classify && !prepass) || (p == &resume.program() && !resume.active())) continue;
+        for (const ShaderProgram* p : std::initializer_list<const ShaderProgram*>{&classify, &beam, &shade, &resume.program()}) {
+            if ((p == &classify && !prepass) || (p == &beam && !beam_passes) || (p == &resume.program() && !resume.active()))
+                continue;
             p->use();
             if (depth_only) {
                 p->set("u_depth", 0);
@@ -341,11 +396,25 @@ struct ShadowRenderer::Impl {
             p->set("u_ray_dx", rays.dx);
             p->set("u_ray_dy", rays.dy);
             p->set("gs_offset_floor", offset_floor_);
-            p->set("u_light", glm::vec4(s.light.value, s.light.directional ? 0.0f : 1.0f));
+            p->set("u_light", glm::vec4(s.light.center(), s.light.directional ? 0.0f : 1.0f));
+            if (area) {
+                const AreaLightParams a = area_light_params(s.light);
+                p->set("u_area_shape", a.shape);
+                p->set("u_area_center", a.center);
+                p->set("u_area_radius2", a.radius2);
+                p->set("u_area_corner", a.corner);
+                p->set("u_area_edge_u", a.edge_u);
+                p->set("u_area_edge_v", a.edge_v);
+                p->set("u_sun_axis", a.sun_axis);
+                p->set("u_sun_one_minus_cos", a.sun_one_minus_cos);
+                p->set("u_samples", s.samples);
+                p->set("u_first_sample", s.first_sample);
+            }
         }
         glBindVertexArray(empty_vao);
         // The pre-pass answers the pixels that need no walk; the tracing pass shades the rest.
         if (prepass) draw_prepass(*shade_fbo, classify);
+        if (beam_passes) draw_stencil_pass(beam);
         shade.use();
         resume.before_trace(*shade_fbo);
         glDrawArrays(GL_TRIANGLES, 0, 3);
@@ -430,6 +499,10 @@ FrameImages ShadowRenderer::read_back(bool positions) const {
         f.ray = m.shade_fbo->read_color<float>(kOutOrigin);
     }
     if (m.settings.walk.counters) f.cost = m.shade_fbo->read_color<uint32_t>(kOutCost);
+    if (m.area) {
+        f.samples = m.shade_fbo->read_color<uint32_t>(m.out_samples);
+        if (positions) f.sample_ray = m.shade_fbo->read_color<float>(m.out_sample_ray);
+    }
     return f;
 }
 
@@ -444,6 +517,12 @@ int ShadowRenderer::max_resume_passes() const { return impl_->resume.max_passes(
 unsigned ShadowRenderer::last_unfinished_pixels() const { return impl_->resume.unfinished(); }
 
 void ShadowRenderer::set_view(const Camera& camera, const Light& light) {
+    if (light.is_area() != impl_->settings.light.is_area())
+        throw std::invalid_argument("ShadowRenderer::set_view: an area light for a renderer built for a point light, or "
+                                    "the other way round (build another)");
+    RenderSettings changed = impl_->settings;
+    changed.light = light;
+    check_area_settings(changed);
     impl_->settings.camera = camera;
     impl_->settings.light = light;
     if (impl_->settings.method == Method::shadowmap) impl_->light_clip = light_clip_from_world(light, impl_->scene);
@@ -456,6 +535,11 @@ void ShadowRenderer::set_external(const ExternalFrame& frame, const Light& light
         throw std::logic_error("ShadowRenderer::set_external: another kind of frame than the renderer was built for");
     e = frame;
     impl_->settings.light = light;
+}
+
+void ShadowRenderer::set_first_sample(int first_sample) {
+    if (first_sample < 0) throw std::invalid_argument("ShadowRenderer::set_first_sample: negative");
+    impl_->settings.first_sample = first_sample;
 }
 
 bool ShadowRenderer::uses_prepass() const { return impl_->prepass; }

@@ -37,8 +37,12 @@ WalkVariant decide_walk(const PackedScene& packed, const TwoLevelGrid& grid, con
         v.max_resume_passes = request.emulate_loop_cap > 0
                                   ? std::max(1, resume_passes_needed(walk_loop_bound(grid), request.emulate_loop_cap, true))
                                   : t.resume_passes;
+    // Several walks a pixel (an area light's samples) share one invocation's count.
+    const bool walks_reach_cap =
+        t.loop_cap > 0 && request.walks_per_pixel > 1 &&
+        walk_loop_bound(grid).per_group * static_cast<uint64_t>(request.walks_per_pixel) >= static_cast<uint64_t>(t.loop_cap);
     v.notice_cuts_only = v.max_resume_passes == 0 && request.notice_cuts && request.trace &&
-                         (t.resume_passes > 0 || request.emulate_loop_cap > 0);
+                         (t.resume_passes > 0 || walks_reach_cap || request.emulate_loop_cap > 0);
     if (t.bvh) {  // the BVH's walk answers "blocked" where a loop cap ends it: nothing to resume
         v.max_resume_passes = 0;
         v.notice_cuts_only = false;

@@ -72,9 +72,9 @@ int PackedScene::pages() const {
 std::vector<std::string> trace_shader_files(const std::string& main, bool bvh) {
     if (bvh)
         return {"version.glsl", "fetch.glsl", "intersect.glsl", "box.glsl", "offset.glsl", "walk_counters.glsl",
-                "bvh_traverse.glsl", "gridshadow_include.glsl", main};
+                "bvh_traverse.glsl", "light_samples.glsl", "beam.glsl", "gridshadow_include.glsl", main};
     return {"version.glsl", "fetch.glsl", "subgrid.glsl", "intersect.glsl", "box.glsl", "offset.glsl", "walk_counters.glsl",
-            "traverse.glsl", "gridshadow_include.glsl", main};
+            "traverse.glsl", "light_samples.glsl", "beam.glsl", "gridshadow_include.glsl", main};
 }
 
 bool wants_skip_empty_coarse(const TwoLevelGrid& g) {
