@@ -166,21 +166,27 @@ int gs_beam_class(vec3 o, vec3 n, int exclude, float lift) {
     if (!gs_make_beam(o, n, exclude, b, above, t_in, t_out)) return kBeamSampled;
     if (t_in > t_out) return above ? kBeamLit : kBeamSampled;
     float tan_t = b.sin_t / b.cos_t;
-    // Pieces about a coarse cell long, each bounded by the box of its two end discs; in each, the
-    // coarse cells the cone meets; in a leaf cell its list; in a split cell its shared list, and
-    // its fine cells' box: a box the cone meets ends the scan (sampled), as finding the fine
-    // cells the cone meets costs more steps than the samples would (docs/performance.md).
+    // Pieces of the axis about a coarse cell long, each bounded by the box of its far disc swept
+    // along it; in each, the coarse cells that box meets; in a leaf cell its list; in a split cell
+    // its shared list, then the same again at the fine level over the part of the piece near the
+    // sub-grid's box: fine pieces about a fine cell long, the fine cells their boxes meet, their
+    // lists. A cell the cone misses is passed without its list.
     float piece = max(max(gs_grid_cell_size.x, gs_grid_cell_size.y), gs_grid_cell_size.z);
     int pieces = clamp(int(ceil((t_out - t_in) / piece)), 1, GS_BEAM_MAX_PIECES);
     float step_t = (t_out - t_in) / float(pieces);
     float coarse_hr = 0.5 * length(gs_grid_cell_size);
-    int k = 0;                                // the next piece
-    ivec3 c_lo = ivec3(0), c_ext = ivec3(0);  // its coarse cells
+    int k = 0;                                 // the next coarse piece
+    float piece_a = 0.0, piece_b = 0.0;        // the current one
+    ivec3 c_lo = ivec3(0), c_ext = ivec3(0);   // its coarse cells
     int ci = 0, c_count = 0;
-    int r = 0, r_end = 0;                     // the current list
-    int met = -1;                             // the first reference that may meet the beam
-    int step = 0;
-    for (; step < GS_BEAM_MAX_STEPS; ++step) {
+    Subgrid g = Subgrid(vec3(0.0), 0, vec3(1.0), ivec3(1), uvec2(0u));
+    float fine_hr = 0.0, f_t = 0.0, f_step = 0.0;
+    int f_left = 0;                            // fine pieces left in the current split cell
+    ivec3 f_lo = ivec3(0), f_ext = ivec3(0);   // the current fine piece's cells
+    int fi = 0, f_count = 0;
+    int r = 0, r_end = 0;                      // the current list
+    int met = -1;                              // the first reference that may meet the beam
+    for (int step = 0; step < GS_BEAM_MAX_STEPS; ++step) {
         if (r < r_end) {
             vec4 t0 = fetch_ref_texel(3 * r);
             vec3 v1 = fetch_ref_texel(3 * r + 1).xyz, v2 = fetch_ref_texel(3 * r + 2).xyz;
@@ -192,6 +198,22 @@ int gs_beam_class(vec3 o, vec3 n, int exclude, float lift) {
                 break;
             }
             ++r;
+        } else if (fi < f_count) {
+            ivec3 fc = f_lo + beam_unflatten(fi, f_ext);
+            ++fi;
+            uvec2 f = fetch_cell(g.cells_begin + cell_index(fc, g.res));
+            bool meets = f.y != 0u && beam_box_may_meet(b, g.origin + (vec3(fc) + 0.5) * g.cell_size, fine_hr);
+            r = int(f.x);
+            r_end = meets ? r + int(f.y) : r;
+        } else if (f_left > 0) {
+            float ta = f_t, tb = f_t + f_step;
+            f_t = tb;
+            --f_left;
+            float rad = tb * tan_t * (1.0 + kBeamDelta) + kBeamDelta * tb;
+            vec3 pa = o + ta * b.a, pb = o + tb * b.a;
+            beam_cells(min(pa, pb) - vec3(rad), max(pa, pb) + vec3(rad), g.origin, g.cell_size, g.res, f_lo, f_ext);
+            fi = 0;
+            f_count = f_ext.x * f_ext.y * f_ext.z;
         } else if (ci < c_count) {
             ivec3 cc = c_lo + beam_unflatten(ci, c_ext);
             ++ci;
@@ -204,17 +226,31 @@ int gs_beam_class(vec3 o, vec3 n, int exclude, float lift) {
             r_end = meets ? r + int(c.y) : r;
 #if GS_HAS_FINE
             if (meets && (c.y & GS_SUBGRID_FLAG) != 0u) {
-                Subgrid g = fetch_subgrid(int(c.x));
-                vec3 half_box = 0.5 * g.cell_size * vec3(g.res);
-                if (beam_box_may_meet(b, g.origin + half_box, length(half_box))) break;  // sampled
+                g = fetch_subgrid(int(c.x));
                 r = int(g.shared_list.x);
                 r_end = r + int(g.shared_list.y);
+                // The piece's axis near the sub-grid's box: within the cone's radius of it.
+                vec3 box_far = g.origin + g.cell_size * vec3(g.res);
+                float rad = piece_b * tan_t * (1.0 + kBeamDelta) + kBeamDelta * piece_b;
+                float fa = piece_a, fb = piece_b;
+                vec3 inv = safe_inv3(b.a);
+                clip_slab(g.origin.x - rad, box_far.x + rad, o.x, inv.x, fa, fb);
+                clip_slab(g.origin.y - rad, box_far.y + rad, o.y, inv.y, fa, fb);
+                clip_slab(g.origin.z - rad, box_far.z + rad, o.z, inv.z, fa, fb);
+                fine_hr = 0.5 * length(g.cell_size);
+                float fine = min(min(g.cell_size.x, g.cell_size.y), g.cell_size.z);
+                f_left = fa <= fb ? clamp(int(ceil((fb - fa) / fine)), 1, GS_BEAM_MAX_PIECES) : 0;
+                f_step = (fb - fa) / float(max(f_left, 1));
+                f_t = fa;
+                // Whatever is left when the last fine piece ends rounds up to the piece's end.
+                f_step *= 1.0 + kBeamDelta;
             }
 #endif
         } else if (k < pieces) {
-            float ta = t_in + float(k) * step_t, tb = k + 1 == pieces ? t_out : ta + step_t;
-            float rad = tb * tan_t * (1.0 + kBeamDelta) + kBeamDelta * tb;
-            vec3 pa = o + ta * b.a, pb = o + tb * b.a;
+            piece_a = t_in + float(k) * step_t;
+            piece_b = k + 1 == pieces ? t_out : piece_a + step_t;
+            float rad = piece_b * tan_t * (1.0 + kBeamDelta) + kBeamDelta * piece_b;
+            vec3 pa = o + piece_a * b.a, pb = o + piece_b * b.a;
             beam_cells(min(pa, pb) - vec3(rad), max(pa, pb) + vec3(rad), gs_grid_origin, gs_grid_cell_size, gs_grid_res,
                        c_lo, c_ext);
             ci = 0;

@@ -61,6 +61,7 @@ layout(location = GS_OUT_COST) out uvec2 o_cost;
 // regenerates bit for bit.
 uniform int u_samples;
 uniform int u_first_sample;
+uniform int u_cap_probe;  // 2: the loop that tells whether the driver's loop cap was reached
 layout(location = GS_OUT_SAMPLES) out uvec4 o_samples;
 layout(location = GS_OUT_SAMPLE_RAY) out vec4 o_sample_ray;
 #endif
@@ -235,7 +236,8 @@ void main() {
                                                   u_samples >= 64 ? ~0u : (u_samples <= 32 ? 0u : (1u << (u_samples - 32)) - 1u))
                                           : uvec2(0u);
 #if !defined(GS_NO_WALK) && !defined(GS_CLASSIFY_PASS) && !defined(GS_BEAM_PASS)
-            for (int k = 0; beam == kBeamSampled && k < u_samples; ++k) {
+            int k = 0;
+            for (; beam == kBeamSampled && k < u_samples; ++k) {
                 if (k > 0) gs_light_sample(o, gs_sample_uv(seed, uint(u_first_sample + k)), s_dir, s_t_max);
                 bool unblocked = dot(n, s_dir) > 0.0 && !trace_shadow_ray(o, s_dir, s_t_max, exclude);
                 if (unblocked) {
@@ -245,6 +247,18 @@ void main() {
                 }
                 GS_LOOP_END
             }
+#if GS_RESUMABLE
+            // The loop of samples is a loop the cap ends too: one it ended early is a cut walk.
+            if (beam == kBeamSampled && k < u_samples) g_cut = true;
+            // And a walk the cap ended can still look finished to its own notice when other walks
+            // of the same invocation went before it (measured: the brute grid's samples). The
+            // driver's count never comes back once spent, after which every loop runs its body
+            // once: a loop of u_cap_probe (2) iterations that runs fewer says the cap was reached
+            // somewhere in this invocation, and its samples are not all known.
+            int probe = 0;
+            for (int q = 0; q < u_cap_probe; ++q) ++probe;
+            if (beam == kBeamSampled && probe < u_cap_probe) g_cut = true;
+#endif
 #elif defined(GS_NO_WALK)
             visible = uint(u_samples);
 #endif

@@ -69,6 +69,18 @@ int main(int argc, char** argv) {
                     throw InputError(e.what());
                 }
             }
+            for (std::size_t i = 0, shown = 0; i < r.classes.size() && static_cast<int>(shown) < list; ++i) {
+                const SoftPixelClass c = r.classes[i];
+                if (c != SoftPixelClass::wrong && c != SoftPixelClass::facing_wrong && c != SoftPixelClass::unfinished) continue;
+                ++shown;
+                const auto& f = dump.frame;
+                std::cerr << fmt::format("{} at x {} y {}: triangle {}, code {}, {} of {} samples unblocked ({} exactly), "
+                                         "beam class {}\n",
+                                         c == SoftPixelClass::wrong ? "wrong" : c == SoftPixelClass::unfinished ? "unfinished"
+                                                                                                             : "facing rule",
+                                         i % f.width, i / f.width, f.triangle[i], int(f.shadow[i]), f.samples[4 * i],
+                                         r.samples, r.exact_visible[i], f.samples[4 * i + 1]);
+            }
             if (json) {
                 auto j = soft_check_report_json(r, soft);
                 j["dump"] = dir;

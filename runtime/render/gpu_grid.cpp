@@ -43,6 +43,9 @@ std::string include_text(const PackedScene& packed, const WalkVariant& walk) {
     std::vector<std::string> files = trace_shader_files("", packed.variant.bvh);
     files.erase(files.begin());  // version.glsl
     files.pop_back();            // no main
+    // An area light's sampling and beam test are the renderer's own passes (shade.frag), not the
+    // include's.
+    std::erase_if(files, [](const std::string& f) { return f == "light_samples.glsl" || f == "beam.glsl"; });
     for (const std::string& f : files) {
         text += load_shader_text(shaders::embedded_file, f, std::nullopt);
         if (!text.ends_with('\n')) text += '\n';

@@ -43,7 +43,7 @@ enum ShadeOutput : std::size_t { kOutColor, kOutShadow, kOutPosition, kOutOrigin
 // The beam test's bounds per pixel (beam.glsl): pieces of the cone, and steps (a piece, a cell or
 // a triangle each) before it gives up and samples.
 constexpr int kBeamMaxPieces = 16;
-constexpr int kBeamMaxSteps = 128;
+constexpr int kBeamMaxSteps = 160;
 
 // An area light's frame: what it samples, checked once.
 void check_area_settings(const RenderSettings& s) {
@@ -409,6 +409,7 @@ struct ShadowRenderer::Impl {
                 p->set("u_sun_one_minus_cos", a.sun_one_minus_cos);
                 p->set("u_samples", s.samples);
                 p->set("u_first_sample", s.first_sample);
+                p->set("u_cap_probe", 2);
             }
         }
         glBindVertexArray(empty_vao);

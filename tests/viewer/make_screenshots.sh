@@ -13,7 +13,7 @@ mkdir -p "$work"
 
 # A shader folder with a compile error for the reload test.
 cp -r "$src/shaders" "$work/broken_shaders"
-sed -i 's/float lit = shadow == 0u ? cos_theta : 0.0;/float lit = shadow == 0u ? cos_theta : no_such_variable;/' \
+sed -i 's/float lit = shadow == 0u || shadow == 4u ? cos_theta : 0.0;/float lit = shadow == 0u || shadow == 4u ? cos_theta : no_such_variable;/' \
   "$work/broken_shaders/shade.frag"
 grep -q no_such_variable "$work/broken_shaders/shade.frag"
 
