@@ -34,6 +34,7 @@ struct GsBeam {
     float cos_t;
     float len;    // how far along the axis the light reaches
     int exclude;  // the pixel's own triangle
+    vec4 plane;   // its plane texel
 };
 
 // Whether triangle (v0, v1, v2) may meet the cone: false where its bounding sphere is wholly
@@ -108,6 +109,7 @@ bool gs_make_beam(vec3 o, vec3 n, int exclude, out GsBeam b, out bool above, out
     b.o = o;
     b.n = n;
     b.exclude = exclude;
+    b.plane = fetch_plane(exclude);
     t_in = 0.0;
     t_out = -1.0;
     float sin_t;
@@ -193,7 +195,11 @@ int gs_beam_class(vec3 o, vec3 n, int exclude, float lift) {
 #ifdef GS_COUNTERS
             ++g_tris_tested;
 #endif
-            if (floatBitsToInt(t0.w) != b.exclude && beam_may_meet(b, t0.xyz, v1, v2, lift)) {
+            // A triangle whose plane texel is the pixel's own lies within the offset floor of that
+            // plane (offset.glsl), below the origin: a coplanar neighbour however far it reaches,
+            // which heights measured from the origin cannot tell at the origin's height.
+            int id = floatBitsToInt(t0.w);
+            if (id != b.exclude && fetch_plane(id) != b.plane && beam_may_meet(b, t0.xyz, v1, v2, lift)) {
                 met = r;
                 break;
             }

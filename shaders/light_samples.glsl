@@ -129,8 +129,11 @@ void gs_light_sample(vec3 o, vec2 uv, out vec3 dir, out float t_max) {
             float dist = sqrt(dist2);
             precise vec3 a = d / dist;
             vec3 w = gs_cone_direction(a, m, uv);
+            // Where w meets the sphere: wd - sqrt(r^2 - |d - wd w|^2), the distance from the centre
+            // to the direction's line taken from the vector (dist2 - wd^2 would cancel).
             precise float wd = w.x * d.x + w.y * d.y + w.z * d.z;
-            precise float h = u_area_radius2 - (dist2 - wd * wd);
+            precise vec3 q = d - wd * w;
+            precise float h = u_area_radius2 - (q.x * q.x + q.y * q.y + q.z * q.z);
             precise float t_hit = wd - sqrt(max(h, 0.0));
             precise vec3 s = t_hit * w;
             dir = s;

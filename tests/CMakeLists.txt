@@ -49,6 +49,13 @@ target_compile_definitions(gridshadow_verify_tests PRIVATE GRIDSHADOW_SOURCE_DIR
 gtest_discover_tests(gridshadow_verify_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache" TIMEOUT 600)
 
+# Soft shadows: the sample sequence, every sample exact, convergence, broken variants.
+add_executable(gridshadow_soft_tests test_soft_shadows.cpp verification_scenes.cpp)
+target_link_libraries(gridshadow_soft_tests PRIVATE gridshadow_tools GTest::gtest_main gridshadow_warnings)
+target_compile_definitions(gridshadow_soft_tests PRIVATE GRIDSHADOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(gridshadow_soft_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache" TIMEOUT 600)
+
 # The examples built against the installed package, their shadows against gridshadow-render's.
 add_subdirectory(examples)
 

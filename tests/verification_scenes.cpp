@@ -148,7 +148,7 @@ Bounds focus_bounds(const SceneGeometry& scene) {
     return caster_bounds(objects);
 }
 
-CheckReport render_and_check(const SceneGeometry& scene, const VerifyRun& run) {
+FrameDump render_dump(const SceneGeometry& scene, const VerifyRun& run) {
     GridScene gs{scene, {}};
     BuildOptions opt;
     opt.margin_scale = run.margin_scale;
@@ -177,6 +177,9 @@ CheckReport render_and_check(const SceneGeometry& scene, const VerifyRun& run) {
     rs.light = run.light ? *run.light : default_light(casters);
     if (run.shader_dir) rs.shader_dir = *run.shader_dir;
     rs.walk.emulate_loop_cap = run.emulate_loop_cap;
+    rs.samples = run.samples;
+    rs.first_sample = run.first_sample;
+    rs.beam_test = run.beam_test;
     RenderHooks hooks;
     hooks.extra_bindings = run.extra_bindings;
     TextureLimits limits = query_texture_limits();
@@ -189,7 +192,17 @@ CheckReport render_and_check(const SceneGeometry& scene, const VerifyRun& run) {
     dump.scene = scene;
     dump.light = rs.light;
     dump.eye = rs.camera.eye;
-    return check_dump(dump, run.check);
+    dump.samples = rs.samples;
+    dump.first_sample = rs.first_sample;
+    return dump;
+}
+
+CheckReport render_and_check(const SceneGeometry& scene, const VerifyRun& run) {
+    return check_dump(render_dump(scene, run), run.check);
+}
+
+SoftCheckReport render_and_check_soft(const SceneGeometry& scene, const VerifyRun& run) {
+    return check_soft_dump(render_dump(scene, run), run.soft_check);
 }
 
 std::string shader_dir_with(const std::vector<std::pair<std::string, std::string>>& replacements,

@@ -10,6 +10,7 @@
 #include "render_inputs.hpp"
 #include "shadow_check.hpp"
 #include "shadow_renderer.hpp"
+#include "soft_shadow_check.hpp"
 
 namespace gridshadow::test {
 
@@ -49,10 +50,21 @@ struct VerifyRun {
     float margin_scale = 1.0f;  ///< BuildOptions::margin_scale (0: a grid without margins)
     /// Receives ShadowRenderer::last_unfinished_pixels() of the frame, where given.
     unsigned* gpu_unfinished = nullptr;
+    /// An area light's frame (render_and_check_soft): RenderSettings::samples, first_sample,
+    /// beam_test, and the bands it is judged with.
+    int samples = 16;
+    int first_sample = 0;
+    bool beam_test = true;
+    SoftCheckOptions soft_check;
 };
+
+/// The frame of `run` rendered offscreen (a context must be current) as a dump of itself.
+[[nodiscard]] FrameDump render_dump(const SceneGeometry& scene, const VerifyRun& run);
 
 /// Renders `scene` offscreen (a context must be current) and checks the frame exactly.
 [[nodiscard]] CheckReport render_and_check(const SceneGeometry& scene, const VerifyRun& run);
+/// The same for an area light (run.light), every sample checked (check_soft_dump).
+[[nodiscard]] SoftCheckReport render_and_check_soft(const SceneGeometry& scene, const VerifyRun& run);
 
 /// A directory holding the shipped shaders with `replacements` (file name -> path of a
 /// test-only file) swapped in.

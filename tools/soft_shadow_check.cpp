@@ -86,7 +86,46 @@ std::vector<glm::dvec3> rim_points(const Light& light, const glm::dvec3& o, int 
     return out;
 }
 
+// The visible side's unit normal of the triangle pixel i shows (towards the eye).
+glm::dvec3 visible_normal(const FrameDump& d, std::size_t i) {
+    const Triangle& tri = d.scene.triangles[static_cast<std::size_t>(d.frame.triangle[i])];
+    const glm::dvec3 v0(tri[0]), p(d.frame.position[3 * i], d.frame.position[3 * i + 1], d.frame.position[3 * i + 2]);
+    glm::dvec3 n = glm::normalize(glm::cross(glm::dvec3(tri[1]) - v0, glm::dvec3(tri[2]) - v0));
+    return glm::dot(n, glm::dvec3(d.eye) - p) < 0.0 ? -n : n;
+}
+
+// The pixel's seed from its dump index (row 0 the top row; gl_FragCoord's y counts from the bottom).
+uint32_t dump_pixel_seed(const FrameImages& f, std::size_t i) {
+    return pixel_seed(static_cast<int>(i % static_cast<std::size_t>(f.width)),
+                      f.height - 1 - static_cast<int>(i / static_cast<std::size_t>(f.width)));
+}
+
 }  // namespace
+
+std::vector<uint16_t> exact_soft_visibility(const FrameDump& d, int samples, int first_sample) {
+    const FrameImages& f = d.frame;
+    const bool sun = d.light.shape == LightShape::sun;
+    const AreaLightParams params = area_light_params(d.light);
+    const ExactShadowReference ref(d.scene, d.light.directional, glm::dvec3(d.light.center()));
+    std::vector<uint16_t> out(f.shadow.size(), 0);
+    tbb::parallel_for(std::size_t{0}, f.shadow.size(), [&](std::size_t i) {
+        const int t = f.triangle[i];
+        const uint8_t code = f.shadow[i];
+        if (t < 0 || (code != 0 && code != 1 && code != 4)) return;
+        const glm::dvec3 n = visible_normal(d, i);
+        const glm::vec3 of(f.ray[4 * i], f.ray[4 * i + 1], f.ray[4 * i + 2]);
+        const glm::dvec3 o(of);
+        const uint32_t seed = dump_pixel_seed(f, i);
+        unsigned count = 0;
+        for (int k = 0; k < samples; ++k) {
+            const glm::dvec3 dir(light_sample(params, of, sample_uv(seed, static_cast<uint32_t>(first_sample + k))).dir);
+            if (glm::dot(n, glm::normalize(dir)) < kGrazing) continue;
+            count += sun ? !ref.ray_blocked(o, dir, t) : !ref.segment_blocked(o, o + dir, t);
+        }
+        out[i] = static_cast<uint16_t>(std::min(count, 65535u));
+    });
+    return out;
+}
 
 SoftCheckReport check_soft_dump(const FrameDump& d, const SoftCheckOptions& opt) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -123,10 +162,8 @@ SoftCheckReport check_soft_dump(const FrameDump& d, const SoftCheckOptions& opt)
             return;
         }
         const glm::dvec3 p(f.position[3 * i], f.position[3 * i + 1], f.position[3 * i + 2]);
-        const Triangle& tri = d.scene.triangles[static_cast<std::size_t>(t)];
-        const glm::dvec3 v0(tri[0]);
-        glm::dvec3 n = glm::normalize(glm::cross(glm::dvec3(tri[1]) - v0, glm::dvec3(tri[2]) - v0));
-        if (glm::dot(n, eye - p) < 0.0) n = -n;
+        const glm::dvec3 v0(d.scene.triangles[static_cast<std::size_t>(t)][0]);
+        const glm::dvec3 n = visible_normal(d, i);
         const glm::dvec3 centre(d.light.center());
         const glm::dvec3 to_light = d.light.directional ? centre : centre - p;
         const double cos_theta = glm::dot(n, glm::normalize(to_light));
@@ -147,9 +184,7 @@ SoftCheckReport check_soft_dump(const FrameDump& d, const SoftCheckOptions& opt)
         const uint32_t ours_visible = words[0], beam = words[1];
         const uint32_t expected_code = ours_visible == static_cast<uint32_t>(n_samples) ? 0u : (ours_visible == 0 ? 1u : 4u);
         c.code_wrong = code != expected_code;
-        const int x = static_cast<int>(i % static_cast<std::size_t>(f.width));
-        const int y_gl = f.height - 1 - static_cast<int>(i / static_cast<std::size_t>(f.width));
-        const uint32_t seed = pixel_seed(x, y_gl);
+        const uint32_t seed = dump_pixel_seed(f, i);
         // The exact answer for a segment from `from` along `dir` (to from + dir, or a ray for the sun).
         auto unblocked_from = [&](const glm::dvec3& from, const glm::dvec3& dir) {
             return sun ? !ref.ray_blocked(from, dir, t) : !ref.segment_blocked(from, from + dir, t);

@@ -46,6 +46,8 @@ struct SoftCheckReport {
     /// of its four floats differ, and the largest difference in float ulps.
     std::size_t first_sample_mismatches = 0;
     double first_sample_max_ulps = 0.0;
+    /// The origins the samples leave from, as the point light's check judges them (shadow_check.hpp:
+    /// the same offset); reported, judged there.
     std::size_t origin_wrong_side = 0, origin_beyond_caster = 0;
     /// |exact visibility - ours| summed over pixels and its largest, as fractions of N.
     double visibility_abs_error_sum = 0.0, visibility_abs_error_max = 0.0;
@@ -58,8 +60,7 @@ struct SoftCheckReport {
     std::vector<uint16_t> exact_visible;
     [[nodiscard]] bool passed() const {
         return sample_holes == 0 && sample_acne == 0 && count_wrong == 0 && code_wrong == 0 && beam_lit_wrong == 0 &&
-               beam_shadowed_wrong == 0 && facing_wrong == 0 && unfinished == 0 && first_sample_mismatches == 0 &&
-               origin_wrong_side == 0 && origin_beyond_caster == 0;
+               beam_shadowed_wrong == 0 && facing_wrong == 0 && unfinished == 0 && first_sample_mismatches == 0;
     }
 };
 
@@ -75,6 +76,12 @@ struct SoftCheckOptions {
 };
 
 [[nodiscard]] SoftCheckReport check_soft_dump(const FrameDump& dump, const SoftCheckOptions& options = {});
+
+/// The exact count of unblocked samples among first_sample .. first_sample + samples - 1 of the
+/// sequence (light_samples.hpp) for every pixel of `dump` whose samples were due (shadow codes 0,
+/// 1, 4), from the origins it traced; 0 elsewhere. The reference the Monte-Carlo error of a frame
+/// is measured against (a sample grazing its pixel's plane counts as blocked, as the shader's rule).
+[[nodiscard]] std::vector<uint16_t> exact_soft_visibility(const FrameDump& dump, int samples, int first_sample);
 
 [[nodiscard]] nlohmann::json soft_check_report_json(const SoftCheckReport& r, const SoftCheckOptions& options);
 

@@ -1,5 +1,6 @@
 #include "light_samples.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace gridshadow {
@@ -152,7 +153,8 @@ LightSampleRay light_sample(const AreaLightParams& l, glm::vec3 o, glm::vec2 uv)
             const glm::vec3 a(d.x / dist, d.y / dist, d.z / dist);
             const glm::vec3 w = cone_direction(a, m, uv);
             const float wd = w.x * d.x + w.y * d.y + w.z * d.z;
-            const float h = l.radius2 - (dist2 - wd * wd);
+            const glm::vec3 q(d.x - wd * w.x, d.y - wd * w.y, d.z - wd * w.z);
+            const float h = l.radius2 - (q.x * q.x + q.y * q.y + q.z * q.z);
             const float t_hit = wd - std::sqrt(std::max(h, 0.0f));
             r.dir = glm::vec3(t_hit * w.x, t_hit * w.y, t_hit * w.z);
         }
