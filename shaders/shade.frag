@@ -31,25 +31,6 @@ uniform vec3 u_eye;
 uniform vec3 u_ray_corner, u_ray_dx, u_ray_dy;
 uniform vec4 u_light;  // w = 1: point light at xyz; w = 0: direction towards the light
 
-#if GS_METHOD_SHADOWMAP
-uniform sampler2D u_shadow_map;
-uniform mat4 u_light_clip_from_world;
-uniform float u_shadow_bias;
-#endif
-
-// Output locations GS_OUT_*: generated from shadow_renderer.cpp's ShadeOutput (its attachments).
-layout(location = GS_OUT_COLOR) out vec4 o_color;
-layout(location = GS_OUT_SHADOW) out uint o_shadow;
-// The visible point, stored only in frames that record positions (its draw buffer is off in the
-// others): what --dump and the checks read, the very point this pass traced from.
-layout(location = GS_OUT_POSITION) out vec4 o_position;
-// In the same frames: the shadow ray this pass traced, origin and t_max (the segment is
-// origin + t dir, t in [0, t_max], dir = light - origin or the light's direction), NaN where no
-// ray was traced: what the checker judges the walk on, apart from the origin's own error.
-layout(location = GS_OUT_ORIGIN) out vec4 o_origin;
-#ifdef GS_COUNTERS
-layout(location = GS_OUT_COST) out uvec2 o_cost;
-#endif
 #if GS_AREA_LIGHT
 // An area light's soft shadow (docs/design.md §9): samples u_first_sample .. + u_samples - 1 of
 // the pixel's sequence (light_samples.glsl). With GS_BEAM_TEST the pre-pass (GS_CLASSIFY_PASS)
@@ -64,6 +45,74 @@ uniform int u_first_sample;
 uniform int u_cap_probe;  // 2: the loop that tells whether the driver's loop cap was reached
 layout(location = GS_OUT_SAMPLES) out uvec4 o_samples;
 layout(location = GS_OUT_SAMPLE_RAY) out vec4 o_sample_ray;
+#endif
+
+#if GS_METHOD_SHADOWMAP
+uniform sampler2D u_shadow_map;
+uniform mat4 u_light_clip_from_world;
+uniform float u_shadow_bias;
+#if GS_PCSS
+// Percentage-closer soft shadows (Fernando 2005), the area light's peer: the map is the light
+// centre's; its depths turn into distances along the light's axis through near, far and whether
+// it is orthographic (the sun); extent is tan(half the field of view), or half the width.
+uniform float u_map_near, u_map_far, u_map_extent;
+uniform int u_map_ortho;
+uniform float u_pcss_light_size;  // the light's radius (a rectangle's of equal area), or the sun's tan(angle)
+
+float pcss_distance(float depth01) {
+    return u_map_ortho != 0 ? u_map_near + depth01 * (u_map_far - u_map_near)
+                            : u_map_near * u_map_far / (u_map_far - depth01 * (u_map_far - u_map_near));
+}
+
+// How wide the map is, in world units, at distance d from the light.
+float pcss_map_width(float d) { return 2.0 * u_map_extent * (u_map_ortho != 0 ? 1.0 : d); }
+
+// A point of the unit disc for tap k (the pixel's light samples' sequence, mapped by area).
+vec2 pcss_tap(uint seed, int k) {
+    vec2 uv = gs_sample_uv(seed, uint(k));
+    return sqrt(uv.x) * gs_cos_sin_turn(uv.y);
+}
+
+// The fraction of u_samples filter taps that see past the casters, after a blocker search of as
+// many taps over the region of the map where a caster could hide part of the light.
+uint pcss_visible(vec3 s, float d_receiver, uint seed) {
+    float size = u_pcss_light_size;
+    // A caster just past the near plane hides the light from the widest region.
+    float search = (u_map_ortho != 0 ? size * (d_receiver - u_map_near) : size * (d_receiver - u_map_near) / d_receiver) /
+                   pcss_map_width(u_map_ortho != 0 ? 1.0 : u_map_near);
+    float blockers = 0.0, blocker_sum = 0.0;
+    for (int k = 0; k < u_samples; ++k) {
+        float z = texture(u_shadow_map, s.xy + search * pcss_tap(seed, k)).x;
+        if (min(s.z, 1.0) - u_shadow_bias > z) {
+            blockers += 1.0;
+            blocker_sum += pcss_distance(z);
+        }
+    }
+    if (blockers == 0.0) return uint(u_samples);
+    float d_blocker = blocker_sum / blockers;
+    // The penumbra's half-width on the receiver, as a light of this size makes it.
+    float w = u_map_ortho != 0 ? size * (d_receiver - d_blocker) : size * (d_receiver - d_blocker) / d_blocker;
+    float radius = max(w / pcss_map_width(d_receiver), 0.5 / float(textureSize(u_shadow_map, 0).x));
+    uint visible = 0u;
+    for (int k = 0; k < u_samples; ++k)
+        visible += min(s.z, 1.0) - u_shadow_bias > texture(u_shadow_map, s.xy + radius * pcss_tap(seed, k + u_samples)).x ? 0u : 1u;
+    return visible;
+}
+#endif
+#endif
+
+// Output locations GS_OUT_*: generated from shadow_renderer.cpp's ShadeOutput (its attachments).
+layout(location = GS_OUT_COLOR) out vec4 o_color;
+layout(location = GS_OUT_SHADOW) out uint o_shadow;
+// The visible point, stored only in frames that record positions (its draw buffer is off in the
+// others): what --dump and the checks read, the very point this pass traced from.
+layout(location = GS_OUT_POSITION) out vec4 o_position;
+// In the same frames: the shadow ray this pass traced, origin and t_max (the segment is
+// origin + t dir, t in [0, t_max], dir = light - origin or the light's direction), NaN where no
+// ray was traced: what the checker judges the walk on, apart from the origin's own error.
+layout(location = GS_OUT_ORIGIN) out vec4 o_origin;
+#ifdef GS_COUNTERS
+layout(location = GS_OUT_COST) out uvec2 o_cost;
 #endif
 
 #ifdef GS_SMOOTH_SHADING
@@ -191,6 +240,16 @@ void main() {
         bool inside = q.w > 0.0 && all(greaterThanEqual(s.xy, vec2(0.0))) && all(lessThanEqual(s.xy, vec2(1.0)));
         bool blocked = inside && min(s.z, 1.0) - u_shadow_bias > texture(u_shadow_map, s.xy).x;
         shadow = cos_theta <= 0.0 ? 2u : (blocked ? 1u : 0u);
+#if GS_PCSS
+        if (cos_theta > 0.0) {
+            uint visible = inside ? pcss_visible(s, u_map_ortho != 0 ? u_map_near + s.z * (u_map_far - u_map_near) : q.w,
+                                                 gs_pixel_seed(px))
+                                  : uint(u_samples);
+            shadow = visible == uint(u_samples) ? 0u : (visible == 0u ? 1u : 4u);
+            o_samples = uvec4(visible, 0u, 0u, 0u);
+            vis_fraction = float(visible) / float(u_samples);
+        }
+#endif
 #else
         vec3 o = ray.origin, dir = ray.dir;
         float t_max = ray.t_max;

@@ -101,7 +101,8 @@ int main(int argc, char** argv) {
     app.add_flag("--no-beam-test", no_beam_test, "Area light ablation: sample every pixel (no beam test before sampling)");
     app.add_option("--eye", eye, "Camera position x,y,z (default: frames the scene)");
     app.add_option("--target", target, "Camera target x,y,z");
-    app.add_option("--method", method, "twolevel, uniform, brute, shadowmap or bvh")->capture_default_str();
+    app.add_option("--method", method, "twolevel, uniform, brute, shadowmap, bvh or pcss (an area light's shadow-map peer)")
+        ->capture_default_str();
     app.add_option("--budget", budget, "twolevel: triangle budget per voxel (rebuilds a .gsg's grid)");
     app.add_option("--uniform-res", uniform_res, "uniform: cells per axis")->capture_default_str();
     app.add_option("--shadowmap-size", rs.shadowmap_size, "shadowmap: resolution")->capture_default_str();
@@ -171,7 +172,9 @@ int main(int argc, char** argv) {
         if (rs.first_sample < 0) throw InputError(fmt::format("--first-sample: {} is negative", rs.first_sample));
         rs.beam_test = !no_beam_test;
         if (given_light && given_light->is_area() && method == "shadowmap")
-            throw InputError("--method shadowmap: a shadow map is a point light's; an area light's shadows are traced");
+            throw InputError("--method shadowmap: a shadow map is a point light's; an area light's peer is --method pcss");
+        if ((!given_light || !given_light->is_area()) && method == "pcss")
+            throw InputError("--method pcss: soft shadows of an area light (--light-sphere, --light-rect or --sun with --sun-angle)");
         if (!heatmap.empty()) rs.walk.counters = true;
         if (cost_max != 0.0f && !(cost_max >= 1.0f && std::isfinite(cost_max)))
             throw InputError(fmt::format("--cost-max: {} is not a count of at least 1", cost_max));
@@ -193,8 +196,8 @@ int main(int argc, char** argv) {
         req.build.max_memory_bytes = max_memory_bytes(max_memory_mib);
         req.uniform_resolution = uniform_res;
         rs.method = req.method;
-        if (!heatmap.empty() && req.method == Method::shadowmap)
-            throw InputError("--heatmap and --method shadowmap: a shadow map traces no rays, there is no traversal cost to show");
+        if (!heatmap.empty() && uses_shadow_map(req.method))
+            throw InputError("--heatmap and --method shadowmap or pcss: a shadow map traces no rays, there is no traversal cost to show");
         rs.walk.clip_to_grid = !no_clip;
         rs.walk.skip_empty_cells = !no_skip_empty;
         rs.walk.jump_empty_space = !no_jump;

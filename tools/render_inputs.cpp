@@ -25,6 +25,7 @@ BuildSettings grid_settings(const GridRequest& r) {
             break;
         case Method::brute:
         case Method::shadowmap:
+        case Method::pcss:
             s.single_cell = true;
             break;
         case Method::bvh:

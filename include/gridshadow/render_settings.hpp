@@ -18,10 +18,15 @@ namespace gridshadow {
 /// are given (a two-level grid, a one-level grid, one cell listing every caster: the
 /// BuildSettings of <gridshadow/build.hpp> say which); bvh traces them through a BVH over the
 /// same casters (BuildSettings::bvh), the peer most GPU ray tracing in GLSL uses, with the same
-/// exact triangle test; shadowmap is the conventional depth comparison, for comparison.
-enum class Method { twolevel, uniform, brute, shadowmap, bvh };
+/// exact triangle test; shadowmap is the conventional depth comparison, for comparison; pcss is
+/// percentage-closer soft shadows on that shadow map (an area light's peer: a blocker search, then
+/// a filtered comparison as wide as the light makes the penumbra).
+enum class Method { twolevel, uniform, brute, shadowmap, bvh, pcss };
 
-/// "twolevel", "uniform", "brute", "shadowmap" or "bvh".
+/// Whether `m` draws a shadow map (shadowmap, pcss) instead of tracing rays.
+[[nodiscard]] constexpr bool uses_shadow_map(Method m) { return m == Method::shadowmap || m == Method::pcss; }
+
+/// "twolevel", "uniform", "brute", "shadowmap", "bvh" or "pcss".
 [[nodiscard]] std::string_view method_name(Method m);
 /// Parses a method_name(). Throws std::invalid_argument naming the valid methods.
 [[nodiscard]] Method parse_method(const std::string& name);
@@ -84,7 +89,8 @@ struct RenderSettings {
     /// every pixel facing the light samples.
     bool beam_test = true;
     Method method = Method::twolevel;
-    /// shadowmap: the map's side in texels and its depth bias in [0, 1] depth units.
+    /// shadowmap, pcss: the map's side in texels and its depth bias in [0, 1] depth units (pcss takes
+    /// `samples` taps for its blocker search and as many for its filter).
     int shadowmap_size = 2048;
     float shadowmap_bias = 0.002f;
     WalkRequest walk;

@@ -56,10 +56,20 @@ void check_area_settings(const RenderSettings& s) {
         throw std::invalid_argument(fmt::format("RenderSettings::samples: {} is outside 1..{}", s.samples, kMaxLightSamples));
     if (s.first_sample < 0) throw std::invalid_argument("RenderSettings::first_sample: negative");
     if (s.method == Method::shadowmap)
-        throw std::invalid_argument("Method::shadowmap: a shadow map is a point light's; an area light's shadows are traced");
+        throw std::invalid_argument("Method::shadowmap: a shadow map is a point light's; an area light's peer is Method::pcss");
 }
 
-glm::mat4 light_clip_from_world(const Light& light, const SceneGeometry& scene) {
+// The shadow map's view from the light (its centre for an area light): the transform, and what
+// PCSS needs to turn its depths and texels into distances (shade.frag).
+struct LightView {
+    glm::mat4 clip{1.0f};
+    float near_plane = 0.0f, far_plane = 1.0f;
+    bool ortho = false;
+    float extent = 1.0f;  ///< perspective: tan(half the field of view); ortho: half the width
+};
+
+LightView light_view(const Light& light_in, const SceneGeometry& scene) {
+    const Light light{light_in.directional, light_in.center()};
     // Fitted to the casters: only they are in the map, and a tight depth range keeps the bias
     // meaningful. Receivers beyond the far plane still compare against it (see shade.frag).
     glm::vec3 lo(INFINITY), hi(-INFINITY);
@@ -75,14 +85,26 @@ glm::mat4 light_clip_from_world(const Light& light, const SceneGeometry& scene) 
         const glm::vec3 d = glm::normalize(light.value);
         const glm::vec3 up = std::abs(d.z) > 0.99f ? glm::vec3(1, 0, 0) : glm::vec3(0, 0, 1);
         const glm::mat4 view = glm::lookAt(c + d * (2.0f * r), c, up);
-        return glm::ortho(-r, r, -r, r, 0.5f * r, 3.5f * r) * view;
+        return LightView{glm::ortho(-r, r, -r, r, 0.5f * r, 3.5f * r) * view, 0.5f * r, 3.5f * r, true, r};
     }
     const glm::vec3 to_c = c - light.value;
     const float dist = glm::length(to_c);
     const glm::vec3 up = std::abs(glm::normalize(to_c).z) > 0.99f ? glm::vec3(1, 0, 0) : glm::vec3(0, 0, 1);
     const float half = dist > r ? std::asin(std::min(1.0f, r / dist)) : glm::radians(80.0f);
-    return glm::perspective(2.0f * half, 1.0f, std::max(1e-4f * dist, dist - r), dist + r) *
-           glm::lookAt(light.value, c, up);
+    const float near_plane = std::max(1e-4f * dist, dist - r), far_plane = dist + r;
+    return LightView{glm::perspective(2.0f * half, 1.0f, near_plane, far_plane) * glm::lookAt(light.value, c, up), near_plane,
+                     far_plane, false, std::tan(half)};
+}
+
+// PCSS's light size: a sphere's radius, a rectangle's radius of equal area, the sun's tan(angle).
+float pcss_light_size(const Light& l) {
+    switch (l.shape) {
+        case LightShape::sphere: return l.radius;
+        case LightShape::rect: return std::sqrt(glm::length(glm::cross(l.edge_u, l.edge_v)) / 3.14159265f);
+        case LightShape::sun: return std::tan(l.radius);
+        case LightShape::point: return 0.0f;
+    }
+    return 0.0f;
 }
 
 }  // namespace
@@ -94,15 +116,16 @@ std::string_view method_name(Method m) {
         case Method::brute: return "brute";
         case Method::shadowmap: return "shadowmap";
         case Method::bvh: return "bvh";
+        case Method::pcss: return "pcss";
     }
     return "?";
 }
 
 Method parse_method(const std::string& name) {
-    for (Method m : {Method::twolevel, Method::uniform, Method::brute, Method::shadowmap, Method::bvh})
+    for (Method m : {Method::twolevel, Method::uniform, Method::brute, Method::shadowmap, Method::bvh, Method::pcss})
         if (name == method_name(m)) return m;
     throw std::invalid_argument(fmt::format(
-        "unknown method '{}' (expected twolevel, uniform, brute, shadowmap or bvh)", name));
+        "unknown method '{}' (expected twolevel, uniform, brute, shadowmap, bvh or pcss)", name));
 }
 
 struct ShadowRenderer::Impl {
@@ -126,7 +149,7 @@ struct ShadowRenderer::Impl {
     std::optional<Framebuffer> gbuffer_fbo, shade_fbo, map_fbo;
     bool positions_recorded = false;
     GpuTimer timer;
-    glm::mat4 light_clip{1.0f};
+    LightView light_clip;
     GLsizei vertex_count = 0;
     float scene_radius = 1.0f;
     GridLevel packed_grid;
@@ -144,7 +167,9 @@ struct ShadowRenderer::Impl {
           max_texture_size(limits.max_size) {
         // A BVH is traced by Method::bvh and by nothing else (the packing packs it in place of the
         // grid wherever the scene has one).
-        if (s.method != Method::shadowmap && (s.method == Method::bvh) != !gs.bvh.empty())
+        if (s.method == Method::pcss && !s.light.is_area())
+            throw std::invalid_argument("Method::pcss: soft shadows of an area light (a sphere, a rectangle or the sun)");
+        if (!uses_shadow_map(s.method) && (s.method == Method::bvh) != !gs.bvh.empty())
             throw std::invalid_argument(s.method == Method::bvh
                                             ? "Method::bvh traces a BVH: build the grid with BuildSettings::bvh"
                                             : fmt::format("Method::{} traces a grid, and this one was built for Method::bvh "
@@ -155,7 +180,7 @@ struct ShadowRenderer::Impl {
         area = s.light.is_area() && !external;
         textures = std::make_unique<SceneTextures>(packed);
         offset_floor_ = offset_floor(gs.scene);
-        const bool shadowmap = s.method == Method::shadowmap;
+        const bool shadowmap = uses_shadow_map(s.method);
         WalkRequest request = walk_request(s);
         if (area) {
             // A pixel's samples share one invocation: no resume state per sample, cuts noticed.
@@ -168,14 +193,15 @@ struct ShadowRenderer::Impl {
         out_samples = kOutCost + (s.walk.counters ? 1 : 0);
         out_sample_ray = out_samples + 1;
         // The beam test scans cells: a grid of more than one cell (not the BVH peer).
-        beam_passes = area && s.beam_test && s.walk.trace && !packed.variant.bvh && !walk.single_cell;
+        beam_passes = area && !shadowmap && s.beam_test && s.walk.trace && !packed.variant.bvh && !walk.single_cell;
         if (area)
             defines += fmt::format("#define GS_AREA_LIGHT 1\n#define GS_OUT_SAMPLES {}\n#define GS_OUT_SAMPLE_RAY {}\n",
                                    out_samples, out_sample_ray);
         if (beam_passes)
             defines += fmt::format("#define GS_BEAM_TEST 1\n#define GS_BEAM_MAX_PIECES {}\n#define GS_BEAM_MAX_STEPS {}\n",
                                    kBeamMaxPieces, kBeamMaxSteps);
-        defines += fmt::format("#define GS_METHOD_SHADOWMAP {}\n", shadowmap ? 1 : 0);
+        defines += fmt::format("#define GS_METHOD_SHADOWMAP {}\n#define GS_PCSS {}\n", shadowmap ? 1 : 0,
+                               s.method == Method::pcss ? 1 : 0);
         if (!s.skip_facing_away) defines += "#define GS_TRACE_FACING_AWAY 1\n";
         const bool from_depth = external && external->triangle_texture == 0;
         defines += fmt::format("#define GS_DEPTH_ONLY {}\n#define GS_DEPTH_NORMALS {}\n", from_depth ? 1 : 0,
@@ -286,7 +312,7 @@ struct ShadowRenderer::Impl {
         shade_fbo.emplace(s.width, s.height, shade_formats, false, prepass || resume.active());
         if (shadowmap) {
             map_fbo.emplace(s.shadowmap_size, s.shadowmap_size, std::vector<GLenum>{}, true);
-            light_clip = light_clip_from_world(s.light, scene);
+            light_clip = light_view(s.light, scene);
         }
         gl_check("creating the renderer");
     }
@@ -301,11 +327,11 @@ struct ShadowRenderer::Impl {
     double render(bool record_positions) {
         const RenderSettings& s = settings;
         timer.begin();
-        if (s.method == Method::shadowmap) {
+        if (uses_shadow_map(s.method)) {
             map_fbo->clear();
             glEnable(GL_DEPTH_TEST);
             depth_only.use();
-            depth_only.set("u_light_clip_from_world", light_clip);
+            depth_only.set("u_light_clip_from_world", light_clip.clip);
             glBindVertexArray(vao);
             // Only casters cast: they come first in id order unless a scene interleaves them,
             // so draw each run of casters.
@@ -356,7 +382,7 @@ struct ShadowRenderer::Impl {
             glActiveTexture(GL_TEXTURE0 + kBaseColorUnit);
             glBindTexture(GL_TEXTURE_2D, base_color_texture);
         }
-        if (s.method == Method::shadowmap) {
+        if (uses_shadow_map(s.method)) {
             glActiveTexture(GL_TEXTURE2);
             glBindTexture(GL_TEXTURE_2D, map_fbo->depth_texture());
             glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
@@ -380,9 +406,16 @@ struct ShadowRenderer::Impl {
             }
             if (smooth) p->set("u_shading_normal", 3);
             if (base_color_texture) p->set("u_base_color", kBaseColorUnit);
-            if (s.method == Method::shadowmap) {
+            if (uses_shadow_map(s.method)) {
                 p->set("u_shadow_map", 2);
-                p->set("u_light_clip_from_world", light_clip);
+                p->set("u_light_clip_from_world", light_clip.clip);
+                if (s.method == Method::pcss) {
+                    p->set("u_map_near", light_clip.near_plane);
+                    p->set("u_map_far", light_clip.far_plane);
+                    p->set("u_map_ortho", light_clip.ortho ? 1 : 0);
+                    p->set("u_map_extent", light_clip.extent);
+                    p->set("u_pcss_light_size", pcss_light_size(s.light));
+                }
                 p->set("u_shadow_bias", s.shadowmap_bias);
             }
             textures->bind(*p, kSceneTextureUnit);
@@ -451,7 +484,7 @@ std::vector<int32_t> read_triangle_texture(GLuint texture, int width, int height
 
 WalkRequest walk_request(const RenderSettings& s) {
     WalkRequest r = s.walk;
-    r.resume = r.resume && s.method != Method::shadowmap;  // a shadow map traces no walk to resume
+    r.resume = r.resume && !uses_shadow_map(s.method);  // a shadow map traces no walk to resume
     return r;
 }
 
@@ -526,7 +559,7 @@ void ShadowRenderer::set_view(const Camera& camera, const Light& light) {
     check_area_settings(changed);
     impl_->settings.camera = camera;
     impl_->settings.light = light;
-    if (impl_->settings.method == Method::shadowmap) impl_->light_clip = light_clip_from_world(light, impl_->scene);
+    if (uses_shadow_map(impl_->settings.method)) impl_->light_clip = light_view(light, impl_->scene);
 }
 
 void ShadowRenderer::set_external(const ExternalFrame& frame, const Light& light) {
@@ -561,11 +594,11 @@ unsigned ShadowRenderer::cost_texture() const {
 int ShadowRenderer::max_texture_size() const { return impl_->max_texture_size; }
 
 int ShadowRenderer::texture_pages() const {
-    return impl_->packed.pages() + (impl_->settings.method == Method::shadowmap ? 1 : 0);
+    return impl_->packed.pages() + (uses_shadow_map(impl_->settings.method) ? 1 : 0);
 }
 
 int64_t ShadowRenderer::texture_bytes() const {
-    const int64_t map = impl_->settings.method == Method::shadowmap
+    const int64_t map = uses_shadow_map(impl_->settings.method)
                             ? int64_t{impl_->settings.shadowmap_size} * impl_->settings.shadowmap_size * 4
                             : 0;
     return impl_->packed.bytes() + map;

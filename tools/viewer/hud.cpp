@@ -191,7 +191,8 @@ HudActions Hud::draw(ViewSettings& settings, const HudInfo& info, glm::ivec2 vie
             case Method::bvh:
                 ImGui::TextWrapped("the peer: a BVH walked with a stack, the same exact triangle test");
                 break;
-            case Method::shadowmap: {
+            case Method::shadowmap:
+            case Method::pcss: {
                 int index = 0;
                 for (std::size_t i = 0; i < kShadowmapSizes.size(); ++i)
                     if (kShadowmapSizes[i] == settings.shadowmap_size) index = static_cast<int>(i);

@@ -37,7 +37,8 @@ GridKey grid_key(Method method, uint32_t budget, int uniform_resolution) {
         case Method::uniform: return {Method::uniform, 0, uniform_resolution};
         case Method::bvh: return {Method::bvh, 0, 0};
         case Method::brute:
-        case Method::shadowmap: break;
+        case Method::shadowmap:
+        case Method::pcss: break;
     }
     return {Method::brute, 0, 0};
 }
