@@ -10,7 +10,7 @@ target_link_libraries(gridshadow_bench_report PUBLIC gridshadow_trace nlohmann_j
 find_package(embree 3 CONFIG REQUIRED)
 find_package(benchmark CONFIG)
 add_executable(gridshadow-bench gridshadow_bench.cpp bench_scenes.cpp embree_anchor.cpp cpu_mirror_anchor.cpp library_paths.cpp
-  row_log.cpp)
+  row_log.cpp soft_bench.cpp)
 target_link_libraries(gridshadow-bench PRIVATE gridshadow_bench_report gridshadow_tools gridshadow_teapot embree CLI11::CLI11 TBB::tbb gridshadow_warnings)
 target_compile_definitions(gridshadow-bench PRIVATE GRIDSHADOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

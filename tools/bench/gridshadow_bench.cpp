@@ -36,6 +36,7 @@
 #include "segment_tracer.hpp"
 #include "shadow_check.hpp"
 #include "simd_model.hpp"
+#include "soft_bench.hpp"
 
 using namespace gridshadow;
 using namespace gridshadow::bench;
@@ -300,7 +301,15 @@ int main(int argc, char** argv) {
     std::vector<std::string> methods;
     app.add_option("--methods", methods, "Comma-separated subset (default: all)")
         ->delimiter(',')
-        ->check(CLI::IsMember({"twolevel", "density", "uniform", "bvh", "brute", "shadowmap", "ablation", "embree", "scaling", "library"}));
+        ->check(CLI::IsMember({"twolevel", "density", "uniform", "bvh", "brute", "shadowmap", "ablation", "embree", "scaling", "library",
+                               "soft"}));
+    SoftBenchConfig soft;
+    app.add_option("--soft-error-size", soft.error_size, "soft: side of the frames the error against the exact reference is measured on")
+        ->capture_default_str()
+        ->check(CLI::Range(16, 4096));
+    app.add_option("--soft-reference-samples", soft.reference_samples, "soft: samples per pixel of the exact reference")
+        ->capture_default_str()
+        ->check(CLI::Range(16, 65535));
     std::string shader_dir;
     app.add_option("--shader-dir", shader_dir, "Read the shaders from DIR instead of the embedded copies (A/B experiments)")
         ->check(CLI::ExistingDirectory);
@@ -372,6 +381,32 @@ int main(int argc, char** argv) {
             row_log.write(kind, row_json(row));
             into.push_back(std::move(row));
         };
+        // Soft shadows: only where named (an exact 4,096-sample reference per scene takes minutes).
+        if (std::find(methods.begin(), methods.end(), "soft") != methods.end()) {
+            soft.size = c.size;
+            soft.repeat = c.repeat;
+            soft.check = c.check;
+            if (quick) {
+                soft.error_size = std::min(soft.error_size, 48);
+                soft.reference_samples = std::min(soft.reference_samples, 256);
+                soft.samples = {1, 16};
+            }
+            nlohmann::json soft_rows = nlohmann::json::array();
+            for (const std::string& name : scenes_arg.empty() ? std::vector<std::string>{"teapot", "stadium", "five_cubes"} : scenes_arg)
+                for (const auto& row : soft_bench_scene(make_bench_scene(name, src), soft)) {
+                    row_log.write("soft", row);
+                    soft_rows.push_back(row);
+                }
+            std::ofstream(out_dir + "/soft.json") << nlohmann::json{{"renderer", ctx->description()}, {"size", soft.size},
+                                                                   {"error_size", soft.error_size},
+                                                                   {"reference_samples", soft.reference_samples},
+                                                                   {"rows", soft_rows}}
+                                                           .dump(2)
+                                                  << "\n";
+            std::cout << out_dir << "/soft.json\n";
+            if (const std::string png = write_soft_plot(out_dir, soft_rows); !png.empty()) std::cout << png << "\n";
+            if (std::all_of(methods.begin(), methods.end(), [](const std::string& m) { return m == "soft"; })) return 0;
+        }
         for (const std::string& name : scenes) {
             const BenchScene s = make_bench_scene(name, src);
             std::cerr << fmt::format("{}: {} triangles\n", name, s.geometry.triangles.size());
