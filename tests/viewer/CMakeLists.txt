@@ -56,6 +56,14 @@ gridshadow_viewer_check(viewer_reload_error_keeps_image OFF shadow ${work}/reloa
 add_test(NAME viewer_reload_error_reported
   COMMAND grep -E "shade\\.frag:[0-9]+:[0-9]+: error: .*no_such_variable" ${work}/reload_error.err)
 set_tests_properties(viewer_reload_error_reported PROPERTIES FIXTURES_REQUIRED viewer_images LABELS viewer)
+# An area light (a sphere, radius 15 % of the diagonal): its image accumulates over still frames
+# (6 of 4 samples), a soft shadow unlike
+# the point light's.
+gridshadow_viewer_check(viewer_soft_shadow OFF shadow ${work}/soft.png)
+gridshadow_viewer_check(viewer_soft_differs_from_hard OFF differ ${work}/soft.png ${work}/nohud.png)
+add_test(NAME viewer_soft_accumulates
+  COMMAND grep -E "\"accumulated_samples\": 24," ${work}/soft.json)
+set_tests_properties(viewer_soft_accumulates PROPERTIES FIXTURES_REQUIRED viewer_images LABELS viewer)
 add_test(NAME viewer_scripted_json
   COMMAND grep -E "\"fps\": [0-9.]+" ${work}/hud.json)
 set_tests_properties(viewer_scripted_json PROPERTIES FIXTURES_REQUIRED viewer_images LABELS viewer)

@@ -31,6 +31,7 @@ xvfb-run -a -s "-screen 0 1280x720x24" sh -eu -c '
   "$v" --frames 1 --no-hud --method brute --size 320x180 --screenshot "$w/brute_small.png" > "$w/brute_small.log"
   "$v" --frames 1 --no-hud --render-scale 0.5 --screenshot "$w/half.png" > "$w/half.log"
   "$v" --frames 4 --no-hud --orbit 10 --light-path 20 --screenshot "$w/orbit.png" > "$w/orbit.log"
+  "$v" --frames 6 --no-hud --light-shape sphere --light-size 0.15 --samples 4 --json --screenshot "$w/soft.png" > "$w/soft.json"
   "$v" --frames 3 --reload --shader-dir "$w/broken_shaders" --screenshot "$w/reload_error.png" \
     > "$w/reload_error.log" 2> "$w/reload_error.err"
 ' "$viewer" "$work" "$src"

@@ -9,6 +9,7 @@ pkg_check_modules(GRIDSHADOW_VIEW_GLFW REQUIRED IMPORTED_TARGET glfw3)
 find_package(CLI11 CONFIG REQUIRED)
 
 add_executable(gridshadow-view
+  accumulator.cpp
   grid_overlay.cpp
   hud.cpp
   image_display.cpp

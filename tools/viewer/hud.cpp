@@ -169,9 +169,9 @@ HudActions Hud::draw(ViewSettings& settings, const HudInfo& info, glm::ivec2 vie
     }
 
     if (ImGui::CollapsingHeader("Method", ImGuiTreeNodeFlags_DefaultOpen)) {
-        static constexpr const char* names[] = {"twolevel", "uniform", "brute", "shadowmap", "bvh"};
+        static constexpr const char* names[] = {"twolevel", "uniform", "brute", "shadowmap", "bvh", "pcss"};
         int m = static_cast<int>(settings.method);
-        if (ImGui::Combo("method (1-5)", &m, names, 5)) settings.method = static_cast<Method>(m);
+        if (ImGui::Combo("method (1-5)", &m, names, 6)) settings.method = static_cast<Method>(m);
         switch (settings.method) {
             case Method::twolevel:
                 ImGui::SliderInt("budget", &budget_edit_, 1, 256, "%d", ImGuiSliderFlags_Logarithmic);
@@ -211,6 +211,22 @@ HudActions Hud::draw(ViewSettings& settings, const HudInfo& info, glm::ivec2 vie
     if (ImGui::CollapsingHeader("Light and camera", ImGuiTreeNodeFlags_DefaultOpen)) {
         const glm::vec3 v = info.light.value;
         text(fmt::format("{} ({:.3f}, {:.3f}, {:.3f})", info.light.directional ? "sun towards" : "point at", v.x, v.y, v.z));
+        // The light's shape and size; an area light's image converges while nothing changes.
+        static constexpr const char* shapes[] = {"point", "sphere", "rect"};
+        int shape = settings.light_shape == LightShape::sphere ? 1 : (settings.light_shape == LightShape::rect ? 2 : 0);
+        if (ImGui::Combo("shape", &shape, shapes, 3))
+            settings.light_shape = shape == 1 ? LightShape::sphere : (shape == 2 ? LightShape::rect : LightShape::point);
+        if (info.light.is_area()) {
+            ImGui::SliderFloat(info.light.directional ? "angle (rad)" : "size (of diagonal)", &settings.light_size, 0.002f, 0.2f,
+                               "%.3f", ImGuiSliderFlags_Logarithmic);
+            ImGui::SliderInt("samples / frame", &settings.samples, 1, 64);
+            text(fmt::format("{} light: {}", light_shape_name(info.light),
+                             info.light.shape == LightShape::rect
+                                 ? fmt::format("{:.3f} x {:.3f}", glm::length(info.light.edge_u), glm::length(info.light.edge_v))
+                                 : fmt::format("radius {:.4f}", info.light.radius)));
+            ImGui::ProgressBar(static_cast<float>(info.accumulated_samples) / kMaxAccumulatedSamples, ImVec2(-1, 0),
+                               fmt::format("{} of {} samples", info.accumulated_samples, kMaxAccumulatedSamples).c_str());
+        }
         if (info.light_rig != nullptr)
             text(fmt::format("azimuth {:.1f}, elevation {:.1f}, distance {:.3f}", info.light_rig->azimuth_deg(),
                              info.light_rig->elevation_deg(), info.light_rig->distance()));

@@ -47,6 +47,7 @@ struct HudInfo {
     const GridLines* lines = nullptr;
     Light light;
     const LightRig* light_rig = nullptr;
+    int accumulated_samples = 0;  ///< an area light: samples per pixel in the image so far
     Camera camera;
     std::string shader_source;  ///< "embedded" or the folder shaders were last loaded from
     std::string shader_dir;     ///< where R reloads from

@@ -101,4 +101,29 @@ Light LightRig::light() const {
     return {false, center_ + distance_ * d};
 }
 
+Light LightRig::light(LightShape shape, float size, float diagonal) const {
+    Light l = light();
+    if (shape == LightShape::point) return l;
+    if (directional_) {
+        l.shape = LightShape::sun;
+        l.radius = std::clamp(size, 1e-4f, 0.7f);
+        return l;
+    }
+    const float r = std::max(size * diagonal, 1e-6f);
+    if (shape == LightShape::sphere) {
+        l.shape = LightShape::sphere;
+        l.radius = r;
+        return l;
+    }
+    // A square of half side r, facing the centre.
+    const glm::vec3 to_center = glm::normalize(center_ - l.value);
+    const glm::vec3 helper = std::abs(to_center.z) > 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 0, 1);
+    const glm::vec3 u = glm::normalize(glm::cross(to_center, helper)), v = glm::cross(to_center, u);
+    l.shape = LightShape::rect;
+    l.edge_u = 2.0f * r * u;
+    l.edge_v = 2.0f * r * v;
+    l.value -= r * (u + v);
+    return l;
+}
+
 }  // namespace gridshadow::viewer

@@ -56,6 +56,9 @@ public:
     void advance(float degrees) { orbit(degrees, 0.0f); }
 
     [[nodiscard]] Light light() const;
+    /// The same light with a shape and size (ViewSettings::light_shape, light_size), relative to
+    /// `diagonal` (the casters'): a sphere or a square facing the centre there, or the sun.
+    [[nodiscard]] Light light(LightShape shape, float size, float diagonal) const;
     [[nodiscard]] bool directional() const { return directional_; }
     [[nodiscard]] float azimuth_deg() const { return azimuth_; }
     [[nodiscard]] float elevation_deg() const { return elevation_; }

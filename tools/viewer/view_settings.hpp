@@ -12,6 +12,9 @@
 
 namespace gridshadow::viewer {
 
+/// Where an area light's image stops accumulating: converged well past what the eye tells apart.
+inline constexpr int kMaxAccumulatedSamples = 4096;
+
 struct ViewSettings {
     Method method = Method::twolevel;
     /// twolevel: triangle budget per voxel of the grid to trace.
@@ -30,6 +33,14 @@ struct ViewSettings {
     /// Traced resolution as a fraction of the window's (the display stretches it), so that a
     /// CPU renderer stays interactive on a large window.
     float render_scale = 1.0f;
+    /// The light's shape: point, sphere or rect (a square facing the scene's centre); a
+    /// directional light of any shape but point is the sun. Its size: the sphere's radius, the
+    /// square's half side, as a fraction of the casters' diagonal; the sun's angular radius in
+    /// radians. An area light's image accumulates `samples` more samples a frame while nothing
+    /// changes, up to kMaxAccumulatedSamples.
+    LightShape light_shape = LightShape::point;
+    float light_size = 0.05f;
+    int samples = 4;
     bool operator==(const ViewSettings&) const = default;
 };
 

@@ -240,6 +240,11 @@ ViewerApp::RendererConfig ViewerApp::wanted_config() const {
     c.cost_counters = settings_.display == DisplayMode::cost;
     c.shading = settings_.shading;
     c.shader_dir = active_shader_dir_;
+    c.area = current_light().is_area();
+    c.samples = c.area ? std::clamp(settings_.samples, 1, 64) : 1;
+    // A shadow map has no area light's samples but PCSS's: the method follows the light.
+    if (c.area && c.method == Method::shadowmap) c.method = Method::pcss;
+    if (!c.area && c.method == Method::pcss) c.method = Method::shadowmap;
     return c;
 }
 
@@ -259,7 +264,8 @@ void ViewerApp::sync_renderer() {
     rs.width = want.width;
     rs.height = want.height;
     rs.camera = camera_.camera();
-    rs.light = light_.light();
+    rs.light = current_light();
+    rs.samples = want.samples;
     rs.method = want.method;
     rs.shadowmap_size = want.shadowmap_size;
     rs.shadowmap_bias = want.shadowmap_bias;
@@ -306,6 +312,11 @@ bool ViewerApp::settled() const {
     return want == renderer_config_ && renderer_grid_generation_ == grid_generation_;
 }
 
+Light ViewerApp::current_light() const {
+    const float diagonal = scene_ ? scene_->grid.caster_bounds().diagonal() : 1.0f;
+    return light_.light(settings_.light_shape, settings_.light_size, diagonal);
+}
+
 HudInfo ViewerApp::hud_info() const {
     HudInfo h;
     if (scene_) {
@@ -340,7 +351,8 @@ HudInfo ViewerApp::hud_info() const {
         h.texture_bytes = renderer_->texture_bytes();
     }
     h.lines = settings_.grid_overlay ? &grid_lines_ : nullptr;
-    h.light = light_.light();
+    h.light = current_light();
+    h.accumulated_samples = renderer_config_.area ? accumulated_samples_ : 0;
     h.light_rig = &light_;
     h.camera = camera_.camera();
     h.shader_source = active_shader_dir_ ? active_shader_dir_->string() : "embedded copies";
@@ -380,10 +392,25 @@ void ViewerApp::save_numbered_screenshot() {
 
 void ViewerApp::draw_frame(bool scripted_screenshot) {
     const double start = glfwGetTime();
-    const bool traced = renderer_ && view_dirty_;
+    const Light light = current_light();
+    const auto same = [](const Light& a, const Light& b) {
+        return a.directional == b.directional && a.value == b.value && a.shape == b.shape && a.radius == b.radius &&
+               a.edge_u == b.edge_u && a.edge_v == b.edge_v;
+    };
+    if (!same(light, last_light_)) view_dirty_ = true;  // any change of the light restarts the image
+    const bool traced = renderer_ && (view_dirty_ || accumulating()) && light.is_area() == renderer_config_.area;
     if (traced) {
-        renderer_->set_view(camera_.camera(), light_.light());
+        if (view_dirty_) accumulated_samples_ = 0;
+        renderer_->set_view(camera_.camera(), light);
+        last_light_ = light;
+        if (renderer_config_.area) renderer_->set_first_sample(accumulated_samples_);
         gpu_ms_ = renderer_->render();
+        if (renderer_config_.area) {
+            if (!accumulator_) accumulator_ = std::make_unique<Accumulator>();
+            if (accumulated_samples_ == 0) accumulator_->restart();
+            accumulator_->add(renderer_->color_texture(), renderer_config_.width, renderer_config_.height);
+            accumulated_samples_ += renderer_config_.samples;
+        }
         ++shadow_renders_;
         view_dirty_ = false;
     }
@@ -392,7 +419,9 @@ void ViewerApp::draw_frame(bool scripted_screenshot) {
     glClearColor(kBackground.r, kBackground.g, kBackground.b, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     if (renderer_) {
-        const FrameTextures t{renderer_->color_texture(), renderer_->shadow_texture(), renderer_->cost_texture()};
+        const bool accumulated = renderer_config_.area && accumulator_ && accumulator_->frames() > 0;
+        const FrameTextures t{accumulated ? accumulator_->texture() : renderer_->color_texture(), renderer_->shadow_texture(),
+                              renderer_->cost_texture()};
         display_->draw(t, settings_.display, settings_.cost, framebuffer_size_);
         if (settings_.grid_overlay) {
             if (lines_dirty_) {
@@ -424,7 +453,7 @@ void ViewerApp::draw_frame(bool scripted_screenshot) {
 }
 
 void ViewerApp::wait_for_events() {
-    if (options_.frames > 0 || options_.continuous || redraw_frames_ > 0) {
+    if (options_.frames > 0 || options_.continuous || redraw_frames_ > 0 || accumulating()) {
         glfwPollEvents();
     } else if (job_.running() || (resize_time_ >= 0.0 && glfwGetTime() - resize_time_ < kResizeSettle + 0.05)) {
         // Progress and a settling resize need a look now and then, input or not.
@@ -442,7 +471,10 @@ void ViewerApp::scripted_step() {
         camera_.orbit(options_.orbit_degrees, 0.0f);
         light_.advance(options_.light_degrees);
     }
-    view_dirty_ = true;  // every scripted frame traces: that is what its fps measures
+    // Every scripted frame traces: that is what its fps measures. An area light's still frames
+    // trace too, each taking the next samples: its image accumulates.
+    const bool still = scripted_frame_ == 0 || (options_.orbit_degrees == 0.0f && options_.light_degrees == 0.0f);
+    if (!(still && accumulating() && scripted_frame_ > 0)) view_dirty_ = true;
     draw_frame(last);
     scripted_gpu_ms_.push_back(gpu_ms_);
     const double now = glfwGetTime();
@@ -474,6 +506,8 @@ void ViewerApp::print_scripted_summary() const {
         j["gpu_ms_median"] = median;
         j["gpu_ms_samples"] = scripted_gpu_ms_;
         j["shadow_renders"] = shadow_renders_;
+        j["light"] = light_shape_name(current_light());
+        j["accumulated_samples"] = renderer_config_.area ? accumulated_samples_ : 0;
         j["unfinished_pixels"] = renderer_ ? renderer_->last_unfinished_pixels() : 0u;
         j["renderer"] = context_->description();
         j["lp_num_threads"] = threads ? threads : "";

@@ -3,6 +3,7 @@
 // wireframe and HUD on top, and a main loop that sleeps in glfwWaitEvents until something
 // changes (render on demand: an idle viewer costs no CPU even with a software GL).
 
+#include "accumulator.hpp"
 #include <algorithm>
 #include <filesystem>
 #include <map>
@@ -61,6 +62,8 @@ private:
         bool cost_counters = false;
         Shading shading = Shading::smooth;
         std::optional<std::filesystem::path> shader_dir;
+        bool area = false;  ///< an area light (the renderer samples it)
+        int samples = 1;
         bool operator==(const RendererConfig&) const = default;
     };
     struct CachedGrid {
@@ -133,6 +136,15 @@ private:
     OrbitCamera camera_;
     LightRig light_;
     bool view_dirty_ = true;
+    /// The light as the settings shape it, the one the renderer draws.
+    [[nodiscard]] Light current_light() const;
+    /// An area light's image, accumulating while nothing changes (accumulator.hpp).
+    std::unique_ptr<Accumulator> accumulator_;
+    int accumulated_samples_ = 0;
+    Light last_light_;
+    [[nodiscard]] bool accumulating() const {
+        return renderer_ && renderer_config_.area && accumulated_samples_ < kMaxAccumulatedSamples;
+    }
 
     Drag drag_ = Drag::none;
     double cursor_x_ = 0.0, cursor_y_ = 0.0;

@@ -31,7 +31,8 @@ std::variant<ViewerOptions, int> parse_viewer_options(int argc, char** argv) {
     ImportFlags import_flags;
     add_import_options(app, import_flags);
     app.add_option("--size", size, "Window size WxH")->capture_default_str();
-    app.add_option("--method", method, "twolevel, uniform, brute, shadowmap or bvh")->capture_default_str();
+    app.add_option("--method", method, "twolevel, uniform, brute, shadowmap, bvh or pcss (an area light's shadow map)")
+        ->capture_default_str();
     app.add_option("--budget", budget, "twolevel: triangle budget per voxel (rebuilds a .gsg's grid)");
     app.add_option("--uniform-res", s.uniform_resolution, "uniform: cells per axis")->capture_default_str();
     app.add_option("--shadowmap-size", s.shadowmap_size, "shadowmap: resolution")->capture_default_str();
@@ -42,6 +43,16 @@ std::variant<ViewerOptions, int> parse_viewer_options(int argc, char** argv) {
         ->check(CLI::IsMember({"flat", "smooth"}));
     app.add_option("--light", light, "Point light position x,y,z (default: above and to the side)");
     app.add_option("--sun", sun, "Directional light: direction towards the light dx,dy,dz");
+    std::string light_shape = "point";
+    app.add_option("--light-shape", light_shape, "point, sphere or rect (a square facing the scene); sphere or rect with --sun: the sun")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"point", "sphere", "rect"}));
+    app.add_option("--light-size", s.light_size,
+                   "Area light: the sphere's radius or the square's half side as a fraction of the casters' diagonal; the sun's "
+                   "angular radius in radians")
+        ->capture_default_str();
+    app.add_option("--samples", s.samples, "Area light: samples per pixel per frame (1..64; the image accumulates while still)")
+        ->capture_default_str();
     app.add_option("--show", show, "image, mask (raw shadow codes) or cost (traversal heatmap)")->capture_default_str();
     app.add_option("--cost-channel", channel, "cost heatmap: cells (visited) or triangles (tested)")->capture_default_str();
     app.add_option("--cost-max", cost_max, "cost heatmap: count at the top of the ramp (default 64 cells, 256 triangles)");
@@ -83,6 +94,10 @@ std::variant<ViewerOptions, int> parse_viewer_options(int argc, char** argv) {
         if (!std::isfinite(s.shadowmap_bias) || s.shadowmap_bias < 0.0f)
             throw InputError("--shadowmap-bias: must be a finite number >= 0");
         if (!light.empty() && !sun.empty()) throw InputError("--light and --sun: give one light, not both");
+        s.light_shape = light_shape == "sphere" ? LightShape::sphere : (light_shape == "rect" ? LightShape::rect : LightShape::point);
+        if (!(s.light_size > 0.0f && s.light_size <= 0.7f))
+            throw InputError(fmt::format("--light-size: {} is outside (0, 0.7]", s.light_size));
+        if (s.samples < 1 || s.samples > 64) throw InputError(fmt::format("--samples: {} is outside 1..64", s.samples));
         if (!light.empty()) o.light = Light{false, parse_vec3(light, "--light")};
         if (!sun.empty()) {
             o.light = Light{true, parse_vec3(sun, "--sun")};
