@@ -38,8 +38,8 @@ uniform vec4 u_light;  // w = 1: point light at xyz; w = 0: direction towards th
 // discard the rest, which the tracing pass samples.
 // o_samples: (unblocked samples, beam class or 0 where no ray was traced, bits of samples 0 .. 31
 // and 32 .. 63 of this frame, 1 = unblocked). o_sample_ray (recorded frames only): the segment of
-// the frame's first sample, dir and t_max, whatever the beam test answered: what the checker
-// regenerates bit for bit.
+// the frame's first sample where the samples were traced, dir and t_max (NaN where the beam test
+// answered): what the checker regenerates bit for bit.
 uniform int u_samples;
 uniform int u_first_sample;
 uniform int u_cap_probe;  // 2: the loop that tells whether the driver's loop cap was reached
@@ -277,10 +277,6 @@ void main() {
             // segment to each sample point; one below the visible side is blocked by the surface.
             vec3 n = dot(plane.xyz, u_eye - p) < 0.0 ? -plane.xyz : plane.xyz;
             uint seed = gs_pixel_seed(px);
-            vec3 s_dir;
-            float s_t_max;
-            gs_light_sample(o, gs_sample_uv(seed, uint(u_first_sample)), s_dir, s_t_max);
-            o_sample_ray = vec4(s_dir, s_t_max);
 #if defined(GS_CLASSIFY_PASS)
             int beam = gs_beam_quick(o, n, exclude);
             if (beam == kBeamSampled) discard;
@@ -297,7 +293,10 @@ void main() {
 #if !defined(GS_NO_WALK) && !defined(GS_CLASSIFY_PASS) && !defined(GS_BEAM_PASS)
             int k = 0;
             for (; beam == kBeamSampled && k < u_samples; ++k) {
-                if (k > 0) gs_light_sample(o, gs_sample_uv(seed, uint(u_first_sample + k)), s_dir, s_t_max);
+                vec3 s_dir;
+                float s_t_max;
+                gs_light_sample(o, gs_sample_uv(seed, uint(u_first_sample + k)), s_dir, s_t_max);
+                if (k == 0) o_sample_ray = vec4(s_dir, s_t_max);
                 bool unblocked = dot(n, s_dir) > 0.0 && !trace_shadow_ray(o, s_dir, s_t_max, exclude);
                 if (unblocked) {
                     ++visible;

@@ -42,6 +42,8 @@ void expect_exact(const SoftCheckReport& r, std::size_t min_sampled = 1000) {
     // Every sample of the first 64 judged one by one.
     EXPECT_EQ(r.samples_checked, r.sampled_pixels * static_cast<std::size_t>(std::min(r.samples, 64))) << describe(r);
     EXPECT_LE(static_cast<double>(r.samples_ambiguous), 0.001 * static_cast<double>(r.samples_checked)) << describe(r);
+    // Every pixel whose samples were traced had its first sample regenerated bit for bit.
+    EXPECT_EQ(r.first_samples_compared, r.sampled) << describe(r);
 }
 
 // The three area lights around the default light of `b`, their size 5 % of its diagonal.
@@ -234,7 +236,8 @@ TEST_F(SoftShadows, CatchesSamplesFromAnotherSequence) {
                                                  "another_scramble");
     const SoftCheckReport r = render_and_check_soft(scene, run);
     std::cout << "[ broken   ] another sequence: " << describe(r) << "\n";
-    EXPECT_EQ(r.first_sample_mismatches, r.sampled_pixels);
+    EXPECT_GT(r.first_samples_compared, 100u);
+    EXPECT_EQ(r.first_sample_mismatches, r.first_samples_compared);
     EXPECT_GT(r.sample_holes + r.sample_acne, 0u);
     EXPECT_FALSE(r.passed());
 }
@@ -260,7 +263,7 @@ TEST_F(SoftShadows, CatchesABeamTestOneDeltaSmall) {
     const SceneGeometry scene = square_over_ground();
     VerifyRun run;
     run.size = 128;
-    run.samples = 4;
+    run.samples = 16;  // the beam pass's scan runs from 16 samples
     run.method = Method::uniform;  // two casters: a two-level grid would be one cell, which takes no beam test
     run.uniform_resolution = 4;
     run.light = Light{false, glm::vec3(0.3f, 0.2f, 6.0f), LightShape::sphere, 0.6f};

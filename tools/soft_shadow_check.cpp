@@ -146,7 +146,7 @@ SoftCheckReport check_soft_dump(const FrameDump& d, const SoftCheckOptions& opt)
     struct PixelCounts {
         std::size_t checked = 0, holes = 0, acne = 0, ambiguous = 0;
         uint8_t count_wrong = 0, code_wrong = 0, beam_lit_wrong = 0, beam_shadowed_wrong = 0, first_mismatch = 0;
-        uint8_t wrong_side = 0, beyond = 0;
+        uint8_t wrong_side = 0, beyond = 0, first_compared = 0;
         double first_ulps = 0.0, abs_error = 0.0;
     };
     std::vector<PixelCounts> counts(r.pixels);
@@ -209,12 +209,13 @@ SoftCheckReport check_soft_dump(const FrameDump& d, const SoftCheckOptions& opt)
         std::vector<std::pair<glm::dvec3, bool>> later;  // samples past the 64 the dump holds
         for (int k = 0; k < n_samples; ++k) {
             const LightSampleRay s = light_sample(params, of, sample_uv(seed, static_cast<uint32_t>(d.first_sample + k)));
-            if (k == 0) {
+            if (k == 0 && !std::isnan(f.sample_ray[4 * i + 3])) {  // traced, not decided by the beam test
                 const float regenerated[4] = {s.dir.x, s.dir.y, s.dir.z, s.t_max};
                 double worst = 0.0;
                 for (int q = 0; q < 4; ++q) worst = std::max(worst, ulps_apart(regenerated[q], f.sample_ray[4 * i + q]));
                 c.first_mismatch = worst > 0.0;
                 c.first_ulps = worst;
+                c.first_compared = 1;
             }
             const glm::dvec3 dir(s.dir);
             const double cs = glm::dot(n, glm::normalize(dir));
@@ -298,6 +299,7 @@ SoftCheckReport check_soft_dump(const FrameDump& d, const SoftCheckOptions& opt)
         r.beam_lit_wrong += c.beam_lit_wrong;
         r.beam_shadowed_wrong += c.beam_shadowed_wrong;
         r.first_sample_mismatches += c.first_mismatch;
+        r.first_samples_compared += c.first_compared;
         r.first_sample_max_ulps = std::max(r.first_sample_max_ulps, c.first_ulps);
         r.origin_wrong_side += c.wrong_side;
         r.origin_beyond_caster += c.beyond;
@@ -329,6 +331,7 @@ nlohmann::json soft_check_report_json(const SoftCheckReport& r, const SoftCheckO
             {"beam_lit_wrong", r.beam_lit_wrong},
             {"beam_shadowed_wrong", r.beam_shadowed_wrong},
             {"first_sample_mismatches", r.first_sample_mismatches},
+            {"first_samples_compared", r.first_samples_compared},
             {"first_sample_max_ulps", r.first_sample_max_ulps},
             {"origin_wrong_side", r.origin_wrong_side},
             {"origin_beyond_caster", r.origin_beyond_caster},

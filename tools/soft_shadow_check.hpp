@@ -42,9 +42,10 @@ struct SoftCheckReport {
     /// Beam answers the light's rim refutes: lit with a rim point blocked or below the pixel's
     /// plane, shadowed with a rim point unblocked.
     std::size_t beam_lit_wrong = 0, beam_shadowed_wrong = 0;
-    /// The first sample's segment as the dump holds it against its regeneration: pixels where any
-    /// of its four floats differ, and the largest difference in float ulps.
-    std::size_t first_sample_mismatches = 0;
+    /// The first sample's segment as the dump holds it (pixels whose samples were traced) against
+    /// its regeneration: pixels where any of its four floats differ, and the largest difference in
+    /// float ulps; and how many pixels were compared.
+    std::size_t first_sample_mismatches = 0, first_samples_compared = 0;
     double first_sample_max_ulps = 0.0;
     /// The origins the samples leave from, as the point light's check judges them (shadow_check.hpp:
     /// the same offset); reported, judged there.

@@ -44,6 +44,9 @@ enum ShadeOutput : std::size_t { kOutColor, kOutShadow, kOutPosition, kOutOrigin
 // a triangle each) before it gives up and samples.
 constexpr int kBeamMaxPieces = 16;
 constexpr int kBeamMaxSteps = 160;
+// The beam pass's scan pays for itself from about this many samples a pixel: below it, the
+// pre-pass's test alone (the cone misses the grid box) is faster (docs/performance.md).
+constexpr int kBeamPassMinSamples = 16;
 
 // An area light's frame: what it samples, checked once.
 void check_area_settings(const RenderSettings& s) {
@@ -139,7 +142,8 @@ struct ShadowRenderer::Impl {
     std::unique_ptr<SceneTextures> textures;
     ShaderProgram gbuffer, shade, classify, depth_only;
     ShaderProgram beam;  // an area light's beam pass (beam.glsl), between the pre-pass and the tracing pass
-    bool beam_passes = false;
+    bool beam_test = false;  // an area light's pre-pass answers the pixels whose cone misses the grid box
+    bool beam_pass = false;  // and the beam pass scans the rest
     ResumePasses resume;
     bool prepass = false;
     int last_resume = 0;
@@ -193,11 +197,12 @@ struct ShadowRenderer::Impl {
         out_samples = kOutCost + (s.walk.counters ? 1 : 0);
         out_sample_ray = out_samples + 1;
         // The beam test scans cells: a grid of more than one cell (not the BVH peer).
-        beam_passes = area && !shadowmap && s.beam_test && s.walk.trace && !packed.variant.bvh && !walk.single_cell;
+        beam_test = area && !shadowmap && s.beam_test && s.walk.trace && !packed.variant.bvh && !walk.single_cell;
+        beam_pass = beam_test && s.samples >= kBeamPassMinSamples;
         if (area)
             defines += fmt::format("#define GS_AREA_LIGHT 1\n#define GS_OUT_SAMPLES {}\n#define GS_OUT_SAMPLE_RAY {}\n",
                                    out_samples, out_sample_ray);
-        if (beam_passes)
+        if (beam_test)
             defines += fmt::format("#define GS_BEAM_TEST 1\n#define GS_BEAM_MAX_PIECES {}\n#define GS_BEAM_MAX_STEPS {}\n",
                                    kBeamMaxPieces, kBeamMaxSteps);
         defines += fmt::format("#define GS_METHOD_SHADOWMAP {}\n#define GS_PCSS {}\n", shadowmap ? 1 : 0,
@@ -243,12 +248,12 @@ struct ShadowRenderer::Impl {
         shade = ShaderProgram(ProgramSources{"shade", load({"fullscreen.vert"}),
                                load(trace_shader_files("shade.frag", packed.variant.bvh)), {}, defines});
         // The pre-pass answers pixels by one ray: an area light's take many.
-        prepass = beam_passes || (!shadowmap && !area && use_prepass(s.prepass, gs, walk.single_cell, walk.focus_big > 0));
+        prepass = beam_test || (!shadowmap && !area && use_prepass(s.prepass, gs, walk.single_cell, walk.focus_big > 0));
         if (prepass)
             classify = ShaderProgram(ProgramSources{"shade (pre-pass)", load({"fullscreen.vert"}),
                                                     load(trace_shader_files("shade.frag", packed.variant.bvh)), {},
                                                     defines + "#define GS_CLASSIFY_PASS 1\n"});
-        if (beam_passes)
+        if (beam_pass)
             beam = ShaderProgram(ProgramSources{"shade (beam pass)", load({"fullscreen.vert"}),
                                                 load(trace_shader_files("shade.frag", false)), {},
                                                 defines + "#define GS_BEAM_PASS 1\n"});
@@ -392,7 +397,7 @@ struct ShadowRenderer::Impl {
                                           : view_rays(ext->world_from_clip, s.width, s.height);
         const PixelRays& rays = view.rays;
         for (const ShaderProgram* p : std::initializer_list<const ShaderProgram*>{&classify, &beam, &shade, &resume.program()}) {
-            if ((p == &classify && !prepass) || (p == &beam && !beam_passes) || (p == &resume.program() && !resume.active()))
+            if ((p == &classify && !prepass) || (p == &beam && !beam_pass) || (p == &resume.program() && !resume.active()))
                 continue;
             p->use();
             if (depth_only) {
@@ -448,7 +453,7 @@ struct ShadowRenderer::Impl {
         glBindVertexArray(empty_vao);
         // The pre-pass answers the pixels that need no walk; the tracing pass shades the rest.
         if (prepass) draw_prepass(*shade_fbo, classify);
-        if (beam_passes) draw_stencil_pass(beam);
+        if (beam_pass) draw_stencil_pass(beam);
         shade.use();
         resume.before_trace(*shade_fbo);
         glDrawArrays(GL_TRIANGLES, 0, 3);
