@@ -24,6 +24,7 @@ expect_error() {
 
 pre="$tools/gridshadow-preprocess"
 ren="$tools/gridshadow-render"
+chk="$tools/gridshadow-check"
 
 "$pre" "$src/meshes/teapot.obj" -o "$work/teapot.gsg" --json >"$work/stats.json"
 check "preprocess exits 0" [ $? -eq 0 ]
@@ -102,6 +103,35 @@ check "heatmap json: tests per pixel > 0 ($own)" awk -v a="$own" 'BEGIN { exit !
 check "heatmap json: group's tests >= own ($group >= $own)" awk -v a="$own" -v b="$group" 'BEGIN { exit !(b >= a) }'
 # The PNG has the frame's size (IHDR: width and height, big-endian, at bytes 16..23).
 check "heatmap png is 96x64" [ "$(od -An -tu1 -j16 -N8 "$work/heat.png" | tr -s ' ')" = " 0 0 0 96 0 0 0 64" ]
+
+# Area lights: the soft shadow's classes in --json and its dump; each bad light one line.
+"$ren" "$work/teapot.gsg" -o "$work/soft.png" --size 64x48 --light-sphere -4.7,-2,11.4,0.4 --samples 16 --json \
+  --dump "$work/soft_dump" >"$work/soft.json"
+check "soft render exits 0" [ $? -eq 0 ]
+for key in samples first_sample penumbra_pixels beam_lit beam_shadowed sampled; do
+  check "soft json has $key" grep -q "\"$key\":" "$work/soft.json"
+done
+check "soft json names the light" grep -q '"light": "sphere"' "$work/soft.json"
+figure() { sed -n "s/.*\"$1\": \([0-9.e+-]*\).*/\1/p" "$work/soft.json"; }
+classes=$(( $(figure beam_lit) + $(figure beam_shadowed) + $(figure sampled) ))
+due=$(( $(figure lit_pixels) + $(figure shadowed_pixels) + $(figure penumbra_pixels) ))
+check "soft json: the beam classes cover the pixels sampled ($classes = $due)" [ "$classes" -eq "$due" ]
+check "soft dump has samples.npy" [ -s "$work/soft_dump/samples.npy" ]
+check "soft dump meta names the sphere" grep -q '"type": "sphere"' "$work/soft_dump/meta.json"
+"$chk" "$work/soft_dump" --json >"$work/soft_check.json"
+check "soft dump checks exactly" grep -q '"passed": true' "$work/soft_check.json"
+expect_error "sphere of radius 0" "radius" "$work/s0.png" "$ren" "$work/teapot.gsg" -o "$work/s0.png" --light-sphere 0,0,9,0
+expect_error "rect with parallel edges" "parallel" "$work/s1.png" "$ren" "$work/teapot.gsg" -o "$work/s1.png" \
+  --light-rect 0,0,9,1,0,0,2,0,0
+expect_error "sphere with three numbers" "x,y,z,r" "$work/s2.png" "$ren" "$work/teapot.gsg" -o "$work/s2.png" --light-sphere 0,0,9
+expect_error "samples out of range" "--samples" "$work/s3.png" "$ren" "$work/teapot.gsg" -o "$work/s3.png" \
+  --light-sphere 0,0,9,1 --samples 2000
+expect_error "sun angle without sun" "--sun-angle" "$work/s4.png" "$ren" "$work/teapot.gsg" -o "$work/s4.png" --sun-angle 2
+expect_error "two lights" "one light" "$work/s5.png" "$ren" "$work/teapot.gsg" -o "$work/s5.png" --light 0,0,9 \
+  --light-sphere 0,0,9,1
+expect_error "pcss of a point light" "pcss" "$work/s6.png" "$ren" "$work/teapot.gsg" -o "$work/s6.png" --method pcss
+expect_error "shadowmap of an area light" "pcss" "$work/s7.png" "$ren" "$work/teapot.gsg" -o "$work/s7.png" \
+  --method shadowmap --light-sphere 0,0,9,1
 
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]

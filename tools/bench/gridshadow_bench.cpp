@@ -333,6 +333,13 @@ int main(int argc, char** argv) {
     app.add_option("--summarize", summarize, "Only write DIR/summary.md and the plots from DIR/results.json (and the run's CSV files)");
     CLI11_PARSE(app, argc, argv);
     try {
+        if (!summarize.empty() && std::filesystem::exists(summarize + "/soft.json") &&
+            !std::filesystem::exists(summarize + "/results.json")) {  // a soft-shadow run: its plot
+            std::ifstream in(summarize + "/soft.json");
+            const std::string png = write_soft_plot(summarize, nlohmann::json::parse(in).at("rows"));
+            if (!png.empty()) std::cout << png << "\n";
+            return 0;
+        }
         if (!summarize.empty()) {
             std::ifstream in(summarize + "/results.json");
             if (!in) throw std::runtime_error(summarize + "/results.json: cannot open");

@@ -170,7 +170,12 @@ std::string write_soft_plot(const std::string& dir, const nlohmann::json& rows) 
     std::ofstream csv(dir + "/soft.csv");
     csv << "scene,method,samples,frame_ms,hard_ms,ratio,rmse,rmse_penumbra,worst,beam_lit_share,beam_shadowed_share,sampled_share\n";
     std::vector<std::string> scenes;
-    for (const auto& r : rows) {
+    // Grouped by method, so each method's points of a scene are consecutive: one line each.
+    std::vector<nlohmann::json> sorted(rows.begin(), rows.end());
+    std::stable_sort(sorted.begin(), sorted.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
+        return a.at("method").get<std::string>() > b.at("method").get<std::string>();
+    });
+    for (const auto& r : sorted) {
         const std::string scene = r.at("scene").get<std::string>();
         if (std::find(scenes.begin(), scenes.end(), scene) == scenes.end()) scenes.push_back(scene);
         csv << fmt::format("{},{},{},{:.3f},{:.3f},{:.3f},{:.5f},{:.5f},{:.4f},{:.4f},{:.4f},{:.4f}\n", scene,
@@ -181,7 +186,7 @@ std::string write_soft_plot(const std::string& dir, const nlohmann::json& rows) 
     }
     csv.close();
     std::string gp =
-        "set datafile separator ','\nset grid\nset terminal pngcairo size 1200,420\nset output 'soft.png'\n"
+        "set datafile separator ','\nset grid\nset terminal pngcairo size 1200,420 noenhanced\nset output 'soft.png'\n"
         "set logscale xy\nset xlabel 'frame ms'\nset ylabel 'RMSE of visibility'\n"
         "set key top right\n";
     gp += fmt::format("set multiplot layout 1,{}\n", scenes.size());
