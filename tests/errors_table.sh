@@ -289,6 +289,13 @@ refuse "render: texture limit below 64" "--max-texture-size" out.png "$ren" cube
 refuse "render: shadow map size 0" "--shadowmap-size" out.png "$ren" cube.obj -o out.png --method shadowmap --shadowmap-size 0
 refuse "render: shadow map bias NaN" "--shadowmap-bias" out.png "$ren" cube.obj -o out.png --method shadowmap --shadowmap-bias nan
 refuse "render: light at NaN" "--light" out.png "$ren" cube.obj -o out.png --light nan,0,0
+refuse "render: sphere light of radius 0" "--light-sphere" out.png "$ren" cube.obj -o out.png --light-sphere 0,0,9,0
+refuse "render: sphere light without its radius" "--light-sphere" out.png "$ren" cube.obj -o out.png --light-sphere 0,0,9
+refuse "render: rectangle light of parallel edges" "--light-rect" out.png "$ren" cube.obj -o out.png --light-rect 0,0,9,1,0,0,2,0,0
+refuse "render: sun angle of 60 degrees" "--sun-angle" out.png "$ren" cube.obj -o out.png --sun 0,0,1 --sun-angle 60
+refuse "render: two lights" "--light" out.png "$ren" cube.obj -o out.png --light 0,0,9 --light-sphere 0,0,9,1
+refuse "render: 2,000 samples" "--samples" out.png "$ren" cube.obj -o out.png --light-sphere 0,0,9,1 --samples 2000
+refuse "render: PCSS of a point light" "--method pcss" out.png "$ren" cube.obj -o out.png --method pcss
 refuse "render: camera eye at its target" "--eye" out.png "$ren" cube.obj -o out.png --eye 1,1,1 --target 1,1,1
 refuse "render: unknown method" "--method" out.png "$ren" cube.obj -o out.png --method fast
 refuse "render: heatmap onto the image" "--heatmap" out.png "$ren" cube.obj -o out.png --heatmap out.png
