@@ -477,6 +477,13 @@ open('dump_shape/triangles.npy', 'wb').write(b.replace(b\"'shape': (\", b\"'shap
 "
 refuse ".npy whose shape needs more data than it holds" "dump_shape/triangles.npy" out.png "$chk" dump_shape
 cp -r dump dump_image && refuse "--image into a missing directory" "no_dir/v.png" no_dir/v.png "$chk" dump_image --image no_dir/v.png
+"$ren" cube.obj -o soft.png --size 32x32 --light-sphere 2,1,6,0.3 --samples 4 --dump dump_soft >/dev/null ||
+  fail "cannot write an area light's dump"
+cp -r dump_soft dump_soft_no_samples && rm dump_soft_no_samples/samples.npy
+refuse "an area light's dump without samples.npy" "dump_soft_no_samples/samples.npy" out.png "$chk" dump_soft_no_samples
+"$ren" cube.obj -o pcss.png --size 32x32 --light-sphere 2,1,6,0.3 --samples 4 --method pcss --dump dump_pcss >/dev/null ||
+  fail "cannot write a pcss dump"
+refuse "a pcss frame's dump" "dump_pcss" out.png "$chk" dump_pcss
 
 if [ "$mode" = --markdown ]; then
   echo

@@ -145,8 +145,12 @@ TEST_F(SoftShadows, EveryShapeSceneAndMethodIsExactPerSample) {
                 run.light = light;
                 const SoftCheckReport r = render_and_check_soft(scene, run);
                 expect_exact(r);
-                if (m == Method::twolevel) EXPECT_GT(r.beam_lit, 0u) << describe(r);
-                if (m == Method::bvh) EXPECT_EQ(r.beam_lit + r.beam_shadowed, 0u) << describe(r);  // no beam test there
+                if (m == Method::twolevel) {
+                    EXPECT_GT(r.beam_lit, 0u) << describe(r);
+                }
+                if (m == Method::bvh) {
+                    EXPECT_EQ(r.beam_lit + r.beam_shadowed, 0u) << describe(r);  // no beam test there
+                }
             }
         }
     }

@@ -43,6 +43,11 @@ int main(int argc, char** argv) {
         if (!image.empty()) check_output_path(image);  // before the work, not after it
         const FrameDump dump = read_frame_dump(dir);
         if (dump.light.is_area()) {
+            if (dump.method == "pcss")
+                throw InputError(fmt::format("{}: a pcss frame filters a shadow map and traces no segment: nothing in it "
+                                             "to check exactly (its error against the exact reference: gridshadow-bench "
+                                             "--methods soft)",
+                                             dir));
             SoftCheckOptions soft;
             soft.base = opt;
             soft.light_ulps = light_ulps;

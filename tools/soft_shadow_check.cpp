@@ -114,6 +114,7 @@ std::vector<uint16_t> exact_soft_visibility(const FrameDump& d, int samples, int
         if (t < 0 || (code != 0 && code != 1 && code != 4)) return;
         const glm::dvec3 n = visible_normal(d, i);
         const glm::vec3 of(f.ray[4 * i], f.ray[4 * i + 1], f.ray[4 * i + 2]);
+        if (!std::isfinite(of.x) || !std::isfinite(of.y) || !std::isfinite(of.z)) return;  // no origin: nothing traced
         const glm::dvec3 o(of);
         const uint32_t seed = dump_pixel_seed(f, i);
         unsigned count = 0;
@@ -176,6 +177,11 @@ SoftCheckReport check_soft_dump(const FrameDump& d, const SoftCheckOptions& opt)
         }
         // Samples were due: judge each on the segment the shader traced from its origin.
         const glm::vec3 of(f.ray[4 * i], f.ray[4 * i + 1], f.ray[4 * i + 2]);
+        if (!std::isfinite(of.x) || !std::isfinite(of.y) || !std::isfinite(of.z)) {  // no origin recorded: a wrong frame
+            c.code_wrong = 1;
+            out = SoftPixelClass::wrong;
+            return;
+        }
         const glm::dvec3 o(of);
         const glm::dvec3 ps = p - glm::dot(n, p - v0) * n;
         c.wrong_side = ref.side_of_plane(t, o) != ref.side_of_plane(t, eye);

@@ -48,7 +48,8 @@ struct FrameImages {
     /// sample was due (no geometry, facing away), else BeamClass.
     std::vector<uint32_t> samples;
     /// An area light, W*H*4 (read_back(true)): the segment of each pixel's first sample of the
-    /// frame (dir xyz, t_max; from the origin in `ray`), NaN where none.
+    /// frame where its samples were traced (dir xyz, t_max; from the origin in `ray`), NaN where
+    /// none were (no geometry, facing away, answered by the beam test).
     std::vector<float> sample_ray;
     std::vector<float> position;  ///< W*H*3 visible point (read_back(true)), NaN where none
     /// W*H*4 (read_back(true)): the shadow ray traced from each pixel, origin xyz and t_max (the

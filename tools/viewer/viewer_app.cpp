@@ -32,17 +32,6 @@ bool is_gsg(const std::filesystem::path& p) {
     return ext == ".gsg";
 }
 
-Bounds bounds_of(const SceneGeometry& scene) {
-    Bounds b{glm::vec3(INFINITY), glm::vec3(-INFINITY)};
-    for (const Triangle& t : scene.triangles)
-        for (const glm::vec3& v : t) {
-            b.lo = glm::min(b.lo, v);
-            b.hi = glm::max(b.hi, v);
-        }
-    if (scene.triangles.empty()) b = {glm::vec3(-1.0f), glm::vec3(1.0f)};
-    return b;
-}
-
 // Whether a display server could be reachable at all; GLFW's own failure then explains more.
 bool display_variable_set() {
     for (const char* name : {"DISPLAY", "WAYLAND_DISPLAY"}) {
