@@ -7,6 +7,7 @@ add_executable(gridshadow_unit_tests
   test_focus_box.cpp
   test_grid_builder.cpp
   test_grid_file.cpp
+  test_light_samples.cpp
   test_list_clusters.cpp
   test_mesh_loader.cpp
   test_refinement_step.cpp

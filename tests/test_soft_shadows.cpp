@@ -1,13 +1,11 @@
-// Soft shadows from area lights (docs/design.md §9, docs/accuracy.md "Soft shadows"): the sample
-// sequence has the properties it is documented with, every sample of every pixel is exact against
+// Soft shadows from area lights (docs/design.md §9, docs/accuracy.md "Soft shadows"; the sample
+// sequence's own properties: test_light_samples.cpp): every sample of every pixel is exact against
 // the CGAL reference, the image converges to the true visibility, and each broken variant (samples
 // from another sequence, a beam test one delta too small, a loop cap nobody notices) is caught.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <iostream>
-#include <numbers>
-#include <set>
 
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
@@ -55,73 +53,6 @@ std::vector<std::pair<std::string, Light>> area_lights(const Bounds& b) {
                glm::vec3(2.0f * size, 0.0f, 0.0f), glm::vec3(0.0f, 1.2f * size, 0.4f * size)};
     Light sun{true, point.value - b.center(), LightShape::sun, glm::radians(2.0f)};
     return {{"sphere", sphere}, {"rect", rect}, {"sun", sun}};
-}
-
-// ---- The sequence, on the CPU (the shader's mirror) ----
-
-// An Owen-scrambled Sobol sequence is a (0, m, 2)-net in base 2 for every prefix of 2^m points:
-// each elementary interval of area 2^-m (2^a by 2^(m-a) cells) holds exactly one point. The
-// index shuffle keeps that (it permutes within each prefix of 2^m). Any other sequence, an
-// unscrambled one with a shared seed aside, fails it for some m.
-TEST(LightSamples, EveryPowerOfTwoPrefixIsA02Net) {
-    for (uint32_t seed : {pixel_seed(0, 0), pixel_seed(17, 3), pixel_seed(1023, 1023)}) {
-        for (int m : {2, 4, 6, 8}) {
-            const uint32_t n = 1u << m;
-            for (int a = 0; a <= m; ++a) {
-                std::set<std::pair<uint32_t, uint32_t>> cells;
-                for (uint32_t k = 0; k < n; ++k) {
-                    const glm::vec2 uv = sample_uv(seed, k);
-                    ASSERT_GE(uv.x, 0.0f);
-                    ASSERT_LT(uv.x, 1.0f);
-                    cells.insert({static_cast<uint32_t>(uv.x * float(1u << a)), static_cast<uint32_t>(uv.y * float(1u << (m - a)))});
-                }
-                EXPECT_EQ(cells.size(), n) << "seed " << seed << " m " << m << " a " << a;
-            }
-        }
-    }
-}
-
-// Neighbouring pixels take different points (decorrelated), and one pixel's samples differ.
-TEST(LightSamples, PixelsAreDecorrelated) {
-    std::set<std::pair<float, float>> first;
-    for (int y = 0; y < 16; ++y)
-        for (int x = 0; x < 16; ++x) first.insert({sample_uv(pixel_seed(x, y), 0).x, sample_uv(pixel_seed(x, y), 0).y});
-    EXPECT_EQ(first.size(), 256u);
-}
-
-// The shader's trigonometry-free cos and sin: within 2 ulps of the true values (in magnitude
-// 1), the quadrant's signs right.
-TEST(LightSamples, CosSinTurnIsAccurate) {
-    double worst = 0.0;
-    for (int i = 0; i < (1 << 16); ++i) {
-        const float v = static_cast<float>(i) / 65536.0f;
-        const glm::vec2 cs = cos_sin_turn(v);
-        const double a = 2.0 * std::numbers::pi * v;
-        worst = std::max({worst, std::abs(cs.x - std::cos(a)), std::abs(cs.y - std::sin(a))});
-    }
-    EXPECT_LT(worst, 2.0 * 0x1p-23) << worst;
-}
-
-// A sphere's samples lie on the sphere, inside the cone it subtends, and fill it: their
-// directions' mean is the axis and their spread the cone's (uniform in solid angle: the mean of
-// 1 - cos theta is half its largest).
-TEST(LightSamples, SphereSamplesAreUniformInTheConeAndOnTheSphere) {
-    Light l{false, glm::vec3(1.0f, -2.0f, 9.0f), LightShape::sphere, 0.7f};
-    const AreaLightParams p = area_light_params(l);
-    const glm::vec3 o(0.25f, 0.5f, 0.0f);
-    const glm::dvec3 d = glm::dvec3(l.value) - glm::dvec3(o);
-    const double dist = glm::length(d), sin_max = 0.7 / dist, omc_max = 1.0 - std::sqrt(1.0 - sin_max * sin_max);
-    double omc_sum = 0.0;
-    const int n = 4096;
-    for (int k = 0; k < n; ++k) {
-        const LightSampleRay s = light_sample(p, o, sample_uv(pixel_seed(5, 7), static_cast<uint32_t>(k)));
-        const glm::dvec3 end = glm::dvec3(o) + glm::dvec3(s.dir);
-        EXPECT_NEAR(glm::length(end - glm::dvec3(l.value)), 0.7, 4e-6);
-        const double omc = 1.0 - glm::dot(glm::normalize(glm::dvec3(s.dir)), d / dist);
-        EXPECT_LE(omc, omc_max * (1.0 + 1e-4));
-        omc_sum += omc;
-    }
-    EXPECT_NEAR(omc_sum / n / omc_max, 0.5, 0.01);
 }
 
 // ---- On the driver: every sample exact ----
