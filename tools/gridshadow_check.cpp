@@ -42,6 +42,14 @@ int main(int argc, char** argv) {
     return report_errors(dir, [&]() -> int {
         if (!image.empty()) check_output_path(image);  // before the work, not after it
         const FrameDump dump = read_frame_dump(dir);
+        // --image: the verdicts as RGB, one pixel each.
+        const auto write_verdicts = [&](const std::vector<uint8_t>& px) {
+            try {
+                write_png(image, px, dump.frame.width, dump.frame.height, 3);
+            } catch (const std::runtime_error& e) {
+                throw InputError(e.what());
+            }
+        };
         if (dump.light.is_area()) {
             if (dump.method == "pcss")
                 throw InputError(fmt::format("{}: a pcss frame filters a shadow map and traces no segment: nothing in it "
@@ -68,11 +76,7 @@ int main(int argc, char** argv) {
                     }
                     std::copy(rgb, rgb + 3, px.begin() + static_cast<std::ptrdiff_t>(3 * i));
                 }
-                try {
-                    write_png(image, px, dump.frame.width, dump.frame.height, 3);
-                } catch (const std::runtime_error& e) {
-                    throw InputError(e.what());
-                }
+                write_verdicts(px);
             }
             for (std::size_t i = 0, shown = 0; i < r.classes.size() && static_cast<int>(shown) < list; ++i) {
                 const SoftPixelClass c = r.classes[i];
@@ -122,11 +126,7 @@ int main(int argc, char** argv) {
                 }
                 std::copy(rgb, rgb + 3, px.begin() + static_cast<std::ptrdiff_t>(3 * i));
             }
-            try {
-                write_png(image, px, dump.frame.width, dump.frame.height, 3);
-            } catch (const std::runtime_error& e) {
-                throw InputError(e.what());
-            }
+            write_verdicts(px);
         }
         for (std::size_t i = 0, shown = 0; i < r.classes.size() && static_cast<int>(shown) < list; ++i) {
             const PixelClass c = r.classes[i];

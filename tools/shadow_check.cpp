@@ -47,7 +47,8 @@ std::pair<std::size_t, std::size_t> clusters(const std::vector<PixelClass>& clas
 // The surface probes' heights: eps times 4^-k, k = 0..8.
 constexpr double kLowestLift = 1.0 / 65536.0;
 
-// S, the scene's largest |coordinate|: the bands are ulps of it.
+}  // namespace
+
 double largest_coordinate(const SceneGeometry& scene) {
     double s = 0.0;
     for (const Triangle& t : scene.triangles)
@@ -59,8 +60,6 @@ double float_ulp(double x) {
     const float f = static_cast<float>(x);
     return static_cast<double>(std::nextafter(f, INFINITY)) - static_cast<double>(f);
 }
-
-}  // namespace
 
 CheckReport check_dump(const FrameDump& d, const CheckOptions& opt) {
     const auto t0 = std::chrono::steady_clock::now();

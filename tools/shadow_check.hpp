@@ -89,6 +89,11 @@ struct CheckOptions {
 
 [[nodiscard]] CheckReport check_dump(const FrameDump& dump, const CheckOptions& options = {});
 
+/// S, the scene's largest |coordinate|: the bands are ulps of it.
+[[nodiscard]] double largest_coordinate(const SceneGeometry& scene);
+/// The float spacing at x (x rounded to float), as a double.
+[[nodiscard]] double float_ulp(double x);
+
 [[nodiscard]] nlohmann::json check_report_json(const CheckReport& r, const CheckOptions& options);
 
 }  // namespace gridshadow

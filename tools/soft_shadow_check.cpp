@@ -20,18 +20,6 @@ namespace {
 // rule and the exact side may honestly differ there (as for a point light: shadow_check.cpp).
 constexpr double kGrazing = 1e-5;
 
-double largest_coordinate(const SceneGeometry& scene) {
-    double s = 0.0;
-    for (const Triangle& t : scene.triangles)
-        for (const glm::vec3& v : t) s = std::max({s, std::abs(double(v.x)), std::abs(double(v.y)), std::abs(double(v.z))});
-    return s;
-}
-
-double float_ulp(double x) {
-    const float f = static_cast<float>(x);
-    return static_cast<double>(std::nextafter(f, INFINITY)) - static_cast<double>(f);
-}
-
 // Two unit vectors orthogonal to unit `a` and to each other.
 std::pair<glm::dvec3, glm::dvec3> basis(const glm::dvec3& a) {
     const glm::dvec3 helper = std::abs(a.x) < 0.6 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
