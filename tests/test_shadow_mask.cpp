@@ -253,6 +253,17 @@ TEST_F(ShadowMaskPass, BadInputsAreOneLineErrors) {
               "gridshadow: MaskInputs::triangle_texture has internal format 0x8058, not one the mask pass reads");
     EXPECT_EQ(message(not_a_texture, mask), "gridshadow: MaskInputs::triangle_texture 987654 is not a texture");
     EXPECT_EQ(message(MaskInputs{}, mask), "gridshadow: MaskInputs needs a triangle id texture or a depth texture");
+    // An area light is the renderer's (it samples in passes of its own): refused, not drawn as its centre.
+    const Light sphere{false, glm::vec3(0.0f, 0.0f, 9.0f), LightShape::sphere, 0.5f};
+    ids.width = ids.height = kSize;
+    ids.world_from_clip = d.world_from_clip;
+    try {
+        pass.render(ids, sphere, mask);
+        ADD_FAILURE() << "an area light was drawn";
+    } catch (const std::runtime_error& e) {
+        EXPECT_EQ(std::string(e.what()),
+                  "gridshadow: a sphere light's soft shadows are ShadowRenderer's; the mask pass takes a point or directional light");
+    }
     glDeleteTextures(1, &small);
     glDeleteTextures(1, &rgba);
     glDeleteTextures(1, &mask);

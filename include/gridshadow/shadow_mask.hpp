@@ -64,7 +64,8 @@ public:
     /// geometry), 0 shadowed or facing away from the light, 0.5 where a walk stayed unfinished
     /// (last_unfinished_pixels()). Throws std::runtime_error with one line naming the field for a
     /// missing texture, one that is not a GL_TEXTURE_2D of width x height, or one of another
-    /// format (ids R32I; depth a depth format; normals RGB(A)16F/32F; the mask R8).
+    /// format (ids R32I; depth a depth format; normals RGB(A)16F/32F; the mask R8), and for an
+    /// area light (Light::is_area(): its soft shadows are ShadowRenderer's).
     void render(const MaskInputs& inputs, const Light& light, unsigned mask_texture);
 
     /// Resume passes and unfinished pixels of the last render().

@@ -189,6 +189,10 @@ void ShadowMask::render(const MaskInputs& in, const Light& light, unsigned mask_
     if (in.triangle_texture == 0 && in.depth_texture == 0)
         throw std::runtime_error("gridshadow: MaskInputs needs a triangle id texture or a depth texture");
     if (mask_texture == 0) throw std::runtime_error("gridshadow: no mask texture to write");
+    if (light.is_area())
+        throw std::runtime_error(fmt::format("gridshadow: a {} light's soft shadows are ShadowRenderer's; the mask pass takes a "
+                                             "point or directional light",
+                                             light_shape_name(light)));
     if (in.triangle_texture) check_texture(in.triangle_texture, "MaskInputs::triangle_texture", in.width, in.height, {GL_R32I});
     if (!in.triangle_texture) {
         check_texture(in.depth_texture, "MaskInputs::depth_texture", in.width, in.height,

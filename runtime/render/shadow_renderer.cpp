@@ -181,7 +181,11 @@ struct ShadowRenderer::Impl {
                                                           method_name(s.method)));
         check_area_settings(s);
         const std::optional<ExternalFrame>& external = hooks.external;
-        area = s.light.is_area() && !external;
+        // A caller's frame (ShadowMask) takes one ray a pixel: its light must be a point or a sun.
+        if (external && s.light.is_area())
+            throw std::invalid_argument("ShadowMask: an area light's soft shadows are ShadowRenderer's; give a point or "
+                                        "directional light");
+        area = s.light.is_area();
         textures = std::make_unique<SceneTextures>(packed);
         offset_floor_ = offset_floor(gs.scene);
         const bool shadowmap = uses_shadow_map(s.method);
@@ -572,6 +576,9 @@ void ShadowRenderer::set_external(const ExternalFrame& frame, const Light& light
     if (!e || (e->triangle_texture == 0) != (frame.triangle_texture == 0) ||
         (e->normal_texture == 0) != (frame.normal_texture == 0))
         throw std::logic_error("ShadowRenderer::set_external: another kind of frame than the renderer was built for");
+    if (light.is_area())
+        throw std::invalid_argument("ShadowMask: an area light's soft shadows are ShadowRenderer's; give a point or "
+                                    "directional light");
     e = frame;
     impl_->settings.light = light;
 }
