@@ -2,47 +2,28 @@
 
 #include <glad/gl.h>
 
-#include <stdexcept>
-#include <string>
+#include "image_display.hpp"  // kFullscreenVertex
 
 namespace gridshadow::viewer {
 namespace {
 
-constexpr const char* kVertex = R"(#version 400 core
-void main() {
-    vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);
-    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
-})";
-
 // The new frame; blending with constant alpha 1 / (k + 1) keeps the running mean.
-constexpr const char* kFragment = R"(#version 400 core
+constexpr const char* kFragment = R"(#version 330 core
 uniform sampler2D u_frame;
 out vec4 o_color;
-void main() { o_color = texelFetch(u_frame, ivec2(gl_FragCoord.xy), 0); })";
-
-unsigned compile(GLenum type, const char* source) {
-    const GLuint s = glCreateShader(type);
-    glShaderSource(s, 1, &source, nullptr);
-    glCompileShader(s);
-    GLint ok = 0;
-    glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-    if (!ok) throw std::runtime_error("the accumulation shader did not compile");
-    return s;
-}
+void main() { o_color = texelFetch(u_frame, ivec2(gl_FragCoord.xy), 0); }
+)";
 
 }  // namespace
 
 Accumulator::Accumulator() {
-    const GLuint vs = compile(GL_VERTEX_SHADER, kVertex), fs = compile(GL_FRAGMENT_SHADER, kFragment);
-    program_ = glCreateProgram();
-    glAttachShader(program_, vs);
-    glAttachShader(program_, fs);
-    glLinkProgram(program_);
-    glDeleteShader(vs);
-    glDeleteShader(fs);
-    GLint ok = 0;
-    glGetProgramiv(program_, GL_LINK_STATUS, &ok);
-    if (!ok) throw std::runtime_error("the accumulation program did not link");
+    ProgramSources src;
+    src.label = "viewer accumulator";
+    src.vertex = {{"accumulate.vert", kFullscreenVertex}};
+    src.fragment = {{"accumulate.frag", kFragment}};
+    program_ = ShaderProgram(src);
+    program_.use();
+    program_.set("u_frame", 0);
     glGenVertexArrays(1, &vao_);
     glGenFramebuffers(1, &fbo_);
     glGenTextures(1, &texture_);
@@ -52,7 +33,6 @@ Accumulator::~Accumulator() {
     glDeleteTextures(1, &texture_);
     glDeleteFramebuffers(1, &fbo_);
     glDeleteVertexArrays(1, &vao_);
-    glDeleteProgram(program_);
 }
 
 void Accumulator::add(unsigned color, int width, int height) {
@@ -74,10 +54,9 @@ void Accumulator::add(unsigned color, int width, int height) {
     glEnable(GL_BLEND);
     glBlendColor(0.0f, 0.0f, 0.0f, 1.0f / static_cast<float>(frames_ + 1));
     glBlendFunc(GL_CONSTANT_ALPHA, GL_ONE_MINUS_CONSTANT_ALPHA);
-    glUseProgram(program_);
+    program_.use();
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, color);
-    glUniform1i(glGetUniformLocation(program_, "u_frame"), 0);
     glBindVertexArray(vao_);
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glDisable(GL_BLEND);

@@ -5,6 +5,8 @@
 // (shade.frag), so the mean of k frames of N samples is the frame of k N samples, up to the
 // frames' 8-bit rounding.
 
+#include "shader_program.hpp"
+
 namespace gridshadow::viewer {
 
 class Accumulator {
@@ -23,7 +25,8 @@ public:
     [[nodiscard]] int frames() const { return frames_; }
 
 private:
-    unsigned fbo_ = 0, texture_ = 0, vao_ = 0, program_ = 0;
+    ShaderProgram program_;
+    unsigned fbo_ = 0, texture_ = 0, vao_ = 0;
     int width_ = 0, height_ = 0, frames_ = 0;
 };
 

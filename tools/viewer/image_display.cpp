@@ -13,13 +13,6 @@
 namespace gridshadow::viewer {
 namespace {
 
-constexpr const char* kVertex = R"(#version 330 core
-// One triangle covering the viewport; no vertex buffer needed.
-void main() {
-    vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);
-    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
-}
-)";
 
 // GS_RAMP_STOPS and GS_HEAT_BACKGROUND_DIM come from the C++ side, the ramp (cost_heatmap.hpp)
 // and mask colours (display_colors.hpp) as uniforms, so the HUD legends and gridshadow-render
@@ -71,7 +64,7 @@ void main() {
 ImageDisplay::ImageDisplay() {
     ProgramSources src;
     src.label = "viewer display";
-    src.vertex = {{"display.vert", kVertex}};
+    src.vertex = {{"display.vert", kFullscreenVertex}};
     src.fragment = {{"display.frag", kFragment}};
     src.defines = fmt::format("#define GS_RAMP_STOPS {}\n#define GS_HEAT_BACKGROUND_DIM {:.9g}\n", kHeatRamp.size(), kHeatBackgroundDim);
     program_ = ShaderProgram(src);

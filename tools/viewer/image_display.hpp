@@ -10,6 +10,15 @@
 
 namespace gridshadow::viewer {
 
+/// GLSL 3.30 vertex shader of one triangle covering the viewport (no vertex buffer): the display's
+/// and the accumulator's.
+inline constexpr const char* kFullscreenVertex = R"(#version 330 core
+void main() {
+    vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);
+    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+}
+)";
+
 /// What the window shows of the frame.
 enum class DisplayMode { image, mask, cost };
 
