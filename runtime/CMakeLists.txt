@@ -21,7 +21,7 @@ target_include_directories(gridshadow_format PUBLIC $<BUILD_INTERFACE:${CMAKE_CU
 target_link_libraries(gridshadow_format PUBLIC gridshadow_base PRIVATE gridshadow_warnings)
 
 add_library(gridshadow_trace STATIC trace/texture_layout.cpp trace/bvh_traverse.cpp trace/cpu_traverse.cpp trace/division_error.cpp
-  trace/focus_box.cpp trace/light_samples.cpp trace/loop_cap.cpp trace/scene_packing.cpp trace/segment_box.cpp trace/shadow_grid.cpp trace/triangle_plane.cpp)
+  trace/focus_box.cpp trace/light_samples.cpp trace/loop_cap.cpp trace/scene_packing.cpp trace/segment_box.cpp trace/shadow_grid.cpp trace/triangle_plane.cpp trace/surface_point.cpp)
 target_include_directories(gridshadow_trace PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/trace>)
 target_link_libraries(gridshadow_trace PUBLIC gridshadow_format PRIVATE gridshadow_warnings)
 

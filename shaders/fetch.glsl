@@ -50,12 +50,15 @@ uniform sampler2DArray gs_ref_tris;
 vec4 fetch_ref_texel(int i) { return texelFetch(gs_ref_tris, gs_texel_coord(i, GS_REF_TRIS_XBITS, GS_REF_TRIS_YBITS), 0); }
 #endif
 
-// Triangle planes: RGBA32F, one texel per triangle by id (triangle_plane() in
-// runtime/trace/triangle_plane.hpp: unit normal, offset): the visible triangle's normal and plane.
+// Triangle planes and anchors: RGBA32F, two texels per triangle by id (triangle_plane() and
+// triangle_anchor() in runtime/trace/triangle_plane.hpp): the unit normal and offset, then the
+// vertex the plane is measured from and the bound on the stored normal's error.
 #if GS_TRIS_BUFFER
 uniform samplerBuffer gs_tris;
-vec4 fetch_plane(int t) { return texelFetch(gs_tris, t); }
+vec4 fetch_plane(int t) { return texelFetch(gs_tris, 2 * t); }
+vec4 fetch_anchor(int t) { return texelFetch(gs_tris, 2 * t + 1); }
 #else
 uniform sampler2DArray gs_tris;
-vec4 fetch_plane(int t) { return texelFetch(gs_tris, gs_texel_coord(t, GS_TRIS_XBITS, GS_TRIS_YBITS), 0); }
+vec4 fetch_plane(int t) { return texelFetch(gs_tris, gs_texel_coord(2 * t, GS_TRIS_XBITS, GS_TRIS_YBITS), 0); }
+vec4 fetch_anchor(int t) { return texelFetch(gs_tris, gs_texel_coord(2 * t + 1, GS_TRIS_XBITS, GS_TRIS_YBITS), 0); }
 #endif

@@ -3,10 +3,12 @@
 // this). shade.frag, the tools' tracing pass, builds its shadow rays with the same functions, so
 // the include answers as gridshadow-render does (docs/api.md, "Exactness").
 
-uniform float gs_offset_floor;  // how far a rounded plane texel strays from its triangle (offset.glsl)
-
 /// The plane of triangle `triangle_id` as the grid stores it: unit normal in xyz, n . x = w.
 vec4 gs_triangle_plane(int triangle_id) { return fetch_plane(triangle_id); }
+
+/// The anchor of triangle `triangle_id`: xyz the vertex its plane is measured from, w a bound on
+/// how far the stored normal is from the exact one (triangle_anchor(), docs/design.md §2 C4).
+vec4 gs_triangle_anchor(int triangle_id) { return fetch_anchor(triangle_id); }
 
 /// Where the view ray eye + s * view_dir meets the plane of triangle `triangle_id`: the point the
 /// tools' tracing pass shades for a pixel whose view ray that is (view_dir need not be unit).
@@ -16,11 +18,14 @@ vec3 gs_view_ray_point(vec3 eye, vec3 view_dir, int triangle_id) {
     return p;
 }
 
-/// p moved onto `plane` along its normal (one Newton step): a point near the plane (a view-ray
-/// point, an interpolated position) ends within a few ulps of its own coordinates of it, the
-/// error the ray origin's offset covers (offset.glsl).
-vec3 gs_project_to_plane(vec3 p, vec4 plane) {
-    precise vec3 q = p - (dot(plane.xyz, p) - plane.w) * plane.xyz;
+/// p moved onto the plane of triangle `triangle_id` along its normal (one Newton step, the
+/// residual measured from the anchor vertex without rounding error of its own): for a p near
+/// the plane (a view-ray point, an interpolated position; anything within 1/16 of its own
+/// magnitude), the result is off the exact plane by 0.87 ulp of its coordinates plus the stored
+/// normal's tilt, the error gs_shadow_ray's origin offset covers (offset.glsl).
+vec3 gs_project_to_plane(vec3 p, int triangle_id) {
+    vec3 n = fetch_plane(triangle_id).xyz;
+    precise vec3 q = p - gs_plane_residual(p, n, fetch_anchor(triangle_id).xyz) * n;
     return q;
 }
 
@@ -33,16 +38,27 @@ struct GsShadowRay {
     float cos_theta;
 };
 
-/// The shadow ray of point q on `plane` (gs_project_to_plane), shaded on the side `side` points
-/// to, towards a point light at `light` or, with `directional`, in direction `light`.
-GsShadowRay gs_shadow_ray(vec3 q, vec4 plane, vec3 side, vec3 light, bool directional) {
-    vec3 n = dot(plane.xyz, side) < 0.0 ? -plane.xyz : plane.xyz;
+// The shadow ray of q, a point within `tilt` (plus its own rounding) of the plane with unit
+// normal `normal`, shaded on the side `side` points to.
+GsShadowRay gs_shadow_ray_from(vec3 q, vec3 normal, float tilt, vec3 side, vec3 light, bool directional) {
+    vec3 n = dot(normal, side) < 0.0 ? -normal : normal;
     GsShadowRay r;
     r.cos_theta = dot(n, normalize(directional ? light : light - q));
-    r.origin = offset_ray_origin(q, n, plane.w, gs_offset_floor);
+    r.origin = offset_ray_origin(q, n, tilt);
     r.dir = directional ? light : light - r.origin;
     r.t_max = directional ? 3.0e38 : 1.0;
     return r;
+}
+
+/// The shadow ray of point q on the plane of triangle `triangle_id` (gs_project_to_plane),
+/// shaded on the side `side` points to, towards a point light at `light` or, with
+/// `directional`, in direction `light`. Its origin lies strictly on that side, within
+/// 3.74 ulp(M) + 2 tilt of the exact plane (M about max|q_i|; tilt nu |q - a|, far below an ulp
+/// but on triangles as large as the scene): inside the surface band of 8 ulps of the scene's
+/// largest coordinate (docs/accuracy.md, "One band").
+GsShadowRay gs_shadow_ray(vec3 q, int triangle_id, vec3 side, vec3 light, bool directional) {
+    return gs_shadow_ray_from(q, fetch_plane(triangle_id).xyz, gs_plane_tilt(q, fetch_anchor(triangle_id)), side, light,
+                             directional);
 }
 
 /// 1 where a caster other than triangle `exclude_id` meets origin + t * dir for some t in
@@ -76,8 +92,7 @@ bool gs_occluded(vec3 origin, vec3 dir, float t_max, int exclude_id) {
 /// or with `directional` the direction towards it. 0.5 where the loop cap cut the walk
 /// (gs_occlusion -1).
 float gs_shadow(vec3 p, vec3 geometric_normal, int triangle_id, vec3 light, bool directional) {
-    vec4 plane = fetch_plane(triangle_id);
-    GsShadowRay r = gs_shadow_ray(gs_project_to_plane(p, plane), plane, geometric_normal, light, directional);
+    GsShadowRay r = gs_shadow_ray(gs_project_to_plane(p, triangle_id), triangle_id, geometric_normal, light, directional);
     if (r.cos_theta <= 0.0) return 0.0;
     int o = gs_occlusion(r.origin, r.dir, r.t_max, triangle_id);
     return o == 0 ? 1.0 : (o > 0 ? 0.0 : 0.5);

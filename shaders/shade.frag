@@ -204,21 +204,24 @@ void main() {
     vec3 n_surface = to_eye;
 #endif
     vec4 plane = vec4(n_surface, dot(n_surface, p));
+    float tilt = 0.0;  // the point is moved off whatever surface by its reach already
     int exclude = -1;
     o_position = vec4(p_depth, 1.0);
 #else
     // The visible point: where the pixel's view ray meets the triangle's plane (one texel: the
-    // plane, not three vertices), then one Newton step back onto the plane. The ray's point is
-    // off the plane by the division's and the camera distance's rounding; after the step it is
-    // off by a few ulps of its own coordinates only, the bound offset.glsl adds to. The include's
-    // functions (gridshadow_include.glsl), so a caller's gs_shadow answers as this pass does.
+    // plane, not three vertices), then one Newton step back onto the plane, measured from the
+    // triangle's anchor vertex. The ray's point is off the plane by the division's and the camera
+    // distance's rounding; after the step it is off by its coordinates' rounding and the stored
+    // normal's tilt only, the bound offset.glsl adds to. The include's functions
+    // (gridshadow_include.glsl), so a caller's gs_shadow answers as this pass does.
     vec4 plane = fetch_plane(id);
     precise vec3 d = u_ray_corner + gl_FragCoord.x * u_ray_dx + gl_FragCoord.y * u_ray_dy;
-    vec3 p = gs_project_to_plane(gs_view_ray_point(u_eye, d, id), plane);
+    vec3 p = gs_project_to_plane(gs_view_ray_point(u_eye, d, id), id);
+    float tilt = gs_plane_tilt(p, fetch_anchor(id));
     int exclude = id;
     o_position = vec4(p, 1.0);
 #endif
-    GsShadowRay ray = gs_shadow_ray(p, plane, u_eye - p, u_light.xyz, !point);  // the side the camera sees
+    GsShadowRay ray = gs_shadow_ray_from(p, plane.xyz, tilt, u_eye - p, u_light.xyz, !point);  // the side the camera sees
     float cos_theta = ray.cos_theta;
 #if GS_DEPTH_ONLY && !GS_DEPTH_NORMALS
     cos_theta = 1.0;

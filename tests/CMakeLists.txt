@@ -4,6 +4,7 @@ find_package(GTest CONFIG REQUIRED)
 add_executable(gridshadow_unit_tests
   test_bench_report.cpp
   test_cpu_traverse.cpp
+  test_surface_point.cpp
   test_focus_box.cpp
   test_grid_builder.cpp
   test_grid_file.cpp

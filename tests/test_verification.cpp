@@ -367,7 +367,7 @@ TEST_F(Verification, CatchesAFixedAbsoluteEpsilonAtALargeOffset) {
     const Bounds b = caster_bounds(scene);
     run.light = default_light(b);
     expect_exact(render_and_check(scene, run));
-    run.shader_dir = test::shader_dir_with({{"offset.glsl", kBroken + "offset_fixed_epsilon.glsl"}}, "fixed_epsilon");
+    run.shader_dir = test::shader_dir_with_patch("offset.glsl", kBroken + "offset_fixed_epsilon.glsl", "fixed_epsilon");
     const CheckReport broken = render_and_check(scene, run);
     std::cout << "[ broken   ] " << ::testing::UnitTest::GetInstance()->current_test_info()->name() << ": "
               << describe(broken) << "\n";

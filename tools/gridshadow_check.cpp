@@ -15,7 +15,7 @@
 using namespace gridshadow;
 
 int main(int argc, char** argv) {
-    CLI::App app{"Checks a --dump's shadows against the exact CGAL reference; exit 2 on holes, acne, walk errors or unfinished walks."};
+    CLI::App app{"Checks a --dump's shadows against the exact CGAL reference; exit 2 on holes, acne, walk errors, unfinished walks or origins outside the band."};
     std::string dir, image;
     bool json = false;
     CheckOptions opt;
@@ -156,9 +156,11 @@ int main(int argc, char** argv) {
                                      r.recall, r.precision);
             // Only where there are any: scripts parse the line above.
             std::cout << fmt::format("{}: walk on the traced segments: {} holes, {} acne ({} more within the ray band); "
-                                     "origin: {} holes, {} acne, {} on the wrong side of its triangle, {} beyond a caster\n",
+                                     "origin: {} holes, {} acne, {} on the wrong side of its triangle, {} beyond a caster, {} beyond the "
+                                     "band (farthest {:.2f} ulps)\n",
                                      dir, r.walk_holes, r.walk_acne, r.walk_ambiguous, r.origin_holes, r.origin_acne,
-                                     r.origin_wrong_side, r.origin_beyond_caster);
+                                     r.origin_wrong_side, r.origin_beyond_caster, r.origin_beyond_band,
+                                     r.origin_distance_max_ulps);
             if (r.unfinished > 0)
                 std::cout << fmt::format("{}: {} unfinished (a loop cap cut the walk and no resume pass finished it)\n",
                                          dir, r.unfinished);

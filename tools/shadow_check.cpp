@@ -61,6 +61,11 @@ double float_ulp(double x) {
     return static_cast<double>(std::nextafter(f, INFINITY)) - static_cast<double>(f);
 }
 
+double surface_band(const CheckOptions& opt, double band_ulp, const glm::dvec3& p, double diagonal) {
+    const double mag = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+    return std::max({opt.surface_ulps * band_ulp, opt.relative * mag, opt.scale_fraction * diagonal});
+}
+
 CheckReport check_dump(const FrameDump& d, const CheckOptions& opt) {
     const auto t0 = std::chrono::steady_clock::now();
     const FrameImages& f = d.frame;
@@ -74,7 +79,7 @@ CheckReport check_dump(const FrameDump& d, const CheckOptions& opt) {
     r.pixels = f.shadow.size();
     r.classes.assign(r.pixels, PixelClass::none);
     r.rays.assign(r.pixels, RayClass::not_traced);
-    std::vector<uint8_t> wrong_side(r.pixels, 0), beyond(r.pixels, 0);
+    std::vector<uint8_t> wrong_side(r.pixels, 0), beyond(r.pixels, 0), outside_band(r.pixels, 0);
     std::vector<double> origin_distance(r.pixels, 0.0);
     tbb::parallel_for(std::size_t{0}, r.pixels, [&](std::size_t i) {
         const int t = f.triangle[i];
@@ -108,8 +113,7 @@ CheckReport check_dump(const FrameDump& d, const CheckOptions& opt) {
         // Traced: the exact answer just above p*, where it no longer changes with the height, and
         // at heights up to the band and around it. The ladder of heights reaches far below any
         // origin offset, so a flip between the surface and the band's top is never missed.
-        const double mag = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
-        const double eps = std::max({opt.surface_ulps * r.band_ulp, opt.relative * mag, opt.scale_fraction * scale});
+        const double eps = surface_band(opt, r.band_ulp, p, scale);
         const glm::dvec3 helper = std::abs(n.x) < 0.6 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
         const glm::dvec3 t1 = glm::normalize(glm::cross(n, helper)), t2 = glm::cross(n, t1);
         const glm::dvec3 up = ps + eps * n;
@@ -157,7 +161,8 @@ CheckReport check_dump(const FrameDump& d, const CheckOptions& opt) {
         // The origin is a point of the band too when it lies within it: a different exact answer
         // there shows the answer changes within the band, which the probes' sampling can miss
         // (a sliver's shadow narrower than the band). An origin beyond the band proves nothing.
-        const bool in_band = glm::length(o - ps) <= eps && !wrong_side[i];
+        outside_band[i] = glm::length(o - ps) > eps;
+        const bool in_band = !outside_band[i] && !wrong_side[i];
         if (in_band && exact != answer && out != PixelClass::ambiguous) out = PixelClass::ambiguous;
     });
     std::size_t ours_dark = 0, both_dark = 0;
@@ -169,6 +174,7 @@ CheckReport check_dump(const FrameDump& d, const CheckOptions& opt) {
         r.facing_away += f.shadow[i] == 2;
         r.origin_wrong_side += wrong_side[i];
         r.origin_beyond_caster += beyond[i];
+        r.origin_beyond_band += outside_band[i];
         r.origin_distance_max_ulps = std::max(r.origin_distance_max_ulps, origin_distance[i]);
         const RayClass ray = r.rays[i];
         if (ray == RayClass::walk_wrong) (f.shadow[i] == 1 ? r.walk_acne : r.walk_holes) += 1;
@@ -228,6 +234,7 @@ nlohmann::json check_report_json(const CheckReport& r, const CheckOptions& o) {
             {"origin_acne", r.origin_acne},
             {"origin_wrong_side", r.origin_wrong_side},
             {"origin_beyond_caster", r.origin_beyond_caster},
+            {"origin_beyond_band", r.origin_beyond_band},
             {"origin_distance_max_ulps", r.origin_distance_max_ulps},
             {"ambiguous_fraction_of_traced", r.traced ? static_cast<double>(r.ambiguous) / r.traced : 0.0},
             {"band", {{"surface_ulps", o.surface_ulps}, {"relative", o.relative}, {"scale_fraction", o.scale_fraction},
@@ -238,7 +245,8 @@ nlohmann::json check_report_json(const CheckReport& r, const CheckOptions& o) {
                                "at p* + eps 4^-8 n (n towards the visible side), ambiguous if it differs at p* + eps 4^-k n "
                                "(k = 0..7) or at p* + eps n +- eps t1, +- eps t2. walk: the traced segment (ray_origin, "
                                "ray_t_max) judged exactly; a wrong answer is a walk error unless the exact answer changes "
-                               "with the origin moved by ray_ulps * ulp along or across the segment"}}},
+                               "with the origin moved by ray_ulps * ulp along or across the segment. origin: one farther than eps from p* or not on the "
+                               "visible side of its triangle's plane is an error"}}},
             {"passed", r.passed()},
             {"seconds", r.seconds}};
 }

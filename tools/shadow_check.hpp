@@ -59,6 +59,9 @@ struct CheckReport {
     /// Origins on the wrong side of (or in) their own triangle's plane, and origins a caster
     /// other than their own triangle separates from the exact visible point p*.
     std::size_t origin_wrong_side = 0, origin_beyond_caster = 0;
+    /// Origins farther than the surface band from their surface point p*: the tracer promises
+    /// every origin inside it (docs/design.md §2 C4), so each one is an error.
+    std::size_t origin_beyond_band = 0;
     /// The farthest any traced origin lies from its surface point p*, in ulp(S): what the surface
     /// band must cover for the origin to stay inside it.
     double origin_distance_max_ulps = 0.0;
@@ -69,7 +72,8 @@ struct CheckReport {
     std::vector<PixelClass> classes;  ///< H*W, row 0 = top
     std::vector<RayClass> rays;       ///< H*W, row 0 = top
     [[nodiscard]] bool passed() const {
-        return holes == 0 && acne == 0 && facing_wrong == 0 && unfinished == 0 && walk_holes == 0 && walk_acne == 0;
+        return holes == 0 && acne == 0 && facing_wrong == 0 && unfinished == 0 && walk_holes == 0 && walk_acne == 0 &&
+               origin_wrong_side == 0 && origin_beyond_band == 0;
     }
 };
 
@@ -86,6 +90,10 @@ struct CheckOptions {
     /// watertight test, relative to the origin, is a few ulps of the coordinates it subtracts.
     double ray_ulps = 4.0;
 };
+
+/// The surface band's half-width eps at surface point p (CheckOptions: the widest of the three
+/// terms); `band_ulp` ulp(S), `diagonal` the scene's.
+[[nodiscard]] double surface_band(const CheckOptions& options, double band_ulp, const glm::dvec3& p, double diagonal);
 
 [[nodiscard]] CheckReport check_dump(const FrameDump& dump, const CheckOptions& options = {});
 

@@ -128,6 +128,7 @@ SoftCheckReport check_soft_dump(const FrameDump& d, const SoftCheckOptions& opt)
     r.samples = d.samples;
     r.first_sample = d.first_sample;
     r.band_ulp = float_ulp(largest_coordinate(d.scene));
+    const double diagonal = scene_diagonal(d.scene);
     const double ray_band = opt.base.ray_ulps * r.band_ulp;
     r.pixels = f.shadow.size();
     r.classes.assign(r.pixels, SoftPixelClass::none);
@@ -135,8 +136,8 @@ SoftCheckReport check_soft_dump(const FrameDump& d, const SoftCheckOptions& opt)
     struct PixelCounts {
         std::size_t checked = 0, holes = 0, acne = 0, ambiguous = 0;
         uint8_t count_wrong = 0, code_wrong = 0, beam_lit_wrong = 0, beam_shadowed_wrong = 0, first_mismatch = 0;
-        uint8_t wrong_side = 0, beyond = 0, first_compared = 0;
-        double first_ulps = 0.0, abs_error = 0.0;
+        uint8_t wrong_side = 0, beyond = 0, outside_band = 0, first_compared = 0;
+        double first_ulps = 0.0, abs_error = 0.0, origin_ulps = 0.0;
     };
     std::vector<PixelCounts> counts(r.pixels);
     const int n_samples = d.samples;
@@ -174,6 +175,8 @@ SoftCheckReport check_soft_dump(const FrameDump& d, const SoftCheckOptions& opt)
         const glm::dvec3 ps = p - glm::dot(n, p - v0) * n;
         c.wrong_side = ref.side_of_plane(t, o) != ref.side_of_plane(t, eye);
         c.beyond = ref.segment_blocked(ps, o, t);
+        c.outside_band = glm::length(o - ps) > surface_band(opt.base, r.band_ulp, p, diagonal);
+        c.origin_ulps = glm::length(o - ps) / r.band_ulp;
         const uint32_t* words = &f.samples[4 * i];
         const uint32_t ours_visible = words[0], beam = words[1];
         const uint32_t expected_code = ours_visible == static_cast<uint32_t>(n_samples) ? 0u : (ours_visible == 0 ? 1u : 4u);
@@ -297,6 +300,8 @@ SoftCheckReport check_soft_dump(const FrameDump& d, const SoftCheckOptions& opt)
         r.first_sample_max_ulps = std::max(r.first_sample_max_ulps, c.first_ulps);
         r.origin_wrong_side += c.wrong_side;
         r.origin_beyond_caster += c.beyond;
+        r.origin_beyond_band += c.outside_band;
+        r.origin_distance_max_ulps = std::max(r.origin_distance_max_ulps, c.origin_ulps);
         r.visibility_abs_error_sum += c.abs_error;
         r.visibility_abs_error_max = std::max(r.visibility_abs_error_max, c.abs_error);
     }
@@ -329,16 +334,19 @@ nlohmann::json soft_check_report_json(const SoftCheckReport& r, const SoftCheckO
             {"first_sample_max_ulps", r.first_sample_max_ulps},
             {"origin_wrong_side", r.origin_wrong_side},
             {"origin_beyond_caster", r.origin_beyond_caster},
+            {"origin_beyond_band", r.origin_beyond_band},
+            {"origin_distance_max_ulps", r.origin_distance_max_ulps},
             {"visibility_mean_abs_error", r.sampled_pixels ? r.visibility_abs_error_sum / r.sampled_pixels : 0.0},
             {"visibility_max_abs_error", r.visibility_abs_error_max},
             {"band",
-             {{"ray_ulps", o.base.ray_ulps}, {"light_ulps", o.light_ulps}, {"ulp", r.band_ulp}, {"rim_points", o.rim_points},
+             {{"surface_ulps", o.base.surface_ulps}, {"ray_ulps", o.base.ray_ulps}, {"light_ulps", o.light_ulps}, {"ulp", r.band_ulp}, {"rim_points", o.rim_points},
               {"rule", "every sample regenerated from the documented sequence (light_samples.hpp) from the dumped origin; "
                        "its segment judged exactly; a wrong answer counts unless the exact answer changes with the origin "
                        "moved by ray_ulps * ulp along or across the segment, or the sample point by light_ulps ulps of its "
                        "own coordinates, or the sample grazes the pixel's plane (|cos| < 1e-5). The count must lie within "
                        "the exact count +- the ambiguous samples; a beam-test answer must hold at rim_points points of the "
-                       "light's rim."}}},
+                       "light's rim. An origin on the wrong side of its triangle's plane or farther than surface_ulps * ulp "
+                       "from its surface point is an error."}}},
             {"passed", r.passed()},
             {"seconds", r.seconds}};
 }

@@ -48,8 +48,11 @@ struct SoftCheckReport {
     std::size_t first_sample_mismatches = 0, first_samples_compared = 0;
     double first_sample_max_ulps = 0.0;
     /// The origins the samples leave from, as the point light's check judges them (shadow_check.hpp:
-    /// the same offset); reported, judged there.
-    std::size_t origin_wrong_side = 0, origin_beyond_caster = 0;
+    /// the same offset): on the wrong side of their triangle, beyond a caster (reported), beyond
+    /// the surface band (CheckOptions::surface_ulps; errors, as on the wrong side), and the
+    /// farthest in ulp(S).
+    std::size_t origin_wrong_side = 0, origin_beyond_caster = 0, origin_beyond_band = 0;
+    double origin_distance_max_ulps = 0.0;
     /// |exact visibility - ours| summed over pixels and its largest, as fractions of N.
     double visibility_abs_error_sum = 0.0, visibility_abs_error_max = 0.0;
     int samples = 1, first_sample = 0;
@@ -61,7 +64,8 @@ struct SoftCheckReport {
     std::vector<uint16_t> exact_visible;
     [[nodiscard]] bool passed() const {
         return sample_holes == 0 && sample_acne == 0 && count_wrong == 0 && code_wrong == 0 && beam_lit_wrong == 0 &&
-               beam_shadowed_wrong == 0 && facing_wrong == 0 && unfinished == 0 && first_sample_mismatches == 0;
+               beam_shadowed_wrong == 0 && facing_wrong == 0 && unfinished == 0 && first_sample_mismatches == 0 &&
+               origin_wrong_side == 0 && origin_beyond_band == 0;
     }
 };
 

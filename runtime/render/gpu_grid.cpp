@@ -60,13 +60,12 @@ struct GpuGrid::Impl {
     SceneTextures textures;
     std::string glsl;
     GridLevel coarse;
-    float plane_floor = 0.0f;
     int first_unit = 0;
 
     WalkVariant walk;
 
     Impl(const GridScene& gs, const PackedScene& p, int unit, int emulate_loop_cap)
-        : packed(p), textures(packed), coarse(gs.grid.coarse), plane_floor(offset_floor(gs.scene)), first_unit(unit),
+        : packed(p), textures(packed), coarse(gs.grid.coarse), first_unit(unit),
           walk(include_walk(packed, gs.grid, emulate_loop_cap)) {
         glsl = include_text(packed, walk);
     }
@@ -116,7 +115,6 @@ void GpuGrid::bind(unsigned program) const {
     glProgramUniform3fv(program, glGetUniformLocation(program, "gs_grid_cell_size"), 1,
                         glm::value_ptr(m.coarse.cell_size));
     glProgramUniform3iv(program, glGetUniformLocation(program, "gs_grid_res"), 1, glm::value_ptr(m.coarse.resolution));
-    glProgramUniform1f(program, glGetUniformLocation(program, "gs_offset_floor"), m.plane_floor);
 }
 
 }  // namespace gridshadow

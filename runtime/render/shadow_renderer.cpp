@@ -157,7 +157,6 @@ struct ShadowRenderer::Impl {
     GLsizei vertex_count = 0;
     float scene_radius = 1.0f;
     GridLevel packed_grid;
-    float offset_floor_ = 0.0f;
     int max_texture_size = 0;
     bool smooth = false;  // smooth shading: the G-buffer's second attachment holds normals
     bool area = false;    // an area light: samples and the beam test (shade.frag's GS_AREA_LIGHT)
@@ -187,7 +186,6 @@ struct ShadowRenderer::Impl {
                                         "directional light");
         area = s.light.is_area();
         textures = std::make_unique<SceneTextures>(packed);
-        offset_floor_ = offset_floor(gs.scene);
         const bool shadowmap = uses_shadow_map(s.method);
         WalkRequest request = walk_request(s);
         if (area) {
@@ -437,7 +435,6 @@ struct ShadowRenderer::Impl {
             p->set("u_ray_corner", rays.corner);
             p->set("u_ray_dx", rays.dx);
             p->set("u_ray_dy", rays.dy);
-            p->set("gs_offset_floor", offset_floor_);
             p->set("u_light", glm::vec4(s.light.center(), s.light.directional ? 0.0f : 1.0f));
             if (area) {
                 const AreaLightParams a = area_light_params(s.light);

@@ -149,28 +149,6 @@ struct Walk {
 
 }  // namespace
 
-glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 n, float w, float plane_floor) {
-    const float m = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z), std::abs(w)});
-    // The float spacing at m: the power of two of its exponent times 2^-23, as offset.glsl.
-    const float ulp_m = std::bit_cast<float>(std::bit_cast<uint32_t>(m) & 0x7f800000u) * (1.0f / 8388608.0f);
-    const float s = static_cast<float>(kOffsetUlps) * ulp_m + plane_floor;
-    return {p.x + s * n.x, p.y + s * n.y, p.z + s * n.z};
-}
-
-std::string glsl_offset_defines() { return "#define GS_OFFSET_ULPS " + std::to_string(kOffsetUlps) + ".0\n"; }
-
-float offset_floor(const SceneGeometry& scene) {
-    double worst = 0.0;
-    for (const Triangle& t : scene.triangles) {
-        const glm::vec4 plane = triangle_plane(t);
-        for (const glm::vec3& v : t)
-            worst = std::max(worst, std::abs(glm::dot(glm::dvec3(plane), glm::dvec3(v)) - static_cast<double>(plane.w)));
-    }
-    // Rounded up, so the float is never below twice the worst.
-    const auto f = static_cast<float>(2.0 * worst);
-    return static_cast<double>(f) >= 2.0 * worst ? f : std::nextafter(f, INFINITY);
-}
-
 float scene_diagonal(const SceneGeometry& scene) {
     glm::vec3 lo(INFINITY), hi(-INFINITY);
     for (const Triangle& t : scene.triangles)

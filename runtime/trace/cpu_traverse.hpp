@@ -63,28 +63,6 @@ struct VisitedCell {
     int jump = 0;
 };
 
-/// The ray-origin offset: kOffsetUlps float ulps of max(|p|_inf, |w|) along the normal, plus
-/// the scene's plane floor (offset_floor). The visible point, on its plane after shade.frag's
-/// Newton step, is off the plane texel by at most ~7.5 ulps of that magnitude (the dot
-/// product's gamma_3 bound, 5.2, and three roundings of 0.87 or less, docs/design.md §2 C4), so
-/// 8 ulps keep the origin on the visible side.
-inline constexpr int kOffsetUlps = 8;
-
-/// #define lines carrying the offset constants to GLSL.
-[[nodiscard]] std::string glsl_offset_defines();
-
-/// Ray origin for visible point `p` of the plane (n, w) (triangle_plane), `n` turned towards the
-/// visible side: p + (kOffsetUlps * ulp(max(|p|_inf, |w|)) + plane_floor) n. Scales with the
-/// coordinates (Waechter & Binder 2019, "A Fast and Robust Method for Avoiding Self-Intersection",
-/// Ray Tracing Gems ch. 6, offset by ulps), but as one scalar along the normal sized by the point's
-/// actual error bound, so contact shadows move by no more than that.
-[[nodiscard]] glm::vec3 offset_ray_origin(glm::vec3 p, glm::vec3 n, float w, float plane_floor);
-
-/// How far a plane texel may stray from its triangle: twice the largest |dot(n, v) - w| over
-/// every triangle's vertices (where a plane's distance to its triangle peaks), 0 where every
-/// plane is exact (axis-aligned planes at float heights).
-[[nodiscard]] float offset_floor(const SceneGeometry& scene);
-
 /// The scene's bounding-box diagonal (1 if empty).
 [[nodiscard]] float scene_diagonal(const SceneGeometry& scene);
 

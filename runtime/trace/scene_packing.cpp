@@ -7,6 +7,7 @@
 #include "list_clusters.hpp"
 #include "loop_cap.hpp"
 #include "segment_box.hpp"
+#include "surface_point.hpp"
 #include "triangle_plane.hpp"
 
 #include <bit>
@@ -159,10 +160,11 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     w.insert(w.end(), boxes.begin(), boxes.end());
     p.ref_tris = make_array("REF_TRIS", TexelFormat::rgba32f, std::move(w), limits);
     w.clear();
-    w.reserve(gs.scene.triangles.size() * 4);
+    w.reserve(gs.scene.triangles.size() * 8);
     for (const Triangle& t : gs.scene.triangles) {
-        const glm::vec4 plane = triangle_plane(t);
-        w.insert(w.end(), {bits(plane.x), bits(plane.y), bits(plane.z), bits(plane.w)});
+        const glm::vec4 plane = triangle_plane(t), anchor = triangle_anchor(t);
+        w.insert(w.end(), {bits(plane.x), bits(plane.y), bits(plane.z), bits(plane.w), bits(anchor.x), bits(anchor.y),
+                           bits(anchor.z), bits(anchor.w)});
     }
     p.tris = make_array("TRIS", TexelFormat::rgba32f, std::move(w), limits);
 

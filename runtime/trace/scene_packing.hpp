@@ -54,7 +54,8 @@ struct PackedScene {
     /// ref_tris: per reference (each triangle a leaf cell or shared list lists), the triangle
     /// itself, so the walk reads a cell's triangles contiguously (docs/design.md §8: an indirection
     /// from reference to triangle costs more per test than a direct read). tris: every triangle's
-    /// plane by id (triangle_plane(): one texel), for the visible point and normal.
+    /// plane and anchor by id (triangle_plane(), triangle_anchor(): texels 2 id and 2 id + 1), for
+    /// the visible point, its normal and its origin's offset.
     PackedArray cells, subgrids, ref_tris, tris;
     /// The BVH peer's nodes (BvhNode, four RGBA32UI texels each) in place of cells and sub-grids.
     PackedArray nodes;

@@ -23,5 +23,7 @@ ivec3 gs_texel_coord(int i, int xbits, int ybits) {
 uvec2 fetch_cell(int i) { return texture(gs_cells, gs_normalized_coord(i, GS_CELLS_XBITS, GS_CELLS_YBITS, textureSize(gs_cells, 0).z)).xy; }
 //- vec4 fetch_ref_texel(int i) { return texelFetch(gs_ref_tris, gs_texel_coord(i, GS_REF_TRIS_XBITS, GS_REF_TRIS_YBITS), 0); }
 vec4 fetch_ref_texel(int i) { return texture(gs_ref_tris, gs_normalized_coord(i, GS_REF_TRIS_XBITS, GS_REF_TRIS_YBITS, textureSize(gs_ref_tris, 0).z)); }
-//- vec4 fetch_plane(int t) { return texelFetch(gs_tris, gs_texel_coord(t, GS_TRIS_XBITS, GS_TRIS_YBITS), 0); }
-vec4 fetch_plane(int t) { return texture(gs_tris, gs_normalized_coord(t, GS_TRIS_XBITS, GS_TRIS_YBITS, textureSize(gs_tris, 0).z)); }
+//- vec4 fetch_plane(int t) { return texelFetch(gs_tris, gs_texel_coord(2 * t, GS_TRIS_XBITS, GS_TRIS_YBITS), 0); }
+vec4 fetch_plane(int t) { return texture(gs_tris, gs_normalized_coord(2 * t, GS_TRIS_XBITS, GS_TRIS_YBITS, textureSize(gs_tris, 0).z)); }
+//- vec4 fetch_anchor(int t) { return texelFetch(gs_tris, gs_texel_coord(2 * t + 1, GS_TRIS_XBITS, GS_TRIS_YBITS), 0); }
+vec4 fetch_anchor(int t) { return texture(gs_tris, gs_normalized_coord(2 * t + 1, GS_TRIS_XBITS, GS_TRIS_YBITS, textureSize(gs_tris, 0).z)); }

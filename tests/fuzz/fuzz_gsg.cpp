@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "cpu_traverse.hpp"
+#include "surface_point.hpp"
 #include "crc32.hpp"
 #include "error.hpp"
 #include "grid_file.hpp"
@@ -67,7 +68,6 @@ void use(const GridScene& gs) {
     // From a few triangles' centroids towards a light above the grid and along the axes.
     const glm::vec3 lo = gs.grid.coarse.origin;
     const glm::vec3 hi = lo + glm::vec3(gs.grid.coarse.resolution) * gs.grid.coarse.cell_size;
-    const float plane_floor = offset_floor(gs.scene);
     const std::array<glm::vec3, 3> lights = {0.5f * (lo + hi) + glm::vec3(0, 0, 2) * (hi - lo), hi,
                                              glm::vec3(lo.x, hi.y, lo.z)};
     for (std::size_t i = 0; i < std::min<std::size_t>(tris.size(), 8); ++i) {
@@ -75,7 +75,7 @@ void use(const GridScene& gs) {
         const glm::vec3 c = (t[0] + t[1] + t[2]) / 3.0f;
         for (const glm::vec3& light : lights) {
             ShadowRay ray;
-            ray.origin = offset_ray_origin(c, glm::vec3(0, 0, 1), c.z, plane_floor);
+            ray.origin = offset_ray_origin(c, glm::vec3(0, 0, 1), 0.0f);
             ray.dir = light - ray.origin;
             ray.exclude = static_cast<int>(i);
             if (!std::isfinite(ray.dir.x + ray.dir.y + ray.dir.z)) continue;
