@@ -118,6 +118,11 @@ FineResult build_fine(const GridLevel& coarse, glm::ivec3 ci, std::span<const Tr
     double scale = 1.0;
     glm::ivec3 prev_res(0);
     CandidateRanges ranges;
+    // Per axis, the most cells whose size stays at min_fine_cell_margins margins or more.
+    glm::ivec3 cap;
+    for (int a = 0; a < 3; ++a)
+        cap[a] = static_cast<int>(std::clamp(std::floor(static_cast<double>(extent[a]) / (opt.min_fine_cell_margins * delta)),
+                                             1.0, static_cast<double>(opt.max_fine_resolution)));
     // The level's lists are built once, when the refinement stops there; the steps before decide
     // from the probe alone.
     auto finish = [&](SubgridStop stop) {
@@ -137,13 +142,15 @@ FineResult build_fine(const GridLevel& coarse, glm::ivec3 ci, std::span<const Tr
         glm::ivec3 res;
         for (int a = 0; a < 3; ++a) {
             const double cells = std::ceil(static_cast<double>(extent[a]) / (cell_hi[a] - cell_lo[a]) * whole[a] - 1e-9);
-            res[a] = static_cast<int>(std::clamp(cells, 1.0, static_cast<double>(opt.max_fine_resolution)));
+            res[a] = static_cast<int>(std::clamp(cells, 1.0, static_cast<double>(cap[a])));
         }
         scale *= opt.refine_factor;
         if (res == prev_res) {  // rounding left it unchanged: grow further
             // A box far thinner than its cell on some axis, every other axis at the cap: it
             // can no longer change.
-            if (++unchanged > 64) return finish(SubgridStop::resolution_cap);
+            if (++unchanged > 64) return finish(res == cap && cap != glm::ivec3(opt.max_fine_resolution)
+                                                    ? SubgridStop::margin_cap
+                                                    : SubgridStop::resolution_cap);
             continue;
         }
         unchanged = 0;
@@ -169,6 +176,7 @@ FineResult build_fine(const GridLevel& coarse, glm::ivec3 ci, std::span<const Tr
         if (!v.over) return finish(SubgridStop::budget_met);
         if (!v.refine) return finish(SubgridStop::point_singular);
         if (res == glm::ivec3(opt.max_fine_resolution)) return finish(SubgridStop::resolution_cap);
+        if (res == cap) return finish(SubgridStop::margin_cap);
         r.probed_steps += opt.probe_refinement;
     }
 }
@@ -199,13 +207,13 @@ OverBudgetCell describe(std::span<const Triangle> tris, std::span<const uint32_t
     return o;
 }
 
-std::string fmt_reason(const OverBudgetCell& o, int cap, double cells_per_triangle, bool at_cap) {
+std::string fmt_reason(const OverBudgetCell& o, int cap, double cells_per_triangle, double cell_margins, bool at_cap) {
     if (o.shared_vertex_triangles == o.triangles)
         return fmt::format("all {} triangles meet at one point: subdivision cannot separate them",
                            o.triangles);
-    return fmt::format("resolution or memory cap reached{} (max {}^3, {} cells per triangle); {} of "
-                       "its {} triangles meet at one point",
-                       at_cap ? "" : " (sub-grid stopped early)", cap, cells_per_triangle,
+    return fmt::format("resolution, memory or margin cap reached{} (max {}^3, {} cells per triangle, cells of {} "
+                       "margins or more); {} of its {} triangles meet at one point",
+                       at_cap ? "" : " (sub-grid stopped early)", cap, cells_per_triangle, cell_margins,
                        o.shared_vertex_triangles, o.triangles);
 }
 
@@ -256,6 +264,8 @@ TwoLevelGrid build_grid(const SceneGeometry& scene, const BuildOptions& opt, Bui
     if (opt.budget < 1) throw std::invalid_argument("budget must be at least 1");
     if (opt.max_fine_resolution < 1 || opt.max_fine_resolution > kMaxSubgridRes)
         throw std::invalid_argument("max fine resolution must be in 1..1023");
+    if (!(opt.min_fine_cell_margins >= 0.0) || !std::isfinite(opt.min_fine_cell_margins))
+        throw std::invalid_argument("the smallest fine cell must be a finite number of margins, 0 or more");
     const auto t0 = std::chrono::steady_clock::now();
     const std::span<const Triangle> tris = scene.triangles;
     std::vector<uint32_t> casters;
@@ -396,7 +406,7 @@ TwoLevelGrid build_grid(const SceneGeometry& scene, const BuildOptions& opt, Bui
         report.probed_steps += f.probed_steps;
         report.subgrid_stops.push_back(f.stop);
         report.subgrids_at_cap +=
-            f.stop == SubgridStop::resolution_cap || f.stop == SubgridStop::memory_cap;
+            f.stop == SubgridStop::resolution_cap || f.stop == SubgridStop::memory_cap || f.stop == SubgridStop::margin_cap;
         report.subgrids_point_singular += f.stop == SubgridStop::point_singular;
         SubgridRecord rec{};
         rec.origin = f.level.origin;
@@ -422,7 +432,7 @@ TwoLevelGrid build_grid(const SceneGeometry& scene, const BuildOptions& opt, Bui
             o.coarse_cell = coarse_ijk(split[s]);
             o.subgrid = static_cast<int>(s);
             o.fine_cell = fijk;
-            o.reason = fmt_reason(o, opt.max_fine_resolution, opt.max_fine_cells_per_triangle,
+            o.reason = fmt_reason(o, opt.max_fine_resolution, opt.max_fine_cells_per_triangle, opt.min_fine_cell_margins,
                                   f.stop != SubgridStop::point_singular);
             over.push_back(o);
         }

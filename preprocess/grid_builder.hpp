@@ -37,6 +37,11 @@ struct BuildOptions {
     int max_fine_resolution = 32;
     /// Memory cap of a sub-grid: at most this many fine cells per triangle it holds.
     double max_fine_cells_per_triangle = 256.0;
+    /// Smallest fine cell, in margins δ per axis: every triangle is listed in each cell its box
+    /// widened by δ meets, so cells much smaller than δ (a scene far from the origin, where δ is
+    /// ulps of 10^5 or 10^6) list the same triangles as their neighbours, cost references
+    /// without shortening any list, and multiply the grid's memory.
+    double min_fine_cell_margins = 1.0;
     /// Linear growth of a sub-grid's resolution per refinement step.
     double refine_factor = 1.5;
     AssignOptions assign;
@@ -78,6 +83,7 @@ enum class SubgridStop : uint8_t {
     point_singular,  ///< every over-budget voxel's triangles share one point
     resolution_cap,  ///< max_fine_resolution reached on every axis
     memory_cap,      ///< one more step would exceed max_fine_cells_per_triangle
+    margin_cap,      ///< cells as small as min_fine_cell_margins margins on every axis
 };
 
 struct BuildReport {
@@ -88,7 +94,8 @@ struct BuildReport {
     /// Where `seconds` went: the coarse level (bounds, plan, assignment), the sub-grids (in
     /// parallel), and the serial assembly of cells and references.
     double coarse_seconds = 0.0, subgrid_seconds = 0.0, assembly_seconds = 0.0;
-    /// Sub-grids refined up to the resolution or memory cap, still holding an over-budget voxel.
+    /// Sub-grids refined up to the resolution, memory or margin cap, still holding an over-budget
+    /// voxel.
     std::size_t subgrids_at_cap = 0;
     /// Sub-grids stopped early because every over-budget voxel's triangles share one point.
     std::size_t subgrids_point_singular = 0;

@@ -45,7 +45,7 @@ add_test(NAME cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh
 set_tests_properties(cli PROPERTIES ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
 
 # Exact verification of rendered shadows (OSMesa + CGAL reference), stress and broken variants.
-add_executable(gridshadow_verify_tests test_verification.cpp verification_scenes.cpp)
+add_executable(gridshadow_verify_tests test_verification.cpp test_forward_pass.cpp verification_scenes.cpp)
 target_link_libraries(gridshadow_verify_tests PRIVATE gridshadow_tools GTest::gtest_main gridshadow_warnings)
 target_compile_definitions(gridshadow_verify_tests PRIVATE GRIDSHADOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(gridshadow_verify_tests DISCOVERY_TIMEOUT 60

@@ -281,6 +281,7 @@ refuse "budget absurd (beyond 2^32-1)" "--budget" out.gsg "$pre" cube.obj -o out
 refuse "budget not a number" "--budget" out.gsg "$pre" cube.obj -o out.gsg --budget many
 refuse "uniform resolution out of range" "--uniform" out.gsg "$pre" cube.obj -o out.gsg --uniform 5000
 refuse "zero density" "--coarse-density" out.gsg "$pre" cube.obj -o out.gsg --coarse-density 0
+refuse "negative smallest fine cell" "--min-fine-cell-margins" out.gsg "$pre" cube.obj -o out.gsg --min-fine-cell-margins -1
 refuse "unknown up axis" "--up" out.gsg "$pre" cube.obj -o out.gsg --up x
 refuse "missing -o" "--output" out.gsg "$pre" cube.obj
 refuse "render: budget 0" "--budget" out.png "$ren" cube.obj -o out.png --budget 0

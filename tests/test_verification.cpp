@@ -148,10 +148,6 @@ TEST_F(Verification, NumericalStress) {
             c.target = test::transform_point(c0.target, t.translate, t.scale, t.degrees);
             c.up = test::transform_direction(c0.up, t.degrees);
             run.camera = c;
-            // The band these views need: seen as the base scene is, the teapot ×100 at
-            // (3·10⁵, 10⁵, −2·10⁵) has one origin 8–12 ulps of S from its surface point at a
-            // concave crease (docs/accuracy.md); 12 holds on every transform, GRIDSHADOW_STRESS's too.
-            run.check.surface_ulps = 12.0;
             const Light l0 = default_light(b0);
             run.light = Light{false, test::transform_point(l0.value, t.translate, t.scale, t.degrees)};
             expect_exact(render_and_check(scene, run), 0.05);
@@ -553,38 +549,46 @@ TEST_F(Verification, DISABLED_AccuracyTable) {
     };
     const Transform transforms[] = {{"identity", {0, 0, 0}, 1.0, 0.0},
                                     {"+1e3, rotated 37°", {1e3, -2e3, 5e2}, 1.0, 37.0},
+                                    {"+1e5 (x)", {1e5, 0, 0}, 1.0, 0.0},
+                                    {"+1e5 (x), ×10", {1e5, 0, 0}, 10.0, 0.0},
                                     {"+1e6, ×1e3, rotated 58°", {1e6, -1e6, 2e6}, 1e3, 58.0},
                                     {"×1e-4", {0, 0, 0}, 1e-4, 0.0},
                                     {"×1e4, rotated 73°", {0, 0, 0}, 1e4, 73.0}};
     const int size = 384;
     std::cout << "| scene | transform | texture limit | method | traced | holes | acne | facing-rule errors | walk errors | "
-                 "origin errors | ambiguous | ambiguous % | farthest origin, ulps | smallest exact band, ulps |\n"
-              << "| --- | --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
-    for (const std::string name : {"teapot", "five_cubes", "slivers", "sheet", "touching", "stadium"}) {
+                 "origin errors | origins beyond the band | ambiguous | ambiguous % | farthest origin, ulps | smallest exact band, ulps |\n"
+              << "| --- | --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+    for (const std::string name : {"teapot", "five_cubes", "slivers", "sheet", "touching", "stadium", "rock"}) {
         const SceneGeometry base = test::verification_scene(name);
         const Light l0 = default_light(caster_bounds(base));
         for (const Transform& t : transforms) {
             const SceneGeometry scene = test::transformed(base, t.translate, t.scale, t.degrees);
             for (int max_tex : {0, 64}) {
-                for (Method m : {Method::twolevel, Method::uniform, Method::brute}) {
-                    if (m != Method::twolevel && (max_tex != 0 || std::string(t.name) != "identity")) continue;
+                for (Method m : {Method::twolevel, Method::bvh, Method::uniform, Method::brute}) {
+                    if (m == Method::bvh && max_tex != 0) continue;
+                    if ((m == Method::uniform || m == Method::brute) && (max_tex != 0 || std::string(t.name) != "identity"))
+                        continue;
                     VerifyRun run;
                     run.size = m == Method::brute ? 128 : size;
                     run.method = m;
                     run.max_texture_size = max_tex;
                     run.light = Light{false, test::transform_point(l0.value, t.translate, t.scale, t.degrees)};
-                    const CheckReport r = render_and_check(scene, run);
-                    // Where the default band leaves errors: the smallest band (of these) that has none.
-                    double smallest = r.passed() ? run.check.surface_ulps : 0.0;
-                    for (double band : {12.0, 16.0, 24.0, 32.0, 48.0, 64.0, 128.0}) {
-                        if (smallest > 0.0) break;
-                        run.check.surface_ulps = band;
-                        if (render_and_check(scene, run).passed()) smallest = band;
+                    const FrameDump dump = test::render_dump(scene, run);
+                    const CheckReport r = check_dump(dump, run.check);
+                    // The smallest band (of these) with no error: one frame judged at each.
+                    double smallest = 0.0;
+                    for (double band : {2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0, 24.0, 32.0, 48.0, 64.0, 128.0}) {
+                        CheckOptions o = run.check;
+                        o.surface_ulps = band;
+                        if (check_dump(dump, o).passed()) {
+                            smallest = band;
+                            break;
+                        }
                     }
-                    std::cout << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3f} | {:.1f} | {} |\n",
+                    std::cout << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3f} | {:.1f} | {} |\n",
                                              name, t.name, max_tex ? max_tex : 16384, method_name(m), r.traced, r.holes,
                                              r.acne, r.facing_wrong, r.walk_holes + r.walk_acne,
-                                             r.origin_holes + r.origin_acne, r.ambiguous,
+                                             r.origin_holes + r.origin_acne, r.origin_beyond_band, r.ambiguous,
                                              100.0 * r.ambiguous / std::max<std::size_t>(1, r.traced),
                                              r.origin_distance_max_ulps, smallest > 0.0 ? fmt::format("{:g}", smallest) : "> 128");
                 }

@@ -17,7 +17,8 @@ namespace gridshadow::test {
 /// Scene by name: "teapot", "five_cubes" (closed), "slivers" (many long thin triangles),
 /// "sheet" (open, wavy, dyadic coordinates), "touching" (two cubes sharing a face), each
 /// standing on a receiving ground plane; "stadium" (the teapot on a caster ground 20 diagonals
-/// wide: sub-grids with shared lists and tight boxes).
+/// wide: sub-grids with shared lists and tight boxes); "rock" (a closed bumpy sphere of 3,696
+/// small triangles, as a scanned object: concave creases, self-shadowing).
 [[nodiscard]] SceneGeometry verification_scene(const std::string& name);
 
 /// Bounds of the casters other than the ground (the last two triangles of every verification

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cmath>
 #include <iostream>
 #include <mutex>
 
@@ -72,6 +73,9 @@ int main(int argc, char** argv) {
     app.add_option("--max-fine-cells-per-tri", opt.max_fine_cells_per_triangle,
                    "Sub-grid memory cap: fine cells per triangle of the split cell")
         ->capture_default_str();
+    app.add_option("--min-fine-cell-margins", opt.min_fine_cell_margins,
+                   "Smallest fine cell per axis, in margins (delta): cells far smaller than the margin shorten no list")
+        ->capture_default_str();
     app.add_flag("--json", json, "Print the statistics as one JSON object on stdout");
     uint64_t max_memory_mib = 0;
     add_max_memory_option(app, max_memory_mib, "Memory limit in MiB for loading and building");
@@ -83,6 +87,9 @@ int main(int argc, char** argv) {
         if (opt.max_fine_resolution < 1 || opt.max_fine_resolution > kMaxSubgridRes)
             throw InputError(fmt::format("--max-fine-res: {} is outside 1..{}", opt.max_fine_resolution,
                                          kMaxSubgridRes));
+        if (!(opt.min_fine_cell_margins >= 0.0) || !std::isfinite(opt.min_fine_cell_margins))
+            throw InputError(fmt::format("--min-fine-cell-margins: {} is not a finite number, 0 or more",
+                                         opt.min_fine_cell_margins));
         if (!(opt.coarse_density > 0.0) || !(opt.fine_density > 0.0))
             throw InputError("--coarse-density and --fine-density must be positive");
         const uint64_t max_memory = max_memory_bytes(max_memory_mib);
