@@ -35,7 +35,12 @@ struct GsBeam {
     float len;    // how far along the axis the light reaches
     int exclude;  // the pixel's own triangle
     vec4 plane;   // its plane texel
+    // The origin is higher above that texel's plane than any triangle strays from its own texel
+    // (gs_plane_stray): a caster with the same texel lies below every ray of the beam.
+    bool over_coplanar;
 };
+
+uniform float gs_plane_stray;  // PackedScene::plane_stray
 
 // Whether triangle (v0, v1, v2) may meet the cone: false where its bounding sphere is wholly
 // outside the cone (perp cos - proj sin is at most the distance to the cone's surface), behind the
@@ -110,6 +115,11 @@ bool gs_make_beam(vec3 o, vec3 n, int exclude, out GsBeam b, out bool above, out
     b.n = n;
     b.exclude = exclude;
     b.plane = fetch_plane(exclude);
+    // The origin's height above the texel's plane on the visible side, less its float rounding
+    // (the dot product's and the difference's: 4 u of |o|_1 + |w|, doubled).
+    precise float h = dot(b.plane.xyz, o) - b.plane.w;
+    precise float slack = (1.0 / 2097152.0) * (((abs(o.x) + abs(o.y)) + abs(o.z)) + abs(b.plane.w));
+    b.over_coplanar = (dot(n, b.plane.xyz) < 0.0 ? -h : h) - slack > gs_plane_stray;
     t_in = 0.0;
     t_out = -1.0;
     float sin_t;
@@ -195,11 +205,12 @@ int gs_beam_class(vec3 o, vec3 n, int exclude, float lift) {
 #ifdef GS_COUNTERS
             ++g_tris_tested;
 #endif
-            // A triangle whose plane texel is the pixel's own lies within the offset floor of that
-            // plane (offset.glsl), below the origin: a coplanar neighbour however far it reaches,
-            // which heights measured from the origin cannot tell at the origin's height.
+            // A triangle whose plane texel is the pixel's own lies within gs_plane_stray of that
+            // plane, below the beam where the origin is higher (b.over_coplanar): a coplanar
+            // neighbour however far it reaches, which heights measured from the origin cannot tell
+            // at the origin's height.
             int id = floatBitsToInt(t0.w);
-            if (id != b.exclude && fetch_plane(id) != b.plane && beam_may_meet(b, t0.xyz, v1, v2, lift)) {
+            if (id != b.exclude && (fetch_plane(id) != b.plane || !b.over_coplanar) && beam_may_meet(b, t0.xyz, v1, v2, lift)) {
                 met = r;
                 break;
             }

@@ -93,7 +93,7 @@ TEST_F(ShadowMaskPass, WithTriangleIdsIsExactAndTheToolsFrame) {
         const CheckReport r = judge(d, {d.world_from_clip, d.tools->triangle_texture(), 0, 0, 0.0f, {}}, &external);
         std::cout << "[ mask ids ] " << input.substr(input.rfind('/') + 1) << ": " << r.traced << " traced, " << r.holes
                   << " holes, " << r.acne << " acne, " << r.ambiguous << " ambiguous, " << r.walk_holes + r.walk_acne
-                  << " walk errors\n";
+                  << " walk errors, farthest origin " << r.origin_distance_max_ulps << " ulps of S\n";
         EXPECT_TRUE(r.passed());
         EXPECT_GT(r.traced, 5000u);
 

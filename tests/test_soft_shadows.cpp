@@ -27,14 +27,17 @@ const std::string kBroken = std::string(GRIDSHADOW_SOURCE_DIR) + "/tests/broken/
 std::string describe(const SoftCheckReport& r) {
     return fmt::format("sampled {} (beam lit {} shadowed {} traced {}), samples checked {}: holes {} acne {} ambiguous {}; "
                        "counts wrong {}, codes wrong {}, beam lit wrong {}, beam shadowed wrong {}, first samples "
-                       "mismatched {}, facing wrong {}, unfinished {}, origin wrong side {}, beyond {}",
+                       "mismatched {}, facing wrong {}, unfinished {}, origin wrong side {}, beyond a caster {}, beyond the band {} "
+                       "(farthest {:.2f} ulps of S)",
                        r.sampled_pixels, r.beam_lit, r.beam_shadowed, r.sampled, r.samples_checked, r.sample_holes,
                        r.sample_acne, r.samples_ambiguous, r.count_wrong, r.code_wrong, r.beam_lit_wrong,
                        r.beam_shadowed_wrong, r.first_sample_mismatches, r.facing_wrong, r.unfinished,
-                       r.origin_wrong_side, r.origin_beyond_caster);
+                       r.origin_wrong_side, r.origin_beyond_caster, r.origin_beyond_band, r.origin_distance_max_ulps);
 }
 
 void expect_exact(const SoftCheckReport& r, std::size_t min_sampled = 1000) {
+    std::cout << fmt::format("[ origins  ] {} samples a pixel: farthest origin {:.2f} ulps of S\n", r.samples,
+                             r.origin_distance_max_ulps);
     EXPECT_TRUE(r.passed()) << describe(r);
     EXPECT_GT(r.sampled_pixels, min_sampled) << describe(r);
     // Every sample of the first 64 judged one by one.

@@ -98,8 +98,15 @@ CheckReport check_dump(const FrameDump& d, const CheckOptions& opt) {
         const glm::dvec3 to_light = d.light.directional ? glm::dvec3(d.light.value) : glm::dvec3(d.light.value) - p;
         const double cos_theta = glm::dot(n, glm::normalize(to_light));
         const int side = ref.light_side(t, eye);
-        // Grazing light: the float rule and the exact sides may honestly differ.
-        const bool grazing = side == 0 || std::abs(cos_theta) < 1e-5;
+        // The exact surface point the pixel shaded: p projected onto its triangle's plane.
+        const glm::dvec3 ps = p - glm::dot(n, p - v0) * n;
+        const double eps = surface_band(opt, r.band_ulp, p, scale);
+        // Grazing light: the float rule and the exact sides may honestly differ, where the cosine
+        // is within the float dot product's reach of 0 or, for a point light, where the light is
+        // within the surface band of the plane (the rule decides for a point of the band, and on
+        // one side of the light or the other).
+        const bool grazing = side == 0 || std::abs(cos_theta) < 1e-5 ||
+                             (!d.light.directional && std::abs(glm::dot(n, glm::dvec3(d.light.value) - ps)) <= eps);
         if (side < 0) {
             out = ours == 0 ? (grazing ? PixelClass::ambiguous : PixelClass::facing_wrong) : PixelClass::facing_ok;
             return;
@@ -108,12 +115,9 @@ CheckReport check_dump(const FrameDump& d, const CheckOptions& opt) {
             out = grazing ? PixelClass::ambiguous : PixelClass::facing_wrong;
             return;
         }
-        // The exact surface point the pixel shaded: p projected onto its triangle's plane.
-        const glm::dvec3 ps = p - glm::dot(n, p - v0) * n;
         // Traced: the exact answer just above p*, where it no longer changes with the height, and
         // at heights up to the band and around it. The ladder of heights reaches far below any
         // origin offset, so a flip between the surface and the band's top is never missed.
-        const double eps = surface_band(opt, r.band_ulp, p, scale);
         const glm::dvec3 helper = std::abs(n.x) < 0.6 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
         const glm::dvec3 t1 = glm::normalize(glm::cross(n, helper)), t2 = glm::cross(n, t1);
         const glm::dvec3 up = ps + eps * n;
@@ -241,7 +245,8 @@ nlohmann::json check_report_json(const CheckReport& r, const CheckOptions& o) {
                       {"ray_ulps", o.ray_ulps}, {"largest_coordinate", r.largest_coordinate}, {"ulp", r.band_ulp},
                       {"rule", "surface: eps = max(surface_ulps * ulp, relative * |p|_inf, scale_fraction * scene "
                                "diagonal), ulp the float spacing at the scene's largest |coordinate|; p* = p projected onto "
-                               "its triangle's plane; the reference answer is the exact one "
+                               "its triangle's plane; the facing rule is ambiguous where |cos| < 1e-5 or a point light lies within eps of the "
+                               "plane; the reference answer is the exact one "
                                "at p* + eps 4^-8 n (n towards the visible side), ambiguous if it differs at p* + eps 4^-k n "
                                "(k = 0..7) or at p* + eps n +- eps t1, +- eps t2. walk: the traced segment (ray_origin, "
                                "ray_t_max) judged exactly; a wrong answer is a walk error unless the exact answer changes "

@@ -431,6 +431,7 @@ struct ShadowRenderer::Impl {
             p->set("gs_grid_origin", packed_grid.origin);
             p->set("gs_grid_cell_size", packed_grid.cell_size);
             p->set("gs_grid_res", packed_grid.resolution);
+            p->set("gs_plane_stray", packed.plane_stray);
             p->set("u_eye", view.eye);
             p->set("u_ray_corner", rays.corner);
             p->set("u_ray_dx", rays.dx);

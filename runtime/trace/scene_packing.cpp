@@ -163,6 +163,7 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     w.reserve(gs.scene.triangles.size() * 8);
     for (const Triangle& t : gs.scene.triangles) {
         const glm::vec4 plane = triangle_plane(t), anchor = triangle_anchor(t);
+        p.plane_stray = std::max(p.plane_stray, plane_stray(t, plane));
         w.insert(w.end(), {bits(plane.x), bits(plane.y), bits(plane.z), bits(plane.w), bits(anchor.x), bits(anchor.y),
                            bits(anchor.z), bits(anchor.w)});
     }

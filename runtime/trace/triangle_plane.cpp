@@ -32,6 +32,14 @@ glm::vec4 triangle_plane(const Triangle& t) {
     return glm::vec4(n, static_cast<float>(0.5 * (lo + hi)));
 }
 
+float plane_stray(const Triangle& t, glm::vec4 plane) {
+    double worst = 0.0;
+    for (const glm::vec3& v : t)
+        worst = std::max(worst, std::abs(glm::dot(glm::dvec3(glm::vec3(plane)), glm::dvec3(v)) - static_cast<double>(plane.w)));
+    const auto f = static_cast<float>(worst);
+    return static_cast<double>(f) >= worst ? f : std::nextafter(f, INFINITY);
+}
+
 glm::vec4 triangle_anchor(const Triangle& t) {
     const glm::dvec3 exact = unit_normal(t);
     const glm::vec3 n(exact);

@@ -16,6 +16,10 @@ namespace gridshadow {
 /// the plane is dot(n, x) = w. A triangle with no area (the loaders drop them) gets n = 0, w = 0.
 [[nodiscard]] glm::vec4 triangle_plane(const Triangle& t);
 
+/// How far `t` strays from its plane texel `plane` (triangle_plane): the largest |n . v - w| over
+/// its vertices (the distance peaks at one), in double, rounded up.
+[[nodiscard]] float plane_stray(const Triangle& t, glm::vec4 plane);
+
 /// (a.xyz, nu): a the vertex of `t` nearest its farthest other vertex (the smallest largest
 /// |x - a| over the triangle), from which a point's height above the plane is measured; nu an
 /// upper bound on |n - n_exact| for triangle_plane's rounded n and the exact unit normal, so the
