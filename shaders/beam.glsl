@@ -35,8 +35,9 @@ struct GsBeam {
     float len;    // how far along the axis the light reaches
     int exclude;  // the pixel's own triangle
     vec4 plane;   // its plane texel
-    // The origin is higher above that texel's plane than any triangle strays from its own texel
-    // (gs_plane_stray): a caster with the same texel lies below every ray of the beam.
+    // The origin is higher above the texel's plane (through the pixel's anchor) than twice any
+    // triangle strays from its own texel (gs_plane_stray): a caster with the same texel lies
+    // below every ray of the beam.
     bool over_coplanar;
 };
 
@@ -44,14 +45,14 @@ uniform float gs_plane_stray;  // PackedScene::plane_stray
 
 // Whether triangle (v0, v1, v2) may meet the cone: false where its bounding sphere is wholly
 // outside the cone (perp cos - proj sin is at most the distance to the cone's surface), behind the
-// apex or beyond the light, or where all three vertices lie below the plane through the origin by
-// more than half the origin's height `lift` above its own triangle plus 2^-20 of their distance
-// (the plane's and the products' rounding): the beam lies above that plane wherever the light is
-// wholly above it.
-bool beam_may_meet(GsBeam b, vec3 v0, vec3 v1, vec3 v2, float lift) {
-    vec3 h = vec3(dot(b.n, v0 - b.o), dot(b.n, v1 - b.o), dot(b.n, v2 - b.o)) +
-             (1.0 / 1048576.0) * vec3(length(v0 - b.o), length(v1 - b.o), length(v2 - b.o));
-    if (max(max(h.x, h.y), h.z) < -0.5 * lift) return false;
+// apex or beyond the light, or where all three vertices lie below the plane through the origin
+// (each height less its float error: the difference's and the dot product's, 4 u of |v - o|_1,
+// with room): every ray of the beam rises above that plane wherever the light is wholly above it.
+float beam_l1(vec3 d) { return abs(d.x) + abs(d.y) + abs(d.z); }
+bool beam_may_meet(GsBeam b, vec3 v0, vec3 v1, vec3 v2) {
+    vec3 d0 = v0 - b.o, d1 = v1 - b.o, d2 = v2 - b.o;
+    vec3 h = vec3(dot(b.n, d0), dot(b.n, d1), dot(b.n, d2)) + (1.0 / 3000000.0) * vec3(beam_l1(d0), beam_l1(d1), beam_l1(d2));
+    if (max(max(h.x, h.y), h.z) < 0.0) return false;
     vec3 s = (v0 + v1 + v2) * (1.0 / 3.0);
     float rho = sqrt(max(max(dot(v0 - s, v0 - s), dot(v1 - s, v1 - s)), dot(v2 - s, v2 - s)));
     vec3 v = s - b.o;
@@ -115,11 +116,11 @@ bool gs_make_beam(vec3 o, vec3 n, int exclude, out GsBeam b, out bool above, out
     b.n = n;
     b.exclude = exclude;
     b.plane = fetch_plane(exclude);
-    // The origin's height above the texel's plane on the visible side, less its float rounding
-    // (the dot product's and the difference's: 4 u of |o|_1 + |w|, doubled).
-    precise float h = dot(b.plane.xyz, o) - b.plane.w;
-    precise float slack = (1.0 / 2097152.0) * (((abs(o.x) + abs(o.y)) + abs(o.z)) + abs(b.plane.w));
-    b.over_coplanar = (dot(n, b.plane.xyz) < 0.0 ? -h : h) - slack > gs_plane_stray;
+    // The origin's height above the plane through the pixel's anchor with the texel's normal
+    // (exact but for its rounding, offset.glsl). A caster with the same texel lies within
+    // gs_plane_stray of the texel's plane, as does the anchor: within twice that of this plane.
+    float h = gs_plane_residual(o, b.plane.xyz, fetch_anchor(exclude).xyz);
+    b.over_coplanar = (dot(n, b.plane.xyz) < 0.0 ? -h : h) * (1.0 - 1.0 / 1048576.0) > 2.0 * gs_plane_stray;
     t_in = 0.0;
     t_out = -1.0;
     float sin_t;
@@ -169,9 +170,9 @@ int gs_beam_quick(vec3 o, vec3 n, int exclude) {
 }
 
 /// The beam class of a pixel whose shadow rays leave `o`, on the side of unit normal `n` of its
-/// triangle `exclude`, `lift` above that triangle's plane (the origin's offset): kBeamLit,
+/// triangle `exclude` (above that triangle's plane: the origin's offset): kBeamLit,
 /// kBeamShadowed or kBeamSampled.
-int gs_beam_class(vec3 o, vec3 n, int exclude, float lift) {
+int gs_beam_class(vec3 o, vec3 n, int exclude) {
     GsBeam b;
     bool above;
     float t_in, t_out;
@@ -210,7 +211,7 @@ int gs_beam_class(vec3 o, vec3 n, int exclude, float lift) {
             // neighbour however far it reaches, which heights measured from the origin cannot tell
             // at the origin's height.
             int id = floatBitsToInt(t0.w);
-            if (id != b.exclude && (fetch_plane(id) != b.plane || !b.over_coplanar) && beam_may_meet(b, t0.xyz, v1, v2, lift)) {
+            if (id != b.exclude && (fetch_plane(id) != b.plane || !b.over_coplanar) && beam_may_meet(b, t0.xyz, v1, v2)) {
                 met = r;
                 break;
             }

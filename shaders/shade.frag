@@ -284,7 +284,7 @@ void main() {
             int beam = gs_beam_quick(o, n, exclude);
             if (beam == kBeamSampled) discard;
 #elif defined(GS_BEAM_PASS)
-            int beam = gs_beam_class(o, n, exclude, dot(n, o - p));
+            int beam = gs_beam_class(o, n, exclude);
             if (beam == kBeamSampled) discard;
 #else
             int beam = kBeamSampled;

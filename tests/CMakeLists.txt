@@ -138,7 +138,7 @@ set_tests_properties(faults PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
 
 # The glTF scenes in meshes/ are what gridshadow-scenes writes, byte for byte (they do not rot).
 add_test(NAME generated_scenes_match COMMAND sh -c
-  "set -e; for s in city_block room; do $<TARGET_FILE:gridshadow-scenes> $s -o ${CMAKE_CURRENT_BINARY_DIR}/$s.glb >/dev/null; \
+  "set -e; for s in city_block room rock; do $<TARGET_FILE:gridshadow-scenes> $s -o ${CMAKE_CURRENT_BINARY_DIR}/$s.glb >/dev/null; \
    cmp ${CMAKE_CURRENT_BINARY_DIR}/$s.glb ${PROJECT_SOURCE_DIR}/meshes/$s.glb; done")
 
 # The same input gives the same .gsg bytes twice and on one core (taskset -c 0).

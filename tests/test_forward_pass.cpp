@@ -191,10 +191,20 @@ TEST_F(ForwardPass, InterpolatedPositionsAreExactAtTheBandFromTheOriginToAMillio
         SCOPED_TRACE(fmt::format("offset {}", offset));
         const ForwardFrame frame = draw_forward(forward_scene(offset), loader(), 256);
         const CheckReport r = check_dump(frame.dump);
+        double smallest = 0.0;  // the narrowest band the same frame holds (reported, not judged)
+        for (double band : {2.0, 3.0, 4.0, 6.0, 8.0}) {
+            CheckOptions o;
+            o.surface_ulps = band;
+            if (check_dump(frame.dump, o).passed()) {
+                smallest = band;
+                break;
+            }
+        }
         std::cout << fmt::format("[          ] offset {:g}: traced {}, shadowed {}, ambiguous {}, holes {}, acne {}, "
-                                 "farthest origin {:.2f} ulps of S, beyond the band {}, wrong side {}\n",
+                                 "farthest origin {:.2f} ulps of S, beyond the band {}, wrong side {}; exact from a "
+                                 "band of {:g} ulps\n",
                                  offset, r.traced, r.reference_shadowed, r.ambiguous, r.holes, r.acne,
-                                 r.origin_distance_max_ulps, r.origin_beyond_band, r.origin_wrong_side);
+                                 r.origin_distance_max_ulps, r.origin_beyond_band, r.origin_wrong_side, smallest);
         EXPECT_TRUE(r.passed());
         EXPECT_GT(r.traced, 20000u);
         EXPECT_GT(r.reference_shadowed, 4000u);

@@ -86,43 +86,6 @@ std::filesystem::path sheet() {
     return write_obj("sheet.obj", v, f);
 }
 
-std::filesystem::path rock() {
-    // A closed bumpy sphere of 3,696 triangles, radius about 1, resting 0.2 above z = 0: a
-    // scanned object's small triangles, concave creases and shadows on itself. Radii from a
-    // sum of sines and a hashed jitter, so it is the same on every machine.
-    const int slices = 44, stacks = 43;
-    std::vector<glm::vec3> v;
-    std::vector<glm::ivec3> f;
-    for (int i = 1; i < stacks; ++i) {
-        const double ph = 3.14159265358979 * i / stacks;
-        for (int j = 0; j < slices; ++j) {
-            const double th = 2.0 * 3.14159265358979 * j / slices;
-            const double bumps = 0.12 * std::sin(3 * th + 0.3) * std::cos(2 * ph + 0.15) +
-                                 0.06 * std::sin(7 * th + 1.1) * std::cos(5 * ph + 0.55) +
-                                 0.03 * std::sin(13 * th + 2.3) * std::cos(11 * ph + 1.15) +
-                                 0.015 * std::sin(29 * th + 0.7) * std::cos(23 * ph + 0.35);
-            const uint32_t h = (static_cast<uint32_t>(i) * 73856093u) ^ (static_cast<uint32_t>(j) * 19349663u);
-            const double r = 1.0 + bumps + 0.02 * ((h % 1000u) / 1000.0 - 0.5);
-            v.emplace_back(r * std::sin(ph) * std::cos(th), r * std::sin(ph) * std::sin(th), r * std::cos(ph) + 1.2);
-        }
-    }
-    const int top = static_cast<int>(v.size()), bottom = top + 1;
-    v.emplace_back(0.0f, 0.0f, 2.2f);
-    v.emplace_back(0.0f, 0.0f, 0.2f);
-    for (int i = 0; i < stacks - 2; ++i)
-        for (int j = 0; j < slices; ++j) {
-            const int a = i * slices + j, b = i * slices + (j + 1) % slices, c = a + slices, d = b + slices;
-            f.push_back({a, c, b});
-            f.push_back({b, c, d});
-        }
-    const int last = (stacks - 2) * slices;
-    for (int j = 0; j < slices; ++j) {
-        f.push_back({top, j, (j + 1) % slices});
-        f.push_back({bottom, last + (j + 1) % slices, last + j});
-    }
-    return write_obj("rock.obj", v, f);
-}
-
 std::filesystem::path touching() {
     const auto path = temp_dir() / "touching.json";
     std::filesystem::copy_file(kSource / "meshes/cube.obj", temp_dir() / "cube.obj",
@@ -151,7 +114,7 @@ SceneGeometry verification_scene(const std::string& name) {
     else if (name == "sheet") input = sheet();
     else if (name == "touching") input = touching();
     else if (name == "stadium") input = stadium();
-    else if (name == "rock") input = rock();
+    else if (name == "rock") input = kSource / "meshes/rock.glb";
     else throw std::invalid_argument(name);
     return load_scene_input(input, {}).geometry;
 }

@@ -1,7 +1,7 @@
 // gridshadow-scenes: writes the multi-object glTF scenes of the bench and the tests, made from
 // generated primitives (no third-party assets): a city block of instanced buildings on a ground,
 // a room of furniture (instanced chairs, a table whose legs are child nodes, a lines primitive
-// that casts nothing), and a field of instanced spheres of about N triangles in many nodes. Any
+// that casts nothing), a bumpy closed rock of small triangles (a scanned object), and a field of instanced spheres of about N triangles in many nodes. Any
 // other extension than .glb/.gltf is the same scene converted by assimp's exporter (COLLADA, FBX,
 // OBJ, PLY, STL, ...), for comparing the formats' loads.
 #include <cmath>
@@ -141,6 +141,44 @@ GltfDocument room() {
     return d;
 }
 
+// A closed bumpy sphere of 3,696 triangles, radius about 1, resting 0.2 above the ground plane
+// y = 0: a scanned object's small triangles, concave creases and shadows on itself. Radii from a
+// sum of sines and a hashed jitter (integers), so the bytes are the same on every platform.
+GltfDocument rock() {
+    GltfDocument d;
+    GltfMesh m;
+    m.name = "rock";
+    m.color = {0.6f, 0.55f, 0.5f};
+    const int slices = 44, stacks = 43;
+    for (int i = 1; i < stacks; ++i) {
+        const double ph = 3.14159265358979 * i / stacks;
+        for (int j = 0; j < slices; ++j) {
+            const double th = 2.0 * 3.14159265358979 * j / slices;
+            const double bumps = 0.12 * std::sin(3 * th + 0.3) * std::cos(2 * ph + 0.15) +
+                                 0.06 * std::sin(7 * th + 1.1) * std::cos(5 * ph + 0.55) +
+                                 0.03 * std::sin(13 * th + 2.3) * std::cos(11 * ph + 1.15) +
+                                 0.015 * std::sin(29 * th + 0.7) * std::cos(23 * ph + 0.35);
+            const uint32_t h = (static_cast<uint32_t>(i) * 73856093u) ^ (static_cast<uint32_t>(j) * 19349663u);
+            const double r = 1.0 + bumps + 0.02 * ((h % 1000u) / 1000.0 - 0.5);
+            m.positions.emplace_back(r * std::sin(ph) * std::cos(th), r * std::cos(ph) + 1.2, r * std::sin(ph) * std::sin(th));
+        }
+    }
+    const auto top = static_cast<uint32_t>(m.positions.size()), bottom = top + 1;
+    m.positions.emplace_back(0.0f, 2.2f, 0.0f);
+    m.positions.emplace_back(0.0f, 0.2f, 0.0f);
+    const auto at = [&](int i, int j) { return static_cast<uint32_t>(i * slices + (j % slices)); };
+    for (int i = 0; i < stacks - 2; ++i)
+        for (int j = 0; j < slices; ++j)
+            m.indices.insert(m.indices.end(), {at(i, j), at(i, j + 1), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1), at(i + 1, j)});
+    for (int j = 0; j < slices; ++j) {
+        m.indices.insert(m.indices.end(), {top, at(0, j + 1), at(0, j)});
+        m.indices.insert(m.indices.end(), {bottom, at(stacks - 2, j), at(stacks - 2, j + 1)});
+    }
+    d.meshes.push_back(m);
+    add_node(d, "rock", glm::mat4(1.0f), 0);
+    return d;
+}
+
 // About `triangles` triangles: a ground and UV spheres (440 triangles each) in a grid of nodes,
 // grouped in rows: one mesh instanced by every node, or (`unique`) a mesh of its own per node,
 // so that the file holds every triangle.
@@ -216,7 +254,9 @@ int main(int argc, char** argv) {
     CLI::App app{"Writes gridshadow's generated multi-object glTF scenes."};
     std::string scene, output, container = "external";
     std::size_t triangles = 1000000;
-    app.add_option("SCENE", scene, "city_block, room or spheres")->required()->check(CLI::IsMember({"city_block", "room", "spheres"}));
+    app.add_option("SCENE", scene, "city_block, room, rock or spheres")
+        ->required()
+        ->check(CLI::IsMember({"city_block", "room", "rock", "spheres"}));
     app.add_option("-o,--output", output, "Output .glb or .gltf (another extension: converted by assimp, e.g. .dae .fbx .obj)")->required();
     app.add_option("--container", container, ".gltf: its buffer embedded (a data URI) or external (NAME.bin beside it)")
         ->capture_default_str()
@@ -226,7 +266,10 @@ int main(int argc, char** argv) {
     app.add_flag("--unique", unique, "spheres: a mesh per sphere instead of one instanced mesh");
     if (const auto status = parse_command_line(app, argc, argv)) return *status;
     return report_errors(output, [&]() -> int {
-        const GltfDocument doc = scene == "city_block" ? city_block() : scene == "room" ? room() : spheres(triangles, unique);
+        const GltfDocument doc = scene == "city_block" ? city_block()
+                                 : scene == "room"     ? room()
+                                 : scene == "rock"     ? rock()
+                                                       : spheres(triangles, unique);
         const std::string ext = std::filesystem::path(output).extension().string();
         if (ext == ".glb") write_gltf(output, gltf_parts(doc), GltfContainer::glb);
         else if (ext == ".gltf")

@@ -11,8 +11,12 @@
 ///     int   gs_occlusion(vec3 origin, vec3 dir, float t_max, int exclude_id);  // 1, 0, -1 unknown
 ///     float gs_shadow(vec3 p, vec3 geometric_normal, int triangle_id, vec3 light, bool directional);
 ///
-/// before each draw that uses them, `bind(program)`. docs/api.md has the walkthrough, the id
-/// rule and each function's exactness contract.
+/// before each draw that uses them, `bind(program)`. gs_shadow, with an interpolated position or
+/// with gs_view_ray_point's, is exact against CGAL's predicates outside the surface band of 8 ulps
+/// of the scene's largest coordinate (its origins lie within 3.74 ulps of their point's magnitude
+/// of the exact plane, plus twice the stored normal's tilt); gs_occluded is exact for the segment
+/// given, within the ray band of 4 ulps at its origin. docs/api.md has the walkthrough, the id
+/// rule and each function's exactness contract; docs/accuracy.md the measured band per path.
 
 #include <cstddef>
 #include <functional>

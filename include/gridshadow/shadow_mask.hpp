@@ -31,11 +31,13 @@ struct MaskInputs {
     /// the same view rounded differently.
     std::optional<ViewRays> rays;
     /// R32I: each pixel's triangle id in the grid (the caller's gl_PrimitiveID plus the draw's
-    /// first triangle), -1 where no geometry. With it the mask is exact, as gridshadow-render.
-    /// 0: the depth alone.
+    /// first triangle), -1 where no geometry. With it the mask is exact, as gridshadow-render:
+    /// outside the surface band of 8 ulps of the scene's largest coordinate. 0: the depth alone.
     unsigned triangle_texture = 0;
     /// The caller's depth (window depth in [0, 1], 1 where no geometry), read without ids: the
-    /// point is reconstructed from it and moved towards the eye by the depth's own error bound.
+    /// point is reconstructed from it and moved towards the eye by the depth's own error bound, so
+    /// its band is that reach (four depth steps either side, reprojected), not the 8 ulps of the
+    /// exact paths: a shadow boundary within it can be missed (docs/api.md, "Exactness").
     unsigned depth_texture = 0;
     /// Bits of a fixed-point depth texture (16, 24, 32); 0 for a floating-point one.
     int depth_bits = 0;

@@ -10,6 +10,8 @@
 #include "surface_point.hpp"
 #include "triangle_plane.hpp"
 
+#include <algorithm>
+#include <array>
 #include <bit>
 #include <cstring>
 
@@ -39,6 +41,22 @@ uint32_t bits(float f) { return std::bit_cast<uint32_t>(f); }
 void append_triangle(std::vector<uint32_t>& w, const Triangle& t, uint32_t w0, uint32_t w1 = 0, uint32_t w2 = 0) {
     w.insert(w.end(), {bits(t[0].x), bits(t[0].y), bits(t[0].z), w0, bits(t[1].x), bits(t[1].y),
                        bits(t[1].z), w1, bits(t[2].x), bits(t[2].y), bits(t[2].z), w2});
+}
+
+// The most a triangle strays from its plane texel, over the triangles whose texel another triangle
+// shares: the only ones a pixel's coplanar shortcut (beam.glsl) can meet, so a scene whose
+// tilted triangles each have a texel of their own keeps the shortcut wherever its origins rise.
+float shared_texel_stray(std::vector<std::pair<std::array<uint32_t, 4>, float>> texels) {
+    std::sort(texels.begin(), texels.end());
+    float worst = 0.0f;
+    for (std::size_t i = 0; i < texels.size();) {
+        std::size_t j = i + 1;
+        float stray = texels[i].second;
+        for (; j < texels.size() && texels[j].first == texels[i].first; ++j) stray = std::max(stray, texels[j].second);
+        if (j - i > 1) worst = std::max(worst, stray);
+        i = j;
+    }
+    return worst;
 }
 
 }  // namespace
@@ -161,13 +179,17 @@ PackedScene pack_scene(const GridScene& gs, const TextureLimits& limits) {
     p.ref_tris = make_array("REF_TRIS", TexelFormat::rgba32f, std::move(w), limits);
     w.clear();
     w.reserve(gs.scene.triangles.size() * 8);
+    // (plane texel, stray) of every triangle, for the strays of texels more than one triangle has.
+    std::vector<std::pair<std::array<uint32_t, 4>, float>> texels;
+    texels.reserve(gs.scene.triangles.size());
     for (const Triangle& t : gs.scene.triangles) {
         const glm::vec4 plane = triangle_plane(t), anchor = triangle_anchor(t);
-        p.plane_stray = std::max(p.plane_stray, plane_stray(t, plane));
+        texels.push_back({{bits(plane.x), bits(plane.y), bits(plane.z), bits(plane.w)}, plane_stray(t, plane)});
         w.insert(w.end(), {bits(plane.x), bits(plane.y), bits(plane.z), bits(plane.w), bits(anchor.x), bits(anchor.y),
                            bits(anchor.z), bits(anchor.w)});
     }
     p.tris = make_array("TRIS", TexelFormat::rgba32f, std::move(w), limits);
+    p.plane_stray = shared_texel_stray(std::move(texels));
 
     // The BVH's walk has none of the grid's variants: no resume passes (a walk the loop cap ends
     // answers "blocked", bvh_traverse.glsl) and no focus box.

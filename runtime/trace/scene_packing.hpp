@@ -57,9 +57,10 @@ struct PackedScene {
     /// plane and anchor by id (triangle_plane(), triangle_anchor(): texels 2 id and 2 id + 1), for
     /// the visible point, its normal and its origin's offset.
     PackedArray cells, subgrids, ref_tris, tris;
-    /// The most any triangle strays from its plane texel (plane_stray): the beam test passes a
-    /// caster that shares the pixel's plane texel only where the origin is higher than this above
-    /// that plane (beam.glsl).
+    /// The most a triangle strays from its plane texel (plane_stray), over the triangles whose
+    /// texel another triangle shares: the beam test passes a caster that shares the pixel's
+    /// plane texel only where the origin is higher than twice this above the plane through the
+    /// pixel's anchor (beam.glsl).
     float plane_stray = 0.0f;
     /// The BVH peer's nodes (BvhNode, four RGBA32UI texels each) in place of cells and sub-grids.
     PackedArray nodes;
