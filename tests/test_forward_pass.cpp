@@ -19,6 +19,9 @@
 #include "caller_context.hpp"
 #include "framebuffer.hpp"
 #include "shader_program.hpp"
+#include "scene_textures.hpp"
+#include "surface_point.hpp"
+#include "triangle_plane.hpp"
 #include "verification_scenes.hpp"
 
 namespace gridshadow {
@@ -80,6 +83,7 @@ layout(location = 0) out int o_id;
 layout(location = 1) out vec4 o_position;
 layout(location = 2) out vec4 o_ray;
 layout(location = 3) out uvec2 o_code;  // (0 lit, 1 shadowed, 2 facing away, 3 cut; gs_shadow's, the same)
+layout(location = 4) out vec4 o_interpolated;
 void main() {
     int id = gl_PrimitiveID;
     vec3 side = u_eye - v_world;
@@ -96,12 +100,16 @@ void main() {
     o_position = vec4(q, 1.0);
     o_ray = code == 2u ? vec4(intBitsToFloat(0x7fc00000)) : vec4(r.origin, r.t_max);
     o_code = uvec2(code, library);
+    o_interpolated = vec4(v_world, 1.0);
 }
 )";
 
 struct ForwardFrame {
     FrameDump dump;
     std::size_t library_differs = 0;  // pixels where gs_shadow answers otherwise than its steps
+    /// Traced pixels whose projected point or origin the CPU mirror (surface_point.hpp) does not
+    /// give bit for bit from the interpolated position, and how many were compared.
+    std::size_t mirror_differs = 0, mirror_compared = 0;
 };
 
 // Draws `scene` with the caller's program (the include's text edited by `edit`, if any) at
@@ -146,7 +154,7 @@ ForwardFrame draw_forward(const SceneGeometry& scene, const GetProcAddress& load
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(positions.size() * 4), positions.data(), GL_STATIC_DRAW);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 12, nullptr);
     glEnableVertexAttribArray(0);
-    Framebuffer target(size, size, {GL_R32I, GL_RGBA32F, GL_RGBA32F, GL_RG32UI});
+    Framebuffer target(size, size, {GL_R32I, GL_RGBA32F, GL_RGBA32F, GL_RG32UI, GL_RGBA32F});
     target.clear();
     target.clear_color(0, glm::ivec4(-1));
     glEnable(GL_DEPTH_TEST);
@@ -166,6 +174,7 @@ ForwardFrame draw_forward(const SceneGeometry& scene, const GetProcAddress& load
     const std::vector<float> pos4 = target.read_color<float>(1);
     f.ray = target.read_color<float>(2);
     const std::vector<uint32_t> codes = target.read_color<uint32_t>(3);
+    const std::vector<float> interpolated = target.read_color<float>(4);
     const std::size_t n = f.triangle.size();
     f.shadow.assign(n, 255);
     f.position.assign(3 * n, NAN);
@@ -174,6 +183,17 @@ ForwardFrame draw_forward(const SceneGeometry& scene, const GetProcAddress& load
         f.shadow[i] = static_cast<uint8_t>(codes[2 * i]);
         out.library_differs += codes[2 * i] != codes[2 * i + 1];
         for (int k = 0; k < 3; ++k) f.position[3 * i + k] = pos4[4 * i + k];
+        if (codes[2 * i] == 2u) continue;
+        // The mirror: the same float operations from the interpolated position.
+        const Triangle& tri = grid.data().scene.triangles[static_cast<std::size_t>(f.triangle[i])];
+        const glm::vec4 plane = triangle_plane(tri), anchor = triangle_anchor(tri);
+        const glm::vec3 p(interpolated[4 * i], interpolated[4 * i + 1], interpolated[4 * i + 2]);
+        const glm::vec3 q = project_to_plane(p, plane, anchor), side = camera.eye - p;
+        const glm::vec3 n(plane);
+        const glm::vec3 o = offset_ray_origin(q, glm::dot(n, side) < 0.0f ? -n : n, plane_tilt(q, anchor));
+        ++out.mirror_compared;
+        out.mirror_differs += q != glm::vec3(pos4[4 * i], pos4[4 * i + 1], pos4[4 * i + 2]) ||
+                              o != glm::vec3(f.ray[4 * i], f.ray[4 * i + 1], f.ray[4 * i + 2]);
     }
     glDeleteBuffers(1, &vbo);
     glDeleteVertexArrays(1, &vao);
@@ -214,6 +234,10 @@ TEST_F(ForwardPass, InterpolatedPositionsAreExactAtTheBandFromTheOriginToAMillio
         // their shadows' edges (2.3 %, against 0.3 % at 10^5).
         EXPECT_LE(static_cast<double>(r.ambiguous), 0.05 * static_cast<double>(r.traced));
         EXPECT_EQ(frame.library_differs, 0u) << "gs_shadow answers as its steps";
+        // On a driver whose + - * / sqrt are IEEE (llvmpipe) the shader's point and origin are the
+        // mirror's bit for bit; elsewhere only the judge above holds them.
+        EXPECT_GT(frame.mirror_compared, 20000u);
+        if (query_texture_limits().ieee_arithmetic) EXPECT_EQ(frame.mirror_differs, 0u);
     }
 }
 
@@ -229,6 +253,8 @@ TEST_F(ForwardPass, CatchesAnOffsetSmallerThanThePointsError) {
                              r.origin_wrong_side, r.holes, r.acne);
     EXPECT_FALSE(r.passed());
     EXPECT_GT(r.origin_wrong_side, 0u);
+    // The mirror comparison bites too: the shader's origins are no longer the mirror's.
+    if (query_texture_limits().ieee_arithmetic) EXPECT_GT(frame.mirror_differs, frame.mirror_compared / 2);
 }
 
 }  // namespace
