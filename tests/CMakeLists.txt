@@ -130,6 +130,13 @@ add_test(NAME tools_use_public_api_bites COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/
   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/broken/tool_with_internal_include.cpp)
 set_tests_properties(tools_use_public_api_bites PROPERTIES WILL_FAIL TRUE)
 
+# The runtime's layers include only downwards (the GL layer nothing of the renderers above it);
+# the check refuses a planted GL-layer header that includes the render layer.
+add_test(NAME layering COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/layering.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME layering_bites COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/layering.sh ${PROJECT_SOURCE_DIR}
+  ${CMAKE_CURRENT_SOURCE_DIR}/broken/gl_includes_render.hpp gl)
+set_tests_properties(layering_bites PROPERTIES WILL_FAIL TRUE)
+
 # kill -9 while building and while writing leaves no partial .gsg; stale temporaries are cleaned.
 add_test(NAME faults COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_faults.sh
   $<TARGET_FILE_DIR:gridshadow-preprocess> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/faults_work)

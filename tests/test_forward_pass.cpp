@@ -237,7 +237,9 @@ TEST_F(ForwardPass, InterpolatedPositionsAreExactAtTheBandFromTheOriginToAMillio
         // On a driver whose + - * / sqrt are IEEE (llvmpipe) the shader's point and origin are the
         // mirror's bit for bit; elsewhere only the judge above holds them.
         EXPECT_GT(frame.mirror_compared, 20000u);
-        if (query_texture_limits().ieee_arithmetic) EXPECT_EQ(frame.mirror_differs, 0u);
+        if (query_texture_limits().ieee_arithmetic) {
+            EXPECT_EQ(frame.mirror_differs, 0u);
+        }
     }
 }
 
@@ -254,7 +256,9 @@ TEST_F(ForwardPass, CatchesAnOffsetSmallerThanThePointsError) {
     EXPECT_FALSE(r.passed());
     EXPECT_GT(r.origin_wrong_side, 0u);
     // The mirror comparison bites too: the shader's origins are no longer the mirror's.
-    if (query_texture_limits().ieee_arithmetic) EXPECT_GT(frame.mirror_differs, frame.mirror_compared / 2);
+    if (query_texture_limits().ieee_arithmetic) {
+        EXPECT_GT(frame.mirror_differs, frame.mirror_compared / 2);
+    }
 }
 
 }  // namespace

@@ -23,16 +23,12 @@
 #include <memory>
 #include <string>
 
+#include <gridshadow/proc_address.hpp>
+
 namespace gridshadow {
 
 class ShadowGrid;
 
-/// A GL entry point, type-erased as loaders hand them out.
-using GlProc = void (*)();
-/// The caller's loader: glfwGetProcAddress, eglGetProcAddress, SDL_GL_GetProcAddress, or a
-/// lambda. The library keeps its own, private function table filled from it (its glad symbols
-/// are prefixed, so an application's own glad never collides with it).
-using GetProcAddress = std::function<GlProc(const char* name)>;
 
 struct GpuGridOptions {
     /// The four textures go on units first_texture_unit .. first_texture_unit + 3.

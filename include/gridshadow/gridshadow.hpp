@@ -19,6 +19,7 @@
 #include <gridshadow/error.hpp>
 #include <gridshadow/gl_context.hpp>
 #include <gridshadow/gpu_grid.hpp>
+#include <gridshadow/proc_address.hpp>
 #include <gridshadow/shadow_grid.hpp>
 #include <gridshadow/render_settings.hpp>
 #include <gridshadow/shadow_mask.hpp>

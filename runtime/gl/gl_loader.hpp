@@ -2,7 +2,7 @@
 // Filling the library's private GL function table (the prefixed glad, glad_private.cmake) from a
 // caller's loader, for code running in a context the library did not make (GpuGrid).
 
-#include <gridshadow/gpu_grid.hpp>
+#include <gridshadow/proc_address.hpp>
 
 namespace gridshadow {
 
