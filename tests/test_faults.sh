@@ -5,12 +5,13 @@
 # Full disk and read-only directories are covered by errors_table.sh.
 #
 # Usage: test_faults.sh TOOLS_DIR SOURCE_DIR WORK_DIR
-# GRIDSHADOW_FAULT_LEVEL: teapot patch level of the large mesh (default 200: 2.56 M triangles,
-# big enough that the build reports progress, which it does after 1 s, with a margin on a fast
-# machine, where 1.25 M triangles build in under 1 s).
+# GRIDSHADOW_FAULT_LEVEL: teapot patch level of the large mesh (default 260: 4.3 M triangles,
+# big enough that the build reports progress, which it does once its parallel part has run 1 s,
+# with a margin on a fast machine: at 2.56 M triangles that part took about 1 s here, and one run
+# in several finished before reporting).
 set -u
 tools=$(cd "$1" && pwd) src=$(cd "$2" && pwd) work=$3
-level=${GRIDSHADOW_FAULT_LEVEL:-200}
+level=${GRIDSHADOW_FAULT_LEVEL:-260}
 pre="$tools/gridshadow-preprocess"
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
 fails=0 passes=0
