@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 
 #include "grid_builder.hpp"
 #include "grid_file.hpp"
@@ -384,6 +385,43 @@ TEST(GridBuilder, SubgridsHugTheirTrianglesAndListSpanningOnesOnce) {
     const auto d = test::compare_with_exact_reference(scene, grid);
     EXPECT_EQ(d.missing, 0u) << d.first_problem;
     EXPECT_EQ(d.extra, 0u) << d.first_problem;
+}
+
+// Far from the origin the margin is ulps of 10^5: the teapot at 0.3 of its size there is some 230
+// ulps across. Sub-grid cells stay at least one margin wide on every axis they divide (smaller
+// ones list what their neighbours list: the grid grew to hundreds of MB), the grid stays small
+// and exact; with the cap off (0 margins) cells far below the margin appear.
+std::pair<float, std::size_t> smallest_fine_cell_in_margins(double margins, std::size_t triangles) {
+    SceneGeometry far;
+    const SceneGeometry& base = teapot().geometry;
+    for (std::size_t i = 0; i < std::min(triangles, base.triangles.size()); ++i) {
+        Triangle t = base.triangles[i];
+        for (glm::vec3& v : t) v = glm::vec3(1e5f, 0.0f, 0.0f) + 0.3f * v;
+        far.triangles.push_back(t);
+        far.caster.push_back(1);
+    }
+    BuildOptions opt;
+    opt.budget = 8;
+    opt.min_fine_cell_margins = margins;
+    BuildReport report;
+    const TwoLevelGrid grid = build_grid(far, opt, report);
+    float smallest = INFINITY;
+    for (const SubgridRecord& sg : grid.subgrids) {
+        const GridLevel fine = subgrid_level(sg);
+        for (int a = 0; a < 3; ++a)
+            if (fine.resolution[a] > 1) smallest = std::min(smallest, fine.cell_size[a] / grid.delta);
+    }
+    return {smallest, grid.references.size()};
+}
+
+TEST(GridBuilder, FineCellsFarFromTheOriginStayAMarginWide) {
+    const auto [smallest, references] = smallest_fine_cell_in_margins(1.0, 100000);
+    EXPECT_GE(smallest, 1.0f);
+    EXPECT_LT(references, 60u * teapot().geometry.triangles.size());
+    const auto [uncapped, uncapped_references] = smallest_fine_cell_in_margins(0.0, 400);
+    std::cout << "[ broken   ] no margin cap, 400 triangles: cells of " << uncapped << " margins, "
+              << uncapped_references << " references\n";
+    EXPECT_LT(uncapped, 0.5f) << "the test cannot tell cells below the margin";
 }
 
 // The reference check bites on both new parts: a sub-grid box that misses part of its triangles,
